@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(coldgas VERSION 0.1.0 LANGUAGES CXX)
+
+# coldgas: sizing (report INPE-3638 ch. 2-4) and time-domain replay of cold-gas attitude-control systems.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COLDGAS_WERROR "Treat warnings as errors" OFF)
+option(COLDGAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COLDGAS_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(COLDGAS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(COLDGAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every dependency is a Debian 12 package (tools/setup.sh installs them); nothing is fetched.
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(models)
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(COLDGAS_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+# Google Benchmark binaries: speed is measured here, never in timed tests.
+add_executable(bench_mission mission_bench.cpp)
+target_link_libraries(bench_mission PRIVATE coldgas::io benchmark::benchmark)

@@ -1,0 +1,145 @@
+#pragma once
+/// The validated inputs of one coldgas scenario (../shared/docs/scenario-format.md), as plain
+/// structs. The loader (tools/scenario.*) fills and range-checks them once; inside models/ and sim/
+/// they are assumed valid and never changed. SI throughout: angles in radians here (the file says
+/// degrees), durations in seconds (the file says days for the mission).
+
+#include <optional>
+#include <string>
+
+namespace coldgas {
+
+struct GasParams {
+  std::string name = "nitrogen";
+  double heat_capacity_ratio = 1.4;       // k = c_p / c_v
+  double gas_constant_J_per_kgK = 296.76; // R
+  double cp_J_per_kgK = 1038.66;          // c_p, reported only
+};
+
+struct SatelliteParams {
+  double inertia_kgm2 = 9.7;          // I_s about the maneuver axis, nozzles excluded
+  double thruster_arm_m = 0.5;        // R_a
+  double temperature_K = 273.0;       // T_i, held by the thermal control
+  double ambient_pressure_Pa = 0.0;   // p_a
+};
+
+struct ThrusterParams {
+  int count = 4;                      // N_b; half of them fire each way, as couples
+  double half_angle_rad = 0.2617993877991494;  // theta of the conical divergent (15 deg)
+  double wall_thickness_m = 0.001;    // e_b of the divergent
+  double base_mass_kg = 0.0195;       // m_b0: nozzle mass without the divergent
+  double density_kg_per_m3 = 7920.0;  // rho_b
+};
+
+struct FeedLineParams {
+  double diameter_m = 0.004;          // D_T, also the nozzle inlet diameter (eq. 4.16)
+  double length_m = 2.0;              // L_T, equivalent length
+  double friction_factor = 0.025;     // f (Darcy)
+};
+
+struct TankParams {
+  double density_kg_per_m3 = 7920.0;   // rho_r
+  double yield_strength_Pa = 5.2e8;    // sigma_e
+  double youngs_modulus_Pa = 1.894e11; // E
+  double safety_factor = 1.4;          // s; sigma_ad = sigma_e / s
+};
+
+struct MissionParams {
+  int corrections = 1000;                            // N_c
+  double correction_angle_rad = 0.017453292519943295; // delta psi of every correction (1 deg)
+  double duration_s = 730.0 * 86400.0;               // T_m (the file gives days)
+  double cost = 13.0e6;                              // C_m, in the cost unit of CostParams
+};
+
+struct CostParams {
+  double gas_per_kg = 1.728;   // C_g1
+  double tank_fixed = 43.785;  // C_r1
+  double tank_per_kg = 13.566; // C_r2
+};
+
+/// How t_1 is chosen: the cost optimum (eq. 4.46), a given firing time (then eq. 4.47/4.48),
+/// or a given coast time t_d (then eq. 4.47a/4.48a).
+enum class FiringTimeChoice { kOptimal, kGivenFiringTime, kGivenCoastTime };
+
+/// The free design variables. Two of the four nozzle variables given: the exit Mach number is
+/// optimised (eq. 4.1); three given: it is not. Table 4.2 numbers the ten combinations.
+struct DesignVariables {
+  std::optional<double> thrust_N;                // F_e, per nozzle
+  std::optional<double> stagnation_pressure_Pa;  // p_0b, held by the regulator
+  std::optional<double> throat_diameter_m;       // D_g
+  std::optional<double> exit_diameter_m;         // D_s
+  std::optional<double> residual_fraction;       // x_m; empty: the cost optimum (eq. 4.17)
+  FiringTimeChoice firing_time = FiringTimeChoice::kOptimal;
+  double firing_time_s = 0.0;  // t_1 when kGivenFiringTime
+  double coast_time_s = 0.0;   // t_d when kGivenCoastTime
+};
+
+enum class EquationSet { kReportText, kReportProgram };
+
+/// Which form of each disputed equation the sizing uses. "report-text" is the printed equations
+/// with the digest's typo corrections (section 8); "report-program" turns on the 1985 program's
+/// departures (digest section 8, items 1-4, and the printed exponent of eq. 4.9), which together
+/// reproduce Table 5.3. Each switch can also be set on its own from [model].
+struct ModelOptions {
+  EquationSet equations = EquationSet::kReportText;
+  bool fanno_log_coefficient_half = false;        // item 1: eq. 4.7 log coefficient 0.5, not (k+1)/2
+  bool firing_time_without_one = false;           // item 2: eq. 4.46 tank bracket lacks its "1 +"
+  bool time_cost_doubled = false;                 // item 3: eq. 4.49 time term t_1 + 2b/t_1
+  bool tank_mass_first_order = false;             // item 4: eq. 4.56 m_T = m_i + rho_r pi e_p D_r^2
+  bool fanno_stagnation_exponent_printed = false; // eq. 4.9 exponent k/(k-1) as printed, not (k+1)/(2(k-1))
+};
+
+/// Sets every switch as the named equation set has it.
+inline ModelOptions ModelOptionsFor(EquationSet equations) {
+  const bool program = equations == EquationSet::kReportProgram;
+  return ModelOptions{equations, program, program, program, program, program};
+}
+
+/// The design criteria of chapter 4 (sec. 4.2 list and ch. 5).
+struct LimitParams {
+  double max_initial_pressure_Pa = 190.0e5;  // p_i <= 190 daN/cm^2
+  double min_firing_time_s = 0.4;            // t_1 >= 0.4 s (the ch. 5 list misprints "<=")
+  double max_tank_diameter_m = 0.280;        // D_r <= 280 mm
+  std::optional<double> max_diameter_to_thickness;  // D_r/e_p <= 0.2 E / sigma_ad when empty
+  double min_throat_diameter_m = 0.8e-3;     // 0.8 mm <= D_g
+  double max_throat_diameter_m = 2.0e-3;     //           D_g <= 2.0 mm
+};
+
+enum class MassFlowModel { kDesign, kStagnation };
+enum class RewarmingModel { kEquilibrium, kRelaxation };
+enum class OutputLevel { kCorrections, kFull };
+enum class InertiaModel { kSatellite, kWithNozzles };
+
+/// The time-domain replay ([simulation]); every key has a default.
+struct SimulationParams {
+  MassFlowModel mass_flow = MassFlowModel::kDesign;
+  RewarmingModel rewarming = RewarmingModel::kEquilibrium;
+  double rewarming_time_constant_s = 3600.0;
+  std::optional<double> correction_interval_s;  // default: mission duration / corrections
+  std::optional<int> corrections;               // default: mission.corrections
+  bool continue_until_depleted = false;
+  double disturbance_torque_Nm = 0.0;
+  OutputLevel output = OutputLevel::kCorrections;
+  InertiaModel inertia = InertiaModel::kSatellite;  // I_s as the report's timing, or I_t = I_s + N_b I_b
+  double relative_tolerance = 1e-12;
+  double absolute_tolerance_scale = 1e-12;  // times each state's natural scale
+};
+
+struct Scenario {
+  std::string path;   // the file it came from
+  std::string text;   // the TOML as read, after --set overrides
+  std::string title;
+  GasParams gas;
+  SatelliteParams satellite;
+  ThrusterParams thrusters;
+  FeedLineParams feed_line;
+  TankParams tank;
+  MissionParams mission;
+  CostParams costs;
+  DesignVariables design;
+  ModelOptions model;
+  LimitParams limits;
+  SimulationParams simulation;
+};
+
+}  // namespace coldgas

@@ -1,0 +1,28 @@
+#pragma once
+/// Bracketed scalar root finding. Every iterative solve of the sizing goes through here: the
+/// root must be bracketed, and it converges to a relative tolerance of 1e-12 or throws.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace coldgas {
+
+struct RootOptions {
+  double relative_tolerance = 1e-12;
+  int max_iterations = 200;
+};
+
+/// Brent's method on [lo, hi]; f(lo) and f(hi) must differ in sign (or one be zero), otherwise a
+/// NoSolutionError naming `equation` is thrown with both end values. Non-convergence within
+/// max_iterations throws a NumericalError with the last bracket.
+double FindRoot(const std::function<double(double)>& f, double lo, double hi,
+                const std::string& equation, const RootOptions& options = {});
+
+/// Scans [lo, hi] in `samples` geometric (lo > 0) steps for the first sign change of f and
+/// returns that sub-bracket, or nothing when f keeps one sign on every sample.
+struct Bracket { double lo; double hi; };
+std::optional<Bracket> ScanForBracket(const std::function<double(double)>& f, double lo, double hi,
+                                      int samples);
+
+}  // namespace coldgas

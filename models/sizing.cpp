@@ -1,0 +1,374 @@
+#include "models/sizing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "models/cost.hpp"
+#include "models/errors.hpp"
+#include "models/feed_line.hpp"
+#include "models/gas.hpp"
+#include "models/maneuver.hpp"
+#include "models/nozzle.hpp"
+#include "models/roots.hpp"
+#include "models/tank.hpp"
+
+namespace coldgas {
+
+namespace {
+
+double CircleArea(double diameter_m) { return std::numbers::pi * diameter_m * diameter_m / 4.0; }     // eq. 4.4a, 4.5a
+double CircleDiameter(double area_m2) { return std::sqrt(4.0 * area_m2 / std::numbers::pi); }         // eq. 4.4, 4.5
+double Mm(double metres) { return metres * 1e3; }
+
+// The supersonic exit Mach numbers searched for the optima and for eq. 4.2: from just above the
+// throat to an area ratio of about 10^7, far past any real nozzle (the report's run at 11-13).
+constexpr double kMinExitMach = 1.0 + 1e-9;
+constexpr double kMaxExitMach = 60.0;
+constexpr int kExitMachSamples = 600;
+
+/// The nozzle variables of the first five equations (Table 4.2), once solved.
+struct NozzleSolution {
+  double thrust_N;
+  double stagnation_pressure_Pa;
+  double throat_area_m2;
+  double exit_area_m2;
+  double exit_mach;
+};
+
+class NozzleSolver {
+ public:
+  explicit NozzleSolver(const Scenario& s)
+      : s_(s), k_(s.gas.heat_capacity_ratio), pa_(s.satellite.ambient_pressure_Pa),
+        lambda_(DivergenceFactor(s.thrusters.half_angle_rad)) {}
+
+  NozzleSolution Solve(int solve_case) const {
+    const DesignVariables& d = s_.design;
+    switch (solve_case) {
+      case 1: {  // p_0b, D_g: 4.4a -> 4.1 -> 4.3 -> 4.2 -> 4.5
+        const double p0 = *d.stagnation_pressure_Pa, ag = CircleArea(*d.throat_diameter_m);
+        const double m = OptimalExitMach([&](double) { return Point{ag, p0}; });
+        return Complete(Thrust(ag, m, p0), p0, ag, m);
+      }
+      case 2: {  // F_e, D_g: 4.4a -> (4.1 + 4.2a) -> 4.3 -> 4.5
+        const double f = *d.thrust_N, ag = CircleArea(*d.throat_diameter_m);
+        const double m = OptimalExitMach([&](double m) { return Point{ag, PressureForThrust(f, ag, m)}; });
+        return Complete(f, PressureForThrust(f, ag, m), ag, m);
+      }
+      case 3: {  // D_g, D_s: 4.4a -> 4.5a -> 4.3b -> 4.1a -> 4.2
+        const double ag = CircleArea(*d.throat_diameter_m);
+        const double m = ExitMachFromAreas(ag, CircleArea(*d.exit_diameter_m));
+        if (pa_ == 0.0) {
+          throw NoSolutionError("eq. 4.1a",
+              "with the throat and exit diameters given and p_a = 0, eq. 4.1a gives p_0b = 0 (Table 4.2, note *): "
+              "in vacuum the optimal exit Mach number does not depend on p_0b, so p_0b cannot follow from it");
+        }
+        const double p0 = StagnationPressureForOptimalMach(s_.thrusters, s_.satellite, ag, m, k_);
+        if (!(p0 > 0.0)) {
+          throw NoSolutionError("eq. 4.1a", fmt::format(
+              "the exit Mach number {:.6g} of D_g = {:.4g} mm, D_s = {:.4g} mm is not an optimum for any positive p_0b "
+              "(eq. 4.1a gives {:.6g} Pa)", m, Mm(*d.throat_diameter_m), Mm(*d.exit_diameter_m), p0));
+        }
+        return Complete(Thrust(ag, m, p0), p0, ag, m);
+      }
+      case 4: {  // F_e, p_0b: (4.1 + 4.2b) -> 4.3 -> 4.4 -> 4.5
+        const double f = *d.thrust_N, p0 = *d.stagnation_pressure_Pa;
+        const double m = OptimalExitMach([&](double m) { return Point{ThroatAreaForThrustAt(f, p0, m), p0}; });
+        return Complete(f, p0, ThroatAreaForThrustAt(f, p0, m), m);
+      }
+      case 5: {  // F_e, D_s: 4.5a -> (4.1 + 4.2a + 4.3a) -> 4.4
+        const double f = *d.thrust_N, as = CircleArea(*d.exit_diameter_m);
+        const auto ag = [&](double m) { return as / ExitAreaRatio(m, k_); };  // eq. 4.3a
+        const double m = OptimalExitMach([&](double m) { return Point{ag(m), PressureForThrust(f, ag(m), m)}; });
+        return Complete(f, PressureForThrust(f, ag(m), m), ag(m), m);
+      }
+      case 6: {  // p_0b, D_s: 4.5a -> (4.1 + 4.3a) -> 4.2 -> 4.4
+        const double p0 = *d.stagnation_pressure_Pa, as = CircleArea(*d.exit_diameter_m);
+        const auto ag = [&](double m) { return as / ExitAreaRatio(m, k_); };  // eq. 4.3a
+        const double m = OptimalExitMach([&](double m) { return Point{ag(m), p0}; });
+        return Complete(Thrust(ag(m), m, p0), p0, ag(m), m);
+      }
+      case 7: {  // F_e, p_0b, D_g: 4.4a -> 4.2 (for M_s, iteratively) -> 4.3 -> 4.5
+        const double f = *d.thrust_N, p0 = *d.stagnation_pressure_Pa, ag = CircleArea(*d.throat_diameter_m);
+        const double m = ExitMachForThrust(f, [&](double) { return ag; }, p0);
+        return Complete(f, p0, ag, m);
+      }
+      case 8: {  // F_e, p_0b, D_s: 4.5a -> (4.2 + 4.3a) -> 4.4
+        const double f = *d.thrust_N, p0 = *d.stagnation_pressure_Pa, as = CircleArea(*d.exit_diameter_m);
+        const auto ag = [&](double m) { return as / ExitAreaRatio(m, k_); };
+        const double m = ExitMachForThrust(f, ag, p0);
+        return Complete(f, p0, ag(m), m);
+      }
+      case 9: {  // F_e, D_g, D_s: 4.4a -> 4.5a -> 4.3b -> 4.2a
+        // Table 4.2 prints "(4.3b + 4.1a)" here, but with three variables given the optimisation is
+        // off (sec. 4.2): M_s follows from the areas alone and p_0b from the thrust, eq. 4.2a.
+        const double f = *d.thrust_N, ag = CircleArea(*d.throat_diameter_m);
+        const double m = ExitMachFromAreas(ag, CircleArea(*d.exit_diameter_m));
+        const double p0 = PressureForThrust(f, ag, m);
+        if (!(p0 > 0.0)) {
+          throw NoSolutionError("eq. 4.2a", fmt::format("no positive p_0b gives F_e = {:.6g} N with this nozzle", f));
+        }
+        return Complete(f, p0, ag, m);
+      }
+      case 10: {  // p_0b, D_g, D_s: 4.4a -> 4.5a -> 4.3b -> 4.2
+        const double p0 = *d.stagnation_pressure_Pa, ag = CircleArea(*d.throat_diameter_m);
+        const double m = ExitMachFromAreas(ag, CircleArea(*d.exit_diameter_m));
+        return Complete(Thrust(ag, m, p0), p0, ag, m);
+      }
+      default:
+        throw NoSolutionError("Table 4.2", "give two (exit Mach optimised) or three (not optimised) of "
+                                           "thrust_N, stagnation_pressure_Pa, throat_diameter_m, exit_diameter_m");
+    }
+  }
+
+ private:
+  struct Point { double throat_area_m2; double stagnation_pressure_Pa; };
+
+  double Thrust(double ag, double m, double p0) const { return NozzleThrust(ag, m, p0, pa_, lambda_, k_); }
+  double PressureForThrust(double f, double ag, double m) const {
+    return StagnationPressureForThrust(f, ag, m, pa_, lambda_, k_);
+  }
+  double ThroatAreaForThrustAt(double f, double p0, double m) const { return ThroatAreaForThrust(f, p0, m, pa_, lambda_, k_); }
+
+  NozzleSolution Complete(double f, double p0, double ag, double m) const {
+    if (!(f > 0.0) || !(p0 > 0.0) || !(ag > 0.0)) {
+      throw NoSolutionError("eq. 4.2", fmt::format(
+          "the nozzle equations give no positive design: F_e = {:.6g} N, p_0b = {:.6g} Pa, A_g = {:.6g} m2 at M_s = {:.6g}",
+          f, p0, ag, m));
+    }
+    return {f, p0, ag, ag * ExitAreaRatio(m, k_), m};  // eq. 4.3
+  }
+
+  double ExitMachFromAreas(double ag, double as) const {
+    if (!(as > ag)) {
+      throw NoSolutionError("eq. 4.3b", fmt::format("the exit ({:.4g} mm) must be wider than the throat ({:.4g} mm) for supersonic flow",
+                                                    Mm(CircleDiameter(as)), Mm(CircleDiameter(ag))));
+    }
+    return MachFromAreaRatio(as / ag, k_, /*supersonic=*/true, "eq. 4.3b");
+  }
+
+  /// The exit Mach number that maximises the angular acceleration (eq. 4.1), where the throat
+  /// area and p_0b may themselves depend on M_s through the equations solved with it. Eq. 4.1 is
+  /// dalpha/dM_s = 0 at fixed A_g and p_0b; of its roots (one is the minimum of alpha just above
+  /// M = 1) the one that is a maximum of alpha at its own A_g and p_0b is taken.
+  template <typename PointOf>
+  double OptimalExitMach(const PointOf& point_of) const {
+    const auto residual = [&](double m) {
+      const Point p = point_of(m);
+      return OptimalExitMachResidual(s_.thrusters, s_.satellite, p.throat_area_m2, m, p.stagnation_pressure_Pa, k_);
+    };
+    const auto alpha = [&](const Point& p, double m) {
+      return AngularAcceleration(s_.thrusters, s_.satellite, p.throat_area_m2, m, p.stagnation_pressure_Pa, k_);
+    };
+    const auto is_maximum = [&](double m) {
+      const Point p = point_of(m);
+      const double step = 1e-4 * m;
+      return p.throat_area_m2 > 0.0 && p.stagnation_pressure_Pa > 0.0 && alpha(p, m - step) < alpha(p, m) &&
+             alpha(p, m + step) < alpha(p, m);
+    };
+    std::optional<double> best;
+    double lo = kMinExitMach;
+    const double ratio = std::pow(kMaxExitMach / kMinExitMach, 1.0 / kExitMachSamples);
+    double f_lo = residual(lo);
+    for (int i = 1; i <= kExitMachSamples; ++i) {
+      const double hi = kMinExitMach * std::pow(ratio, i);
+      const double f_hi = residual(hi);
+      if (std::isfinite(f_lo) && std::isfinite(f_hi) && (f_lo > 0.0) != (f_hi > 0.0)) {
+        const double root = FindRoot(residual, lo, hi, "eq. 4.1");
+        if (is_maximum(root) && (!best || alpha(point_of(root), root) > alpha(point_of(*best), *best))) best = root;
+      }
+      lo = hi;
+      f_lo = f_hi;
+    }
+    if (!best) {
+      throw NoSolutionError("eq. 4.1", fmt::format(
+          "no exit Mach number between {:.3g} and {:.3g} maximises the angular acceleration for these variables",
+          kMinExitMach, kMaxExitMach));
+    }
+    return *best;
+  }
+
+  /// The exit Mach number at which the nozzle gives F_e (eq. 4.2, iteratively: Table 4.2 note **).
+  template <typename ThroatAreaOf>
+  double ExitMachForThrust(double thrust, const ThroatAreaOf& throat_area_of, double p0) const {
+    const auto residual = [&](double m) { return Thrust(throat_area_of(m), m, p0) / thrust - 1.0; };
+    const auto bracket = ScanForBracket(residual, kMinExitMach, kMaxExitMach, kExitMachSamples);
+    if (!bracket) {
+      throw NoSolutionError("eq. 4.2", fmt::format(
+          "no supersonic exit Mach number gives F_e = {:.6g} N at p_0b = {:.6g} Pa: between M_s = {:.3g} and {:.3g} "
+          "the nozzle gives {:.6g} to {:.6g} N", thrust, p0, kMinExitMach, kMaxExitMach,
+          Thrust(throat_area_of(kMinExitMach), kMinExitMach, p0), Thrust(throat_area_of(kMaxExitMach), kMaxExitMach, p0)));
+    }
+    return FindRoot(residual, bracket->lo, bracket->hi, "eq. 4.2");
+  }
+
+  const Scenario& s_;
+  double k_, pa_, lambda_;
+};
+
+Criterion Maximum(std::string name, double value, double limit) {
+  return {std::move(name), value, limit, value <= limit, (limit - value) / limit, 0.0, 0.0};
+}
+Criterion Minimum(std::string name, double value, double limit) {
+  return {std::move(name), value, limit, value >= limit, (value - limit) / limit, 0.0, 0.0};
+}
+
+}  // namespace
+
+bool SizingResult::passes_all() const {
+  return std::all_of(criteria.begin(), criteria.end(), [](const Criterion& c) { return c.pass; });
+}
+
+int SolveCase(const DesignVariables& d) {
+  const bool f = d.thrust_N.has_value(), p = d.stagnation_pressure_Pa.has_value();
+  const bool g = d.throat_diameter_m.has_value(), s = d.exit_diameter_m.has_value();
+  // Table 4.2, in its order
+  if (!f && p && g && !s) return 1;
+  if (f && !p && g && !s) return 2;
+  if (!f && !p && g && s) return 3;
+  if (f && p && !g && !s) return 4;
+  if (f && !p && !g && s) return 5;
+  if (!f && p && !g && s) return 6;
+  if (f && p && g && !s) return 7;
+  if (f && p && !g && s) return 8;
+  if (f && !p && g && s) return 9;
+  if (!f && p && g && s) return 10;
+  return 0;
+}
+
+std::vector<Criterion> EvaluateCriteria(const SizingResult& r, const LimitParams& limits, const TankParams& tank) {
+  // 0.2 E / sigma_ad with sigma_ad = sigma_e / s (Mukhanov's stability limit, ch. 4)
+  const double max_ratio = limits.max_diameter_to_thickness.value_or(
+      0.2 * tank.youngs_modulus_Pa * tank.safety_factor / tank.yield_strength_Pa);
+  std::vector<Criterion> criteria;
+  criteria.push_back(Maximum("max_initial_pressure", r.initial_pressure_Pa, limits.max_initial_pressure_Pa));
+  criteria.push_back(Minimum("min_firing_time", r.firing_time_s, limits.min_firing_time_s));
+  criteria.push_back(Maximum("max_tank_diameter", r.tank_diameter_m, limits.max_tank_diameter_m));
+  criteria.push_back(Maximum("max_diameter_to_thickness", r.tank_diameter_m / r.tank_wall_thickness_m, max_ratio));
+  // The throat range: the margin is that of the nearer bound.
+  const Criterion low = Minimum("throat_diameter", r.throat_diameter_m, limits.min_throat_diameter_m);
+  const Criterion high = Maximum("throat_diameter", r.throat_diameter_m, limits.max_throat_diameter_m);
+  Criterion throat = low.margin < high.margin ? low : high;
+  throat.pass = low.pass && high.pass;
+  throat.lower_limit = limits.min_throat_diameter_m;
+  throat.upper_limit = limits.max_throat_diameter_m;
+  criteria.push_back(throat);
+  return criteria;
+}
+
+SizingResult SizeDesign(const Scenario& s) {
+  const double k = s.gas.heat_capacity_ratio, R = s.gas.gas_constant_J_per_kgK;
+  const double t_i = s.satellite.temperature_K;
+  const int nb = s.thrusters.count;
+  SizingResult r;
+  r.solve_case = SolveCase(s.design);
+  if (s.design.thrust_N) r.given.push_back("thrust_N");
+  if (s.design.stagnation_pressure_Pa) r.given.push_back("stagnation_pressure_Pa");
+  if (s.design.throat_diameter_m) r.given.push_back("throat_diameter_m");
+  if (s.design.exit_diameter_m) r.given.push_back("exit_diameter_m");
+  r.exit_mach_optimised = r.given.size() == 2;
+
+  // The first five equations, in the order of Table 4.2 (eq. 4.1-4.5)
+  const NozzleSolution nozzle = NozzleSolver(s).Solve(r.solve_case);
+  r.thrust_N = nozzle.thrust_N;
+  r.stagnation_pressure_Pa = nozzle.stagnation_pressure_Pa;
+  r.throat_area_m2 = nozzle.throat_area_m2;
+  r.exit_area_m2 = nozzle.exit_area_m2;
+  r.exit_mach = nozzle.exit_mach;
+  r.throat_diameter_m = CircleDiameter(r.throat_area_m2);  // eq. 4.4
+  r.exit_diameter_m = CircleDiameter(r.exit_area_m2);      // eq. 4.5
+  r.thrust_coefficient_factor = DivergenceFactor(s.thrusters.half_angle_rad);
+  r.nozzle_inertia_kgm2 = NozzleInertia(s.thrusters, s.satellite.thruster_arm_m, r.throat_area_m2, r.exit_mach, k);
+  r.total_inertia_kgm2 = s.satellite.inertia_kgm2 + nb * r.nozzle_inertia_kgm2;  // eq. 3.14
+
+  // Nozzle inlet and feed line (eq. 4.6-4.16)
+  r.inlet_area_m2 = CircleArea(s.feed_line.diameter_m);  // eq. 4.16
+  if (!(r.throat_area_m2 < r.inlet_area_m2)) {
+    throw NoSolutionError("eq. 4.6", fmt::format(
+        "the throat ({:.4g} mm) is not narrower than the nozzle inlet, the feed-line diameter ({:.4g} mm)",
+        Mm(r.throat_diameter_m), Mm(s.feed_line.diameter_m)));
+  }
+  r.inlet_mach = MachFromAreaRatio(r.inlet_area_m2 / r.throat_area_m2, k, /*supersonic=*/false, "eq. 4.6");
+  const FeedLineFlow line = SolveFeedLine(s.feed_line, r.inlet_mach, k, s.model);  // eq. 4.7
+  r.pipe_inlet_mach = line.inlet_mach;
+  r.divergent_length_m = DivergentLength(r.throat_diameter_m, r.exit_diameter_m, s.thrusters.half_angle_rad);  // eq. 4.8
+  r.feed_line_stagnation_ratio = line.stagnation_pressure_ratio;
+  const double p0b = r.stagnation_pressure_Pa;
+  const double p_f = p0b * line.stagnation_pressure_ratio;  // eq. 4.9-4.11: p_f = p_0r = p_0sr
+  r.final_pressure_Pa = p_f;
+
+  // Residual fraction (eq. 4.17 or given), then the end-of-life tank state (eq. 4.18-4.19)
+  CostInputs cost{s.costs, s.tank, s.mission, nb, 0.0, p_f, t_i, R, k,
+                  TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, nb, r.thrust_N,
+                                 s.satellite.thruster_arm_m)};
+  r.residual_fraction_optimised = !s.design.residual_fraction.has_value();
+  r.residual_fraction = s.design.residual_fraction ? *s.design.residual_fraction : OptimalResidualFraction(cost);
+  r.initial_pressure_Pa = InitialPressure(p_f, r.residual_fraction, s.mission.corrections, k);  // eq. 4.18
+  const double t_f = FinalTemperature(t_i, r.residual_fraction, s.mission.corrections, k);    // eq. 4.19
+  r.final_temperature_K = t_f;
+
+  // Stations at end of life (eq. 4.20-4.44). Stagnation temperature T_f all along (4.20-4.23).
+  const double rho_f = p_f / (R * t_f);    // eq. 4.37-4.39
+  const double rho_0b = p0b / (R * t_f);   // eq. 4.40
+  const auto station = [&](double mach, double diameter, double pressure, double temperature, double density,
+                           double p0, double rho0) {
+    const double c = SoundSpeed(temperature, k, R);  // eq. 4.28-4.32
+    return Station{mach, mach * c, c, diameter, pressure, temperature, density, p0, t_f, rho0};  // v: eq. 4.33-4.36
+  };
+  const double p_e = p0b * PressureRatio(r.inlet_mach, k);                 // eq. 4.12
+  const double t_e = t_f * TemperatureRatio(r.inlet_mach, k);              // eq. 4.24
+  const double rho_e = rho_0b * DensityRatio(r.inlet_mach, k);             // eq. 4.41
+  r.tank = station(0.0, 0.0, p_f, t_f, rho_f, p_f, rho_f);
+  r.tank_outlet = station(r.pipe_inlet_mach, s.feed_line.diameter_m,
+                          p_e * FannoPressureRatio(r.pipe_inlet_mach, r.inlet_mach, k),     // eq. 4.15
+                          t_e * FannoTemperatureRatio(r.pipe_inlet_mach, r.inlet_mach, k),  // eq. 4.25
+                          rho_e * FannoDensityRatio(r.pipe_inlet_mach, r.inlet_mach, k),    // eq. 4.44
+                          p_f, rho_f);
+  r.nozzle_inlet = station(r.inlet_mach, s.feed_line.diameter_m, p_e, t_e, rho_e, p0b, rho_0b);
+  r.throat = station(1.0, r.throat_diameter_m, p0b * PressureRatio(1.0, k), t_f * TemperatureRatio(1.0, k),  // 4.13, 4.26
+                     rho_0b * DensityRatio(1.0, k), p0b, rho_0b);                                            // 4.42
+  r.exit = station(r.exit_mach, r.exit_diameter_m, p0b * PressureRatio(r.exit_mach, k),  // eq. 4.14
+                   t_f * TemperatureRatio(r.exit_mach, k), rho_0b * DensityRatio(r.exit_mach, k), p0b, rho_0b);  // 4.27, 4.43
+  r.mass_flow_kg_per_s = r.throat.density_kg_per_m3 * r.throat_area_m2 * r.throat.velocity_m_per_s;  // eq. 4.45
+
+  // Timing (eq. 4.46-4.48 or 4.47a/4.48a), with I_s as the report's own timing uses.
+  cost.mass_flow_kg_per_s = r.mass_flow_kg_per_s;
+  CorrectionTiming timing{};
+  switch (s.design.firing_time) {
+    case FiringTimeChoice::kOptimal:
+      timing = TimingFromFiringTime(OptimalFiringTime(cost, r.residual_fraction, s.model), cost.timing_constant_s2);
+      break;
+    case FiringTimeChoice::kGivenFiringTime:
+      timing = TimingFromFiringTime(s.design.firing_time_s, cost.timing_constant_s2);
+      break;
+    case FiringTimeChoice::kGivenCoastTime:
+      timing = TimingFromCoastTime(s.design.coast_time_s, cost.timing_constant_s2);
+      break;
+  }
+  r.firing_time_optimised = s.design.firing_time == FiringTimeChoice::kOptimal;
+  r.firing_time_s = timing.firing_time_s;
+  r.coast_time_s = timing.coast_time_s;
+  r.correction_time_s = timing.correction_time_s;
+  r.total_cost = TotalCost(cost, r.residual_fraction, r.firing_time_s, s.model);  // eq. 4.49
+
+  // Gas and tank (eq. 4.50-4.56)
+  r.gas_per_correction_kg = nb * r.mass_flow_kg_per_s * r.firing_time_s;                                   // eq. 4.50
+  r.initial_gas_mass_kg = InitialGasMass(r.gas_per_correction_kg, r.residual_fraction, s.mission.corrections);  // 4.51
+  r.residual_gas_mass_kg = r.residual_fraction * r.initial_gas_mass_kg;                                    // eq. 4.52
+  const TankShell shell = SizeTankShell(s.tank, r.initial_gas_mass_kg, r.initial_pressure_Pa, t_i, R,
+                                        s.model.tank_mass_first_order);
+  r.tank_volume_m3 = shell.volume_m3;
+  r.tank_diameter_m = shell.diameter_m;
+  r.tank_wall_thickness_m = shell.wall_thickness_m;
+  r.tank_mass_kg = shell.shell_mass_kg;
+  r.total_mass_kg = shell.total_mass_kg;
+  r.tank.diameter_m = r.tank_diameter_m;
+
+  r.criteria = EvaluateCriteria(r, s.limits, s.tank);
+  return r;
+}
+
+}  // namespace coldgas

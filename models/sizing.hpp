@@ -1,0 +1,102 @@
+#pragma once
+/// The chapter-4 sizing: the report's 56 equations (53 plus three optimisations) in its 58
+/// unknowns (Table 4.1), solved in the order of Table 4.2 for whichever free variables the
+/// scenario gives, then checked against the five design criteria. Every property is that of the
+/// last instant of the last jet of the mission (end of life), carried back to the start of life.
+
+#include <string>
+#include <vector>
+
+#include "models/parameters.hpp"
+
+namespace coldgas {
+
+/// One station of the flow path (Table 5.3 columns): static and stagnation state.
+struct Station {
+  double mach = 0.0;
+  double velocity_m_per_s = 0.0;
+  double sound_speed_m_per_s = 0.0;
+  double diameter_m = 0.0;
+  double pressure_Pa = 0.0;
+  double temperature_K = 0.0;
+  double density_kg_per_m3 = 0.0;
+  double stagnation_pressure_Pa = 0.0;
+  double stagnation_temperature_K = 0.0;
+  double stagnation_density_kg_per_m3 = 0.0;
+};
+
+/// One design criterion with its value, limit, verdict and relative margin (> 0 passes).
+struct Criterion {
+  std::string name;   // max_initial_pressure, min_firing_time, max_tank_diameter,
+                      // max_diameter_to_thickness, throat_diameter
+  double value = 0.0;
+  double limit = 0.0;          // the bound that binds (the nearer one for the throat range)
+  bool pass = false;
+  double margin = 0.0;         // (limit - value)/limit for a maximum, (value - limit)/limit for a minimum
+  double lower_limit = 0.0;    // for a range criterion (throat_diameter); 0 otherwise
+  double upper_limit = 0.0;
+};
+
+struct SizingResult {
+  int solve_case = 0;                 // Table 4.2 case number
+  std::vector<std::string> given;     // the scenario keys given of the four nozzle variables
+
+  // Nozzle (eq. 4.1-4.8, 4.16)
+  double thrust_N = 0.0;                   // F_e, per nozzle
+  double stagnation_pressure_Pa = 0.0;     // p_0b
+  double throat_diameter_m = 0.0;          // D_g
+  double exit_diameter_m = 0.0;            // D_s
+  double throat_area_m2 = 0.0;             // A_g
+  double exit_area_m2 = 0.0;               // A_s
+  double inlet_area_m2 = 0.0;              // A_e = pi D_T^2/4
+  double exit_mach = 0.0;                  // M_s
+  double inlet_mach = 0.0;                 // M_e, nozzle inlet
+  double pipe_inlet_mach = 0.0;            // M_sr, tank outlet
+  double divergent_length_m = 0.0;         // L
+  double thrust_coefficient_factor = 0.0;  // lambda, eq. D.13
+  double nozzle_inertia_kgm2 = 0.0;        // I_b, eq. 3.19
+  double total_inertia_kgm2 = 0.0;         // I_t = I_s + N_b I_b, eq. 3.14
+  bool exit_mach_optimised = false;
+
+  // Flow path at end of life: R tank, SR tank outlet, E nozzle inlet, G throat, S exit
+  Station tank, tank_outlet, nozzle_inlet, throat, exit;
+  double feed_line_stagnation_ratio = 0.0; // p_f / p_0b, eq. 4.9 with 4.10, 4.11
+
+  // Mission (eq. 4.17-4.56)
+  double mass_flow_kg_per_s = 0.0;         // mdot per nozzle, eq. 4.45
+  double firing_time_s = 0.0;              // t_1
+  double coast_time_s = 0.0;               // t_d
+  double correction_time_s = 0.0;          // t_f
+  double residual_fraction = 0.0;          // x_m
+  double gas_per_correction_kg = 0.0;      // m_s, eq. 4.50
+  double initial_gas_mass_kg = 0.0;        // m_i, eq. 4.51
+  double residual_gas_mass_kg = 0.0;       // m_f, eq. 4.52
+  double initial_pressure_Pa = 0.0;        // p_i, eq. 4.18
+  double final_pressure_Pa = 0.0;          // p_f, eq. 4.11: the regulator's minimum inlet pressure
+  double final_temperature_K = 0.0;        // T_f, eq. 4.19
+  double tank_volume_m3 = 0.0;             // V, eq. 4.53
+  double tank_diameter_m = 0.0;            // D_r, eq. 4.54
+  double tank_wall_thickness_m = 0.0;      // e_p, eq. 4.55
+  double tank_mass_kg = 0.0;               // m_r, shell only
+  double total_mass_kg = 0.0;              // m_T = m_i + m_r, eq. 4.56
+  double total_cost = 0.0;                 // C_T, eq. 4.49
+  bool residual_fraction_optimised = false;
+  bool firing_time_optimised = false;
+
+  std::vector<Criterion> criteria;         // the five criteria of chapter 4
+  bool passes_all() const;
+};
+
+/// The Table 4.2 case number for a set of given nozzle variables, or 0 when the combination is
+/// not one of the ten (fewer than two, or all four, given).
+int SolveCase(const DesignVariables& design);
+
+/// Sizes the design the scenario describes. Throws NoSolutionError (no solution for the given
+/// variables: which equation, and why) or NumericalError.
+SizingResult SizeDesign(const Scenario& scenario);
+
+/// Evaluates the five design criteria of chapter 4 on a sized design.
+std::vector<Criterion> EvaluateCriteria(const SizingResult& design, const LimitParams& limits,
+                                        const TankParams& tank);
+
+}  // namespace coldgas

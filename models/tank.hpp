@@ -1,0 +1,49 @@
+#pragma once
+/// The gas tank over the mission (report sec. 2.2, fig. 2.5) and its thin spherical shell.
+/// Per correction the tank loses m_s = N_b mdot t_1 (eq. 2.44). The gas is isentropic while a jet
+/// flows (p ~ m^k, T ~ m^(k-1) at fixed volume), unchanged through the coast, and re-warms at
+/// constant volume to T_i between corrections. Index n counts corrections from 1.
+
+#include "models/parameters.hpp"
+
+namespace coldgas {
+
+/// Tank state at the start and at the end of correction n, from the closed forms.
+struct TankClosedForm {
+  double start_pressure_Pa;     // eq. 2.36: p_i (m_i - (n-1) m_s)/m_i
+  double start_gas_mass_kg;     // eq. 2.35: m_i - (n-1) m_s
+  double end_pressure_Pa;       // eq. 2.37: p_i (m_i - n m_s)^k / (m_i [m_i - (n-1) m_s]^(k-1))
+  double end_temperature_K;     // eq. 2.38: T_i [(m_i - n m_s)/(m_i - (n-1) m_s)]^(k-1)
+  double end_gas_mass_kg;       // eq. 2.39: m_i - n m_s
+};
+TankClosedForm TankAfterCorrections(int n, double initial_mass_kg, double mass_per_correction_kg,
+                                    double initial_pressure_Pa, double initial_temperature_K, double k);
+
+/// Initial pressure that leaves p_f at the end of the last jet, eq. 4.18 (2.40 with 2.45):
+///   p_i = p_f / x_m (N_c x_m / (N_c x_m + 1 - x_m))^(1-k).
+double InitialPressure(double final_pressure_Pa, double residual_fraction, int corrections, double k);
+
+/// Temperature at the end of the last jet, eq. 4.19 (2.41 with 2.45):
+///   T_f = T_i (N_c x_m / (N_c x_m + 1 - x_m))^(k-1).
+double FinalTemperature(double initial_temperature_K, double residual_fraction, int corrections, double k);
+
+/// Initial gas mass that leaves the fraction x_m after N_c corrections, eq. 4.51 (2.45).
+inline double InitialGasMass(double mass_per_correction_kg, double residual_fraction, int corrections) {
+  return corrections * mass_per_correction_kg / (1.0 - residual_fraction);
+}
+
+/// s / (4 sigma_e): thickness per unit pressure and diameter of a thin sphere (eq. 3.31).
+double ShellThicknessCoefficient(const TankParams& tank);
+
+/// The spherical tank that holds m_i at p_i and T_i.
+struct TankShell {
+  double volume_m3;          // eq. 4.53: V = m_i R T_i / p_i
+  double diameter_m;         // eq. 4.54: D_r = (6V/pi)^(1/3)
+  double wall_thickness_m;   // eq. 4.55: e_p = s/(4 sigma_e) p_i D_r
+  double shell_mass_kg;      // m_r = rho_r pi e_p D_r (D_r + 2 e_p) (eq. 3.29), or rho_r pi e_p D_r^2
+  double total_mass_kg;      // eq. 4.56: m_T = m_i + m_r
+};
+TankShell SizeTankShell(const TankParams& tank, double initial_gas_mass_kg, double initial_pressure_Pa,
+                        double initial_temperature_K, double gas_constant_J_per_kgK, bool first_order_mass);
+
+}  // namespace coldgas

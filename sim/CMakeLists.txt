@@ -1,0 +1,8 @@
+# The time-domain engine. cvode_integrator.cpp is the only file that includes SUNDIALS.
+add_library(coldgas_sim
+  cvode_integrator.cpp
+  mission.cpp
+)
+add_library(coldgas::sim ALIAS coldgas_sim)
+target_include_directories(coldgas_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(coldgas_sim PUBLIC coldgas::models PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)

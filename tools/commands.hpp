@@ -1,0 +1,31 @@
+#pragma once
+/// The subcommands of the coldgas command line. Each returns the process exit status and lets
+/// the three kinds of error through (ScenarioError, NoSolutionError, NumericalError); main()
+/// turns them into messages and exit codes 2, 3 and 4 (../shared/docs/results-format.md).
+
+#include <string>
+#include <vector>
+
+namespace coldgas {
+
+struct ScenarioArgs {
+  std::string path;                    // the scenario file
+  std::vector<std::string> overrides;  // --set KEY=VALUE, in order
+  bool json = false;                   // one JSON object on stdout instead of the readable report
+};
+
+int RunSize(const ScenarioArgs& args);                                     // tools/size_command.cpp
+int RunSelect(const std::vector<std::string>& paths,
+              const std::vector<std::string>& overrides, bool json);       // tools/size_command.cpp
+int RunSimulate(const ScenarioArgs& args, const std::string& output_path); // tools/simulate_command.cpp
+
+struct SweepArgs {
+  ScenarioArgs scenario;
+  std::vector<std::string> vary;       // KEY=LO:HI:N, one or two
+  std::string output_path;             // .h5 or .csv; empty: none
+  int threads = 0;                     // 0: all cores
+  bool progress = true;                // a progress bar where stderr is a terminal
+};
+int RunSweep(const SweepArgs& args);                                       // tools/sweep_command.cpp
+
+}  // namespace coldgas

@@ -1,0 +1,30 @@
+#pragma once
+/// Scenario loading (../shared/docs/scenario-format.md): TOML in, validated Scenario out.
+/// Every rule of the format is kept here, at the door: unknown keys and sections are errors with
+/// a "did you mean", required keys must be there, every value is type- and range-checked, and
+/// --set KEY=VALUE overrides go through the same checks. Errors name file, key, line, value and
+/// what was expected.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "models/parameters.hpp"
+
+namespace coldgas {
+
+/// Bad input: the message names the file, the key, the line where known, the value and what
+/// was expected. Exit status 2.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads and validates a scenario file, then applies the overrides ("section.key=value") in order.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The same from TOML text; `path` is used in messages and kept in Scenario::path.
+Scenario ParseScenario(const std::string& toml_text, const std::string& path,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace coldgas
