@@ -1,0 +1,310 @@
+// coldgas size / select: the sizing as JSON (results-format.md) and as a readable report
+// modelled on the report's printout (given data, global values, timings, station table).
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "models/errors.hpp"
+#include "tools/commands.hpp"
+#include "tools/scenario.hpp"
+#include "tools/size_report.hpp"
+
+namespace coldgas {
+
+namespace {
+
+constexpr double kBar = 1e5;                       // Pa; the report's daN/cm^2
+constexpr double kNitrogenTriplePoint_K = 63.15;   // digest sec. 9
+
+std::string EquationsName(EquationSet equations) {
+  return equations == EquationSet::kReportProgram ? "report-program" : "report-text";
+}
+
+nlohmann::json StationJson(const Station& s) {
+  return {{"mach", s.mach},
+          {"velocity_m_per_s", s.velocity_m_per_s},
+          {"sound_speed_m_per_s", s.sound_speed_m_per_s},
+          {"diameter_m", s.diameter_m},
+          {"pressure_Pa", s.pressure_Pa},
+          {"temperature_K", s.temperature_K},
+          {"density_kg_per_m3", s.density_kg_per_m3},
+          {"stagnation_pressure_Pa", s.stagnation_pressure_Pa},
+          {"stagnation_temperature_K", s.stagnation_temperature_K},
+          {"stagnation_density_kg_per_m3", s.stagnation_density_kg_per_m3}};
+}
+
+/// What a careful user should be told about the physics behind the numbers (digest sec. 9).
+std::vector<std::string> ValidityWarnings(const Scenario& scenario, const SizingResult& r) {
+  std::vector<std::string> warnings;
+  if (scenario.gas.name == "nitrogen" && r.exit.temperature_K < kNitrogenTriplePoint_K) {
+    warnings.push_back(fmt::format(
+        "nozzle exit static temperature {:.1f} K is below the triple point of nitrogen ({:.2f} K): the ideal-gas "
+        "expansion to M_s = {:.2f} is not physical (exit pressure {:.3g} Pa); the angular-acceleration optimum is "
+        "flat, a shorter nozzle loses little thrust",
+        r.exit.temperature_K, kNitrogenTriplePoint_K, r.exit_mach, r.exit.pressure_Pa));
+  }
+  if (r.initial_pressure_Pa > 100.0 * kBar) {
+    warnings.push_back(fmt::format(
+        "the tank gas is treated as ideal at {:.0f} bar; real nitrogen near 273 K departs from it by a few percent "
+        "there (compressibility about 0.98-1.04 at 150-250 bar)", r.initial_pressure_Pa / kBar));
+  }
+  if (r.coast_time_s < 0.1 * r.firing_time_s) {
+    warnings.push_back(fmt::format(
+        "the coast t_d = {:.3f} s is short beside the firing time t_1 = {:.3f} s that justifies the "
+        "instantaneous-valve assumption", r.coast_time_s, r.firing_time_s));
+  }
+  return warnings;
+}
+
+}  // namespace
+
+nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
+  nlohmann::json criteria = nlohmann::json::array();
+  for (const Criterion& c : r.criteria) {
+    nlohmann::json item{{"name", c.name}, {"value", c.value}, {"limit", c.limit}, {"pass", c.pass}, {"margin", c.margin}};
+    if (c.lower_limit != 0.0 || c.upper_limit != 0.0) {
+      item["lower_limit"] = c.lower_limit;
+      item["upper_limit"] = c.upper_limit;
+    }
+    criteria.push_back(item);
+  }
+  const ModelOptions& m = scenario.model;
+  return {
+      {"scenario", scenario.path},
+      {"title", scenario.title},
+      {"solve_case", r.solve_case},
+      {"given", r.given},
+      {"equations", EquationsName(m.equations)},
+      {"model", {{"fanno_log_coefficient_half", m.fanno_log_coefficient_half},
+                 {"firing_time_without_one", m.firing_time_without_one},
+                 {"time_cost_doubled", m.time_cost_doubled},
+                 {"tank_mass_first_order", m.tank_mass_first_order},
+                 {"fanno_stagnation_exponent_printed", m.fanno_stagnation_exponent_printed}}},
+      {"design", {{"thrust_N", r.thrust_N},
+                  {"stagnation_pressure_Pa", r.stagnation_pressure_Pa},
+                  {"throat_diameter_m", r.throat_diameter_m},
+                  {"exit_diameter_m", r.exit_diameter_m},
+                  {"throat_area_m2", r.throat_area_m2},
+                  {"exit_area_m2", r.exit_area_m2},
+                  {"inlet_area_m2", r.inlet_area_m2},
+                  {"exit_mach", r.exit_mach},
+                  {"divergent_length_m", r.divergent_length_m},
+                  {"thrust_coefficient_factor", r.thrust_coefficient_factor},
+                  {"exit_mach_optimised", r.exit_mach_optimised},
+                  {"nozzle_inertia_kgm2", r.nozzle_inertia_kgm2},
+                  {"total_inertia_kgm2", r.total_inertia_kgm2}}},
+      {"stations", {{"tank", StationJson(r.tank)},
+                    {"tank_outlet", StationJson(r.tank_outlet)},
+                    {"nozzle_inlet", StationJson(r.nozzle_inlet)},
+                    {"throat", StationJson(r.throat)},
+                    {"exit", StationJson(r.exit)}}},
+      {"feed_line_stagnation_ratio", r.feed_line_stagnation_ratio},
+      {"mass_flow_kg_per_s", r.mass_flow_kg_per_s},
+      {"firing_time_s", r.firing_time_s},
+      {"coast_time_s", r.coast_time_s},
+      {"correction_time_s", r.correction_time_s},
+      {"firing_time_optimised", r.firing_time_optimised},
+      {"residual_fraction", r.residual_fraction},
+      {"residual_fraction_optimised", r.residual_fraction_optimised},
+      {"gas_per_correction_kg", r.gas_per_correction_kg},
+      {"initial_gas_mass_kg", r.initial_gas_mass_kg},
+      {"residual_gas_mass_kg", r.residual_gas_mass_kg},
+      {"initial_pressure_Pa", r.initial_pressure_Pa},
+      {"final_pressure_Pa", r.final_pressure_Pa},
+      {"final_temperature_K", r.final_temperature_K},
+      {"tank_volume_m3", r.tank_volume_m3},
+      {"tank_diameter_m", r.tank_diameter_m},
+      {"tank_wall_thickness_m", r.tank_wall_thickness_m},
+      {"tank_mass_kg", r.tank_mass_kg},
+      {"total_mass_kg", r.total_mass_kg},
+      {"total_cost", r.total_cost},
+      {"criteria", criteria},
+      {"passes_all", r.passes_all()},
+      {"warnings", ValidityWarnings(scenario, r)},
+  };
+}
+
+std::string SizingReport(const Scenario& s, const SizingResult& r) {
+  std::string out;
+  const auto line = [&out](const std::string& text) { out += text + "\n"; };
+  const double deg = 180.0 / std::numbers::pi;
+  const auto given = [&](const char* key) {
+    return std::find(r.given.begin(), r.given.end(), key) != r.given.end() ? " (given)" : "";
+  };
+
+  line(s.title);
+  line(fmt::format("scenario {}  |  Table 4.2 case {}  |  equations {}", s.path, r.solve_case, EquationsName(s.model.equations)));
+  line("");
+  line("GIVEN DATA");
+  line(fmt::format("  gas {}: k = {:.3f}, R = {:.2f} J/(kg K)   satellite: I_s = {:.2f} kg m2, R_a = {:.2f} m, T_i = {:.2f} K, p_a = {:.4g} Pa",
+                   s.gas.name, s.gas.heat_capacity_ratio, s.gas.gas_constant_J_per_kgK, s.satellite.inertia_kgm2,
+                   s.satellite.thruster_arm_m, s.satellite.temperature_K, s.satellite.ambient_pressure_Pa));
+  line(fmt::format("  nozzles: N_b = {}, theta = {:.2f} deg   feed line: D_T = {:.3f} mm, L_T = {:.2f} m, f = {:.4f}",
+                   s.thrusters.count, s.thrusters.half_angle_rad * deg, s.feed_line.diameter_m * 1e3,
+                   s.feed_line.length_m, s.feed_line.friction_factor));
+  line(fmt::format("  mission: N_c = {}, dpsi = {:.2f} deg, T_m = {:.1f} days, C_m = {:.4g}",
+                   s.mission.corrections, s.mission.correction_angle_rad * deg, s.mission.duration_s / 86400.0, s.mission.cost));
+  line("");
+  line("NOZZLE");
+  line(fmt::format("  F_e  = {:10.4f} N{}        p_0b = {:10.4f} bar{}", r.thrust_N, given("thrust_N"),
+                   r.stagnation_pressure_Pa / kBar, given("stagnation_pressure_Pa")));
+  line(fmt::format("  D_g  = {:10.4f} mm{}       D_s  = {:10.3f} mm{}", r.throat_diameter_m * 1e3, given("throat_diameter_m"),
+                   r.exit_diameter_m * 1e3, given("exit_diameter_m")));
+  line(fmt::format("  M_s  = {:10.4f}{}    L = {:.3f} mm    lambda = {:.5f}    I_b = {:.4g} kg m2",
+                   r.exit_mach, r.exit_mach_optimised ? " (optimal, eq. 4.1)" : "", r.divergent_length_m * 1e3,
+                   r.thrust_coefficient_factor, r.nozzle_inertia_kgm2));
+  line(fmt::format("  mdot = {:10.4f} g/s per nozzle", r.mass_flow_kg_per_s * 1e3));
+  line("");
+  line("TIMING (one correction)");
+  line(fmt::format("  t_1 = {:.4f} s{}   t_d = {:.4f} s   t_f = {:.4f} s", r.firing_time_s,
+                   r.firing_time_optimised ? " (optimal, eq. 4.46)" : "", r.coast_time_s, r.correction_time_s));
+  line("");
+  line("TANK AND GAS");
+  line(fmt::format("  x_m = {:.3f} %{}   m_i = {:.4f} kg   m_f = {:.4f} kg   m_s = {:.4f} g per correction",
+                   r.residual_fraction * 100.0, r.residual_fraction_optimised ? " (optimal, eq. 4.17)" : "",
+                   r.initial_gas_mass_kg, r.residual_gas_mass_kg, r.gas_per_correction_kg * 1e3));
+  line(fmt::format("  p_i = {:.3f} bar   p_f = {:.4f} bar   T_f = {:.2f} K", r.initial_pressure_Pa / kBar,
+                   r.final_pressure_Pa / kBar, r.final_temperature_K));
+  line(fmt::format("  V = {:.3f} L   D_r = {:.2f} mm   e_p = {:.3f} mm   m_r = {:.3f} kg   m_T = {:.3f} kg",
+                   r.tank_volume_m3 * 1e3, r.tank_diameter_m * 1e3, r.tank_wall_thickness_m * 1e3, r.tank_mass_kg,
+                   r.total_mass_kg));
+  line(fmt::format("  C_T = {:.2f}", r.total_cost));
+  line("");
+  line("STATIONS AT END OF LIFE (R tank, SR tank outlet, E nozzle inlet, G throat, S exit)");
+  const Station* stations[] = {&r.tank, &r.tank_outlet, &r.nozzle_inlet, &r.throat, &r.exit};
+  const auto row = [&](const char* name, const char* format, auto value) {
+    std::string text = fmt::format("  {:<14}", name);
+    for (const Station* st : stations) text += fmt::format(fmt::runtime(format), value(*st));
+    line(text);
+  };
+  line(fmt::format("  {:<14}{:>12}{:>12}{:>12}{:>12}{:>12}", "", "R", "SR", "E", "G", "S"));
+  row("M", "{:12.4f}", [](const Station& st) { return st.mach; });
+  row("v [m/s]", "{:12.1f}", [](const Station& st) { return st.velocity_m_per_s; });
+  row("c [m/s]", "{:12.1f}", [](const Station& st) { return st.sound_speed_m_per_s; });
+  row("D [mm]", "{:12.2f}", [](const Station& st) { return st.diameter_m * 1e3; });
+  row("p [bar]", "{:12.4f}", [](const Station& st) { return st.pressure_Pa / kBar; });
+  row("T [K]", "{:12.2f}", [](const Station& st) { return st.temperature_K; });
+  row("rho [kg/m3]", "{:12.4f}", [](const Station& st) { return st.density_kg_per_m3; });
+  row("p_0 [bar]", "{:12.4f}", [](const Station& st) { return st.stagnation_pressure_Pa / kBar; });
+  row("T_0 [K]", "{:12.1f}", [](const Station& st) { return st.stagnation_temperature_K; });
+  row("rho_0 [kg/m3]", "{:12.4f}", [](const Station& st) { return st.stagnation_density_kg_per_m3; });
+  line("");
+  line("DESIGN CRITERIA");
+  for (const Criterion& c : r.criteria) {
+    std::string limit = c.upper_limit != 0.0 ? fmt::format("[{:.6g}, {:.6g}]", c.lower_limit, c.upper_limit)
+                                             : fmt::format("{:.6g}", c.limit);
+    line(fmt::format("  {:<27} {:>12.6g}  limit {:<18} {}  margin {:+.1f} %", c.name, c.value, limit,
+                     c.pass ? "pass" : "FAIL", c.margin * 100.0));
+  }
+  line(r.passes_all() ? "  all five criteria pass" : "  the design fails at least one criterion");
+  for (const std::string& w : ValidityWarnings(s, r)) line("  note: " + w);
+  return out;
+}
+
+int RunSize(const ScenarioArgs& args) {
+  const Scenario scenario = LoadScenario(args.path, args.overrides);
+  spdlog::info("sizing {} (Table 4.2 case {})", args.path, SolveCase(scenario.design));
+  const SizingResult design = SizeDesign(scenario);
+  if (args.json) {
+    std::cout << SizingJson(scenario, design).dump(2) << "\n";
+  } else {
+    std::cout << SizingReport(scenario, design);
+  }
+  return 0;
+}
+
+int RunSelect(const std::vector<std::string>& paths, const std::vector<std::string>& overrides, bool json) {
+  struct Row {
+    std::string path;
+    std::optional<Scenario> scenario;
+    std::optional<SizingResult> design;
+    std::string error;  // the model's reason where it has no solution
+  };
+  std::vector<Row> rows;
+  for (const std::string& path : paths) {
+    Row row{path, LoadScenario(path, overrides), std::nullopt, ""};
+    try {
+      row.design = SizeDesign(*row.scenario);
+    } catch (const NoSolutionError& e) {
+      row.error = e.what();
+    }
+    rows.push_back(std::move(row));
+  }
+  const Row* cheapest = nullptr;
+  for (const Row& row : rows) {
+    if (row.design && row.design->passes_all() && (!cheapest || row.design->total_cost < cheapest->design->total_cost)) {
+      cheapest = &row;
+    }
+  }
+  const auto failing = [](const SizingResult& d) {
+    std::vector<std::string> names;
+    for (const Criterion& c : d.criteria) if (!c.pass) names.push_back(c.name);
+    return names;
+  };
+  if (json) {
+    nlohmann::json out{{"designs", nlohmann::json::array()}, {"cheapest_passing", nullptr}};
+    for (const Row& row : rows) {
+      nlohmann::json item{{"scenario", row.path}, {"title", row.scenario->title}, {"solved", row.design.has_value()}};
+      if (row.design) {
+        const SizingResult& d = *row.design;
+        item.update({{"thrust_N", d.thrust_N}, {"throat_diameter_m", d.throat_diameter_m},
+                     {"stagnation_pressure_Pa", d.stagnation_pressure_Pa}, {"initial_pressure_Pa", d.initial_pressure_Pa},
+                     {"tank_diameter_m", d.tank_diameter_m},
+                     {"diameter_to_thickness", d.tank_diameter_m / d.tank_wall_thickness_m},
+                     {"firing_time_s", d.firing_time_s}, {"total_cost", d.total_cost},
+                     {"passes_all", d.passes_all()}, {"failed_criteria", failing(d)}});
+      } else {
+        item["error"] = row.error;
+      }
+      out["designs"].push_back(item);
+    }
+    if (cheapest) out["cheapest_passing"] = cheapest->path;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  // Table 5.1 of the report; values computed rather than given in parentheses, as it prints them.
+  std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>6} {:>8}  {}\n", "design", "F_e", "D_g",
+                           "p_0b", "p_i", "D_r", "D_r/e_p", "t_1", "C_T", "fails");
+  std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>6} {:>8}\n", "", "[N]", "[mm]", "[bar]",
+                           "[bar]", "[mm]", "[-]", "[s]", "");
+  const auto maybe_given = [](double value, bool given, int decimals) {
+    const std::string text = fmt::format("{:.{}f}", value, decimals);
+    return given ? text : "(" + text + ")";
+  };
+  for (const Row& row : rows) {
+    const std::string name = std::filesystem::path(row.path).stem().string();
+    if (!row.design) {
+      std::cout << fmt::format("{:<28} no solution: {}\n", name, row.error);
+      continue;
+    }
+    const SizingResult& d = *row.design;
+    const auto has = [&](const char* key) { return std::find(d.given.begin(), d.given.end(), key) != d.given.end(); };
+    std::string fails;
+    for (const std::string& n : failing(d)) fails += (fails.empty() ? "" : ", ") + n;
+    std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8.2f} {:>7.1f} {:>7.2f} {:>6.3f} {:>8.2f}  {}{}\n", name,
+                             maybe_given(d.thrust_N, has("thrust_N"), 3),
+                             maybe_given(d.throat_diameter_m * 1e3, has("throat_diameter_m"), 2),
+                             maybe_given(d.stagnation_pressure_Pa / kBar, has("stagnation_pressure_Pa"), 2),
+                             d.initial_pressure_Pa / kBar, d.tank_diameter_m * 1e3,
+                             d.tank_diameter_m / d.tank_wall_thickness_m, d.firing_time_s, d.total_cost,
+                             fails.empty() ? "-" : fails, &row == cheapest ? "   <== cheapest passing" : "");
+  }
+  if (cheapest) {
+    std::cout << fmt::format("\ncheapest design passing all five criteria: {} (C_T = {:.2f})\n  {}\n", cheapest->path,
+                             cheapest->design->total_cost, cheapest->scenario->title);
+  } else {
+    std::cout << "\nno design passes all five criteria\n";
+  }
+  return 0;
+}
+
+}  // namespace coldgas
