@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(coldgas VERSION 0.1.0 LANGUAGES CXX)
+project(coldgas VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compile
 
 # coldgas: sizing (report INPE-3638 ch. 2-4) and time-domain replay of cold-gas attitude-control systems.
 set(CMAKE_CXX_STANDARD 20)

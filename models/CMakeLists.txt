@@ -11,3 +11,4 @@ add_library(coldgas_models
 )
 add_library(coldgas::models ALIAS coldgas_models)
 target_include_directories(coldgas_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(coldgas_models PUBLIC fmt::fmt)  # error messages only

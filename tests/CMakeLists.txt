@@ -25,8 +25,12 @@ coldgas_test(test_models
 )
 coldgas_test(test_sim
   sim/mission_test.cpp
+  tools/result_file_test.cpp
 )
 coldgas_test(test_tools
   tools/scenario_test.cpp
   tools/cli_test.cpp
+  tools/size_command_test.cpp
+  tools/sweep_test.cpp
+  tools/plot_test.cpp
 )

@@ -200,9 +200,14 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
   line("");
   line("DESIGN CRITERIA");
   for (const Criterion& c : r.criteria) {
-    std::string limit = c.upper_limit != 0.0 ? fmt::format("[{:.6g}, {:.6g}]", c.lower_limit, c.upper_limit)
-                                             : fmt::format("{:.6g}", c.limit);
-    line(fmt::format("  {:<27} {:>12.6g}  limit {:<18} {}  margin {:+.1f} %", c.name, c.value, limit,
+    // Shown in the units the report states its limits in.
+    const bool pressure = c.name == "max_initial_pressure", time = c.name == "min_firing_time";
+    const double scale = pressure ? 1.0 / kBar : (time || c.name == "max_diameter_to_thickness") ? 1.0 : 1e3;
+    const char* unit = pressure ? "bar" : time ? "s" : c.name == "max_diameter_to_thickness" ? "" : "mm";
+    const std::string limit = c.upper_limit != 0.0
+                                  ? fmt::format("[{:.4g}, {:.4g}] {}", c.lower_limit * scale, c.upper_limit * scale, unit)
+                                  : fmt::format("{}{:.4g} {}", c.name.starts_with("min") ? ">= " : "<= ", c.limit * scale, unit);
+    line(fmt::format("  {:<27} {:>10.4f} {:<4} limit {:<18} {}  margin {:+.1f} %", c.name, c.value * scale, unit, limit,
                      c.pass ? "pass" : "FAIL", c.margin * 100.0));
   }
   line(r.passes_all() ? "  all five criteria pass" : "  the design fails at least one criterion");

@@ -1,0 +1,179 @@
+// Speed of the mission replay (sim/mission.*) against the closed-form recursion it reproduces
+// (eq. 2.35-2.39), with the integrator's work per correction, and how both scale with the number
+// of corrections. Run: bench_mission [--benchmark_filter=...]; the ratio replay / closed form of
+// the default mission is printed at the end.
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "models/sizing.hpp"
+#include "models/tank.hpp"
+#include "sim/mission.hpp"
+#include "tools/result_file.hpp"
+#include "tools/scenario.hpp"
+#include "tools/size_report.hpp"
+
+namespace {
+
+using namespace coldgas;
+
+// bench/CMakeLists.txt may define COLDGAS_SOURCE_DIR; otherwise run from the checkout.
+#ifdef COLDGAS_SOURCE_DIR
+std::string DefaultScenario() { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml"; }
+#else
+std::string DefaultScenario() { return "scenarios/default.toml"; }
+#endif
+
+struct Mission {
+  Scenario scenario;
+  SizingResult design;
+};
+
+/// The default mission, re-sized for `corrections` corrections over the same two years.
+const Mission& SizedMission(int corrections) {
+  static std::map<int, Mission> cache;
+  auto it = cache.find(corrections);
+  if (it == cache.end()) {
+    Scenario scenario = LoadScenario(DefaultScenario(), {"mission.corrections=" + std::to_string(corrections)});
+    SizingResult design = SizeDesign(scenario);
+    it = cache.emplace(corrections, Mission{std::move(scenario), std::move(design)}).first;
+  }
+  return it->second;
+}
+
+/// A ledger that reads every row it is given (so nothing is optimised away) and keeps nothing.
+class StreamingLedger final : public sim::MissionRecorder {
+ public:
+  void OnCorrection(const sim::CorrectionRecord& row) override {
+    checksum += row.end_pressure_Pa + row.end_temperature_K + row.end_gas_mass_kg + row.achieved_angle_deg;
+  }
+  double checksum = 0.0;
+};
+
+double MaxResidentMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+void SetWorkCounters(benchmark::State& state, const sim::MissionResult& result, int corrections) {
+  const double per = 1.0 / result.corrections_simulated;
+  state.counters["steps_per_correction"] = static_cast<double>(result.counters.steps) * per;
+  state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
+  state.counters["roots_per_correction"] = static_cast<double>(result.counters.root_evaluations) * per;
+  state.counters["time_per_correction"] = benchmark::Counter(static_cast<double>(corrections),
+                                                             benchmark::Counter::kIsIterationInvariantRate |
+                                                                 benchmark::Counter::kInvert);
+  state.counters["max_rss_MB"] = MaxResidentMegabytes();
+}
+
+void ReplayWith(benchmark::State& state, int corrections, sim::IntegrationMethod method) {
+  const Mission& mission = SizedMission(corrections);
+  sim::MissionResult result;
+  for (auto _ : state) {
+    StreamingLedger ledger;
+    result = sim::ReplayMission(mission.scenario, mission.design, ledger, {method});
+    benchmark::DoNotOptimize(ledger.checksum);
+  }
+  SetWorkCounters(state, result, corrections);
+}
+
+// The default mission: 1000 corrections, per-correction ledger streamed.
+void BM_ReplayDefaultMission(benchmark::State& state) { ReplayWith(state, 1000, sim::IntegrationMethod::kAdams); }
+BENCHMARK(BM_ReplayDefaultMission)->Unit(benchmark::kMillisecond);
+
+// The same with CVODE BDF + Newton + dense direct solver, for the method choice.
+void BM_ReplayDefaultMissionBdf(benchmark::State& state) { ReplayWith(state, 1000, sim::IntegrationMethod::kBdf); }
+BENCHMARK(BM_ReplayDefaultMissionBdf)->Unit(benchmark::kMillisecond);
+
+// The closed forms of eq. 2.35-2.39 for every correction of the same mission, into the same ledger.
+void BM_ClosedFormDefaultMission(benchmark::State& state) {
+  const Mission& mission = SizedMission(1000);
+  const auto& d = mission.design;
+  const double t_i = mission.scenario.satellite.temperature_K;
+  const double k = mission.scenario.gas.heat_capacity_ratio;
+  const int n_c = mission.scenario.mission.corrections;
+  for (auto _ : state) {
+    StreamingLedger ledger;
+    sim::CorrectionRecord row;
+    for (int n = 1; n <= n_c; ++n) {
+      const TankClosedForm cf = TankAfterCorrections(n, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
+      row.index = n;
+      row.end_pressure_Pa = cf.end_pressure_Pa;
+      row.end_temperature_K = cf.end_temperature_K;
+      row.end_gas_mass_kg = cf.end_gas_mass_kg;
+      ledger.OnCorrection(row);
+    }
+    benchmark::DoNotOptimize(ledger.checksum);
+  }
+  state.counters["time_per_correction"] = benchmark::Counter(
+      static_cast<double>(n_c), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ClosedFormDefaultMission)->Unit(benchmark::kMicrosecond);
+
+// Scaling: the default satellite sized for 10^3, 10^4, 10^5 corrections over the same two years.
+void BM_ReplayScaling(benchmark::State& state) {
+  ReplayWith(state, static_cast<int>(state.range(0)), sim::IntegrationMethod::kAdams);
+}
+BENCHMARK(BM_ReplayScaling)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The whole HDF5 result file streamed (create, /sizing/, rows in chunks, commit), memory flat.
+void BM_ReplayToResultFile(benchmark::State& state) {
+  const int corrections = static_cast<int>(state.range(0));
+  const Mission& mission = SizedMission(corrections);
+  const std::string path = (std::filesystem::temp_directory_path() / ("coldgas_bench_" + std::to_string(getpid()) + ".h5")).string();
+  const nlohmann::json sizing = SizingJson(mission.scenario, mission.design);
+  sim::MissionResult result;
+  for (auto _ : state) {
+    ResultFileWriter writer(path, mission.scenario, mission.design, sizing);
+    result = sim::ReplayMission(mission.scenario, mission.design, writer);
+    writer.Commit({});
+  }
+  std::filesystem::remove(path);
+  SetWorkCounters(state, result, corrections);
+}
+BENCHMARK(BM_ReplayToResultFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+/// The console output, plus the ratio replay / closed form at the end.
+class RatioReporter final : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& run : runs) {
+      if (run.run_type == Run::RT_Iteration && !run.error_occurred) {
+        times_[run.benchmark_name()] = run.GetAdjustedRealTime() /
+                                       benchmark::GetTimeUnitMultiplier(run.time_unit);  // seconds
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const auto replay = times_.find("BM_ReplayDefaultMission");
+    const auto closed = times_.find("BM_ClosedFormDefaultMission");
+    if (replay != times_.end() && closed != times_.end()) {
+      std::printf("\ndefault mission (1000 corrections): replay %.3f ms, closed form %.3f us, ratio %.0f\n",
+                  replay->second * 1e3, closed->second * 1e6, replay->second / closed->second);
+    }
+  }
+
+ private:
+  std::map<std::string, double> times_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

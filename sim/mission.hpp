@@ -1,0 +1,78 @@
+#pragma once
+/// The time-domain replay of a sized design over its mission (report sec. 2.1-2.2 as a hybrid
+/// system, without the closed forms' shortcuts).
+///
+/// Each correction n starts at rest (psi = 0, omega = 0, as the report assumes): jet +alpha for
+/// t_1, coast t_d, jet -alpha for t_1, then rest until the next one, one correction interval
+/// later. Each correction runs in its own local time (t = 0 at its start), so every scheduled
+/// phase end is an exact CVODE stop time even ten years into a mission; the global time
+/// (n-1) x interval is only added when recording.
+///   jet (N_b/2 nozzles flowing):  dm/dt = -(N_b/2) mdot,  dT/dt = (k-1) T (dm/dt)/m  (isentropic)
+///                                 dpsi/dt = omega,  domega/dt = (+-(N_b/2) F R_a + tau_d)/I
+///   coast:                        only the attitude moves (tau_d/I)
+///   rest:                         "equilibrium": T back to T_i at the end of the rest (a reset);
+///                                 "relaxation": dT/dt = (T_i - T)/tau, integrated
+/// State events, found by CVODE root finding during a jet:
+///   regulator dropout  p - p_f falling: the nozzles are then fed straight from the tank,
+///                      p_0b = p_tank / (p_f/p_0b of the feed line);
+///   tank exhausted     m - 1e-9 m_i falling, or the nozzle stagnation pressure falling to the
+///                      pressure at which the thrust vanishes (0 when p_a = 0): the jet stops.
+
+#include <optional>
+
+#include "models/parameters.hpp"
+#include "models/sizing.hpp"
+#include "sim/cvode_integrator.hpp"
+#include "sim/ledger.hpp"
+
+namespace coldgas::sim {
+
+/// The tank at one instant.
+struct TankState {
+  double pressure_Pa = 0.0;
+  double temperature_K = 0.0;
+  double gas_mass_kg = 0.0;
+};
+
+struct MissionResult {
+  int corrections_simulated = 0;
+  int corrections_supported = 0;   // corrections from the first on, each regulated through both jets
+  std::optional<double> regulator_dropout_time_s;  // global time of the first dropout
+  std::optional<double> tank_exhausted_time_s;     // global time the tank first ran out
+  int end_of_life_correction = 0;  // N_c (or the last simulated correction, if fewer)
+  TankState end_of_life;           // at the end of the last jet of that correction
+  double max_correction_error_deg = 0.0;  // max |achieved - delta psi| over the corrections
+  double max_supported_correction_error_deg = 0.0;  // the same over the supported corrections only
+  double final_angle_deg = 0.0;           // achieved by the last correction
+  double correction_interval_s = 0.0;
+  int events = 0;
+  IntegratorCounters counters;
+};
+
+/// Knobs that are not part of the scenario: for benchmarks and method comparisons.
+struct ReplayOptions {
+  IntegrationMethod method = IntegrationMethod::kAdams;
+};
+
+/// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is
+/// taken as simultaneous with the valve closing: the jet ends as it was, the next jet's feed is
+/// decided from the state. It keeps the designed end of life (p = p_f exactly at the last
+/// instant of the last jet, eq. 4.18) from flipping on the integrator's last digit; the gas such
+/// a remnant would move is below 1e-12 of a correction.
+inline constexpr double kSimultaneousEventTime_s = 1e-6;
+
+/// The mass below which the tank counts as empty, relative to m_i.
+inline constexpr double kExhaustedMassFraction = 1e-9;
+
+/// Replays the mission the scenario describes with the sized design, streaming every row into
+/// `recorder`. Throws NumericalError (with the state) if the integrator fails, NoSolutionError
+/// if the schedule is impossible (a correction interval shorter than the correction).
+MissionResult ReplayMission(const Scenario& scenario, const SizingResult& design, MissionRecorder& recorder,
+                            const ReplayOptions& options = {});
+
+/// The correction interval the replay uses: simulation.correction_interval_s or T_m / N_c.
+double CorrectionInterval(const Scenario& scenario);
+/// The number of corrections scheduled: simulation.corrections or N_c.
+int ScheduledCorrections(const Scenario& scenario);
+
+}  // namespace coldgas::sim

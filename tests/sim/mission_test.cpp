@@ -1,0 +1,381 @@
+// Verification of the mission replay against exact solutions: the report's closed forms
+// (eq. 2.35-2.39, 2.11), the exact isentropic blow-down with choked flow, the exact dropout time,
+// the exponential re-warming. Every design is the real sizing of a shipped scenario file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "models/errors.hpp"
+#include "models/gas.hpp"
+#include "models/nozzle.hpp"
+#include "models/sizing.hpp"
+#include "models/tank.hpp"
+#include "sim/mission.hpp"
+#include "tools/scenario.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+/// Keeps everything the replay streams.
+class MemoryRecorder final : public MissionRecorder {
+ public:
+  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
+  void OnEvent(const EventRecord& event) override { events.push_back(event); }
+  void OnSample(const Sample& sample) override { samples.push_back(sample); }
+  std::vector<CorrectionRecord> rows;
+  std::vector<EventRecord> events;
+  std::vector<Sample> samples;
+};
+
+struct Replayed {
+  Scenario scenario;
+  SizingResult design;
+  MemoryRecorder recorder;
+  MissionResult result;
+};
+
+Replayed Replay(Scenario scenario) {
+  Replayed r;
+  r.design = SizeDesign(scenario);
+  r.scenario = std::move(scenario);
+  r.result = ReplayMission(r.scenario, r.design, r.recorder);
+  return r;
+}
+
+Replayed Replay(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return Replay(LoadScenario(ScenarioPath(name), overrides));
+}
+
+double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
+
+const std::vector<std::string> kReportCases = {
+    "inpe3638/case01.toml", "inpe3638/case02.toml", "inpe3638/case03.toml", "inpe3638/case04.toml",
+    "inpe3638/case05.toml", "inpe3638/case06.toml", "inpe3638/case07.toml", "inpe3638/case08.toml",
+    "inpe3638/case09.toml", "inpe3638/case10.toml"};
+
+// ---------------------------------------------------------------------------------------------
+// "design" mass flow: the replay is the report's own model, so it must give its closed forms.
+// Tolerance 1e-9 relative: the integrator runs at rtol 1e-12; the mass is linear in t (exact for
+// Adams), the temperature follows T ~ m^(k-1) within ~1e-12 per jet and is reset every correction.
+// A wrong exponent, a wrong nozzle count per jet or a wrong reset shows at the 1e-4 level.
+TEST(DesignMassFlow, EveryReportCaseReplaysTheClosedForms) {
+  for (const auto& name : kReportCases) {
+    SCOPED_TRACE(name);
+    const Replayed r = Replay(name);
+    const auto& d = r.design;
+    const double k = r.scenario.gas.heat_capacity_ratio;
+    const double t_i = r.scenario.satellite.temperature_K;
+    const int n_c = r.scenario.mission.corrections;
+    const double target_deg = r.scenario.mission.correction_angle_rad * kDegreesPerRadian;
+    ASSERT_EQ(r.result.corrections_simulated, n_c);
+    ASSERT_EQ(static_cast<int>(r.recorder.rows.size()), n_c);
+    EXPECT_EQ(r.result.corrections_supported, n_c);
+    EXPECT_TRUE(r.recorder.events.empty());
+    for (const auto& row : r.recorder.rows) {
+      const TankClosedForm cf =
+          TankAfterCorrections(row.index, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
+      ASSERT_LT(Relative(row.start_pressure_Pa, cf.start_pressure_Pa), 1e-9) << "n = " << row.index;  // eq. 2.36
+      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;      // eq. 2.37
+      ASSERT_LT(Relative(row.end_temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;  // eq. 2.38
+      ASSERT_LT(Relative(row.end_gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;      // eq. 2.39
+      // eq. 2.11: every correction turns the satellite by delta psi and leaves it at rest.
+      ASSERT_LT(std::abs(row.achieved_angle_deg - target_deg), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(row.end_rate_deg_per_s), 1e-9) << "n = " << row.index;
+      ASSERT_TRUE(row.regulated) << "n = " << row.index;
+    }
+    // End of life (eq. 2.40-2.42 = 2.37-2.39 at n = N_c): the design ends at p_f, T_f, m_f.
+    const TankClosedForm eol =
+        TankAfterCorrections(n_c, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
+    EXPECT_EQ(r.result.end_of_life_correction, n_c);
+    EXPECT_LT(Relative(r.result.end_of_life.pressure_Pa, eol.end_pressure_Pa), 1e-9);
+    EXPECT_LT(Relative(r.result.end_of_life.temperature_K, eol.end_temperature_K), 1e-9);
+    EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, eol.end_gas_mass_kg), 1e-9);
+    // ... and those are the sizing's own end-of-life numbers (eq. 4.11, 4.19, 4.52).
+    EXPECT_LT(Relative(r.result.end_of_life.pressure_Pa, d.final_pressure_Pa), 1e-9);
+    EXPECT_LT(Relative(r.result.end_of_life.temperature_K, d.final_temperature_K), 1e-9);
+    EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, d.residual_gas_mass_kg), 1e-9);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// "stagnation" mass flow: mdot = C p_0b / sqrt(T) with T = T_0 (m/m_0)^(k-1) at fixed volume, so
+//   dm/dt = -c0 (m/m_0)^(-(k-1)/2),  c0 = (N_b/2) C p_0b / sqrt(T_0),
+// which integrates to m(t)^((k+1)/2) = m_0^((k+1)/2) - (k+1)/2 c0 m_0^((k-1)/2) t: the exact jet.
+struct ExactTank {
+  double mass_kg;
+  double temperature_K;
+};
+
+ExactTank ExactStagnationJet(ExactTank start, double duration_s, double nozzles_per_jet, double choked_coefficient,
+                             double regulated_pressure_Pa, double k) {
+  const double c0 = nozzles_per_jet * choked_coefficient * regulated_pressure_Pa / std::sqrt(start.temperature_K);
+  const double e = 0.5 * (k + 1.0);
+  const double m_e = std::pow(start.mass_kg, e) - e * c0 * std::pow(start.mass_kg, e - 1.0) * duration_s;
+  const double mass = std::pow(m_e, 1.0 / e);
+  return {mass, start.temperature_K * std::pow(mass / start.mass_kg, k - 1.0)};
+}
+
+// Tolerance 1e-9 relative. Here the gas used depends on T, so the replay's mass error is not
+// reset by the re-warming: it accumulates, systematically (measured: ~0.3 rtol m_i per
+// correction), and at end of life it is ~N_c rtol m_i / m_f relative. At the default rtol 1e-12
+// that is 1e-8 for x_m = 0.02, so this test runs at rtol = 1e-14 (3e-10 expected) and checks
+// the ordering: the default tolerance is less accurate, not differently biased. The supported
+// count is exact: the recursion and the replay must cross p_f in the same correction (the margin
+// at the crossing is checked to be far above the error).
+TEST(StagnationMassFlow, JetsEndOfLifeAndSupportedCorrectionsMatchTheExactRecursion) {
+  const Replayed r = Replay("default.toml", {"simulation.mass_flow=stagnation", "simulation.continue_until_depleted=true",
+                                             "simulation.relative_tolerance=1e-14", "simulation.absolute_tolerance_scale=1e-14"});
+  const auto& d = r.design;
+  const auto& s = r.scenario;
+  const double k = s.gas.heat_capacity_ratio;
+  const double R = s.gas.gas_constant_J_per_kgK;
+  const double t_i = s.satellite.temperature_K;
+  const double nozzles_per_jet = 0.5 * s.thrusters.count;
+  const double choked = d.mass_flow_kg_per_s * std::sqrt(d.final_temperature_K) / d.stagnation_pressure_Pa;
+  // The choked coefficient from eq. 4.45: the design mdot is the flow at T_f (end of life).
+  EXPECT_LT(Relative(ChokedMassFlow(d.throat_area_m2, d.stagnation_pressure_Pa, d.final_temperature_K, k, R),
+                     d.mass_flow_kg_per_s),
+            1e-9);
+  const auto pressure = [&](ExactTank t) { return t.mass_kg * R * t.temperature_K / d.tank_volume_m3; };
+
+  ExactTank tank{d.initial_gas_mass_kg, t_i};
+  int exact_supported = 0;
+  double crossing_margin = 1.0;
+  double exact_end_of_life_mass_kg = 0.0;
+  for (const auto& row : r.recorder.rows) {
+    if (!row.regulated) break;
+    SCOPED_TRACE(row.index);
+    ASSERT_LT(Relative(row.start_gas_mass_kg, tank.mass_kg), 1e-9);
+    const ExactTank after_first = ExactStagnationJet(tank, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
+    const ExactTank after_second =
+        ExactStagnationJet(after_first, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
+    ASSERT_LT(Relative(row.end_gas_mass_kg, after_second.mass_kg), 1e-9);
+    ASSERT_LT(Relative(row.end_temperature_K, after_second.temperature_K), 1e-9);
+    ASSERT_LT(Relative(row.end_pressure_Pa, pressure(after_second)), 1e-9);
+    if (row.index == s.mission.corrections) {
+      exact_end_of_life_mass_kg = after_second.mass_kg;
+      EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, after_second.mass_kg), 1e-9);
+      EXPECT_LT(Relative(r.result.end_of_life.temperature_K, after_second.temperature_K), 1e-9);
+      EXPECT_LT(Relative(r.result.end_of_life.pressure_Pa, pressure(after_second)), 1e-9);
+    }
+    tank = {after_second.mass_kg, t_i};  // "equilibrium" re-warming
+    crossing_margin = pressure(after_second) / d.final_pressure_Pa - 1.0;
+    ++exact_supported;
+  }
+  // The exact recursion continued: the first correction whose second jet ends below p_f.
+  ExactTank probe = tank;
+  while (true) {
+    const ExactTank a = ExactStagnationJet(probe, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
+    const ExactTank b = ExactStagnationJet(a, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
+    if (pressure(b) < d.final_pressure_Pa) break;
+    ++exact_supported;
+    probe = {b.mass_kg, t_i};
+  }
+  EXPECT_GT(crossing_margin, 1e-7);  // the count does not hinge on the last digits
+  // Ordering: at the default tolerance the end of life is further from the exact recursion.
+  const Replayed coarse = Replay("default.toml", {"simulation.mass_flow=stagnation"});
+  const double fine_error = Relative(r.result.end_of_life.gas_mass_kg, exact_end_of_life_mass_kg);
+  const double coarse_error = Relative(coarse.result.end_of_life.gas_mass_kg, exact_end_of_life_mass_kg);
+  EXPECT_LT(fine_error, coarse_error);
+  EXPECT_LT(coarse_error, 1e-7);  // N_c rtol / x_m = 5e-8: the bound of the accumulation
+  EXPECT_EQ(r.result.corrections_supported, exact_supported);
+  EXPECT_EQ(r.result.corrections_simulated, exact_supported + 1);  // the failing one is recorded
+  // Less gas than the design's constant mdot: the stagnation design outlives N_c.
+  EXPECT_GT(exact_supported, s.mission.corrections);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regulator dropout: with "until depleted" the design-mode tank goes past N_c. Correction N_c + 1
+// starts after re-warming at p_i x_m (eq. 2.36) and falls along one isentrope p = p_0 (m/m_0)^k
+// through both jets (the coast changes nothing) at the constant rate (N_b/2) mdot, so p = p_f at
+//   m* = m_0 (p_f/p_0)^(1/k),  t* = (m_0 - m*)/((N_b/2) mdot)  (+ t_d if past the first jet).
+// Tolerance 1e-9 s: CVODE locates the root to ~1e-14 s; what remains is the state error
+// (~1e-12 relative in p) over dp/dt/p ~ 1e-3 /s.
+TEST(Events, RegulatorDropoutAtItsExactTime) {
+  const Replayed r = Replay("default.toml", {"simulation.continue_until_depleted=true"});
+  const auto& d = r.design;
+  const auto& s = r.scenario;
+  const int n_c = s.mission.corrections;
+  const double k = s.gas.heat_capacity_ratio;
+  EXPECT_EQ(r.result.corrections_supported, n_c);
+  ASSERT_EQ(r.result.corrections_simulated, n_c + 1);
+  ASSERT_GE(r.recorder.events.size(), 1u);
+  const EventRecord& dropout = r.recorder.events.front();
+  EXPECT_EQ(dropout.kind, EventKind::kRegulatorDropout);
+  EXPECT_EQ(dropout.correction, n_c + 1);
+
+  const double m0 = d.initial_gas_mass_kg - n_c * d.gas_per_correction_kg;
+  const double p0 = d.initial_pressure_Pa * m0 / d.initial_gas_mass_kg;
+  const double m_star = m0 * std::pow(d.final_pressure_Pa / p0, 1.0 / k);
+  const double jet_rate = 0.5 * s.thrusters.count * d.mass_flow_kg_per_s;
+  double t_star = (m0 - m_star) / jet_rate;
+  if (t_star > d.firing_time_s) t_star += d.coast_time_s;
+  ASSERT_GT(t_star, 1e-3);                                        // mid-jet, not at a phase end
+  ASSERT_LT(t_star, 2 * d.firing_time_s + d.coast_time_s - 1e-3);
+  EXPECT_NEAR(dropout.local_time_s, t_star, 1e-9);
+  EXPECT_NEAR(dropout.time_s, n_c * CorrectionInterval(s) + t_star, 1e-6);  // global: 6e7 s in doubles
+  EXPECT_NEAR(dropout.before.pressure_Pa / d.final_pressure_Pa, 1.0, 1e-11);
+  EXPECT_NEAR(dropout.before.gas_mass_kg / m_star, 1.0, 1e-11);
+  // The thrust is continuous through the dropout (p_0 = p_f / ratio = p_0b), then falls.
+  EXPECT_NEAR(dropout.after.thrust_N / dropout.before.thrust_N, 1.0, 1e-9);
+  const CorrectionRecord& failing = r.recorder.rows.back();
+  EXPECT_FALSE(failing.regulated);
+  EXPECT_LT(failing.end_pressure_Pa, d.final_pressure_Pa);
+  // After the dropout the thrust falls with p: the correction falls short (the second jet also
+  // brakes less, so the rate left over is positive).
+  EXPECT_GT(std::abs(failing.achieved_angle_deg - 1.0) + std::abs(failing.end_rate_deg_per_s), 1e-9);
+}
+
+// Zero coast: the profile is bang-bang, eq. 2.11 with t_d = 0 gives dpsi = alpha t_1^2.
+TEST(Events, ZeroCoastTime) {
+  Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=20", "simulation.output=full"});
+  s.design.firing_time = FiringTimeChoice::kGivenCoastTime;
+  s.design.coast_time_s = 0.0;
+  const Replayed r = Replay(s);
+  ASSERT_EQ(r.design.coast_time_s, 0.0);
+  ASSERT_EQ(r.recorder.rows.size(), 20u);
+  for (const auto& row : r.recorder.rows) {
+    EXPECT_NEAR(row.achieved_angle_deg, 1.0, 1e-9);  // tolerance as above
+    EXPECT_EQ(row.coast_time_s, 0.0);
+    const TankClosedForm cf = TankAfterCorrections(row.index, r.design.initial_gas_mass_kg, r.design.gas_per_correction_kg,
+                                                   r.design.initial_pressure_Pa, r.scenario.satellite.temperature_K, 1.4);
+    EXPECT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9);
+  }
+  for (const auto& sample : r.recorder.samples) ASSERT_NE(sample.phase, Phase::kCoast);
+}
+
+// N_c = 1: one correction, sized for one, ends at p_f.
+TEST(Events, SingleCorrection) {
+  const Replayed r = Replay("default.toml", {"mission.corrections=1"});
+  ASSERT_EQ(r.result.corrections_simulated, 1);
+  ASSERT_EQ(r.recorder.rows.size(), 1u);
+  EXPECT_EQ(r.result.corrections_supported, 1);
+  EXPECT_NEAR(r.recorder.rows[0].achieved_angle_deg, 1.0, 1e-9);
+  EXPECT_LT(Relative(r.result.end_of_life.pressure_Pa, r.design.final_pressure_Pa), 1e-9);
+  EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, r.design.residual_gas_mass_kg), 1e-9);
+}
+
+// A tank that runs out mid-jet. With p_a > 0 the nozzle's thrust vanishes at a stagnation
+// pressure p_0c > 0 (eq. 4.2: F = A_g J_1 J_2^(-1/2)/M_s (lambda k M^2 p_0 + p_0 - p_a J_2^(k/(k-1)))):
+// past the dropout the unregulated tank blows down until p_tank/ratio = p_0c, mid-jet, and the
+// jet stops there. Tolerances: p_0 at the event to 1e-9 (the root is found on the interpolant).
+TEST(Events, TankRunsOutMidJet) {
+  const Replayed r = Replay("default.toml", {"satellite.ambient_pressure_Pa=50", "simulation.corrections=1400"});
+  const auto& d = r.design;
+  const double k = r.scenario.gas.heat_capacity_ratio;
+  const double pa = r.scenario.satellite.ambient_pressure_Pa;
+  const double j2 = 1.0 + 0.5 * (k - 1.0) * d.exit_mach * d.exit_mach;
+  const double p_cutoff = pa * std::pow(j2, k / (k - 1.0)) / (d.thrust_coefficient_factor * k * d.exit_mach * d.exit_mach + 1.0);
+  EXPECT_NEAR(NozzleThrust(d.throat_area_m2, d.exit_mach, p_cutoff, pa, d.thrust_coefficient_factor, k) / d.thrust_N, 0.0, 1e-12);
+  ASSERT_EQ(r.result.corrections_simulated, 1400);
+  const EventRecord* exhausted = nullptr;
+  for (const auto& e : r.recorder.events) {
+    if (e.kind == EventKind::kTankExhausted) {
+      exhausted = &e;
+      break;
+    }
+  }
+  ASSERT_NE(exhausted, nullptr);
+  ASSERT_TRUE(r.result.tank_exhausted_time_s.has_value());
+  EXPECT_TRUE(exhausted->phase == Phase::kFirstJet || exhausted->phase == Phase::kSecondJet);
+  const double jet_start = exhausted->phase == Phase::kFirstJet ? 0.0 : d.firing_time_s + d.coast_time_s;
+  EXPECT_GT(exhausted->local_time_s, jet_start + 1e-6);  // mid-jet
+  EXPECT_LT(exhausted->local_time_s, jet_start + d.firing_time_s - 1e-6);
+  EXPECT_NEAR(exhausted->before.pressure_Pa / d.feed_line_stagnation_ratio / p_cutoff, 1.0, 1e-9);
+  EXPECT_EQ(exhausted->after.thrust_N, 0.0);
+  EXPECT_EQ(exhausted->after.mass_flow_kg_per_s, 0.0);
+  // That correction and the later ones fall far short of their angle.
+  const auto& row = r.recorder.rows[static_cast<std::size_t>(exhausted->correction - 1)];
+  EXPECT_FALSE(row.regulated);
+  EXPECT_GT(std::abs(row.achieved_angle_deg - 1.0), 1e-3);
+  EXPECT_LT(r.recorder.rows.back().gas_used_kg, 1e-3 * d.gas_per_correction_kg);
+}
+
+// A tank that runs out of mass mid-jet: the real design of default.toml with its regulator made
+// to hold down to (almost) zero pressure, p_f = 1e-15 p_i (not a physical regulator: the only
+// way a regulated tank reaches the mass floor 1e-9 m_i before the regulator drops out).
+TEST(Events, TankMassFloorMidJet) {
+  Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=1200"});
+  SizingResult d = SizeDesign(s);
+  d.final_pressure_Pa = 1e-15 * d.initial_pressure_Pa;
+  d.feed_line_stagnation_ratio = d.final_pressure_Pa / d.stagnation_pressure_Pa;
+  MemoryRecorder recorder;
+  const MissionResult result = ReplayMission(s, d, recorder);
+  ASSERT_FALSE(recorder.events.empty());
+  const EventRecord& e = recorder.events.front();
+  EXPECT_EQ(e.kind, EventKind::kTankExhausted);
+  // Exact: the regulated mass falls linearly, m_i - (N_b/2) mdot t_total_flowing.
+  const double jet_rate = 0.5 * s.thrusters.count * d.mass_flow_kg_per_s;
+  const double floor = kExhaustedMassFraction * d.initial_gas_mass_kg;
+  const double flowing_s = (d.initial_gas_mass_kg - floor) / jet_rate;  // total jet time to the floor
+  const int full_corrections = static_cast<int>(flowing_s / (2 * d.firing_time_s));
+  const double in_correction_s = flowing_s - full_corrections * 2 * d.firing_time_s;
+  const double t_star = in_correction_s > d.firing_time_s ? in_correction_s + d.coast_time_s : in_correction_s;
+  EXPECT_EQ(e.correction, full_corrections + 1);
+  // Tolerance 1e-7 s: the exact time is a difference of two numbers of ~1000 s of flowing time.
+  EXPECT_NEAR(e.local_time_s, t_star, 1e-7);
+  EXPECT_NEAR(e.before.gas_mass_kg / floor, 1.0, 1e-6);
+  EXPECT_EQ(result.corrections_supported, full_corrections);
+  EXPECT_EQ(e.after.thrust_N, 0.0);
+}
+
+// "relaxation": between corrections T = T_i - (T_i - T_end) exp(-t/tau), exactly. tau = 3e4 s
+// against a 63072 s interval leaves exp(-2.1) = 0.12 of the drop, so the test separates the
+// models; tolerance 1e-9 relative on T (integration error ~1e-12).
+TEST(Rewarming, RelaxationFollowsItsExponential) {
+  const Replayed r = Replay("default.toml", {"simulation.rewarming=relaxation", "simulation.rewarming_time_constant_s=30000",
+                                             "simulation.corrections=50"});
+  const double t_i = r.scenario.satellite.temperature_K;
+  const double tau = 30000.0;
+  const double rest_s = CorrectionInterval(r.scenario) - (2 * r.design.firing_time_s + r.design.coast_time_s);
+  ASSERT_EQ(r.recorder.rows.size(), 50u);
+  for (std::size_t i = 1; i < r.recorder.rows.size(); ++i) {
+    const auto& previous = r.recorder.rows[i - 1];
+    const auto& row = r.recorder.rows[i];
+    const double expected = t_i - (t_i - previous.end_temperature_K) * std::exp(-rest_s / tau);
+    ASSERT_LT(Relative(row.start_temperature_K, expected), 1e-9) << "n = " << row.index;
+    ASSERT_LT(t_i - row.start_temperature_K, 0.2 * (t_i - previous.end_temperature_K));  // not equilibrium
+    ASSERT_GT(t_i - row.start_temperature_K, 0.05 * (t_i - previous.end_temperature_K));
+    ASSERT_EQ(row.start_gas_mass_kg, previous.end_gas_mass_kg);  // isochoric, closed
+  }
+}
+
+// Disturbance torque tau_d: with it the profile is no longer symmetric. Exact: the angle is a
+// quadratic in each phase, psi(t_f) = dpsi + tau_d t_f^2 / (2 I), the rate left tau_d t_f / I.
+TEST(Attitude, DisturbanceTorqueAddsItsExactDrift) {
+  const Replayed r = Replay("default.toml", {"simulation.disturbance_torque_Nm=1e-3", "simulation.corrections=3"});
+  const double t_f = 2 * r.design.firing_time_s + r.design.coast_time_s;
+  const double inertia = r.scenario.satellite.inertia_kgm2;
+  for (const auto& row : r.recorder.rows) {
+    EXPECT_NEAR(row.achieved_angle_deg, 1.0 + 1e-3 * t_f * t_f / (2 * inertia) * kDegreesPerRadian, 1e-9);
+    EXPECT_NEAR(row.end_rate_deg_per_s, 1e-3 * t_f / inertia * kDegreesPerRadian, 1e-9);
+  }
+}
+
+// Numerical failure is reported as such, with the state: an impossible accuracy demand.
+TEST(Integrator, FailureIsANumericalErrorWithTheState) {
+  Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=2"});
+  s.simulation.relative_tolerance = 1e-30;
+  s.simulation.absolute_tolerance_scale = 1e-40;
+  const SizingResult d = SizeDesign(s);
+  NullRecorder sink;
+  try {
+    ReplayMission(s, d, sink);
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("CV_"), std::string::npos) << message;
+    EXPECT_NE(message.find("m = "), std::string::npos) << message;
+    EXPECT_NE(message.find("t = "), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+}  // namespace coldgas::sim

@@ -1,0 +1,182 @@
+// The plotting scripts end to end, as a user runs them: the real coldgas binary writes a result
+// or sweep file from scenarios/default.toml, the system python3 plots it, and the PNG comes out
+// at the size the script promises (read from its IHDR chunk). Files without what a plot needs
+// fail with a clear message and a non-zero exit status.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Whether `text` contains `part`, saying what it does contain when not.
+::testing::AssertionResult HasText(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << '"' << text << "\" does not contain \"" << part << '"';
+}
+
+const std::string kSource = COLDGAS_SOURCE_DIR;
+const std::string kColdgas = COLDGAS_BINARY;
+const std::string kPython = "/usr/bin/python3";  // the system python, with h5py and matplotlib
+const std::string kScenario = kSource + "/scenarios/default.toml";
+
+struct Outcome {
+  int status = -1;     // the exit status
+  std::string errors;  // what it wrote on stderr
+};
+
+class PlotTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("coldgas_plot_test_{}_{}", getpid(),
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string File(const std::string& name) const { return (dir_ / name).string(); }
+
+  /// Runs a shell command with stdout discarded and stderr kept.
+  Outcome Shell(const std::string& command) const {
+    const std::string errors = File("stderr.txt");
+    const int raw = std::system(fmt::format("{} >/dev/null 2>'{}'", command, errors).c_str());
+    std::ifstream file(errors);
+    std::ostringstream text;
+    text << file.rdbuf();
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
+  }
+
+  Outcome Simulate(const std::string& output_level, const std::string& result) const {
+    return Shell(
+        fmt::format("'{}' simulate '{}' --set simulation.corrections=20 "
+                    "--set simulation.output={} -o '{}'",
+                    kColdgas, kScenario, output_level, result));
+  }
+
+  Outcome Script(const std::string& script, const std::string& arguments) const {
+    return Shell(fmt::format("'{}' '{}/tools/{}' {}", kPython, kSource, script, arguments));
+  }
+
+  fs::path dir_;
+};
+
+struct PngSize {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+};
+
+/// Width and height from the PNG signature and IHDR chunk; zero when it is not a PNG.
+PngSize ReadPngSize(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  unsigned char header[24] = {};
+  file.read(reinterpret_cast<char*>(header), sizeof header);
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!file || !std::equal(signature, signature + 8, header) ||
+      std::string(reinterpret_cast<char*>(header + 12), 4) != "IHDR") {
+    return {};
+  }
+  const auto big_endian = [&](int at) {
+    return std::uint32_t{header[at]} << 24 | std::uint32_t{header[at + 1]} << 16 |
+           std::uint32_t{header[at + 2]} << 8 | std::uint32_t{header[at + 3]};
+  };
+  return {big_endian(16), big_endian(20)};
+}
+
+void ExpectPng(const std::string& path, std::uint32_t width, std::uint32_t height) {
+  ASSERT_TRUE(fs::exists(path)) << path;
+  EXPECT_GT(fs::file_size(path), 10000u) << "a plot, not an empty canvas";
+  const PngSize size = ReadPngSize(path);
+  EXPECT_EQ(size.width, width) << path;
+  EXPECT_EQ(size.height, height) << path;
+}
+
+TEST_F(PlotTest, PressureDecayOfAFullResultFileGivesBothPanels) {
+  const std::string result = File("full.h5");
+  const Outcome simulate = Simulate("full", result);
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+  const Outcome plot =
+      Script("plot_pressure_decay.py", fmt::format("'{}' -o '{}'", result, File("full.png")));
+  ASSERT_EQ(plot.status, 0) << plot.errors;
+  ExpectPng(File("full.png"), 1600, 900);
+
+  const Outcome chosen =
+      Script("plot_pressure_decay.py",
+             fmt::format("'{}' --correction 3 --log -o '{}'", result, File("c3.png")));
+  ASSERT_EQ(chosen.status, 0) << chosen.errors;
+  ExpectPng(File("c3.png"), 1600, 900);
+
+  const Outcome beyond =
+      Script("plot_pressure_decay.py",
+             fmt::format("'{}' --correction 21 -o '{}'", result, File("c21.png")));
+  EXPECT_EQ(beyond.status, 2);
+  EXPECT_TRUE(HasText(beyond.errors, "--correction 21"));
+}
+
+TEST_F(PlotTest, PressureDecayWithoutTimeSeriesSaysHowToGetOne) {
+  const std::string result = File("corrections.h5");
+  const Outcome simulate = Simulate("corrections", result);
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+
+  const Outcome plot =
+      Script("plot_pressure_decay.py", fmt::format("'{}' -o '{}'", result, File("p.png")));
+  EXPECT_NE(plot.status, 0);
+  EXPECT_TRUE(HasText(plot.errors, "no /timeseries in"));
+  EXPECT_TRUE(HasText(plot.errors, "--set simulation.output=full"));
+  EXPECT_FALSE(fs::exists(File("p.png")));
+
+  const Outcome decay_only = Script(
+      "plot_pressure_decay.py", fmt::format("'{}' --no-timeseries -o '{}'", result, File("p.png")));
+  ASSERT_EQ(decay_only.status, 0) << decay_only.errors;
+  ExpectPng(File("p.png"), 1100, 700);
+}
+
+TEST_F(PlotTest, PressureDecayRejectsMissingAndNonHdf5Files) {
+  const Outcome missing = Script("plot_pressure_decay.py", fmt::format("'{}'", File("none.h5")));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_TRUE(HasText(missing.errors, "no such file"));
+
+  std::ofstream(File("text.h5")) << "not HDF5\n";
+  const Outcome text = Script("plot_pressure_decay.py", fmt::format("'{}'", File("text.h5")));
+  EXPECT_EQ(text.status, 2);
+  EXPECT_TRUE(HasText(text.errors, "not an HDF5 file"));
+}
+
+TEST_F(PlotTest, SweepPlotOfTwoAndOneVariedKeys) {
+  const std::string plane = File("plane.h5");
+  const Outcome sweep_plane =
+      Shell(fmt::format("'{}' sweep '{}' --vary design.thrust_N=0.5:1.5:6 "
+                        "--vary design.stagnation_pressure_Pa=2e5:5e5:5 --no-progress -o '{}'",
+                        kColdgas, kScenario, plane));
+  ASSERT_EQ(sweep_plane.status, 0) << sweep_plane.errors;
+  const Outcome plot_plane =
+      Script("plot_sweep.py", fmt::format("'{}' -o '{}'", plane, File("plane.png")));
+  ASSERT_EQ(plot_plane.status, 0) << plot_plane.errors;
+  ExpectPng(File("plane.png"), 1100, 800);
+
+  const std::string line = File("line.h5");
+  const Outcome sweep_line =
+      Shell(fmt::format("'{}' sweep '{}' --vary design.thrust_N=0.5:1.5:5 --no-progress -o '{}'",
+                        kColdgas, kScenario, line));
+  ASSERT_EQ(sweep_line.status, 0) << sweep_line.errors;
+  const Outcome plot_line =
+      Script("plot_sweep.py", fmt::format("'{}' -o '{}'", line, File("line.png")));
+  ASSERT_EQ(plot_line.status, 0) << plot_line.errors;
+  ExpectPng(File("line.png"), 1100, 800);
+
+  const Outcome result_file = Script("plot_sweep.py", fmt::format("'{}'", File("none.h5")));
+  EXPECT_EQ(result_file.status, 2);
+}
+
+}  // namespace

@@ -1,0 +1,235 @@
+// The HDF5 result file read back with the HDF5 C API: the layout of results-format.md (names,
+// equal lengths, a unit on every dataset), values equal to what the replay streamed, and a
+// failed write that leaves no file.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+#include "models/errors.hpp"
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/result_file.hpp"
+#include "tools/scenario.hpp"
+#include "tools/size_report.hpp"
+
+namespace coldgas {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+/// A fresh, empty directory per test.
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("coldgas_result_file_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> Listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  return names;
+}
+
+/// Passes rows to the file and keeps them for comparison.
+class Tee final : public sim::MissionRecorder {
+ public:
+  explicit Tee(sim::MissionRecorder& file) : file_(file) {}
+  void OnCorrection(const sim::CorrectionRecord& row) override { rows.push_back(row), file_.OnCorrection(row); }
+  void OnEvent(const sim::EventRecord& event) override { events.push_back(event), file_.OnEvent(event); }
+  void OnSample(const sim::Sample& sample) override { ++samples, file_.OnSample(sample); }
+  std::vector<sim::CorrectionRecord> rows;
+  std::vector<sim::EventRecord> events;
+  std::size_t samples = 0;
+
+ private:
+  sim::MissionRecorder& file_;
+};
+
+std::string ReadStringAttribute(hid_t object, const char* name) {
+  const hid_t attribute = H5Aopen(object, name, H5P_DEFAULT);
+  if (attribute < 0) return "<missing>";
+  const hid_t type = H5Aget_type(attribute);
+  std::string value(H5Tget_size(type), '\0');
+  H5Aread(attribute, type, value.data());
+  H5Tclose(type);
+  H5Aclose(attribute);
+  return value.substr(0, value.find('\0'));
+}
+
+hsize_t Length(hid_t file, const std::string& path) {
+  const hid_t dataset = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (dataset < 0) return static_cast<hsize_t>(-1);
+  const hid_t space = H5Dget_space(dataset);
+  hsize_t length = 0;
+  if (H5Sget_simple_extent_ndims(space) == 1) H5Sget_simple_extent_dims(space, &length, nullptr);
+  H5Sclose(space);
+  H5Dclose(dataset);
+  return length;
+}
+
+std::vector<double> ReadDoubles(hid_t file, const std::string& path) {
+  std::vector<double> values(Length(file, path));
+  const hid_t dataset = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Dclose(dataset);
+  return values;
+}
+
+std::string Unit(hid_t file, const std::string& path) {
+  const hid_t dataset = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (dataset < 0) return "<no dataset " + path + ">";
+  const std::string unit = ReadStringAttribute(dataset, "unit");
+  H5Dclose(dataset);
+  return unit;
+}
+
+herr_t CollectDatasets(hid_t, const char* name, const H5O_info_t* info, void* data) {
+  if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(name);
+  return 0;
+}
+
+// A run with every kind of output: output = "full", "until depleted" (a dropout event in
+// correction N_c + 1), 1001 corrections and ~27000 samples (two timeseries chunks).
+TEST(ResultFile, LayoutLengthsUnitsAndValuesReadBack) {
+  const fs::path dir = FreshDirectory("layout");
+  const fs::path path = dir / "run.h5";
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"),
+                                         {"simulation.output=full", "simulation.continue_until_depleted=true"});
+  const SizingResult design = SizeDesign(scenario);
+  ResultFileWriter writer(path.string(), scenario, design, SizingJson(scenario, design));
+  Tee recorded(writer);
+  const sim::MissionResult result = sim::ReplayMission(scenario, design, recorded);
+  writer.Commit({{"corrections_simulated", result.corrections_simulated}});
+  ASSERT_EQ(Listing(dir), std::vector<std::string>{"run.h5"});  // renamed, no temporary left
+
+  const hid_t file = H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  // Root attributes
+  EXPECT_EQ(ReadStringAttribute(file, "coldgas_version"), COLDGAS_VERSION);
+  EXPECT_EQ(ReadStringAttribute(file, "scenario_text"), scenario.text);
+  EXPECT_EQ(ReadStringAttribute(file, "created_utc").size(), 20u);  // 2026-12-14T19:00:00Z
+  {
+    const hid_t attribute = H5Aopen(file, "schema_version", H5P_DEFAULT);
+    ASSERT_GE(attribute, 0);
+    long long version = 0;
+    H5Aread(attribute, H5T_NATIVE_LLONG, &version);
+    H5Aclose(attribute);
+    EXPECT_EQ(version, kResultSchemaVersion);
+  }
+  // /corrections/: the contract's names, equal lengths, their units, the streamed values.
+  const hsize_t rows = recorded.rows.size();
+  ASSERT_EQ(rows, static_cast<hsize_t>(scenario.mission.corrections + 1));
+  const std::vector<std::pair<std::string, std::string>> corrections = {
+      {"index", "1"},           {"start_time_s", "s"},     {"start_pressure_Pa", "Pa"}, {"start_temperature_K", "K"},
+      {"start_gas_mass_kg", "kg"}, {"end_pressure_Pa", "Pa"}, {"end_temperature_K", "K"}, {"end_gas_mass_kg", "kg"},
+      {"firing_time_s", "s"},   {"coast_time_s", "s"},     {"achieved_angle_deg", "deg"}, {"regulated", "1"}};
+  for (const auto& [name, unit] : corrections) {
+    EXPECT_EQ(Length(file, "/corrections/" + name), rows) << name;
+    EXPECT_EQ(Unit(file, "/corrections/" + name), unit) << name;
+  }
+  const std::vector<double> end_pressure = ReadDoubles(file, "/corrections/end_pressure_Pa");
+  const std::vector<double> regulated = ReadDoubles(file, "/corrections/regulated");
+  ASSERT_EQ(end_pressure.size(), rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    ASSERT_EQ(end_pressure[i], recorded.rows[i].end_pressure_Pa);  // bit for bit
+    ASSERT_EQ(regulated[i], recorded.rows[i].regulated ? 1.0 : 0.0);
+  }
+  // /closed_form/: same length; at n = N_c it is the sizing's end of life.
+  for (const char* name : {"start_pressure_Pa", "end_pressure_Pa", "end_temperature_K", "end_gas_mass_kg"}) {
+    EXPECT_EQ(Length(file, std::string("/closed_form/") + name), rows) << name;
+  }
+  const std::vector<double> closed_end = ReadDoubles(file, "/closed_form/end_pressure_Pa");
+  EXPECT_NEAR(closed_end[static_cast<std::size_t>(scenario.mission.corrections - 1)] / design.final_pressure_Pa, 1.0, 1e-12);
+  // /timeseries/
+  const std::vector<std::pair<std::string, std::string>> series = {
+      {"time_s", "s"},        {"tank_pressure_Pa", "Pa"},          {"tank_temperature_K", "K"}, {"tank_gas_mass_kg", "kg"},
+      {"attitude_angle_deg", "deg"}, {"attitude_rate_deg_per_s", "deg/s"}, {"thrust_N", "N"},     {"phase", "1"}};
+  ASSERT_GT(recorded.samples, 16384u);
+  for (const auto& [name, unit] : series) {
+    EXPECT_EQ(Length(file, "/timeseries/" + name), recorded.samples) << name;
+    EXPECT_EQ(Unit(file, "/timeseries/" + name), unit) << name;
+  }
+  const std::vector<double> time = ReadDoubles(file, "/timeseries/time_s");
+  for (std::size_t i = 1; i < time.size(); ++i) ASSERT_GE(time[i], time[i - 1]) << i;
+  // /events/: the one dropout
+  ASSERT_EQ(recorded.events.size(), 1u);
+  EXPECT_EQ(Length(file, "/events/time_s"), 1u);
+  EXPECT_EQ(ReadDoubles(file, "/events/local_time_s")[0], recorded.events[0].local_time_s);
+  // /sizing/: scalars with units, nested groups, criteria by name
+  {
+    const hid_t dataset = H5Dopen2(file, "/sizing/initial_pressure_Pa", H5P_DEFAULT);
+    ASSERT_GE(dataset, 0);
+    double value = 0;
+    H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
+    H5Dclose(dataset);
+    EXPECT_EQ(value, design.initial_pressure_Pa);
+  }
+  EXPECT_EQ(Unit(file, "/sizing/initial_pressure_Pa"), "Pa");
+  EXPECT_EQ(Unit(file, "/sizing/stations/tank/pressure_Pa"), "Pa");
+  EXPECT_EQ(Unit(file, "/sizing/stations/exit/velocity_m_per_s"), "m/s");
+  EXPECT_EQ(Unit(file, "/sizing/design/throat_diameter_m"), "m");
+  EXPECT_EQ(Unit(file, "/sizing/mass_flow_kg_per_s"), "kg/s");
+  EXPECT_EQ(Unit(file, "/sizing/criteria/max_initial_pressure/value"), "Pa");
+  EXPECT_EQ(Unit(file, "/sizing/criteria/min_firing_time/limit"), "s");
+  EXPECT_EQ(Unit(file, "/sizing/criteria/max_initial_pressure/margin"), "1");
+  // Every dataset carries a unit.
+  std::vector<std::string> datasets;
+  H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, &CollectDatasets, &datasets, H5O_INFO_BASIC);
+  EXPECT_GT(datasets.size(), 80u);
+  for (const auto& name : datasets) EXPECT_NE(Unit(file, "/" + name), "<missing>") << name;
+  H5Fclose(file);
+  fs::remove_all(dir);
+}
+
+TEST(ResultFile, UnwritableDirectoryLeavesNoFile) {
+  const fs::path dir = FreshDirectory("unwritable");
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"));
+  const SizingResult design = SizeDesign(scenario);
+  const fs::path path = dir / "missing" / "run.h5";
+  EXPECT_THROW(ResultFileWriter(path.string(), scenario, design, SizingJson(scenario, design)), ResultFileError);
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_TRUE(Listing(dir).empty());
+  fs::remove_all(dir);
+}
+
+// The replay fails half-way (a NumericalError from an impossible tolerance, after some rows were
+// streamed): the temporary is removed, nothing is left.
+TEST(ResultFile, FailedReplayLeavesNoFile) {
+  const fs::path dir = FreshDirectory("failed_replay");
+  Scenario scenario = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=5"});
+  const SizingResult design = SizeDesign(scenario);
+  scenario.simulation.relative_tolerance = 1e-30;
+  scenario.simulation.absolute_tolerance_scale = 1e-40;
+  {
+    ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
+    EXPECT_TRUE(fs::exists(writer.temporary_path()));
+    EXPECT_THROW(sim::ReplayMission(scenario, design, writer), NumericalError);
+  }
+  EXPECT_TRUE(Listing(dir).empty());
+  fs::remove_all(dir);
+}
+
+// Commit itself fails (the target name is taken by a directory): no temporary left behind.
+TEST(ResultFile, FailedCommitLeavesNoTemporary) {
+  const fs::path dir = FreshDirectory("failed_commit");
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=3"});
+  const SizingResult design = SizeDesign(scenario);
+  fs::create_directories(dir / "run.h5" / "occupied");
+  ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
+  sim::ReplayMission(scenario, design, writer);
+  EXPECT_THROW(writer.Commit({}), ResultFileError);
+  EXPECT_EQ(Listing(dir), std::vector<std::string>{"run.h5"});
+  EXPECT_TRUE(fs::is_directory(dir / "run.h5"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace coldgas

@@ -1,0 +1,115 @@
+// The size JSON carries every field results-format.md agrees (names are a contract), and the
+// real `coldgas size` / `coldgas select` binaries print the report's case-8 design and choice.
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "models/sizing.hpp"
+#include "tools/scenario.hpp"
+#include "tools/size_report.hpp"
+
+namespace coldgas {
+namespace {
+
+const std::string kDefault = std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml";
+
+struct CommandResult { int status; std::string out; };
+CommandResult RunCommand(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
+  if (!pipe) return {-1, ""};
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(SizeJson, HasEveryAgreedField) {
+  const Scenario s = LoadScenario(kDefault);
+  const nlohmann::json j = SizingJson(s, SizeDesign(s));
+  for (const char* key : {"scenario", "solve_case", "given", "design", "stations", "mass_flow_kg_per_s",
+                          "firing_time_s", "coast_time_s", "correction_time_s", "residual_fraction",
+                          "gas_per_correction_kg", "initial_gas_mass_kg", "residual_gas_mass_kg",
+                          "initial_pressure_Pa", "final_pressure_Pa", "final_temperature_K", "tank_volume_m3",
+                          "tank_diameter_m", "tank_wall_thickness_m", "tank_mass_kg", "total_mass_kg",
+                          "total_cost", "criteria"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"thrust_N", "stagnation_pressure_Pa", "throat_diameter_m", "exit_diameter_m",
+                          "throat_area_m2", "exit_area_m2", "inlet_area_m2", "exit_mach", "divergent_length_m",
+                          "thrust_coefficient_factor"}) {
+    EXPECT_TRUE(j.at("design").contains(key)) << "design." << key;
+  }
+  for (const char* station : {"tank", "tank_outlet", "nozzle_inlet", "throat", "exit"}) {
+    for (const char* key : {"mach", "velocity_m_per_s", "sound_speed_m_per_s", "diameter_m", "pressure_Pa",
+                            "temperature_K", "density_kg_per_m3", "stagnation_pressure_Pa",
+                            "stagnation_temperature_K", "stagnation_density_kg_per_m3"}) {
+      EXPECT_TRUE(j.at("stations").at(station).contains(key)) << station << "." << key;
+    }
+  }
+  ASSERT_EQ(j.at("criteria").size(), 5u);
+  for (const auto& c : j.at("criteria")) {
+    for (const char* key : {"name", "value", "limit", "pass", "margin"}) EXPECT_TRUE(c.contains(key)) << key;
+  }
+  EXPECT_EQ(j.at("solve_case"), 4);
+  EXPECT_EQ(j.at("given"), nlohmann::json({"thrust_N", "stagnation_pressure_Pa"}));
+  // thrust_coefficient_factor is lambda = (1 + cos 15 deg)/2 = 0.98296 (results-format.md shows 0.983)
+  EXPECT_NEAR(j.at("design").at("thrust_coefficient_factor").get<double>(), 0.983, 5e-4);
+}
+
+TEST(SizeCommand, DefaultScenarioPrintsTheReportsCase8) {
+  const CommandResult run = RunCommand(fmt::format("{} size {} --json", COLDGAS_BINARY, kDefault));
+  ASSERT_EQ(run.status, 0) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(run.out);  // stdout is one JSON object and nothing else
+  // Table 5.3 printout "CASO 1" (Table 5.1 case 8), within one unit of the printed last digit
+  EXPECT_NEAR(j.at("design").at("throat_diameter_m").get<double>() * 1e3, 1.39, 0.01);
+  EXPECT_NEAR(j.at("design").at("exit_diameter_m").get<double>() * 1e3, 46.61, 0.01);
+  EXPECT_NEAR(j.at("initial_pressure_Pa").get<double>() / 1e5, 159.284, 0.001);
+  EXPECT_NEAR(j.at("firing_time_s").get<double>(), 0.448, 0.001);
+  EXPECT_NEAR(j.at("tank_diameter_m").get<double>() * 1e3, 269.75, 0.01);
+  EXPECT_NEAR(j.at("total_cost").get<double>(), 406.89, 0.01);
+
+  const CommandResult text = RunCommand(fmt::format("{} size {}", COLDGAS_BINARY, kDefault));
+  ASSERT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("STATIONS AT END OF LIFE"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("all five criteria pass"), std::string::npos) << text.out;
+}
+
+TEST(SelectCommand, PicksCase8AmongTheTenReportDesigns) {
+  std::string files;
+  for (int n = 1; n <= 10; ++n) files += fmt::format(" {}/scenarios/inpe3638/case{:02d}.toml", COLDGAS_SOURCE_DIR, n);
+  const CommandResult run = RunCommand(fmt::format("{} select{} --json", COLDGAS_BINARY, files));
+  ASSERT_EQ(run.status, 0) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j.at("designs").size(), 10u);
+  EXPECT_NE(j.at("cheapest_passing").get<std::string>().find("case08.toml"), std::string::npos);
+  // Table 5.1: cases 2, 8 and 10 pass all five criteria
+  for (int n = 1; n <= 10; ++n) {
+    EXPECT_EQ(j.at("designs").at(n - 1).at("passes_all").get<bool>(), n == 2 || n == 8 || n == 10) << "case " << n;
+  }
+  const CommandResult table = RunCommand(fmt::format("{} select{}", COLDGAS_BINARY, files));
+  ASSERT_EQ(table.status, 0);
+  EXPECT_NE(table.out.find("case08.toml (C_T = 406.89)"), std::string::npos) << table.out;
+}
+
+TEST(SizeCommand, NoSolutionExitsWith3AndNamesTheEquation) {
+  const std::string command = fmt::format("{} size {} --set design.throat_diameter_m=0.005 --set design.stagnation_pressure_Pa=3e5 "
+                                          "--set design.thrust_N=0.8 2>&1", COLDGAS_BINARY, kDefault);
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  const int status = pclose(pipe);
+  EXPECT_EQ(WEXITSTATUS(status), 3) << out;
+  EXPECT_NE(out.find("eq. 4"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace coldgas

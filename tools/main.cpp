@@ -1,0 +1,192 @@
+/// The coldgas command line: size, select, simulate and sweep a cold-gas attitude-control system
+/// (report INPE-3638). This file only parses the command line, sets up logging and turns the three
+/// kinds of error into messages and exit statuses (../shared/docs/results-format.md):
+///   0 success (a design that fails a criterion is a success), 2 bad input (scenario, key, value,
+///   command line), 3 no solution of the model, 4 numerical failure, 1 anything else.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "models/errors.hpp"
+#include "tools/commands.hpp"
+#include "tools/scenario.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitNoSolution = 3;
+constexpr int kExitNumericalFailure = 4;
+constexpr int kExitOtherFailure = 1;
+
+const char* const kExamples = R"(
+Examples:
+  coldgas size scenarios/default.toml
+  coldgas size scenarios/default.toml --json
+  coldgas size scenarios/default.toml --set design.thrust_N=1.2
+  coldgas select scenarios/inpe3638/case*.toml
+  coldgas simulate scenarios/default.toml -o run.h5
+  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
+
+Exit status: 0 success (also when a design fails a criterion), 2 bad input, 3 no solution of the
+model for the given variables, 4 numerical failure.
+Scenario keys, units and ranges: scenarios/README.md.)";
+
+const char* const kSizeExamples = R"(
+Examples:
+  coldgas size scenarios/default.toml
+  coldgas size scenarios/default.toml --json
+  coldgas size scenarios/inpe3638/case02.toml --set model.equations=report-text
+  coldgas size scenarios/default.toml --set design.stagnation_pressure_Pa=4e5 --set design.residual_fraction=0.03)";
+
+const char* const kSelectExamples = R"(
+Examples:
+  coldgas select scenarios/inpe3638/case*.toml
+  coldgas select scenarios/inpe3638/case*.toml --json --set limits.max_initial_pressure_Pa=210e5)";
+
+const char* const kSimulateExamples = R"(
+Examples:
+  coldgas simulate scenarios/default.toml -o run.h5
+  coldgas simulate scenarios/default.toml --json --set simulation.mass_flow=stagnation
+  coldgas simulate scenarios/default.toml -o full.h5 --set simulation.output=full --set simulation.corrections=20
+  tools/plot_pressure_decay.py run.h5 -o pressure.png --no-timeseries)";
+
+const char* const kSweepExamples = R"(
+Examples:
+  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 -o sweep.csv
+  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
+  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:9 --json --threads 2 --no-progress)";
+
+/// --set KEY=VALUE, repeatable; each occurrence takes exactly one value.
+void AddOverrideOption(CLI::App& command, std::vector<std::string>& overrides) {
+  command
+      .add_option("--set", overrides,
+                  "Override a scenario key, e.g. --set design.thrust_N=1.2 (repeatable; checked as "
+                  "the file is)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+}
+
+void AddJsonFlag(CLI::App& command, bool& json) {
+  command.add_flag("--json", json, "Print one JSON object on standard output instead of the report");
+}
+
+/// Logs go to standard error, so that standard output holds only the report or the JSON.
+void SetUpLogging(int verbosity, bool quiet) {
+  auto logger = spdlog::stderr_color_mt("coldgas");
+  logger->set_pattern("coldgas: %l: %v");
+  spdlog::set_default_logger(logger);
+  if (quiet) {
+    spdlog::set_level(spdlog::level::err);
+  } else if (verbosity >= 2) {
+    spdlog::set_level(spdlog::level::trace);
+  } else if (verbosity == 1) {
+    spdlog::set_level(spdlog::level::debug);
+  } else {
+    spdlog::set_level(spdlog::level::info);
+  }
+}
+
+void PrintError(const std::string& kind, const std::exception& error) {
+  std::fflush(stdout);
+  fmt::print(stderr, "coldgas: {}: {}\n", kind, error.what());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coldgas: sizing (report INPE-3638, ch. 2-4) and time-domain mission replay of "
+               "cold-gas attitude-control systems for satellites.",
+               "coldgas"};
+  app.set_version_flag("--version", std::string("coldgas ") + COLDGAS_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough();  // -v and -q are accepted after the subcommand too
+
+  int verbosity = 0;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbosity, "More log messages on standard error (-vv: all)");
+  app.add_flag("-q,--quiet", quiet, "Only errors on standard error");
+
+  coldgas::ScenarioArgs scenario_args;
+  std::vector<std::string> select_paths;
+  std::string output_path;
+  coldgas::SweepArgs sweep_args;
+  bool no_progress = false;
+
+  CLI::App* size = app.add_subcommand("size", "Size the design of one scenario (report ch. 4) and report it");
+  size->add_option("scenario", scenario_args.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  AddJsonFlag(*size, scenario_args.json);
+  AddOverrideOption(*size, scenario_args.overrides);
+  size->footer(kSizeExamples);
+
+  CLI::App* select = app.add_subcommand(
+      "select", "Size several scenarios and compare them: criteria passed, cost, the cheapest that passes");
+  select->add_option("scenarios", select_paths, "The scenario files (TOML)")->type_name("FILE")->required();
+  AddJsonFlag(*select, scenario_args.json);
+  AddOverrideOption(*select, scenario_args.overrides);
+  select->footer(kSelectExamples);
+
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "Size one scenario, then replay its mission correction by correction in time");
+  simulate->add_option("scenario", scenario_args.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  simulate->add_option("-o,--output", output_path, "Write the result file (HDF5, .h5)")->type_name("FILE");
+  AddJsonFlag(*simulate, scenario_args.json);
+  AddOverrideOption(*simulate, scenario_args.overrides);
+  simulate->footer(kSimulateExamples);
+
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Size a grid of designs around one scenario, varying one or two keys");
+  sweep->add_option("scenario", sweep_args.scenario.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  sweep->add_option("--vary", sweep_args.vary,
+                    "A key and its grid: LO to HI in N points, e.g. design.thrust_N=0.4:2.0:33 (once or twice)")
+      ->type_name("KEY=LO:HI:N")
+      ->required()
+      ->allow_extra_args(false);
+  sweep->add_option("-o,--output", sweep_args.output_path, "Write the grid (.h5 or .csv)")->type_name("FILE");
+  sweep->add_option("--threads", sweep_args.threads, "Worker threads (0: all cores)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 4096));
+  sweep->add_flag("--no-progress", no_progress, "No progress bar on standard error");
+  AddJsonFlag(*sweep, sweep_args.scenario.json);
+  AddOverrideOption(*sweep, sweep_args.scenario.overrides);
+  sweep->footer(kSweepExamples);
+
+  app.footer(kExamples);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // --help and --version end here with status 0; a usage error is bad input.
+    if (error.get_exit_code() == 0) return app.exit(error);
+    fmt::print(stderr, "coldgas: error: {}\nRun 'coldgas --help' or 'coldgas SUBCOMMAND --help' for usage.\n",
+               error.what());
+    return kExitBadInput;
+  }
+
+  SetUpLogging(verbosity, quiet);
+  try {
+    if (size->parsed()) return coldgas::RunSize(scenario_args);
+    if (select->parsed()) return coldgas::RunSelect(select_paths, scenario_args.overrides, scenario_args.json);
+    if (simulate->parsed()) return coldgas::RunSimulate(scenario_args, output_path);
+    sweep_args.progress = !no_progress;
+    return coldgas::RunSweep(sweep_args);
+  } catch (const coldgas::ScenarioError& error) {
+    PrintError("error", error);
+    return kExitBadInput;
+  } catch (const coldgas::NoSolutionError& error) {
+    PrintError("no solution", error);
+    return kExitNoSolution;
+  } catch (const coldgas::NumericalError& error) {
+    PrintError("numerical failure", error);
+    return kExitNumericalFailure;
+  } catch (const std::exception& error) {
+    PrintError("error", error);
+    return kExitOtherFailure;
+  }
+}

@@ -1,0 +1,301 @@
+#!/usr/bin/python3
+"""Tank pressure over a coldgas mission replay, and one correction in time.
+
+Reads only the HDF5 result file of `coldgas simulate` (../shared/docs/results-format.md):
+
+  left   the tank pressure at the start and at the end of every correction, replay against the
+         closed form of eq. 2.36/2.37, with the regulator limit p_f (eq. 4.11) and the regulator
+         dropout; below it the replay's departure from the closed form, in per cent.
+  right  one correction (--correction N, default the last) in time, from /timeseries: tank
+         pressure and temperature, attitude angle, attitude rate, with the phases shaded.
+
+A file written without a time series (simulation.output = "corrections") has no right-hand
+panel: the script says so and fails, unless --no-timeseries asks for the left panel only.
+
+Exit status: 0 plotted, 2 bad input (no such file, not a coldgas result file, no /timeseries,
+no such correction).
+
+    tools/plot_pressure_decay.py RESULT.h5 [-o FILE.png|.pdf|.svg] [--correction N] [--log]
+                                           [--no-timeseries]
+"""
+
+import argparse
+import pathlib
+import sys
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+PA_PER_BAR = 1.0e5
+DPI = 100
+FIGURE_SIZE_IN = (16.0, 9.0)       # both panels: 1600 x 900 px
+FIGURE_SIZE_DECAY_IN = (11.0, 7.0)  # --no-timeseries: 1100 x 700 px
+PHASES = {  # /timeseries/phase: name and shade
+    0: ("rest", "#ffffff"),
+    1: ("first jet", "#f4c7a1"),
+    2: ("coast", "#d9d9d9"),
+    3: ("second jet", "#a9c8e8"),
+}
+
+
+class InputError(Exception):
+    """Bad input: the message says what is wrong with which file. Exit status 2."""
+
+
+def text_of(value):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def text_attribute(node, name, default=""):
+    return text_of(node.attrs.get(name, default))
+
+
+def open_result(path):
+    if not pathlib.Path(path).is_file():
+        raise InputError(f"no such file: {path}")
+    try:
+        result = h5py.File(path, "r")
+    except OSError as error:
+        raise InputError(f"{path} is not an HDF5 file ({error})") from None
+    for group in ("corrections", "closed_form"):
+        if group not in result:
+            raise InputError(f"{path} is not a coldgas result file: it has no /{group} group")
+    return result
+
+
+def scenario_title(result, path):
+    """The scenario's `title`, from the TOML kept in the root attribute scenario_text."""
+    try:
+        return tomllib.loads(text_attribute(result, "scenario_text")).get("title") or str(path)
+    except tomllib.TOMLDecodeError:
+        return str(path)
+
+
+def read(group, name):
+    if name not in group:
+        raise InputError(f"{group.file.filename} has no {group.name}/{name}")
+    return np.asarray(group[name][()], dtype=float)
+
+
+def event_names(events):
+    """One name per event row: the `name` dataset, or `kind` decoded by its `codes` attribute
+    ("0 regulator_dropout, 1 tank_exhausted")."""
+    if "name" in events:
+        return [text_of(name).lower() for name in events["name"][()]]
+    if "kind" in events:
+        codes_text = text_attribute(events["kind"], "codes")
+        pairs = [code.strip().split(" ", 1) for code in codes_text.split(",")]
+        codes = dict(pair for pair in pairs if len(pair) == 2)
+        return [codes.get(str(kind), "").lower() for kind in events["kind"][()]]
+    return []
+
+
+def dropout_correction(result, correction_numbers):
+    """The first correction the regulator did not hold through, or None: from
+    /corrections/regulated, else from a dropout event in /events if the file has one."""
+    corrections = result["corrections"]
+    if "regulated" in corrections:
+        unregulated = np.flatnonzero(np.asarray(corrections["regulated"][()]) == 0)
+        if unregulated.size:
+            return int(correction_numbers[unregulated[0]])
+    events = result.get("events")
+    if isinstance(events, h5py.Group) and "time_s" in events:
+        names = event_names(events)
+        rows = [row for row, name in enumerate(names) if "dropout" in name]
+        if rows and "correction" in events:
+            return int(events["correction"][rows[0]])
+        if rows:
+            starts = read(corrections, "start_time_s")
+            at = int(np.searchsorted(starts, events["time_s"][rows[0]], side="right")) - 1
+            return int(correction_numbers[max(at, 0)])
+    return None
+
+
+def plot_decay(result, axis, difference_axis, log_scale):
+    corrections, closed_form = result["corrections"], result["closed_form"]
+    start_bar = read(corrections, "start_pressure_Pa") / PA_PER_BAR
+    end_bar = read(corrections, "end_pressure_Pa") / PA_PER_BAR
+    number = (read(corrections, "index") if "index" in corrections
+              else np.arange(1, start_bar.size + 1, dtype=float))
+    closed_start_bar = read(closed_form, "start_pressure_Pa") / PA_PER_BAR
+    closed_end_bar = read(closed_form, "end_pressure_Pa") / PA_PER_BAR
+    marker = "o" if number.size <= 60 else None
+
+    axis.plot(number, start_bar, color="tab:blue", marker=marker, markersize=3, lw=1.4,
+              label="replay, start of correction")
+    axis.plot(number, end_bar, color="tab:red", marker=marker, markersize=3, lw=1.4,
+              label="replay, end of correction")
+    axis.plot(number, closed_start_bar, color="black", ls="--", lw=0.9,
+              label="closed form, start (eq. 2.36)")
+    axis.plot(number, closed_end_bar, color="black", ls=":", lw=1.2,
+              label="closed form, end (eq. 2.37)")
+    if "sizing" in result and "final_pressure_Pa" in result["sizing"]:
+        final_bar = float(result["sizing"]["final_pressure_Pa"][()]) / PA_PER_BAR
+        axis.axhline(final_bar, color="tab:green", lw=1.2,
+                     label=f"regulator limit $p_f$ = {final_bar:.3g} bar (eq. 4.11)")
+    dropout = dropout_correction(result, number)
+    if dropout is not None:
+        for each_axis in (axis, difference_axis):
+            each_axis.axvline(dropout, color="tab:purple", ls="-.", lw=1.2)
+        axis.annotate(f"regulator dropout\ncorrection {dropout}", xy=(dropout, 0.5),
+                      xycoords=("data", "axes fraction"), xytext=(-6, 0),
+                      textcoords="offset points", ha="right", color="tab:purple")
+
+    if log_scale:
+        axis.set_yscale("log")
+    axis.set_ylabel("tank pressure $p$ [bar]  (1 bar = $10^5$ Pa)")
+    axis.set_title("tank pressure at the start and end of every correction")
+    axis.grid(True, which="both", alpha=0.3)
+    axis.legend(loc="best", fontsize=9)
+    axis.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))
+    axis.tick_params(labelbottom=False)
+
+    # How far the replay departs from the closed form: the curves above overlay too closely to see.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        start_difference = 100.0 * (start_bar - closed_start_bar) / closed_start_bar
+        end_difference = 100.0 * (end_bar - closed_end_bar) / closed_end_bar
+    difference_axis.plot(number, start_difference, color="tab:blue", lw=1.0, label="start")
+    difference_axis.plot(number, end_difference, color="tab:red", lw=1.0, label="end")
+    difference_axis.axhline(0.0, color="black", lw=0.6)
+    # Scaled to the regulated corrections: after a dropout the closed form no longer applies.
+    held = number < dropout if dropout is not None else np.full(number.size, True)
+    shown = np.concatenate([start_difference[held], end_difference[held]])
+    shown = shown[np.isfinite(shown)]
+    if shown.size and np.ptp(shown) > 0:
+        pad = 0.1 * np.ptp(shown)
+        difference_axis.set_ylim(shown.min() - pad, shown.max() + pad)
+    difference_axis.set_xlabel("correction number")
+    difference_axis.set_ylabel("replay − closed form\n[% of closed form]")
+    difference_axis.grid(True, alpha=0.3)
+    difference_axis.legend(loc="best", fontsize=8, ncol=2)
+
+
+def phase_spans(time, phase):
+    """(start, end, phase) of each run of one phase; the step from sample i to i+1 is in the
+    phase of sample i+1, the mode the integrator was in when it reached it."""
+    spans = []
+    for i in range(1, time.size):
+        if spans and spans[-1][2] == phase[i]:
+            spans[-1][1] = time[i]
+        else:
+            spans.append([time[i - 1], time[i], phase[i]])
+    return spans
+
+
+def plot_correction(result, axes, correction):
+    corrections, series = result["corrections"], result["timeseries"]
+    starts = read(corrections, "start_time_s")
+    count = starts.size
+    if not 1 <= correction <= count:
+        raise InputError(f"--correction {correction}: the file has corrections 1 to {count}")
+    row = correction - 1
+    correction_start = starts[row]
+    correction_end = starts[row + 1] if row + 1 < count else np.inf
+
+    time = read(series, "time_s")
+    phase = np.asarray(series["phase"][()], dtype=int) if "phase" in series else np.zeros(time.size)
+    inside = (time >= correction_start) & (time < correction_end)
+    active = inside & (phase != 0)
+    if not active.any():
+        raise InputError(f"{result.filename}: /timeseries has no jet or coast samples in "
+                         f"correction {correction}")
+    # The correction's jets and coast, with a margin of rest on each side.
+    first_active, last_active = time[active].min(), time[active].max()
+    margin = 0.08 * (last_active - first_active)
+    shown_from = first_active - margin - correction_start
+    shown_to = last_active + margin - correction_start
+    window = inside & (time >= first_active - margin) & (time <= last_active + margin)
+    window |= np.convolve(window, [1, 1, 1], mode="same").astype(bool) & inside  # to the edges
+    t = time[window] - correction_start
+    pressure_bar = read(series, "tank_pressure_Pa")[window] / PA_PER_BAR
+    temperature_K = read(series, "tank_temperature_K")[window]
+    angle_deg = read(series, "attitude_angle_deg")[window]
+    rate_deg_per_s = read(series, "attitude_rate_deg_per_s")[window]
+
+    pressure_axis, angle_axis, rate_axis = axes
+    shown_phases = set()
+    for span_start, span_end, span_phase in phase_spans(t, phase[window]):
+        if span_phase == 0:
+            continue
+        shown_phases.add(span_phase)
+        for axis in axes:
+            axis.axvspan(span_start, span_end, color=PHASES[span_phase][1], alpha=0.6, lw=0)
+
+    pressure_axis.plot(t, pressure_bar, color="tab:blue", lw=1.5, marker=".", markersize=3)
+    pressure_axis.set_ylabel("tank pressure [bar]", color="tab:blue")
+    pressure_axis.tick_params(axis="y", colors="tab:blue")
+    pressure_axis.ticklabel_format(axis="y", useOffset=False)
+    temperature_axis = pressure_axis.twinx()
+    temperature_axis.plot(t, temperature_K, color="tab:red", lw=1.2, ls="--")
+    temperature_axis.set_ylabel("tank temperature [K]", color="tab:red")
+    temperature_axis.tick_params(axis="y", colors="tab:red")
+    temperature_axis.ticklabel_format(axis="y", useOffset=False)
+
+    angle_axis.plot(t, angle_deg, color="black", lw=1.5, marker=".", markersize=4)
+    angle_axis.set_ylabel("attitude angle [deg]")
+    rate_axis.plot(t, rate_deg_per_s, color="black", lw=1.5, marker=".", markersize=4)
+    rate_axis.set_ylabel("attitude rate [deg/s]")
+    rate_axis.set_xlabel("time since the start of the correction [s]  (dots: integrator steps)")
+    for axis in axes:
+        axis.grid(True, alpha=0.3)
+        axis.set_xlim(shown_from, shown_to)
+    for axis in axes[:-1]:
+        axis.tick_params(labelbottom=False)
+
+    timing = ""
+    if "firing_time_s" in corrections and "coast_time_s" in corrections:
+        timing = (f":  $t_1$ = {corrections['firing_time_s'][row]:.3f} s, "
+                  f"$t_d$ = {corrections['coast_time_s'][row]:.3f} s")
+    pressure_axis.set_title(f"correction {correction} of {count} in time{timing}")
+    rate_axis.legend(handles=[Patch(color=PHASES[p][1], label=PHASES[p][0])
+                              for p in sorted(shown_phases)],
+                     loc="lower center", ncol=len(shown_phases), fontsize=9)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("result", help="HDF5 result file of `coldgas simulate`")
+    parser.add_argument("-o", "--output", help="image file (.png, .pdf, .svg); "
+                        "default: RESULT_pressure.png beside the result file")
+    parser.add_argument("--correction", type=int, help="the correction shown in time "
+                        "(1 = the first; default: the last)")
+    parser.add_argument("--log", action="store_true", help="logarithmic pressure axis")
+    parser.add_argument("--no-timeseries", action="store_true",
+                        help="draw the pressure decay only (for a file without /timeseries)")
+    args = parser.parse_args(argv)
+    output = args.output or str(pathlib.Path(args.result).with_suffix("")) + "_pressure.png"
+
+    try:
+        with open_result(args.result) as result:
+            with_series = not args.no_timeseries
+            if with_series and "timeseries" not in result:
+                raise InputError(f"no /timeseries in {args.result}: run the simulation with "
+                                 "--set simulation.output=full (or plot with --no-timeseries)")
+            figure = plt.figure(figsize=FIGURE_SIZE_IN if with_series else FIGURE_SIZE_DECAY_IN,
+                                dpi=DPI, layout="constrained")
+            figure.suptitle(scenario_title(result, args.result), fontsize=13)
+            left, right = (figure.subfigures(1, 2, width_ratios=[1.0, 1.0]) if with_series
+                           else (figure, None))
+            decay_axes = left.subplots(2, 1, sharex=True, height_ratios=[3.0, 1.0])
+            plot_decay(result, *decay_axes, args.log)
+            if with_series:
+                count = result["corrections"]["start_time_s"].shape[0]
+                plot_correction(result, right.subplots(3, 1, sharex=True),
+                                args.correction or count)
+            figure.savefig(output, dpi=DPI)
+    except InputError as error:
+        print(f"plot_pressure_decay: {error}", file=sys.stderr)
+        return 2
+    print(output)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

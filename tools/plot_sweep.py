@@ -1,0 +1,284 @@
+#!/usr/bin/python3
+"""The design space of a coldgas sweep: where the designs are feasible and what they cost.
+
+Reads only the sweep file of `coldgas sweep -o SWEEP.h5` (../shared/docs/results-format.md).
+
+  two varied keys  the feasible region (every criterion's margin >= 0) filled and hatched,
+                   total-cost contours where the model has a solution, the boundary of each
+                   criterion (the zero contour of margin_<criterion>) labelled, the points
+                   without a solution marked, and the cheapest feasible point annotated.
+  one varied key   total cost and every criterion's margin against the varied key, the
+                   feasible stretch shaded, the same marks.
+
+Exit status: 0 plotted, 2 bad input (no such file, not a sweep file).
+
+    tools/plot_sweep.py SWEEP.h5 [-o FILE.png|.pdf|.svg]
+"""
+
+import argparse
+import pathlib
+import sys
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+matplotlib.rcParams.update({"hatch.color": "0.45", "hatch.linewidth": 0.6})
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+DPI = 100
+FIGURE_SIZE_IN = (11.0, 8.0)  # 1100 x 800 px
+CRITERION_COLORS = ["tab:red", "tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:pink"]
+FEASIBLE_COLOR = "#b7e1b0"
+
+
+class InputError(Exception):
+    """Bad input: the message says what is wrong with which file. Exit status 2."""
+
+
+def text_of(value):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def scenario_value(scenario, key):
+    """The number the scenario itself gives for a dotted key, or None."""
+    node = scenario
+    for part in key.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node if isinstance(node, (int, float)) and not isinstance(node, bool) else None
+
+
+class SweepFile:
+    """The /points columns of a sweep file, with their units and the varied keys."""
+
+    def __init__(self, path):
+        if not pathlib.Path(path).is_file():
+            raise InputError(f"no such file: {path}")
+        try:
+            with h5py.File(path, "r") as sweep:
+                if "points" not in sweep:
+                    raise InputError(f"{path} is not a coldgas sweep file: it has no /points group")
+                points = sweep["points"]
+                self.columns = {name: points[name][()] for name in points}
+                self.units = {name: text_of(points[name].attrs.get("unit", "")) for name in points}
+                self.keys = {name: text_of(points[name].attrs["key"])
+                             for name in points if "key" in points[name].attrs}
+                varied_keys = [text_of(key)
+                               for key in np.atleast_1d(sweep.attrs.get("varied_keys", []))]
+                self.grid_shape = tuple(int(count)
+                                        for count in np.atleast_1d(sweep.attrs.get("grid_shape", [])))
+                scenario_text = text_of(sweep.attrs.get("scenario_text", ""))
+        except OSError as error:
+            raise InputError(f"{path} is not an HDF5 file ({error})") from None
+        # The varied keys in --vary order: the root attribute, else the datasets with a `key`.
+        by_key = {key: name for name, key in self.keys.items()}
+        self.varied = [by_key[key] for key in varied_keys if key in by_key] or list(self.keys)
+        if not 1 <= len(self.varied) <= 2:
+            raise InputError(f"{path}: expected one or two varied keys, found {len(self.varied)}")
+        self.criteria = [name.removeprefix("margin_")
+                         for name in self.columns if name.startswith("margin_")]
+        try:
+            scenario = tomllib.loads(scenario_text)
+        except tomllib.TOMLDecodeError:
+            scenario = {}
+        self.title = scenario.get("title") or str(path)
+        self.given = [scenario_value(scenario, self.keys[name]) for name in self.varied]
+
+    def number(self, name):
+        return np.asarray(self.columns[name], dtype=float)
+
+    def flag(self, name):
+        return np.asarray(self.columns[name]) != 0
+
+    def label(self, name):
+        unit = self.units.get(name, "")
+        return f"{self.keys.get(name, name)} [{unit}]" if unit else self.keys.get(name, name)
+
+    def cheapest_feasible(self):
+        cost = np.where(self.flag("feasible"), self.number("total_cost"), np.inf)
+        return int(np.argmin(cost)) if np.isfinite(cost).any() else None
+
+
+def cost_label(sweep):
+    return f"total cost $C_T$ (eq. 4.49) [{sweep.units.get('total_cost') or 'cost unit'}]"
+
+
+def cheapest_text(sweep, best):
+    lines = [f"{name} = {sweep.number(name)[best]:.4g} {sweep.units.get(name, '')}"
+             for name in sweep.varied]
+    lines.append(f"total cost = {sweep.number('total_cost')[best]:.5g}")
+    return "cheapest feasible\n" + "\n".join(lines)
+
+
+def plot_plane(sweep, axis):
+    """Two varied keys: the feasible region, cost contours, criterion boundaries."""
+    x_name, y_name = sweep.varied
+    shape = sweep.grid_shape if len(sweep.grid_shape) == 2 else (
+        np.unique(sweep.number(x_name)).size, np.unique(sweep.number(y_name)).size)
+    if shape[0] * shape[1] != sweep.number(x_name).size:
+        raise InputError(f"the points do not form a {shape[0]} x {shape[1]} grid")
+
+    def grid(values):  # rows of the file are row-major, the last varied key fastest
+        return np.asarray(values, dtype=float).reshape(shape).T  # [y, x] as contour wants
+
+    x = grid(sweep.number(x_name))[0, :]
+    y = grid(sweep.number(y_name))[:, 0]
+    solved = grid(sweep.flag("solved"))
+    cost = np.ma.masked_where(solved == 0, grid(sweep.number("total_cost")))
+    handles = []
+
+    # Feasible: every criterion's margin >= 0 (the margins interpolate smoothly between points).
+    margins = [grid(sweep.number(f"margin_{c}")) for c in sweep.criteria]
+    if margins:
+        least_margin = np.ma.masked_invalid(np.min(margins, axis=0))
+        if least_margin.count() and least_margin.max() > 0:
+            axis.contourf(x, y, least_margin, levels=[0.0, least_margin.max()],
+                          colors=[FEASIBLE_COLOR], hatches=["//"], alpha=0.8)
+    else:
+        axis.contourf(x, y, grid(sweep.flag("feasible")), levels=[0.5, 1.5],
+                      colors=[FEASIBLE_COLOR], hatches=["//"], alpha=0.8)
+    handles.append(Patch(facecolor=FEASIBLE_COLOR, hatch="//", edgecolor="gray",
+                         label=f"feasible ({int(sweep.flag('feasible').sum())} points)"))
+
+    if cost.count() > 1 and np.ptp(cost.compressed()) > 0:
+        lines = axis.contour(x, y, cost, levels=12, cmap="viridis", linewidths=0.9)
+        axis.clabel(lines, fmt="%.4g", fontsize=7)
+        plt.colorbar(lines, ax=axis, label=cost_label(sweep))
+
+    for criterion, margin, color in zip(sweep.criteria, margins, CRITERION_COLORS * 2):
+        field = np.ma.masked_invalid(margin)
+        if field.count() > 1 and field.min() < 0 < field.max():
+            boundary = axis.contour(x, y, field, levels=[0.0], colors=[color], linewidths=2.0)
+            axis.clabel(boundary, fmt={0.0: criterion}, fontsize=8)
+            handles.append(Line2D([], [], color=color, lw=2.0, label=f"{criterion} limit"))
+
+    unsolved = ~sweep.flag("solved")
+    if unsolved.any():
+        axis.plot(sweep.number(x_name)[unsolved], sweep.number(y_name)[unsolved], "x",
+                  color="0.45", markersize=4, ls="none")
+        handles.append(Line2D([], [], marker="x", color="0.45", ls="none",
+                              label=f"no solution ({int(unsolved.sum())} points)"))
+
+    if None not in sweep.given:
+        axis.plot(*sweep.given, marker="P", color="white", markeredgecolor="black", markersize=11,
+                  ls="none")
+        handles.append(Line2D([], [], marker="P", color="white", markeredgecolor="black",
+                              markersize=10, ls="none", label="the scenario's own design"))
+
+    best = sweep.cheapest_feasible()
+    if best is not None:
+        best_xy = (sweep.number(x_name)[best], sweep.number(y_name)[best])
+        axis.plot(*best_xy, marker="*", color="gold", markeredgecolor="black", markersize=16,
+                  ls="none")
+        axis.annotate(cheapest_text(sweep, best), xy=best_xy, xytext=(18, 18),
+                      textcoords="offset points", fontsize=8,
+                      bbox=dict(boxstyle="round", fc="white", ec="0.4", alpha=0.9),
+                      arrowprops=dict(arrowstyle="->", color="0.2"))
+        handles.append(Line2D([], [], marker="*", color="gold", markeredgecolor="black",
+                              markersize=12, ls="none", label="cheapest feasible"))
+
+    axis.set_xlabel(sweep.label(x_name))
+    axis.set_ylabel(sweep.label(y_name))
+    axis.ticklabel_format(style="sci", scilimits=(-3, 4))
+    axis.set_xlim(x.min(), x.max())
+    axis.set_ylim(y.min(), y.max())
+    axis.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    axis.grid(True, alpha=0.25)
+
+
+def feasible_spans(x, feasible):
+    """(start, end) of every run of feasible points, half-way to their neighbours."""
+    spans, run_start = [], None
+    edges = np.concatenate([[x[0]], (x[1:] + x[:-1]) / 2, [x[-1]]])
+    for i, ok in enumerate(np.append(feasible, False)):
+        if ok and run_start is None:
+            run_start = i
+        elif not ok and run_start is not None:
+            spans.append((edges[run_start], edges[i]))
+            run_start = None
+    return spans
+
+
+def plot_line(sweep, cost_axis, margin_axis):
+    """One varied key: total cost and every margin against it."""
+    (name,) = sweep.varied
+    x = sweep.number(name)
+    solved = sweep.flag("solved")
+    for axis in (cost_axis, margin_axis):
+        for start, end in feasible_spans(x, sweep.flag("feasible")):
+            axis.axvspan(start, end, color=FEASIBLE_COLOR, alpha=0.6, hatch="//", lw=0)
+        axis.grid(True, alpha=0.3)
+
+    cost_axis.plot(x[solved], sweep.number("total_cost")[solved], "o-", color="black",
+                   markersize=3, lw=1.3)
+    cost_axis.set_ylabel(cost_label(sweep))
+    for criterion, color in zip(sweep.criteria, CRITERION_COLORS * 2):
+        margin_axis.plot(x[solved], sweep.number(f"margin_{criterion}")[solved], "o-",
+                         color=color, markersize=3, lw=1.3, label=criterion)
+    margin_axis.axhline(0.0, color="black", lw=1.0)
+    all_margins = np.concatenate([sweep.number(f"margin_{criterion}")[solved]
+                                  for criterion in sweep.criteria] or [[0.0]])
+    if np.isfinite(all_margins).any():  # the sign change matters, not margins of several hundred %
+        low = max(np.nanmin(all_margins), -1.0)
+        high = min(np.nanmax(all_margins), 1.5)
+        margin_axis.set_ylim(low - 0.05 * (high - low), high + 0.05 * (high - low))
+    margin_axis.set_ylabel("criterion margin [relative, > 0 passes]")
+    margin_axis.set_xlabel(sweep.label(name))
+
+    handles = [Patch(facecolor=FEASIBLE_COLOR, hatch="//", edgecolor="gray", label="feasible")]
+    if (~solved).any():
+        for axis in (cost_axis, margin_axis):
+            axis.plot(x[~solved], np.zeros((~solved).sum()), "x", color="0.45",
+                      transform=axis.get_xaxis_transform(), clip_on=False, ls="none")
+        handles.append(Line2D([], [], marker="x", color="0.45", ls="none",
+                              label=f"no solution ({int((~solved).sum())} points)"))
+    if sweep.given[0] is not None:
+        for axis in (cost_axis, margin_axis):
+            axis.axvline(sweep.given[0], color="black", ls=":", lw=1.2)
+        handles.append(Line2D([], [], color="black", ls=":", label="the scenario's own design"))
+    best = sweep.cheapest_feasible()
+    if best is not None:
+        best_xy = (x[best], sweep.number("total_cost")[best])
+        cost_axis.plot(*best_xy, marker="*", color="gold", markeredgecolor="black",
+                       markersize=16, ls="none")
+        cost_axis.annotate(cheapest_text(sweep, best), xy=best_xy, xytext=(18, 18),
+                           textcoords="offset points", fontsize=8,
+                           bbox=dict(boxstyle="round", fc="white", ec="0.4", alpha=0.9),
+                           arrowprops=dict(arrowstyle="->", color="0.2"))
+    cost_axis.legend(handles=handles, loc="upper right", fontsize=8)
+    margin_axis.legend(loc="best", fontsize=8)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep", help="HDF5 sweep file of `coldgas sweep -o SWEEP.h5`")
+    parser.add_argument("-o", "--output", help="image file (.png, .pdf, .svg); "
+                        "default: SWEEP.png beside the sweep file")
+    args = parser.parse_args(argv)
+    output = args.output or str(pathlib.Path(args.sweep).with_suffix(".png"))
+    try:
+        sweep = SweepFile(args.sweep)
+        for needed in ["solved", "feasible", "total_cost"]:
+            if needed not in sweep.columns:
+                raise InputError(f"{args.sweep} has no /points/{needed}")
+        figure = plt.figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
+        figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points",
+                        fontsize=11)
+        if len(sweep.varied) == 2:
+            plot_plane(sweep, figure.subplots())
+        else:
+            plot_line(sweep, *figure.subplots(2, 1, sharex=True))
+        figure.savefig(output, dpi=DPI)
+    except InputError as error:
+        print(f"plot_sweep: {error}", file=sys.stderr)
+        return 2
+    print(output)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

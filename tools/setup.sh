@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages coldgas is built and tested with, and only those that are
+# missing: quiet and quick when nothing is. Needs root or sudo only when something is missing.
+# Nothing else is downloaded: every dependency is a Debian package.
+#
+# --no-install-recommends is enough: libsundials-dev's SUNDIALSConfig.cmake needs MPI, hypre,
+# PETSc and OpenMP, but those come in as hard dependencies (Depends) of libsundials-dev, and
+# find_package(SUNDIALS ... COMPONENTS cvode nvecserial) configures with them alone. The only
+# recommends left out are documentation (libjs-highlight.js) and python3-tk, which the plotting
+# scripts do not need (they draw with matplotlib's Agg backend).
+set -euo pipefail
+
+packages=(
+  build-essential cmake g++ pkg-config
+  libsundials-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libspdlog-dev libfmt-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib python3-h5py python3-numpy
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$package")
+  fi
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+if ! command -v apt-get >/dev/null 2>&1; then
+  echo "setup.sh: missing ${missing[*]}, and there is no apt-get here (coldgas expects Debian 12)" >&2
+  exit 1
+fi
+as_root=()
+if ((EUID != 0)); then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "setup.sh: missing ${missing[*]}; run this as root or install sudo" >&2
+    exit 1
+  fi
+  as_root=(sudo)
+fi
+
+echo "setup.sh: installing ${missing[*]}" >&2
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup.sh: done" >&2

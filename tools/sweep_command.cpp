@@ -1,0 +1,646 @@
+// coldgas sweep: the chapter-4 sizing over a grid of one or two scenario keys (tools/sweep.hpp).
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "models/errors.hpp"
+#include "models/sizing.hpp"
+#include "tools/commands.hpp"
+#include "tools/result_file.hpp"
+#include "tools/scenario.hpp"
+#include "tools/size_report.hpp"
+#include "tools/sweep.hpp"
+
+namespace coldgas {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The result or output file could not be written. RunSweep reports it and exits 1.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+double ParseNumber(const std::string& text, const std::string& spec, const char* what) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    throw ScenarioError(fmt::format("--vary {}: {} \"{}\" is not a number", spec, what, text));
+  }
+  return value;
+}
+
+/// The shortest text that reads back as the same double; integral values without an exponent,
+/// so an integer key ("mission.corrections=1000") reads them as integers.
+std::string FormatValue(double value) {
+  if (value == std::floor(value) && std::abs(value) < 1e15) {
+    return fmt::format("{:.0f}", value);
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The grid
+
+/// Why a point failed, so a sweep the loader rejects everywhere can be reported as bad input.
+enum class PointFailure { kNone, kRejectedByLoader, kNoSolution };
+
+PointFailure SizePoint(const std::string& text, const std::string& path,
+                       std::vector<std::string> overrides, const std::vector<SweepAxis>& axes,
+                       SweepPoint& point) {
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    overrides.push_back(axes[a].key + "=" + FormatValue(point.values[a]));
+  }
+  Scenario scenario;
+  try {
+    scenario = ParseScenario(text, path, overrides);
+  } catch (const ScenarioError& error) {
+    point.error = error.what();
+    return PointFailure::kRejectedByLoader;
+  }
+  try {
+    const SizingResult design = SizeDesign(scenario);  // with its criteria evaluated
+    point.sizing = SizingJson(scenario, design);
+    point.feasible = design.passes_all();
+    point.solved = true;
+    return PointFailure::kNone;
+  } catch (const NoSolutionError& error) {
+    point.error = error.what();
+  } catch (const NumericalError& error) {
+    point.error = error.what();
+  }
+  return PointFailure::kNoSolution;
+}
+
+/// The grid points, row-major: the last axis varies fastest.
+std::vector<SweepPoint> Grid(const std::vector<SweepAxis>& axes) {
+  const int inner = axes.size() == 2 ? axes[1].count : 1;
+  std::vector<SweepPoint> points(static_cast<std::size_t>(axes[0].count) * inner);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].values.push_back(axes[0].Value(static_cast<int>(i) / inner));
+    if (axes.size() == 2) points[i].values.push_back(axes[1].Value(static_cast<int>(i) % inner));
+  }
+  return points;
+}
+
+void DrawProgress(std::size_t done, std::size_t total, double elapsed_s) {
+  constexpr int kWidth = 40;
+  const int filled = static_cast<int>(kWidth * done / total);
+  std::cerr << fmt::format("\rsweep [{}{}] {}/{} points, {:.1f} s", std::string(filled, '#'),
+                           std::string(kWidth - filled, '.'), done, total, elapsed_s)
+            << std::flush;
+}
+
+/// A progress bar on stderr while the workers run, once the sweep has taken a second.
+void ShowProgress(const std::atomic<std::size_t>& done, const std::atomic<bool>& stop,
+                  std::size_t total, Clock::time_point start) {
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  bool drawn = false;
+  while (done < total && !stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (elapsed_s() > 1.0) {
+      DrawProgress(done, total, elapsed_s());
+      drawn = true;
+    }
+  }
+  if (drawn) {
+    DrawProgress(done, total, elapsed_s());
+    std::cerr << '\n';
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Columns
+
+/// The numeric fields of one size JSON object (top level, then the design block), in order.
+void CollectNumericNames(const nlohmann::json& sizing, std::vector<std::string>& names,
+                         std::set<std::string>& seen) {
+  const auto collect = [&](const nlohmann::json& block) {
+    for (const auto& [name, value] : block.items()) {
+      if (value.is_number() && seen.insert(name).second) names.push_back(name);
+    }
+  };
+  collect(sizing);
+  if (sizing.contains("design")) collect(sizing["design"]);
+}
+
+double NumberAt(const nlohmann::json& sizing, const std::string& name) {
+  for (const auto* block : {&sizing, sizing.contains("design") ? &sizing["design"] : nullptr}) {
+    if (block != nullptr && block->contains(name) && (*block)[name].is_number()) {
+      return (*block)[name].get<double>();
+    }
+  }
+  return kNaN;
+}
+
+const nlohmann::json* CriterionAt(const nlohmann::json& sizing, const std::string& name) {
+  if (!sizing.contains("criteria")) return nullptr;
+  for (const auto& criterion : sizing["criteria"]) {
+    if (criterion.value("name", "") == name) return &criterion;
+  }
+  return nullptr;
+}
+
+// ---------------------------------------------------------------------------------------------
+// HDF5: a handle that closes itself, and the few writes the sweep file needs
+
+class H5Handle {
+ public:
+  H5Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw OutputError("HDF5: cannot " + what);
+  }
+  H5Handle(H5Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  H5Handle(const H5Handle&) = delete;
+  H5Handle& operator=(const H5Handle&) = delete;
+  H5Handle& operator=(H5Handle&&) = delete;
+  ~H5Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+/// Silences HDF5's own error-stack printing while it lives.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
+
+ private:
+  H5E_auto2_t handler_ = nullptr;
+  void* data_ = nullptr;
+};
+
+void Check(herr_t status, const std::string& what) {
+  if (status < 0) throw OutputError("HDF5: cannot write " + what);
+}
+
+H5Handle VariableLengthString() {
+  H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "make a string type");
+  Check(H5Tset_size(type, H5T_VARIABLE), "a string type");
+  Check(H5Tset_cset(type, H5T_CSET_UTF8), "a string type");
+  return type;
+}
+
+void WriteStringAttribute(hid_t node, const std::string& name, const std::string& value) {
+  const H5Handle type = VariableLengthString();
+  const H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a dataspace");
+  const H5Handle attribute(H5Acreate2(node, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                           H5Aclose, "create attribute " + name);
+  const char* text = value.c_str();
+  Check(H5Awrite(attribute, type, &text), "attribute " + name);
+}
+
+void WriteStringsAttribute(hid_t node, const std::string& name,
+                           const std::vector<std::string>& values) {
+  const H5Handle type = VariableLengthString();
+  const hsize_t size = values.size();
+  const H5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  const H5Handle attribute(H5Acreate2(node, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                           H5Aclose, "create attribute " + name);
+  std::vector<const char*> texts;
+  for (const auto& value : values) texts.push_back(value.c_str());
+  Check(H5Awrite(attribute, type, texts.data()), "attribute " + name);
+}
+
+void WriteIntegersAttribute(hid_t node, const std::string& name, const std::vector<int>& values) {
+  const hsize_t size = values.size();
+  const H5Handle space =
+      values.size() == 1
+          ? H5Handle(H5Screate(H5S_SCALAR), H5Sclose, "make a dataspace")
+          : H5Handle(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  const H5Handle attribute(
+      H5Acreate2(node, name.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+      "create attribute " + name);
+  Check(H5Awrite(attribute, H5T_NATIVE_INT, values.data()), "attribute " + name);
+}
+
+/// One 1-D dataset of the column, with its `unit` (and, for a varied key, `key`) attribute.
+void WriteColumn(hid_t group, const SweepColumn& column) {
+  const hsize_t size = column.is_text ? column.texts.size() : column.numbers.size();
+  const H5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  const auto create = [&](hid_t file_type) {
+    return H5Handle(H5Dcreate2(group, column.name.c_str(), file_type, space, H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT),
+                    H5Dclose, "create dataset " + column.name);
+  };
+  if (column.is_text) {
+    const H5Handle type = VariableLengthString();
+    const H5Handle dataset = create(type);
+    std::vector<const char*> texts;
+    for (const auto& text : column.texts) texts.push_back(text.c_str());
+    Check(H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()), column.name);
+    WriteStringAttribute(dataset, "unit", column.unit);
+  } else if (column.is_flag) {
+    const H5Handle dataset = create(H5T_STD_I8LE);
+    std::vector<signed char> flags;
+    for (double value : column.numbers) flags.push_back(value != 0.0 ? 1 : 0);
+    Check(H5Dwrite(dataset, H5T_NATIVE_SCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, flags.data()),
+          column.name);
+    WriteStringAttribute(dataset, "unit", column.unit);
+  } else {
+    const H5Handle dataset = create(H5T_IEEE_F64LE);
+    Check(
+        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()),
+        column.name);
+    WriteStringAttribute(dataset, "unit", column.unit);
+    if (!column.key.empty()) WriteStringAttribute(dataset, "key", column.key);
+  }
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+/// Writes through `write(temporary_path)`, then renames: the file is complete or absent.
+template <typename Write>
+void WriteAtomically(const std::string& path, Write write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path temporary =
+      target.parent_path() / fmt::format(".{}.{}.partial", target.filename().string(), getpid());
+  try {
+    write(temporary.string());
+    fs::rename(temporary, target);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+}
+
+std::string CsvField(const SweepColumn& column, std::size_t row) {
+  if (column.is_text) {
+    std::string quoted = "\"";
+    for (char c : column.texts[row]) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+  }
+  const double value = column.numbers[row];
+  if (column.is_flag) return value != 0.0 ? "1" : "0";
+  return std::isnan(value) ? "nan" : FormatValue(value);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Summaries
+
+/// The solved, feasible point of least total cost (the first of equals), or nullptr.
+const SweepPoint* CheapestFeasible(const Sweep& sweep) {
+  const SweepPoint* cheapest = nullptr;
+  for (const auto& point : sweep.points) {
+    if (point.feasible && (cheapest == nullptr || NumberAt(point.sizing, "total_cost") <
+                                                      NumberAt(cheapest->sizing, "total_cost"))) {
+      cheapest = &point;
+    }
+  }
+  return cheapest;
+}
+
+std::size_t CountIf(const Sweep& sweep, bool SweepPoint::*flag) {
+  return static_cast<std::size_t>(std::count_if(sweep.points.begin(), sweep.points.end(),
+                                                [&](const SweepPoint& p) { return p.*flag; }));
+}
+
+std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path) {
+  std::string text = fmt::format("sweep of {}\n", sweep.scenario.path);
+  for (const auto& axis : sweep.axes) {
+    text += fmt::format("  {:<34} {:g} to {:g} [{}], {} values\n", axis.key, axis.low, axis.high,
+                        UnitFromName(axis.name), axis.count);
+  }
+  const std::size_t solved = CountIf(sweep, &SweepPoint::solved);
+  text += fmt::format("  {} points: {} solved, {} feasible, {} without a solution\n",
+                      sweep.points.size(), solved, CountIf(sweep, &SweepPoint::feasible),
+                      sweep.points.size() - solved);
+  if (const SweepPoint* best = CheapestFeasible(sweep)) {
+    text += "cheapest feasible design:\n";
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      text += fmt::format("  {:<34} {:.6g} {}\n", sweep.axes[a].key, best->values[a],
+                          UnitFromName(sweep.axes[a].name));
+    }
+    for (const char* name : {"total_cost", "firing_time_s", "initial_pressure_Pa",
+                             "tank_diameter_m", "throat_diameter_m", "total_mass_kg"}) {
+      text += fmt::format("  {:<34} {:.6g} {}\n", name, NumberAt(best->sizing, name),
+                          UnitFromName(name));
+    }
+  } else {
+    text += "no feasible design in the grid\n";
+  }
+  if (!output_path.empty()) text += fmt::format("written to {}\n", output_path);
+  text +=
+      fmt::format("{} points in {:.2f} s on {} thread{} ({:.0f} points/s)\n", sweep.points.size(),
+                  sweep.wall_time_s, sweep.threads, sweep.threads == 1 ? "" : "s",
+                  sweep.points.size() / std::max(sweep.wall_time_s, 1e-9));
+  return text;
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+double SweepAxis::Value(int i) const {
+  if (count == 1) return low;
+  if (i == count - 1) return high;
+  return low + (high - low) * i / (count - 1);
+}
+
+SweepAxis ParseSweepAxis(const std::string& spec) {
+  const std::size_t equals = spec.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ScenarioError(
+        fmt::format("--vary {}: expected KEY=LO:HI:N, e.g. design.thrust_N=0.4:2.0:33", spec));
+  }
+  SweepAxis axis;
+  axis.key = spec.substr(0, equals);
+  axis.name = axis.key.substr(axis.key.rfind('.') + 1);
+  std::vector<std::string> parts;
+  std::istringstream range(spec.substr(equals + 1));
+  for (std::string part; std::getline(range, part, ':');) parts.push_back(part);
+  if (parts.size() != 3) {
+    throw ScenarioError(fmt::format("--vary {}: the range of {} must be LO:HI:N", spec, axis.key));
+  }
+  axis.low = ParseNumber(parts[0], spec, "LO");
+  axis.high = ParseNumber(parts[1], spec, "HI");
+  const auto [end, error] =
+      std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
+  if (error != std::errc() || end != parts[2].data() + parts[2].size() || axis.count < 1) {
+    throw ScenarioError(
+        fmt::format("--vary {}: N \"{}\" of {} must be an integer >= 1", spec, parts[2], axis.key));
+  }
+  if (axis.low > axis.high) {
+    throw ScenarioError(fmt::format("--vary {}: LO {:g} of {} is above HI {:g}", spec, axis.low,
+                                    axis.key, axis.high));
+  }
+  return axis;
+}
+
+Sweep SweepDesigns(const std::string& path, const std::vector<std::string>& overrides,
+                   const std::vector<SweepAxis>& axes, const SweepOptions& options) {
+  if (axes.empty() || axes.size() > 2) {
+    throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
+  }
+  if (axes.size() == 2 && axes[0].name == axes[1].name) {
+    throw ScenarioError(
+        fmt::format("--vary {} and --vary {}: the two keys would share the "
+                    "dataset name {}",
+                    axes[0].key, axes[1].key, axes[0].name));
+  }
+  if (options.threads < 0) {
+    throw ScenarioError(fmt::format("--threads {}: must be >= 0 (0: all cores)", options.threads));
+  }
+  const auto start = Clock::now();
+  const std::string text = ReadFile(path);
+  Sweep sweep;
+  sweep.scenario = ParseScenario(text, path, overrides);  // a bad scenario fails the whole sweep
+  sweep.axes = axes;
+
+  sweep.points = Grid(axes);
+
+  // A pool of workers takes the points in turn; each result goes to its own index.
+  const std::size_t total = sweep.points.size();
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  sweep.threads =
+      static_cast<int>(std::min<std::size_t>(options.threads > 0 ? options.threads : cores, total));
+  std::vector<PointFailure> failures(total, PointFailure::kNone);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr internal_error;  // a broken invariant: stops the sweep, rethrown below
+  std::mutex internal_error_mutex;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < total && !stop; i = next++) {
+      try {
+        failures[i] = SizePoint(text, path, overrides, axes, sweep.points[i]);
+      } catch (...) {
+        const std::lock_guard lock(internal_error_mutex);
+        if (!internal_error) internal_error = std::current_exception();
+        stop = true;
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 0; t < sweep.threads; ++t) workers.emplace_back(work);
+
+  if (options.progress && isatty(STDERR_FILENO)) ShowProgress(done, stop, total, start);
+  for (auto& worker : workers) worker.join();
+  if (internal_error) std::rethrow_exception(internal_error);
+
+  // Every value rejected by the loader (an unknown or non-numeric key, say): bad input.
+  if (std::all_of(failures.begin(), failures.end(),
+                  [](PointFailure f) { return f == PointFailure::kRejectedByLoader; })) {
+    std::string keys;
+    for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
+    throw ScenarioError(fmt::format("--vary {}: every value was rejected, e.g.: {}", keys,
+                                    sweep.points.front().error));
+  }
+  sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return sweep;
+}
+
+std::vector<SweepColumn> SweepColumns(const Sweep& sweep) {
+  const std::size_t count = sweep.points.size();
+  std::vector<SweepColumn> columns;
+  const auto add = [&](std::string name, std::string unit, bool is_flag) -> SweepColumn& {
+    SweepColumn& column = columns.emplace_back();
+    column.name = std::move(name);
+    column.unit = std::move(unit);
+    column.is_flag = is_flag;
+    column.numbers.assign(count, kNaN);
+    return column;
+  };
+
+  std::set<std::string> taken;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    SweepColumn& column = add(sweep.axes[a].name, UnitFromName(sweep.axes[a].name), false);
+    column.key = sweep.axes[a].key;
+    for (std::size_t i = 0; i < count; ++i) column.numbers[i] = sweep.points[i].values[a];
+    taken.insert(column.name);
+  }
+  SweepColumn& solved = add("solved", "1", true);
+  SweepColumn& feasible = add("feasible", "1", true);
+  for (std::size_t i = 0; i < count; ++i) {
+    solved.numbers[i] = sweep.points[i].solved;
+    feasible.numbers[i] = sweep.points[i].feasible;
+  }
+
+  // The sized quantities: every numeric field the size JSON has, even where no point solved
+  // (an empty result gives the names); a varied key keeps its grid value under its own name.
+  std::vector<std::string> names;
+  std::vector<std::string> criteria;
+  CollectNumericNames(SizingJson(sweep.scenario, SizingResult{}), names, taken);
+  for (const auto& point : sweep.points) {
+    if (!point.solved) continue;
+    CollectNumericNames(point.sizing, names, taken);
+    for (const auto& criterion : point.sizing.value("criteria", nlohmann::json::array())) {
+      const std::string name = criterion.value("name", "");
+      if (std::find(criteria.begin(), criteria.end(), name) == criteria.end()) {
+        criteria.push_back(name);
+      }
+    }
+  }
+  for (const auto& name : names) {
+    SweepColumn& column = add(name, UnitFromName(name), false);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (sweep.points[i].solved) column.numbers[i] = NumberAt(sweep.points[i].sizing, name);
+    }
+  }
+  for (const auto& name : criteria) {
+    SweepColumn& pass = add("pass_" + name, "1", true);
+    SweepColumn& margin = add("margin_" + name, "1", false);
+    for (std::size_t i = 0; i < count; ++i) {
+      const nlohmann::json* criterion = CriterionAt(sweep.points[i].sizing, name);
+      pass.numbers[i] = criterion != nullptr && criterion->value("pass", false);
+      if (criterion != nullptr) margin.numbers[i] = criterion->value("margin", kNaN);
+    }
+  }
+
+  SweepColumn& error = columns.emplace_back();
+  error.name = "error";
+  error.is_text = true;
+  for (const auto& point : sweep.points) error.texts.push_back(point.error);
+  return columns;
+}
+
+void WriteSweepHdf5(const Sweep& sweep, const std::string& path) {
+  const std::vector<SweepColumn> columns = SweepColumns(sweep);
+  const QuietHdf5Errors quiet;  // a failure is reported once, as an OutputError
+  std::vector<std::string> varied_keys;
+  std::vector<int> grid_shape;
+  for (const auto& axis : sweep.axes) {
+    varied_keys.push_back(axis.key);
+    grid_shape.push_back(axis.count);
+  }
+  WriteAtomically(path, [&](const std::string& temporary) {
+    const H5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                        H5Fclose, "create " + temporary);
+    WriteStringAttribute(file, "coldgas_version", COLDGAS_VERSION);
+    WriteStringAttribute(file, "scenario_text", sweep.scenario.text);
+    WriteStringAttribute(file, "created_utc", UtcNow());
+    WriteIntegersAttribute(file, "schema_version", {1});
+    WriteStringsAttribute(file, "varied_keys", varied_keys);
+    WriteIntegersAttribute(file, "grid_shape", grid_shape);  // the points, row-major
+    const H5Handle points(H5Gcreate2(file, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          H5Gclose, "create /points");
+    for (const auto& column : columns) WriteColumn(points, column);
+  });
+}
+
+void WriteSweepCsv(const Sweep& sweep, const std::string& path) {
+  const std::vector<SweepColumn> columns = SweepColumns(sweep);
+  WriteAtomically(path, [&](const std::string& temporary) {
+    std::ofstream file(temporary, std::ios::binary);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      file << (c > 0 ? "," : "") << columns[c].name;
+    }
+    file << '\n';
+    for (std::size_t row = 0; row < sweep.points.size(); ++row) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        file << (c > 0 ? "," : "") << CsvField(columns[c], row);
+      }
+      file << '\n';
+    }
+    file.close();
+    if (!file) throw OutputError("cannot write " + temporary);
+  });
+}
+
+nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path) {
+  nlohmann::json summary;
+  summary["scenario"] = sweep.scenario.path;
+  summary["varied"] = nlohmann::json::array();
+  for (const auto& axis : sweep.axes) {
+    summary["varied"].push_back(
+        {{"key", axis.key}, {"low", axis.low}, {"high", axis.high}, {"count", axis.count}});
+  }
+  summary["points"] = sweep.points.size();
+  summary["solved"] = CountIf(sweep, &SweepPoint::solved);
+  summary["feasible"] = CountIf(sweep, &SweepPoint::feasible);
+  summary["cheapest_feasible"] = nullptr;
+  if (const SweepPoint* best = CheapestFeasible(sweep)) {
+    nlohmann::json values;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) values[sweep.axes[a].key] = best->values[a];
+    summary["cheapest_feasible"] = {{"index", best - sweep.points.data()},
+                                    {"values", values},
+                                    {"total_cost", NumberAt(best->sizing, "total_cost")},
+                                    {"sizing", best->sizing}};
+  }
+  summary["threads"] = sweep.threads;
+  summary["wall_time_s"] = sweep.wall_time_s;
+  summary["output"] = output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(output_path);
+  return summary;
+}
+
+int RunSweep(const SweepArgs& args) {
+  if (args.vary.empty() || args.vary.size() > 2) {
+    throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
+  }
+  const std::string& output = args.output_path;
+  const bool hdf5 = output.ends_with(".h5") || output.ends_with(".hdf5");
+  if (!output.empty() && !hdf5 && !output.ends_with(".csv")) {
+    throw ScenarioError(
+        fmt::format("-o {}: the sweep file must end in .h5, .hdf5 or .csv", output));
+  }
+  std::vector<SweepAxis> axes;
+  for (const auto& spec : args.vary) axes.push_back(ParseSweepAxis(spec));
+
+  const Sweep sweep = SweepDesigns(args.scenario.path, args.scenario.overrides, axes,
+                                   SweepOptions{args.threads, args.progress});
+  try {
+    if (hdf5) WriteSweepHdf5(sweep, output);
+    if (!hdf5 && !output.empty()) WriteSweepCsv(sweep, output);
+  } catch (const std::exception& error) {  // OutputError, or the filesystem's own
+    std::cerr << fmt::format("coldgas sweep: cannot write {}: {}\n", output, error.what());
+    return 1;
+  }
+  if (args.scenario.json) {
+    std::cout << SweepSummaryJson(sweep, output).dump(2) << '\n';
+  } else {
+    std::cout << SweepSummaryText(sweep, output);
+  }
+  return 0;
+}
+
+}  // namespace coldgas

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Everything CI checks (README command 2, after tools/setup.sh), in two builds:
+#   build/           Release, warnings as errors, benchmarks built; every test
+#   build-sanitize/  RelWithDebInfo with AddressSanitizer and UndefinedBehaviorSanitizer,
+#                    warnings as errors, no benchmarks; every test again
+# Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${COLDGAS_JOBS:-2}
+
+echo "== Release build (build/)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCOLDGAS_WERROR=ON
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs" | tee build/ctest.log
+
+echo "== Sanitizer build (build-sanitize/)"
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOLDGAS_WERROR=ON \
+  -DCOLDGAS_SANITIZE=ON -DCOLDGAS_BENCHMARKS=OFF
+cmake --build build-sanitize -j"$jobs"
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1} \
+UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs" | tee build-sanitize/ctest.log
+
+echo "== Summary"
+echo "Release:   $(grep -E 'tests passed|tests failed' build/ctest.log)"
+echo "Sanitizer: $(grep -E 'tests passed|tests failed' build-sanitize/ctest.log)"
