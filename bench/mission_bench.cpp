@@ -1,7 +1,8 @@
 // Speed of the mission replay (sim/mission.*) against the closed-form recursion it reproduces
 // (eq. 2.35-2.39), with the integrator's work per correction, and how both scale with the number
-// of corrections. Run: bench_mission [--benchmark_filter=...]; the ratio replay / closed form of
-// the default mission is printed at the end.
+// of corrections, for each integrator of [simulation] integrator. Run: bench_mission
+// [--benchmark_filter=...]; the ratio replay / closed form of the default mission is printed at
+// the end. Compare CPU time (the machine may be shared) and the per-correction work counters.
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
@@ -74,7 +75,7 @@ void SetWorkCounters(benchmark::State& state, const sim::MissionResult& result, 
   state.counters["max_rss_MB"] = MaxResidentMegabytes();
 }
 
-void ReplayWith(benchmark::State& state, int corrections, sim::IntegrationMethod method) {
+void ReplayWith(benchmark::State& state, int corrections, IntegratorMethod method) {
   const Mission& mission = SizedMission(corrections);
   sim::MissionResult result;
   for (auto _ : state) {
@@ -85,12 +86,23 @@ void ReplayWith(benchmark::State& state, int corrections, sim::IntegrationMethod
   SetWorkCounters(state, result, corrections);
 }
 
-// The default mission: 1000 corrections, per-correction ledger streamed.
-void BM_ReplayDefaultMission(benchmark::State& state) { ReplayWith(state, 1000, sim::IntegrationMethod::kAdams); }
+// The default mission: 1000 corrections, per-correction ledger streamed, with the scenario's
+// integrator (the default, "arkode-erk"), then each [simulation] integrator for the method choice.
+void BM_ReplayDefaultMission(benchmark::State& state) {
+  ReplayWith(state, 1000, SizedMission(1000).scenario.simulation.integrator);
+}
 BENCHMARK(BM_ReplayDefaultMission)->Unit(benchmark::kMillisecond);
 
-// The same with CVODE BDF + Newton + dense direct solver, for the method choice.
-void BM_ReplayDefaultMissionBdf(benchmark::State& state) { ReplayWith(state, 1000, sim::IntegrationMethod::kBdf); }
+// ARKODE ERKStep, Dormand-Prince 5(4), first step the whole phase.
+void BM_ReplayDefaultMissionArkodeErk(benchmark::State& state) { ReplayWith(state, 1000, IntegratorMethod::kArkodeErk); }
+BENCHMARK(BM_ReplayDefaultMissionArkodeErk)->Unit(benchmark::kMillisecond);
+
+// CVODE Adams-Moulton (order <= 12), fixed-point iteration.
+void BM_ReplayDefaultMissionAdams(benchmark::State& state) { ReplayWith(state, 1000, IntegratorMethod::kCvodeAdams); }
+BENCHMARK(BM_ReplayDefaultMissionAdams)->Unit(benchmark::kMillisecond);
+
+// CVODE BDF + Newton + dense direct solver.
+void BM_ReplayDefaultMissionBdf(benchmark::State& state) { ReplayWith(state, 1000, IntegratorMethod::kCvodeBdf); }
 BENCHMARK(BM_ReplayDefaultMissionBdf)->Unit(benchmark::kMillisecond);
 
 // The closed forms of eq. 2.35-2.39 for every correction of the same mission, into the same ledger.
@@ -118,11 +130,18 @@ void BM_ClosedFormDefaultMission(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedFormDefaultMission)->Unit(benchmark::kMicrosecond);
 
-// Scaling: the default satellite sized for 10^3, 10^4, 10^5 corrections over the same two years.
+// Scaling: the default satellite sized for 10^3, 10^4, 10^5 corrections over the same two years,
+// with the default integrator, and with CVODE Adams for comparison.
 void BM_ReplayScaling(benchmark::State& state) {
-  ReplayWith(state, static_cast<int>(state.range(0)), sim::IntegrationMethod::kAdams);
+  const int corrections = static_cast<int>(state.range(0));
+  ReplayWith(state, corrections, SizedMission(corrections).scenario.simulation.integrator);
 }
 BENCHMARK(BM_ReplayScaling)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_ReplayScalingAdams(benchmark::State& state) {
+  ReplayWith(state, static_cast<int>(state.range(0)), IntegratorMethod::kCvodeAdams);
+}
+BENCHMARK(BM_ReplayScalingAdams)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 // The whole HDF5 result file streamed (create, /sizing/, rows in chunks, commit), memory flat.
 void BM_ReplayToResultFile(benchmark::State& state) {
@@ -146,20 +165,29 @@ class RatioReporter final : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& run : runs) {
-      if (run.run_type == Run::RT_Iteration && !run.error_occurred) {
-        times_[run.benchmark_name()] = run.GetAdjustedRealTime() /
-                                       benchmark::GetTimeUnitMultiplier(run.time_unit);  // seconds
+      // One iteration run, or the median of repetitions (--benchmark_repetitions); CPU time.
+      const bool usable = run.run_type == Run::RT_Iteration || run.aggregate_name == "median";
+      if (usable && !run.error_occurred) {
+        times_[run.run_name.function_name] = run.GetAdjustedCPUTime() /
+                                             benchmark::GetTimeUnitMultiplier(run.time_unit);  // seconds
       }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto replay = times_.find("BM_ReplayDefaultMission");
     const auto closed = times_.find("BM_ClosedFormDefaultMission");
-    if (replay != times_.end() && closed != times_.end()) {
-      std::printf("\ndefault mission (1000 corrections): replay %.3f ms, closed form %.3f us, ratio %.0f\n",
-                  replay->second * 1e3, closed->second * 1e6, replay->second / closed->second);
+    if (closed == times_.end()) return;
+    std::printf("\ndefault mission (1000 corrections), closed form %.3f us; replay / closed form:\n", closed->second * 1e6);
+    const std::pair<const char*, const char*> replays[] = {
+        {"BM_ReplayDefaultMission", "default integrator"},
+        {"BM_ReplayDefaultMissionArkodeErk", "arkode-erk"},
+        {"BM_ReplayDefaultMissionAdams", "cvode-adams"},
+        {"BM_ReplayDefaultMissionBdf", "cvode-bdf"}};
+    for (const auto& [name, label] : replays) {
+      const auto replay = times_.find(name);
+      if (replay == times_.end()) continue;
+      std::printf("  %-20s replay %8.3f ms, ratio %.0f\n", label, replay->second * 1e3, replay->second / closed->second);
     }
   }
 

@@ -109,6 +109,8 @@ enum class MassFlowModel { kDesign, kStagnation };
 enum class RewarmingModel { kEquilibrium, kRelaxation };
 enum class OutputLevel { kCorrections, kFull };
 enum class InertiaModel { kSatellite, kWithNozzles };
+/// The integrator of the replay (sim/cvode_integrator.hpp says why the default is the default).
+enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
 
 /// The time-domain replay ([simulation]); every key has a default.
 struct SimulationParams {
@@ -123,6 +125,7 @@ struct SimulationParams {
   InertiaModel inertia = InertiaModel::kSatellite;  // I_s as the report's timing, or I_t = I_s + N_b I_b
   double relative_tolerance = 1e-12;
   double absolute_tolerance_scale = 1e-12;  // times each state's natural scale
+  IntegratorMethod integrator = IntegratorMethod::kArkodeErk;
 };
 
 struct Scenario {

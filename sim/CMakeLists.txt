@@ -5,4 +5,4 @@ add_library(coldgas_sim
 )
 add_library(coldgas::sim ALIAS coldgas_sim)
 target_include_directories(coldgas_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(coldgas_sim PUBLIC coldgas::models PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
+target_link_libraries(coldgas_sim PUBLIC coldgas::models PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial fmt::fmt)

@@ -1,24 +1,46 @@
 #pragma once
-/// A thin RAII wrapper over CVODE (SUNDIALS 6.4): the only place that includes SUNDIALS.
+/// A thin RAII wrapper over CVODE and ARKODE (SUNDIALS 6.4): the only place that includes SUNDIALS.
 ///
-/// Method: CVODE's variable-order Adams-Moulton with fixed-point (functional) iteration.
+/// Methods ([simulation] integrator):
+/// - "arkode-erk" (default): ARKODE ERKStep, an explicit embedded Runge-Kutta pair (see
+///   kErkTable in the .cpp), started at every phase with a first step of the whole phase.
+/// - "cvode-adams": CVODE's variable-order Adams-Moulton (order <= 12), fixed-point iteration.
+/// - "cvode-bdf": CVODE BDF (order <= 5), Newton with a dense direct solver; for comparison.
+/// Why an explicit one-step method:
 /// - The problem is non-stiff: during a jet the tank state changes by about 1e-3 of itself per
 ///   correction and the attitude is a polynomial in t; the only time constant, the re-warming tau,
 ///   is integrated over a rest of a few tau. No eigenvalue asks for an implicit method.
-/// - It is smooth inside every phase and restarted at every phase end (4 restarts a correction):
-///   Adams raises its order quickly on smooth data and takes few, long steps at tight tolerance,
-///   and fixed-point iteration needs no Jacobian, no matrix, no linear solver.
-/// - Order: up to 12 (CVODE's Adams maximum): at rtol = 1e-12 the high orders are what keep the
-///   steps per phase low; the attitude (linear/quadratic in t) is integrated exactly from order 2.
+/// - It is extremely smooth inside every phase (m/mdot far longer than the 0.02-0.5 s phases) and
+///   restarted at every phase end (3 restarts a correction). A multistep method restarts at order
+///   1 with a tiny step (CVODE: ~1e-13 s, capped by the rate that starts each correction at 0) and
+///   grows it at most 10x a step, so most of its steps are start-up. A one-step method has no
+///   start-up: given the phase length as first step it crosses a jet in one step, at an error far
+///   below rtol; the attitude (linear/quadratic in t) is integrated exactly by any RK of order >= 2.
 /// - Tolerances: the scenario's relative tolerance (1e-12 by default) and a vector absolute
-///   tolerance, each state's natural scale times absolute_tolerance_scale, so that a gas mass of
-///   grams and an angle of milliradians are both held to the same relative accuracy.
-/// Measured against BDF (dense direct solver) on the default mission: see bench/mission_bench.cpp.
+///   tolerance, each state's natural scale times absolute_tolerance_scale (for omega, which starts
+///   every correction at 0, the peak rate alpha t_1), so that a gas mass of grams and an angle of
+///   milliradians are both held to the same relative accuracy.
+/// Measured on the default mission (1000 corrections, rtol 1e-12, ledger streamed;
+/// bench/mission_bench.cpp, CPU time on the 2-core build machine, medians of 5 repetitions; the
+/// machine was shared, runs under load were up to 1.4x slower, the ratios hold):
+///   arkode-erk   3.5 ms (4.3-4.9 loaded)  3.0 steps, 24 RHS, 6 witness evaluations a correction
+///   cvode-adams  24 ms                    26.6 steps, 45.7 RHS, 29.6 witness evaluations (~6.5x)
+///   cvode-bdf    67 ms                    61.5 steps, 77.2 RHS, 64.5 witness evaluations (~19x)
+/// (before this change: Adams alone, 23.5 ms), the closed-form recursion 26 us (ERK/closed ~130),
+/// all linear in the corrections (10^5: ERK 0.44 s, Adams 1.9 s). The ERK's remaining cost is
+/// SUNDIALS' per-step bookkeeping (error weights, norms, the dense output, the step controller)
+/// and the reset per phase, not the right-hand side. What it changes: the correction error of
+/// the default mission is 0 to the last digit printed (Adams 1.5e-12 deg); the relaxation rest
+/// (tau = 3600 s over 63072 s) takes ~97 steps (Adams ~127 there). Its limits: ERKStep 6.4 cannot
+/// retry a step whose stage the RHS refuses (m <= 0 past an exhaustion), so the wrapper does
+/// (from the last accepted step, 4x smaller, as CVODE would); BDF misses Events.SingleCorrection
+/// at rtol 1e-12 (1.6e-9 against 1e-9), Adams and ERK pass every test.
 
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include "models/parameters.hpp"
 #include "sim/state.hpp"
 
 namespace coldgas::sim {
@@ -43,14 +65,12 @@ struct IntegratorCounters {
 
 using StateVector = std::array<double, StateIndex::kSize>;
 
-enum class IntegrationMethod { kAdams, kBdf };
-
 struct IntegratorOptions {
   double relative_tolerance = 1e-12;
   StateVector absolute_tolerance{};   // per component
-  IntegrationMethod method = IntegrationMethod::kAdams;
-  int max_order = 12;                 // capped at 5 for BDF
-  long max_steps = 100000;            // per integrate-to call
+  IntegratorMethod method = IntegratorMethod::kArkodeErk;
+  int max_order = 12;                 // CVODE only; capped at 5 for BDF
+  long max_steps = 100000;            // per IntegrateTo call
 };
 
 /// Why IntegrateTo returned.
@@ -60,20 +80,22 @@ struct StepOutcome {
   int root = -1;       // with kRoot: the witness that crossed (the first one, by index)
 };
 
-class CvodeIntegrator {
+class OdeIntegrator {
  public:
-  CvodeIntegrator(OdeSystem& system, const IntegratorOptions& options);
-  ~CvodeIntegrator();
-  CvodeIntegrator(const CvodeIntegrator&) = delete;
-  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  OdeIntegrator(OdeSystem& system, const IntegratorOptions& options);
+  ~OdeIntegrator();
+  OdeIntegrator(const OdeIntegrator&) = delete;
+  OdeIntegrator& operator=(const OdeIntegrator&) = delete;
 
-  /// Restarts at (t0, y0) at order 1: used after every discontinuity of the right-hand side.
-  void Reinit(double t0, const StateVector& y0);
-  /// The phase end: CVODE never steps past it and returns exactly there.
+  /// Restarts at (t0, y0): used after every discontinuity of the right-hand side. CVODE restarts
+  /// at order 1 with its own first step. ARKODE ERK takes `first_step` as its first step and
+  /// `max_step` as its largest (0: its own estimate / no limit); CVODE ignores both.
+  void Reinit(double t0, const StateVector& y0, double first_step = 0.0, double max_step = 0.0);
+  /// The phase end: the integrator never steps past it and returns exactly there.
   void SetStopTime(double t_stop);
   /// Registers `count` witnesses (0 disables root finding) with their directions (-1 falling,
   /// +1 rising, 0 both). The witnesses are OdeSystem::Witnesses. The registration survives
-  /// Reinit: register once, and let a mode without events return a constant witness (CVODE
+  /// Reinit: register once, and let a mode without events return a constant witness (SUNDIALS
   /// reallocates its root memory whenever the count changes).
   void SetRoots(int count, const int* directions);
 
@@ -100,12 +122,16 @@ class CvodeIntegrator {
   void* solver_ = nullptr;    // SUNNonlinearSolver
   void* matrix_ = nullptr;    // SUNMatrix (BDF only)
   void* linear_ = nullptr;    // SUNLinearSolver (BDF only)
-  void* cvode_ = nullptr;
+  void* cvode_ = nullptr;      // CVODE memory (Adams, BDF)
+  void* arkode_ = nullptr;     // ARKODE ERKStep memory
   StateVector y_{};
   double t_ = 0.0;
   int root_count_ = 0;
   IntegratorCounters done_{};  // counters of the finished (reinitialised) segments
-  std::string last_error_;     // CVODE's own message for the last failure
+  IntegratorCounters base_{};  // the solver's own counters at the last (re)initialisation
+  std::int64_t root_evaluations_ = 0;  // witness calls, counted by the callback
+  double t_stop_ = 0.0;        // the last SetStopTime (ERK retries restore it)
+  std::string last_error_;     // SUNDIALS' own message for the last failure
   friend struct CvodeCallbacks;
 };
 

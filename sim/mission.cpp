@@ -1,5 +1,5 @@
 // The mission replay: a hybrid system (continuous tank + attitude, discrete phase + feed) driven
-// through CVODE, one correction at a time in its own local time.
+// through the integrator (CVODE or ARKODE), one correction at a time in its own local time.
 #include "sim/mission.hpp"
 
 #include <algorithm>
@@ -18,6 +18,9 @@ namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr int kWitnessCount = 2;
+/// With output = "full", the fewest samples (integrator steps) a phase is resolved with: a
+/// one-step method would otherwise cross a jet in one step, and its series would be two points.
+constexpr double kFullOutputStepsPerPhase = 8.0;
 
 /// The constant plant the replay integrates: everything derived once from the scenario and the
 /// sizing, never changed during the replay.
@@ -264,7 +267,7 @@ class Replay {
     integrator.absolute_tolerance[StateIndex::kGasTemperature] = factor * scenario.satellite.temperature_K;
     integrator.absolute_tolerance[StateIndex::kAngle] = factor * angle_scale_rad;
     integrator.absolute_tolerance[StateIndex::kRate] = factor * rate_scale_rad_per_s;
-    integrator.method = options.method;
+    integrator.method = options.method.value_or(scenario.simulation.integrator);
     return integrator;
   }
 
@@ -318,6 +321,7 @@ class Replay {
   /// One phase from t_begin to its scheduled end t_end, with its events. Returns false when the
   /// feed was not regulated throughout (a jet only).
   bool RunPhase(Phase phase, double t_begin, double t_end, StateVector& y);
+  bool IntegratePhase(Phase phase, double t_begin, double t_end, StateVector& y);
   void HandleEvent(Witness witness, double t, const StateVector& y);
   void Rest(double t_begin, double t_end, StateVector& y);
 
@@ -326,7 +330,7 @@ class Replay {
   MissionRecorder& recorder_;
   Plant plant_;
   MissionSystem system_;
-  CvodeIntegrator integrator_;
+  OdeIntegrator integrator_;
   bool full_output_;
   double interval_s_;
   int correction_ = 0;             // n of the correction running
@@ -335,6 +339,16 @@ class Replay {
 };
 
 bool Replay::RunPhase(Phase phase, double t_begin, double t_end, StateVector& y) {
+  try {
+    return IntegratePhase(phase, t_begin, t_end, y);
+  } catch (const NumericalError& error) {
+    // The integrator's message has the local time and the state; add where in the mission.
+    throw NumericalError(fmt::format("correction {} (starting at t = {} s), phase {} [{} s, {} s]: {}", correction_,
+                                     correction_start_s_, PhaseName(phase), t_begin, t_end, error.what()));
+  }
+}
+
+bool Replay::IntegratePhase(Phase phase, double t_begin, double t_end, StateVector& y) {
   const bool jet = phase == Phase::kFirstJet || phase == Phase::kSecondJet;
   Mode mode{phase, jet ? FeedAt(y) : Feed::kRegulated};
   bool regulated = mode.feed == Feed::kRegulated;
@@ -342,7 +356,12 @@ bool Replay::RunPhase(Phase phase, double t_begin, double t_end, StateVector& y)
   if (full_output_) RecordSample(t_begin, y);
   double t = t_begin;
   while (true) {
-    integrator_.Reinit(t, y);
+    // First step (one-step methods only; CVODE picks its own): the rest of the phase, which the
+    // solution is smooth enough to cross in one step. With output = "full" the steps are the
+    // samples: at most a 1/kFullOutputStepsPerPhase of the phase, so the series resolves it.
+    const double rest_of_phase = t_end - t;
+    const double max_step = full_output_ ? (t_end - t_begin) / kFullOutputStepsPerPhase : 0.0;
+    integrator_.Reinit(t, y, max_step > 0.0 ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
     const StepOutcome outcome = Integrate(t_end);
     y = integrator_.state();

@@ -5,14 +5,14 @@
 /// Each correction n starts at rest (psi = 0, omega = 0, as the report assumes): jet +alpha for
 /// t_1, coast t_d, jet -alpha for t_1, then rest until the next one, one correction interval
 /// later. Each correction runs in its own local time (t = 0 at its start), so every scheduled
-/// phase end is an exact CVODE stop time even ten years into a mission; the global time
+/// phase end is an exact integrator stop time even ten years into a mission; the global time
 /// (n-1) x interval is only added when recording.
 ///   jet (N_b/2 nozzles flowing):  dm/dt = -(N_b/2) mdot,  dT/dt = (k-1) T (dm/dt)/m  (isentropic)
 ///                                 dpsi/dt = omega,  domega/dt = (+-(N_b/2) F R_a + tau_d)/I
 ///   coast:                        only the attitude moves (tau_d/I)
 ///   rest:                         "equilibrium": T back to T_i at the end of the rest (a reset);
 ///                                 "relaxation": dT/dt = (T_i - T)/tau, integrated
-/// State events, found by CVODE root finding during a jet:
+/// State events, found by the integrator's root finding during a jet:
 ///   regulator dropout  p - p_f falling: the nozzles are then fed straight from the tank,
 ///                      p_0b = p_tank / (p_f/p_0b of the feed line);
 ///   tank exhausted     m - 1e-9 m_i falling, or the nozzle stagnation pressure falling to the
@@ -51,7 +51,7 @@ struct MissionResult {
 
 /// Knobs that are not part of the scenario: for benchmarks and method comparisons.
 struct ReplayOptions {
-  IntegrationMethod method = IntegrationMethod::kAdams;
+  std::optional<IntegratorMethod> method;  // overrides the scenario's simulation.integrator
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

@@ -270,6 +270,8 @@ def main(argv=None):
     parser.add_argument("--no-timeseries", action="store_true",
                         help="draw the pressure decay only (for a file without /timeseries)")
     args = parser.parse_args(argv)
+    if args.no_timeseries and args.correction is not None:
+        parser.error("--correction draws one correction from /timeseries: drop --no-timeseries")
     output = args.output or str(pathlib.Path(args.result).with_suffix("")) + "_pressure.png"
 
     try:
@@ -288,7 +290,7 @@ def main(argv=None):
             if with_series:
                 count = result["corrections"]["start_time_s"].shape[0]
                 plot_correction(result, right.subplots(3, 1, sharex=True),
-                                args.correction or count)
+                                count if args.correction is None else args.correction)
             figure.savefig(output, dpi=DPI)
     except InputError as error:
         print(f"plot_pressure_decay: {error}", file=sys.stderr)

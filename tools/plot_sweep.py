@@ -69,8 +69,8 @@ class SweepFile:
                              for name in points if "key" in points[name].attrs}
                 varied_keys = [text_of(key)
                                for key in np.atleast_1d(sweep.attrs.get("varied_keys", []))]
-                self.grid_shape = tuple(int(count)
-                                        for count in np.atleast_1d(sweep.attrs.get("grid_shape", [])))
+                grid_shape = np.atleast_1d(sweep.attrs.get("grid_shape", []))
+                self.grid_shape = tuple(int(count) for count in grid_shape)
                 scenario_text = text_of(sweep.attrs.get("scenario_text", ""))
         except OSError as error:
             raise InputError(f"{path} is not an HDF5 file ({error})") from None
@@ -79,6 +79,10 @@ class SweepFile:
         self.varied = [by_key[key] for key in varied_keys if key in by_key] or list(self.keys)
         if not 1 <= len(self.varied) <= 2:
             raise InputError(f"{path}: expected one or two varied keys, found {len(self.varied)}")
+        # A key varied over a single value is a line along the other.
+        single = [name for name in self.varied if np.unique(self.columns[name]).size == 1]
+        self.fixed = [f"{self.keys[name]} = {self.columns[name][0]:g}" for name in single]
+        self.varied = [name for name in self.varied if name not in single] or self.varied[:1]
         self.criteria = [name.removeprefix("margin_")
                          for name in self.columns if name.startswith("margin_")]
         try:
@@ -104,7 +108,7 @@ class SweepFile:
 
 
 def cost_label(sweep):
-    return f"total cost $C_T$ (eq. 4.49) [{sweep.units.get('total_cost') or 'cost unit'}]"
+    return f"total cost $C_T$ (eq. 4.49)\n[{sweep.units.get('total_cost') or 'cost unit'}]"
 
 
 def cheapest_text(sweep, best):
@@ -222,9 +226,9 @@ def plot_line(sweep, cost_axis, margin_axis):
     margin_axis.axhline(0.0, color="black", lw=1.0)
     all_margins = np.concatenate([sweep.number(f"margin_{criterion}")[solved]
                                   for criterion in sweep.criteria] or [[0.0]])
-    if np.isfinite(all_margins).any():  # the sign change matters, not margins of several hundred %
-        low = max(np.nanmin(all_margins), -1.0)
-        high = min(np.nanmax(all_margins), 1.5)
+    all_margins = all_margins[np.isfinite(all_margins)]
+    if all_margins.size and np.ptp(all_margins) > 0:  # the sign change matters, not +900 %
+        low, high = max(all_margins.min(), -1.0), min(all_margins.max(), 1.5)
         margin_axis.set_ylim(low - 0.05 * (high - low), high + 0.05 * (high - low))
     margin_axis.set_ylabel("criterion margin [relative, > 0 passes]")
     margin_axis.set_xlabel(sweep.label(name))
@@ -250,7 +254,8 @@ def plot_line(sweep, cost_axis, margin_axis):
                            bbox=dict(boxstyle="round", fc="white", ec="0.4", alpha=0.9),
                            arrowprops=dict(arrowstyle="->", color="0.2"))
     cost_axis.legend(handles=handles, loc="upper right", fontsize=8)
-    margin_axis.legend(loc="best", fontsize=8)
+    if solved.any():
+        margin_axis.legend(loc="best", fontsize=8)
 
 
 def main(argv=None):
@@ -266,7 +271,8 @@ def main(argv=None):
             if needed not in sweep.columns:
                 raise InputError(f"{args.sweep} has no /points/{needed}")
         figure = plt.figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
-        figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points",
+        fixed = "".join(f", {text}" for text in sweep.fixed)
+        figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points{fixed}",
                         fontsize=11)
         if len(sweep.varied) == 2:
             plot_plane(sweep, figure.subplots())

@@ -123,7 +123,12 @@ class Column {
       Require(H5Pset_shuffle(properties.get()), "shuffle " + name);
       Require(H5Pset_deflate(properties.get(), kDeflateLevel), "compress " + name);
     }
-    dataset_ = Handle(Require(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
+    // Every chunk is written once, whole: a chunk cache would only hold memory (1 MB a dataset).
+    Handle access(Require(H5Pcreate(H5P_DATASET_ACCESS), "create properties"), H5Pclose);
+    Require(H5Pset_chunk_cache(access.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
+            "set the chunk cache of " + name);
+    dataset_ = Handle(Require(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, properties.get(),
+                                         access.get()),
                               "create dataset " + name),
                       H5Dclose);
     WriteStringAttribute(dataset_.get(), "unit", unit);

@@ -178,7 +178,7 @@ std::optional<std::int64_t> ParseInteger(std::string_view text) {
 std::optional<std::string> ParseString(std::string_view text) {
   if (text.empty() || (text.front() != '"' && text.front() != '\'')) return std::string(text);
   try {
-    const toml::table parsed = toml::parse("value = " + std::string(text));
+    const toml::table parsed = toml::parse(fmt::format("value = {}", text));
     if (const auto* value = parsed["value"].as_string()) return value->get();
   } catch (const toml::parse_error&) {
   }
@@ -430,7 +430,7 @@ class Reader {
 
     /// "optimal" or a number in `bounds`.
     OptimalOrNumber OptimalOr(std::string_view key, const Bounds& bounds) const {
-      const std::string expected = "\"optimal\" or " + NumberExpectation(bounds, false);
+      const std::string expected = fmt::format("\"optimal\" or {}", NumberExpectation(bounds, false));
       const toml::node* node = reader_.Find(name_, key, Kind::kNumberOrString, expected, false);
       if (node == nullptr) return {};
       if (const auto* text = node->as_string()) {
@@ -701,7 +701,10 @@ GasParams ReadGas(const Section& gas) {
   params.name = gas.OptionalString("name").value_or(params.name);
   params.heat_capacity_ratio = gas.Number("heat_capacity_ratio", Above(1.0));
   params.gas_constant_J_per_kgK = gas.Number("gas_constant_J_per_kgK", Above(0.0));
-  params.cp_J_per_kgK = gas.Number("cp_J_per_kgK", Above(0.0), params.cp_J_per_kgK);
+  // A perfect gas: c_p = k R / (k - 1) unless given (1038.66 J/(kg K) for the report's nitrogen).
+  const double perfect_gas_cp =
+      params.heat_capacity_ratio * params.gas_constant_J_per_kgK / (params.heat_capacity_ratio - 1.0);
+  params.cp_J_per_kgK = gas.Number("cp_J_per_kgK", Above(0.0), perfect_gas_cp);
   return params;
 }
 
@@ -903,6 +906,11 @@ SimulationParams ReadSimulation(const Section& simulation) {
       "relative_tolerance", ClosedInterval(1e-15, 1e-3), params.relative_tolerance);
   params.absolute_tolerance_scale = simulation.Number(
       "absolute_tolerance_scale", HalfOpenInterval(0.0, 1e-3), params.absolute_tolerance_scale);
+  params.integrator = simulation.Choice("integrator",
+                                        {{"cvode-adams", IntegratorMethod::kCvodeAdams},
+                                         {"cvode-bdf", IntegratorMethod::kCvodeBdf},
+                                         {"arkode-erk", IntegratorMethod::kArkodeErk}},
+                                        params.integrator);
   return params;
 }
 

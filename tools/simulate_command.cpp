@@ -26,6 +26,15 @@ namespace {
 
 constexpr std::size_t kListedEvents = 100;  // events listed in the JSON / report; all go to the file
 
+std::string IntegratorDescription(IntegratorMethod method) {
+  switch (method) {
+    case IntegratorMethod::kArkodeErk: return "ARKODE ERK, Dormand-Prince 5(4)";
+    case IntegratorMethod::kCvodeAdams: return "CVODE Adams-Moulton, fixed-point iteration";
+    case IntegratorMethod::kCvodeBdf: return "CVODE BDF, Newton with dense direct solver";
+  }
+  return "unknown";
+}
+
 /// Keeps the first events for the report and passes every row on to the file, if any.
 class SimulateRecorder final : public sim::MissionRecorder {
  public:
@@ -132,7 +141,7 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
         {"root_evaluations", result.counters.root_evaluations},
         {"events", result.events},
         {"reinitialisations", result.counters.reinitialisations},
-        {"method", "CVODE Adams-Moulton, fixed-point iteration"},
+        {"method", IntegratorDescription(scenario.simulation.integrator)},
         {"relative_tolerance", scenario.simulation.relative_tolerance},
         {"absolute_tolerance_scale", scenario.simulation.absolute_tolerance_scale}}},
       {"events", listed},
@@ -172,8 +181,9 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line(fmt::format("  correction error               max {:.3e} deg (supported corrections: {:.3e} deg), last "
                    "correction {:.9f} deg",
                    result.max_correction_error_deg, result.max_supported_correction_error_deg, result.final_angle_deg));
-  line(fmt::format("  integrator (CVODE Adams)       {} steps, {} RHS, {} root evaluations ({:.1f} / {:.1f} / {:.1f} per "
+  line(fmt::format("  integrator                     {}: {} steps, {} RHS, {} root evaluations ({:.1f} / {:.1f} / {:.1f} per "
                    "correction), {} events",
+                   IntegratorDescription(scenario.simulation.integrator),
                    result.counters.steps, result.counters.rhs_evaluations, result.counters.root_evaluations,
                    result.counters.steps * per_correction, result.counters.rhs_evaluations * per_correction,
                    result.counters.root_evaluations * per_correction, result.events));

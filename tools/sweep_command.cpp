@@ -481,30 +481,27 @@ Sweep SweepDesigns(const std::string& path, const std::vector<std::string>& over
 }
 
 std::vector<SweepColumn> SweepColumns(const Sweep& sweep) {
-  const std::size_t count = sweep.points.size();
   std::vector<SweepColumn> columns;
-  const auto add = [&](std::string name, std::string unit, bool is_flag) -> SweepColumn& {
-    SweepColumn& column = columns.emplace_back();
-    column.name = std::move(name);
-    column.unit = std::move(unit);
+  // One numeric column: value(point) for every point.
+  const auto add = [&](const std::string& name, const std::string& unit, bool is_flag,
+                       auto value) -> SweepColumn& {
+    SweepColumn column;
+    column.name = name;
+    column.unit = unit;
     column.is_flag = is_flag;
-    column.numbers.assign(count, kNaN);
-    return column;
+    for (const SweepPoint& point : sweep.points) column.numbers.push_back(value(point));
+    return columns.emplace_back(std::move(column));
   };
 
   std::set<std::string> taken;
   for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
-    SweepColumn& column = add(sweep.axes[a].name, UnitFromName(sweep.axes[a].name), false);
-    column.key = sweep.axes[a].key;
-    for (std::size_t i = 0; i < count; ++i) column.numbers[i] = sweep.points[i].values[a];
-    taken.insert(column.name);
+    const SweepAxis& axis = sweep.axes[a];
+    const auto value = [a](const SweepPoint& p) { return p.values[a]; };
+    add(axis.name, UnitFromName(axis.name), false, value).key = axis.key;
+    taken.insert(axis.name);
   }
-  SweepColumn& solved = add("solved", "1", true);
-  SweepColumn& feasible = add("feasible", "1", true);
-  for (std::size_t i = 0; i < count; ++i) {
-    solved.numbers[i] = sweep.points[i].solved;
-    feasible.numbers[i] = sweep.points[i].feasible;
-  }
+  add("solved", "1", true, [](const SweepPoint& p) { return p.solved ? 1.0 : 0.0; });
+  add("feasible", "1", true, [](const SweepPoint& p) { return p.feasible ? 1.0 : 0.0; });
 
   // The sized quantities: every numeric field the size JSON has, even where no point solved
   // (an empty result gives the names); a varied key keeps its grid value under its own name.
@@ -522,25 +519,25 @@ std::vector<SweepColumn> SweepColumns(const Sweep& sweep) {
     }
   }
   for (const auto& name : names) {
-    SweepColumn& column = add(name, UnitFromName(name), false);
-    for (std::size_t i = 0; i < count; ++i) {
-      if (sweep.points[i].solved) column.numbers[i] = NumberAt(sweep.points[i].sizing, name);
-    }
+    add(name, UnitFromName(name), false,
+        [&name](const SweepPoint& p) { return p.solved ? NumberAt(p.sizing, name) : kNaN; });
   }
   for (const auto& name : criteria) {
-    SweepColumn& pass = add("pass_" + name, "1", true);
-    SweepColumn& margin = add("margin_" + name, "1", false);
-    for (std::size_t i = 0; i < count; ++i) {
-      const nlohmann::json* criterion = CriterionAt(sweep.points[i].sizing, name);
-      pass.numbers[i] = criterion != nullptr && criterion->value("pass", false);
-      if (criterion != nullptr) margin.numbers[i] = criterion->value("margin", kNaN);
-    }
+    add("pass_" + name, "1", true, [&name](const SweepPoint& p) {
+      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
+      return criterion != nullptr && criterion->value("pass", false) ? 1.0 : 0.0;
+    });
+    add("margin_" + name, "1", false, [&name](const SweepPoint& p) {
+      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
+      return criterion != nullptr ? criterion->value("margin", kNaN) : kNaN;
+    });
   }
 
-  SweepColumn& error = columns.emplace_back();
+  SweepColumn error;
   error.name = "error";
   error.is_text = true;
   for (const auto& point : sweep.points) error.texts.push_back(point.error);
+  columns.push_back(std::move(error));
   return columns;
 }
 

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Everything CI checks (README command 2, after tools/setup.sh), in two builds:
 #   build/           Release, warnings as errors, benchmarks built; every test
-#   build-sanitize/  RelWithDebInfo with AddressSanitizer and UndefinedBehaviorSanitizer,
-#                    warnings as errors, no benchmarks; every test again
+#   build-sanitize/  AddressSanitizer and UndefinedBehaviorSanitizer, warnings as errors, no
+#                    benchmarks; every test again. A Debug build (assertions on) compiled -O1 -g1:
+#                    the optimisation ASan is meant for, line tables for its reports, and much
+#                    quicker to compile than -O2 -g on CI's 2 cores.
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,8 +16,8 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" | tee build/ctest.log
 
 echo "== Sanitizer build (build-sanitize/)"
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOLDGAS_WERROR=ON \
-  -DCOLDGAS_SANITIZE=ON -DCOLDGAS_BENCHMARKS=OFF
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DCOLDGAS_WERROR=ON -DCOLDGAS_SANITIZE=ON -DCOLDGAS_BENCHMARKS=OFF
 cmake --build build-sanitize -j"$jobs"
 ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1} \
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \

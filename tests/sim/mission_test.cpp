@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "models/errors.hpp"
@@ -359,21 +360,57 @@ TEST(Attitude, DisturbanceTorqueAddsItsExactDrift) {
   }
 }
 
-// Numerical failure is reported as such, with the state: an impossible accuracy demand.
+// Numerical failure is reported as such, with the state and the solver's own flag (CV_... from
+// CVODE, ARK_... from ARKODE): an impossible accuracy demand, with every integrator.
 TEST(Integrator, FailureIsANumericalErrorWithTheState) {
   Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=2"});
   s.simulation.relative_tolerance = 1e-30;
   s.simulation.absolute_tolerance_scale = 1e-40;
   const SizingResult d = SizeDesign(s);
-  NullRecorder sink;
-  try {
-    ReplayMission(s, d, sink);
-    FAIL() << "expected a NumericalError";
-  } catch (const NumericalError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("CV_"), std::string::npos) << message;
-    EXPECT_NE(message.find("m = "), std::string::npos) << message;
-    EXPECT_NE(message.find("t = "), std::string::npos) << message;
+  const std::vector<std::pair<IntegratorMethod, std::string>> methods = {
+      {IntegratorMethod::kCvodeAdams, "CV_"}, {IntegratorMethod::kCvodeBdf, "CV_"}, {IntegratorMethod::kArkodeErk, "ARK_"}};
+  for (const auto& [method, flag_prefix] : methods) {
+    SCOPED_TRACE(flag_prefix);
+    NullRecorder sink;
+    try {
+      ReplayMission(s, d, sink, {method});
+      FAIL() << "expected a NumericalError";
+    } catch (const NumericalError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(flag_prefix), std::string::npos) << message;
+      EXPECT_NE(message.find("m = "), std::string::npos) << message;
+      EXPECT_NE(message.find("t = "), std::string::npos) << message;
+    }
+  }
+}
+
+// Every integrator of [simulation] integrator replays the default mission's closed forms
+// (eq. 2.36-2.39, 2.11) to 1e-9, as the default one does for every report case above; the
+// scenario key reaches the replay.
+TEST(Integrator, EveryMethodReplaysTheClosedForms) {
+  const std::vector<std::pair<std::string, IntegratorMethod>> methods = {
+      {"cvode-adams", IntegratorMethod::kCvodeAdams}, {"cvode-bdf", IntegratorMethod::kCvodeBdf},
+      {"arkode-erk", IntegratorMethod::kArkodeErk}};
+  for (const auto& [name, method] : methods) {
+    SCOPED_TRACE(name);
+    const Replayed r = Replay("default.toml", {"simulation.integrator=" + name});
+    ASSERT_EQ(r.scenario.simulation.integrator, method);
+    const auto& d = r.design;
+    const double t_i = r.scenario.satellite.temperature_K;
+    const double k = r.scenario.gas.heat_capacity_ratio;
+    ASSERT_EQ(r.result.corrections_simulated, r.scenario.mission.corrections);
+    EXPECT_EQ(r.result.corrections_supported, r.scenario.mission.corrections);
+    EXPECT_TRUE(r.recorder.events.empty());
+    EXPECT_GT(r.result.counters.steps, 0);
+    for (const auto& row : r.recorder.rows) {
+      const TankClosedForm cf =
+          TankAfterCorrections(row.index, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
+      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;
+      ASSERT_LT(Relative(row.end_temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;
+      ASSERT_LT(Relative(row.end_gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(row.achieved_angle_deg - 1.0), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(row.end_rate_deg_per_s), 1e-9) << "n = " << row.index;
+    }
   }
 }
 

@@ -10,11 +10,10 @@
 #include <iterator>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 namespace {
-
-using namespace std::string_literals;
 
 struct RunResult {
   int status = -1;      // the exit status
@@ -33,7 +32,7 @@ class CliTest : public ::testing::Test {
   void SetUp() override {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
     folder_ = std::filesystem::temp_directory_path() /
-              ("coldgas_cli_test_" + std::to_string(::getpid()) + "_" + test->name());
+              fmt::format("coldgas_cli_test_{}_{}", ::getpid(), test->name());
     std::filesystem::create_directories(folder_);
   }
   void TearDown() override { std::filesystem::remove_all(folder_); }
@@ -42,12 +41,9 @@ class CliTest : public ::testing::Test {
   RunResult Coldgas(const std::string& arguments) const {
     const std::filesystem::path out = folder_ / "stdout.txt";
     const std::filesystem::path err = folder_ / "stderr.txt";
-    // Appended piece by piece: GCC 12 warns wrongly (-Wrestrict) on a chain of "..." + std::string.
-    std::string command = "'";
-    for (const std::string& piece : {std::string(COLDGAS_BINARY), "' "s, arguments, " >'"s, out.string(),
-                                     "' 2>'"s, err.string(), "'"s}) {
-      command += piece;
-    }
+    // fmt, not "..." + std::string: GCC 12 warns wrongly on that (-Wrestrict, GCC bug 105329).
+    const std::string command =
+        fmt::format("'{}' {} >'{}' 2>'{}'", COLDGAS_BINARY, arguments, out.string(), err.string());
     const int raw = std::system(command.c_str());
     RunResult run;
     run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -63,15 +59,14 @@ class CliTest : public ::testing::Test {
     return path.string();
   }
 
-  static std::string DefaultScenario() { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml"; }
-
+  const std::string default_scenario_ = std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml";
   std::filesystem::path folder_;
 };
 
 bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST_F(CliTest, BadScenarioFileExitsTwoNamingFileLineAndKey) {
-  std::string text = ReadAll(DefaultScenario());
+  std::string text = ReadAll(default_scenario_);
   const std::string from = "heat_capacity_ratio = 1.4";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "heat_capacity_ratio = 0.9");
@@ -85,7 +80,7 @@ TEST_F(CliTest, BadScenarioFileExitsTwoNamingFileLineAndKey) {
 }
 
 TEST_F(CliTest, UnknownKeyInTheFileExitsTwoWithDidYouMean) {
-  std::string text = ReadAll(DefaultScenario());
+  std::string text = ReadAll(default_scenario_);
   const std::string from = "length_m = 2.0";
   text.replace(text.find(from), from.size(), "lenght_m = 2.0");
   const std::string path = WriteScenario("typo.toml", text);
@@ -97,7 +92,7 @@ TEST_F(CliTest, UnknownKeyInTheFileExitsTwoWithDidYouMean) {
 }
 
 TEST_F(CliTest, UnknownSetKeyExitsTwo) {
-  const RunResult run = Coldgas("size '" + DefaultScenario() + "' --set design.trust_N=1.2");
+  const RunResult run = Coldgas("size '" + default_scenario_ + "' --set design.trust_N=1.2");
   EXPECT_EQ(run.status, 2);
   EXPECT_TRUE(Contains(run.errors, "--set design.trust_N=1.2: unknown key 'design.trust_N': did you mean "
                                    "'design.thrust_N'?"))
@@ -105,7 +100,7 @@ TEST_F(CliTest, UnknownSetKeyExitsTwo) {
 }
 
 TEST_F(CliTest, BadSetValueExitsTwo) {
-  const RunResult run = Coldgas("size '" + DefaultScenario() + "' --json --set thrusters.count=3");
+  const RunResult run = Coldgas("size '" + default_scenario_ + "' --json --set thrusters.count=3");
   EXPECT_EQ(run.status, 2);
   EXPECT_TRUE(Contains(run.errors, "key 'thrusters.count' = 3")) << run.errors;
 }
@@ -121,8 +116,8 @@ TEST_F(CliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(Coldgas("").status, 2);
   EXPECT_EQ(Coldgas("frobnicate").status, 2);
   EXPECT_EQ(Coldgas("size").status, 2);
-  EXPECT_EQ(Coldgas("sweep '" + DefaultScenario() + "'").status, 2);  // no --vary
-  const RunResult run = Coldgas("size '" + DefaultScenario() + "' --no-such-option");
+  EXPECT_EQ(Coldgas("sweep '" + default_scenario_ + "'").status, 2);  // no --vary
+  const RunResult run = Coldgas("size '" + default_scenario_ + "' --no-such-option");
   EXPECT_EQ(run.status, 2);
   EXPECT_TRUE(Contains(run.errors, "coldgas: error:")) << run.errors;
 }

@@ -5,13 +5,13 @@
 #include "tools/scenario.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
@@ -97,7 +97,7 @@ int LineOf(const std::string& text, const std::string& needle) {
 
 /// "scenarios/x.toml:LINE" of the line holding `needle`.
 std::string At(const std::string& text, const std::string& needle) {
-  return kPath + ":" + std::to_string(LineOf(text, needle));
+  return fmt::format("{}:{}", kPath, LineOf(text, needle));
 }
 
 /// The message of the ScenarioError that parsing `text` throws; "" (and a failure) if none.
@@ -115,10 +115,9 @@ std::string SourcePath(const std::string& relative) {
   return std::string(COLDGAS_SOURCE_DIR) + "/" + relative;
 }
 
+/// scenarios/inpe3638/caseNN.toml, NN = 01 ... 10.
 std::string CasePath(int number) {
-  char name[32];
-  std::snprintf(name, sizeof name, "scenarios/inpe3638/case%02d.toml", number);
-  return SourcePath(name);
+  return SourcePath(fmt::format("scenarios/inpe3638/case{:02}.toml", number));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -423,6 +422,7 @@ TEST(ScenarioReads, MinimalFileWithDefaults) {
   EXPECT_EQ(scenario.title, "minimal");
   EXPECT_EQ(scenario.gas.name, "nitrogen");
   EXPECT_DOUBLE_EQ(scenario.gas.heat_capacity_ratio, 1.4);
+  EXPECT_NEAR(scenario.gas.cp_J_per_kgK, 1038.66, 1e-9);  // k R / (k - 1) when not given
   EXPECT_EQ(scenario.thrusters.count, 4);
   EXPECT_EQ(scenario.mission.corrections, 1000);
   // Degrees and days in the file, radians and seconds inside.
@@ -445,6 +445,7 @@ TEST(ScenarioReads, MinimalFileWithDefaults) {
   EXPECT_FALSE(scenario.limits.max_diameter_to_thickness);
   EXPECT_EQ(scenario.simulation.mass_flow, MassFlowModel::kDesign);
   EXPECT_EQ(scenario.simulation.inertia, InertiaModel::kSatellite);
+  EXPECT_EQ(scenario.simulation.integrator, SimulationParams{}.integrator);
   EXPECT_FALSE(scenario.simulation.corrections);
   EXPECT_FALSE(scenario.simulation.correction_interval_s);
 }
@@ -618,7 +619,7 @@ TEST(ScenarioFiles, TheTenCasesOfTable51) {
       {2.0, 0, 1.50}, {0, 4.0, 1.50}, {0.8, 3.0, 0}, {0.7, 0, 1.00}, {0.6, 0, 1.00},
   };
   for (int number = 1; number <= 10; ++number) {
-    SCOPED_TRACE("case " + std::to_string(number));
+    SCOPED_TRACE(fmt::format("case {}", number));
     const Scenario scenario = LoadScenario(CasePath(number));
     const Given& given = table51[number - 1];
     ASSERT_EQ(scenario.design.thrust_N.has_value(), given.thrust_N > 0);
@@ -638,7 +639,7 @@ TEST(ScenarioFiles, TheTenCasesOfTable51) {
     EXPECT_EQ(scenario.design.firing_time, FiringTimeChoice::kOptimal);
     EXPECT_EQ(scenario.model.equations, EquationSet::kReportProgram);
     EXPECT_TRUE(scenario.model.time_cost_doubled);
-    EXPECT_CONTAINS(scenario.title, "Table 5.1 case " + std::to_string(number) + ":");
+    EXPECT_CONTAINS(scenario.title, fmt::format("Table 5.1 case {}:", number));
     // The inputs common to the ten cases (report ch. 5, digest section 8).
     EXPECT_EQ(scenario.gas.gas_constant_J_per_kgK, 296.76);
     EXPECT_EQ(scenario.satellite.inertia_kgm2, 9.7);
