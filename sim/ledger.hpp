@@ -39,6 +39,9 @@ struct Sample {
   double attitude_rate_deg_per_s = 0.0;
   double thrust_N = 0.0;                  // per nozzle, 0 when no jet flows
   Phase phase = Phase::kRest;
+  int correction = 0;                     // n: the correction the sample belongs to, its rest
+                                          // included (the rest's last sample and the next
+                                          // correction's first share a time; the angle resets between)
 };
 
 enum class EventKind : int {

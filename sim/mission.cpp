@@ -306,6 +306,7 @@ class Replay {
     sample.attitude_rate_deg_per_s = observed.rate_deg_per_s;
     sample.thrust_N = observed.thrust_N;
     sample.phase = mode.phase;
+    sample.correction = correction_;
     recorder_.OnSample(sample);
   }
 

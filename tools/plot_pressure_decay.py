@@ -201,7 +201,10 @@ def plot_correction(result, axes, correction):
 
     time = read(series, "time_s")
     phase = np.asarray(series["phase"][()], dtype=int) if "phase" in series else np.zeros(time.size)
-    inside = (time >= correction_start) & (time < correction_end)
+    if "correction" in series:  # which correction each sample belongs to: exact at the shared instants
+        inside = np.asarray(series["correction"][()], dtype=int) == correction
+    else:
+        inside = (time >= correction_start) & (time < correction_end)
     active = inside & (phase != 0)
     if not active.any():
         raise InputError(f"{result.filename}: /timeseries has no jet or coast samples in "

@@ -293,7 +293,7 @@ struct ResultFileWriter::Impl {
         *end_rate, *gas_used;
   } c{};
   struct ClosedFormColumns { Column *index, *start_p, *start_m, *end_p, *end_T, *end_m; } f{};
-  struct SampleColumns { Column *time, *p, *T, *m, *angle, *rate, *thrust, *phase; } s{};
+  struct SampleColumns { Column *time, *p, *T, *m, *angle, *rate, *thrust, *phase, *correction; } s{};
   struct EventColumns {
     Column *kind, *correction, *phase, *time, *local_time;
     Column *before[7], *after[7];
@@ -378,6 +378,7 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
       m.s.thrust = &t.Real("thrust_N");
       m.s.phase = &t.Integer("phase", H5T_STD_I8LE, "1");
       WriteStringAttribute(m.s.phase->id(), "codes", "0 rest, 1 first jet, 2 coast, 3 second jet");
+      m.s.correction = &t.Integer("correction", H5T_STD_I32LE, "1");  // n of each sample (an addition)
     }
 
     m.events = std::make_unique<Table>(file, "events", 256, false);
@@ -472,6 +473,7 @@ void ResultFileWriter::OnSample(const sim::Sample& sample) {
   s.rate->Push(sample.attitude_rate_deg_per_s);
   s.thrust->Push(sample.thrust_N);
   s.phase->PushInteger(static_cast<int>(sample.phase));
+  s.correction->PushInteger(sample.correction);
 }
 
 void ResultFileWriter::Commit(const nlohmann::json& summary) {

@@ -26,3 +26,9 @@ UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
 echo "== Summary"
 echo "Release:   $(grep -E 'tests passed|tests failed' build/ctest.log)"
 echo "Sanitizer: $(grep -E 'tests passed|tests failed' build-sanitize/ctest.log)"
+# One plain closing line over both builds, "N passed, N failed", for whoever reads only the last line.
+total() { grep -oE 'out of [0-9]+' "$1" | grep -oE '[0-9]+'; }
+failed() { grep -oE '[0-9]+ tests failed' "$1" | grep -oE '^[0-9]+'; }
+all=$(( $(total build/ctest.log) + $(total build-sanitize/ctest.log) ))
+bad=$(( $(failed build/ctest.log) + $(failed build-sanitize/ctest.log) ))
+echo "ctest: $(( all - bad )) passed, ${bad} failed"

@@ -159,6 +159,18 @@ TEST(ResultFile, LayoutLengthsUnitsAndValuesReadBack) {
   }
   const std::vector<double> time = ReadDoubles(file, "/timeseries/time_s");
   for (std::size_t i = 1; i < time.size(); ++i) ASSERT_GE(time[i], time[i - 1]) << i;
+  // /timeseries/correction: each correction's samples start at rest (angle 0) and the index
+  // never goes back; the sample before the first of correction n is the end of rest n-1.
+  EXPECT_EQ(Unit(file, "/timeseries/correction"), "1");
+  const std::vector<double> correction = ReadDoubles(file, "/timeseries/correction");
+  const std::vector<double> angle = ReadDoubles(file, "/timeseries/attitude_angle_deg");
+  ASSERT_EQ(correction.size(), time.size());
+  EXPECT_EQ(correction.front(), 1.0);
+  EXPECT_EQ(correction.back(), static_cast<double>(recorded.rows.size()));
+  for (std::size_t i = 1; i < correction.size(); ++i) {
+    ASSERT_GE(correction[i], correction[i - 1]) << i;
+    if (correction[i] != correction[i - 1]) EXPECT_EQ(angle[i], 0.0) << "first sample of correction " << correction[i];
+  }
   // /events/: the one dropout
   ASSERT_EQ(recorded.events.size(), 1u);
   EXPECT_EQ(Length(file, "/events/time_s"), 1u);
