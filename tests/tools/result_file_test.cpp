@@ -169,7 +169,9 @@ TEST(ResultFile, LayoutLengthsUnitsAndValuesReadBack) {
   EXPECT_EQ(correction.back(), static_cast<double>(recorded.rows.size()));
   for (std::size_t i = 1; i < correction.size(); ++i) {
     ASSERT_GE(correction[i], correction[i - 1]) << i;
-    if (correction[i] != correction[i - 1]) EXPECT_EQ(angle[i], 0.0) << "first sample of correction " << correction[i];
+    if (correction[i] != correction[i - 1]) {
+      EXPECT_EQ(angle[i], 0.0) << "first sample of correction " << correction[i];
+    }
   }
   // /events/: the one dropout
   ASSERT_EQ(recorded.events.size(), 1u);
