@@ -3,6 +3,7 @@ add_library(coldgas_io
   scenario.cpp          # TOML scenario loader and --set overrides (scenario-format.md)
   size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
   simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
+  hdf5_file.cpp         # the HDF5 writing the result and sweep files share
   result_file.cpp       # HDF5 result file writer (results-format.md)
   sweep_command.cpp     # coldgas sweep
 )

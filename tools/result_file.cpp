@@ -3,108 +3,46 @@
 
 #include <hdf5.h>
 
-#include <chrono>
 #include <cmath>
-#include <atomic>
 #include <cstdint>
 #include <deque>
-#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <string>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "models/tank.hpp"
+#include "tools/hdf5_file.hpp"
 
 namespace coldgas {
 
 namespace {
 
-namespace fs = std::filesystem;
-
 constexpr hsize_t kCorrectionChunkRows = 4096;
 constexpr hsize_t kTimeseriesChunkRows = 16384;
 constexpr unsigned kDeflateLevel = 4;
 
-/// An HDF5 identifier closed by its destructor.
-class Handle {
- public:
-  Handle() = default;
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
-  Handle& operator=(Handle&& other) noexcept {
-    if (this != &other) {
-      Reset();
-      id_ = std::exchange(other.id_, H5I_INVALID_HID);
-      close_ = other.close_;
-    }
-    return *this;
+/// Runs `write`, reporting a failure of the shared HDF5 code as a ResultFileError.
+template <typename Write>
+void Reporting(Write write) {
+  try {
+    write();
+  } catch (const FileWriteError& error) {
+    throw ResultFileError(error.what());
   }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { Reset(); }
-  hid_t get() const { return id_; }
-  /// Closes now and reports whether HDF5 accepted it.
-  bool Close() {
-    const bool ok = id_ < 0 || close_(id_) >= 0;
-    id_ = H5I_INVALID_HID;
-    return ok;
-  }
-
- private:
-  void Reset() {
-    if (id_ >= 0) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-  hid_t id_ = H5I_INVALID_HID;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-hid_t Require(hid_t id, const std::string& what) {
-  if (id < 0) throw ResultFileError("HDF5: cannot " + what);
-  return id;
-}
-void Require(herr_t status, const std::string& what) {
-  if (status < 0) throw ResultFileError("HDF5: cannot " + what);
-}
-
-Handle MakeGroup(hid_t parent, const std::string& name) {
-  return Handle(Require(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
-                H5Gclose);
-}
-
-void WriteStringAttribute(hid_t object, const std::string& name, const std::string& value) {
-  Handle type(Require(H5Tcopy(H5T_C_S1), "copy a string type"), H5Tclose);
-  Require(H5Tset_size(type.get(), std::max<std::size_t>(1, value.size())), "size a string type");
-  Require(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set UTF-8");
-  Handle space(Require(H5Screate(H5S_SCALAR), "create a scalar space"), H5Sclose);
-  Handle attribute(Require(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                           "create attribute " + name),
-                   H5Aclose);
-  const std::string padded = value.empty() ? std::string(1, '\0') : value;
-  Require(H5Awrite(attribute.get(), type.get(), padded.data()), "write attribute " + name);
-}
-
-void WriteIntAttribute(hid_t object, const std::string& name, std::int64_t value) {
-  Handle space(Require(H5Screate(H5S_SCALAR), "create a scalar space"), H5Sclose);
-  Handle attribute(Require(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                           "create attribute " + name),
-                   H5Aclose);
-  Require(H5Awrite(attribute.get(), H5T_NATIVE_INT64, &value), "write attribute " + name);
 }
 
 template <typename T>
 void WriteScalar(hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
                  const std::string& unit) {
-  Handle space(Require(H5Screate(H5S_SCALAR), "create a scalar space"), H5Sclose);
-  Handle dataset(Require(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                         "create dataset " + name),
+  Handle space(Check(H5Screate(H5S_SCALAR), "H5Screate", "create a scalar space"), H5Sclose);
+  Handle dataset(Check(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                       "H5Dcreate2", "create dataset " + name),
                  H5Dclose);
-  Require(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write dataset " + name);
+  Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "H5Dwrite", "write dataset " + name);
   WriteStringAttribute(dataset.get(), "unit", unit);
 }
 
@@ -116,20 +54,20 @@ class Column {
       : name_(name), integer_(integer), chunk_rows_(chunk_rows) {
     const hsize_t initial = 0;
     const hsize_t maximum = H5S_UNLIMITED;
-    Handle space(Require(H5Screate_simple(1, &initial, &maximum), "create a space"), H5Sclose);
-    Handle properties(Require(H5Pcreate(H5P_DATASET_CREATE), "create properties"), H5Pclose);
-    Require(H5Pset_chunk(properties.get(), 1, &chunk_rows), "chunk " + name);
+    Handle space(Check(H5Screate_simple(1, &initial, &maximum), "H5Screate_simple", "create a space"), H5Sclose);
+    Handle properties(Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose);
+    Check(H5Pset_chunk(properties.get(), 1, &chunk_rows), "H5Pset_chunk", "chunk " + name);
     if (compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-      Require(H5Pset_shuffle(properties.get()), "shuffle " + name);
-      Require(H5Pset_deflate(properties.get(), kDeflateLevel), "compress " + name);
+      Check(H5Pset_shuffle(properties.get()), "H5Pset_shuffle", "shuffle " + name);
+      Check(H5Pset_deflate(properties.get(), kDeflateLevel), "H5Pset_deflate", "compress " + name);
     }
     // Every chunk is written once, whole: a chunk cache would only hold memory (1 MB a dataset).
-    Handle access(Require(H5Pcreate(H5P_DATASET_ACCESS), "create properties"), H5Pclose);
-    Require(H5Pset_chunk_cache(access.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
-            "set the chunk cache of " + name);
-    dataset_ = Handle(Require(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, properties.get(),
-                                         access.get()),
-                              "create dataset " + name),
+    Handle access(Check(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", "create properties"), H5Pclose);
+    Check(H5Pset_chunk_cache(access.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
+          "H5Pset_chunk_cache", "set the chunk cache of " + name);
+    dataset_ = Handle(Check(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, properties.get(),
+                                       access.get()),
+                            "H5Dcreate2", "create dataset " + name),
                       H5Dclose);
     WriteStringAttribute(dataset_.get(), "unit", unit);
     if (integer_) integers_.reserve(chunk_rows_); else reals_.reserve(chunk_rows_);
@@ -145,18 +83,22 @@ class Column {
     if (integers_.size() >= chunk_rows_) Flush();
   }
 
+  /// Throws ResultFileError: it runs inside OnCorrection, OnEvent and OnSample too.
   void Flush() {
     const hsize_t count = integer_ ? integers_.size() : reals_.size();
     if (count == 0) return;
     const hsize_t size = written_ + count;
-    Require(H5Dset_extent(dataset_.get(), &size), "extend " + name_);
-    Handle file_space(Require(H5Dget_space(dataset_.get()), "get the space of " + name_), H5Sclose);
-    Require(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written_, nullptr, &count, nullptr), "select in " + name_);
-    Handle memory_space(Require(H5Screate_simple(1, &count, nullptr), "create a space"), H5Sclose);
-    const herr_t status =
-        integer_ ? H5Dwrite(dataset_.get(), H5T_NATIVE_INT64, memory_space.get(), file_space.get(), H5P_DEFAULT, integers_.data())
-                 : H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, reals_.data());
-    Require(status, "write " + name_);
+    Reporting([&] {
+      Check(H5Dset_extent(dataset_.get(), &size), "H5Dset_extent", "extend " + name_);
+      Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
+      Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written_, nullptr, &count, nullptr),
+            "H5Sselect_hyperslab", "select in " + name_);
+      Handle memory_space(Check(H5Screate_simple(1, &count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
+      const herr_t status =
+          integer_ ? H5Dwrite(dataset_.get(), H5T_NATIVE_INT64, memory_space.get(), file_space.get(), H5P_DEFAULT, integers_.data())
+                   : H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, reals_.data());
+      Check(status, "H5Dwrite", "write " + name_);
+    });
     written_ = size;
     integers_.clear();
     reals_.clear();
@@ -203,15 +145,6 @@ class Table {
   bool compress_;
   std::deque<Column> columns_;  // a deque: the Column& handed out stay valid as it grows
 };
-
-std::string NowUtc() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 std::string CriterionUnit(const std::string& criterion) {
   if (criterion == "max_initial_pressure") return "Pa";
@@ -268,8 +201,8 @@ std::string UnitFromName(const std::string& name) {
       {"_kg_per_s", "kg/s"},     {"_m_per_s", "m/s"},   {"_kg_per_m3", "kg/m^3"}, {"_J_per_kgK", "J/(kg K)"},
       {"_deg_per_s", "deg/s"},   {"_kgm2", "kg m^2"},   {"_Nm", "N m"},           {"_Pa", "Pa"},
       {"_K", "K"},               {"_m2", "m^2"},        {"_m3", "m^3"},           {"_kg", "kg"},
-      {"_deg", "deg"},           {"_rad", "rad"},       {"_s", "s"},              {"_N", "N"},
-      {"_m", "m"},
+      {"_deg", "deg"},           {"_rad", "rad"},       {"_days", "d"},           {"_s", "s"},
+      {"_N", "N"},               {"_m", "m"},
   };
   for (const auto& [suffix, unit] : kSuffixes) {
     const std::string s = suffix;
@@ -280,9 +213,8 @@ std::string UnitFromName(const std::string& name) {
 }
 
 struct ResultFileWriter::Impl {
-  std::string path;
-  std::string temporary;
-  bool committed = false;
+  explicit Impl(const std::string& path) : temporary(path) {}
+  TemporaryFile temporary;  // first, so it is removed after everything below is closed
   Handle file;
   std::unique_ptr<Table> corrections, closed_form, timeseries, events;
   // Closed-form inputs (eq. 2.35-2.39)
@@ -309,27 +241,24 @@ struct ResultFileWriter::Impl {
 
 ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scenario, const SizingResult& design,
                                    const nlohmann::json& sizing_json)
-    : impl_(std::make_unique<Impl>()) {
+{
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become ResultFileError, not stderr noise
+  if (std::filesystem::path(path).filename().empty()) {
+    throw ResultFileError(fmt::format("result file '{}': not a file name", path));
+  }
+  impl_ = std::make_unique<Impl>(path);  // on a throw below, its destructor removes the temporary
   Impl& m = *impl_;
-  m.path = path;
-  const fs::path target(path);
-  if (target.filename().empty()) throw ResultFileError(fmt::format("result file '{}': not a file name", path));
-  static std::atomic<int> counter{0};
-  m.temporary = (target.parent_path() / fmt::format(".{}.{}.{}.tmp", target.filename().string(), getpid(), ++counter)).string();
-  m.file = Handle(H5Fcreate(m.temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (m.file.get() < 0) throw ResultFileError(fmt::format("HDF5: cannot create '{}' (for '{}')", m.temporary, path));
+  const std::string& temporary = m.temporary.path();
+  m.file = Handle(H5Fcreate(temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (m.file.get() < 0) throw ResultFileError(fmt::format("HDF5: cannot create '{}' (for '{}')", temporary, path));
   m.initial_mass_kg = design.initial_gas_mass_kg;
   m.mass_per_correction_kg = design.gas_per_correction_kg;
   m.initial_pressure_Pa = design.initial_pressure_Pa;
   m.initial_temperature_K = scenario.satellite.temperature_K;
   m.k = scenario.gas.heat_capacity_ratio;
-  try {
+  Reporting([&] {
     const hid_t file = m.file.get();
-    WriteStringAttribute(file, "coldgas_version", COLDGAS_VERSION);
-    WriteStringAttribute(file, "scenario_text", scenario.text);
-    WriteStringAttribute(file, "created_utc", NowUtc());
-    WriteIntAttribute(file, "schema_version", kResultSchemaVersion);
+    WriteRootAttributes(file, scenario.text, kResultSchemaVersion);
     WriteStringAttribute(file, "scenario_path", scenario.path);
     WriteStringAttribute(file, "title", scenario.title);
     {
@@ -394,22 +323,12 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
                                      "rate_deg_per_s", "thrust_N", "mass_flow_kg_per_s"};
     for (int i = 0; i < 7; ++i) m.e.before[i] = &e.Real(std::string("before_") + kFields[i]);
     for (int i = 0; i < 7; ++i) m.e.after[i] = &e.Real(std::string("after_") + kFields[i]);
-  } catch (...) {
-    m.CloseAll();
-    std::error_code ignored;
-    fs::remove(m.temporary, ignored);
-    throw;
-  }
+  });
 }
 
-ResultFileWriter::~ResultFileWriter() {
-  if (!impl_ || impl_->committed) return;
-  impl_->CloseAll();
-  std::error_code ignored;
-  fs::remove(impl_->temporary, ignored);
-}
+ResultFileWriter::~ResultFileWriter() = default;  // Impl closes everything, then removes the temporary
 
-const std::string& ResultFileWriter::temporary_path() const { return impl_->temporary; }
+const std::string& ResultFileWriter::temporary_path() const { return impl_->temporary.path(); }
 
 void ResultFileWriter::OnCorrection(const sim::CorrectionRecord& row) {
   auto& c = impl_->c;
@@ -479,24 +398,21 @@ void ResultFileWriter::OnSample(const sim::Sample& sample) {
 void ResultFileWriter::Commit(const nlohmann::json& summary) {
   Impl& m = *impl_;
   try {
-    for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
-      if (table) table->Flush();
-    }
-    WriteStringAttribute(m.file.get(), "simulation_summary", summary.dump());
-    bool ok = true;
-    for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
-      if (table) ok = table->Close() && ok;
-    }
-    if (!m.file.Close() || !ok) throw ResultFileError(fmt::format("HDF5: cannot close '{}'", m.temporary));
-    std::error_code error;
-    fs::rename(m.temporary, m.path, error);
-    if (error) throw ResultFileError(fmt::format("cannot rename '{}' to '{}': {}", m.temporary, m.path, error.message()));
-    m.committed = true;
+    Reporting([&] {
+      for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
+        if (table) table->Flush();
+      }
+      WriteStringAttribute(m.file.get(), "simulation_summary", summary.dump());
+      bool ok = true;
+      for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
+        if (table) ok = table->Close() && ok;
+      }
+      if (!m.file.Close() || !ok) throw ResultFileError(fmt::format("HDF5: cannot close '{}'", m.temporary.path()));
+      m.temporary.Commit();
+    });
   } catch (...) {
     m.CloseAll();
-    std::error_code ignored;
-    fs::remove(m.temporary, ignored);
-    m.committed = true;  // nothing left to clean up
+    m.temporary.Remove();  // now, not when the writer goes
     throw;
   }
 }

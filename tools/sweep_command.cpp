@@ -9,9 +9,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <exception>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -24,6 +22,7 @@
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
 #include "tools/commands.hpp"
+#include "tools/hdf5_file.hpp"
 #include "tools/result_file.hpp"
 #include "tools/scenario.hpp"
 #include "tools/size_report.hpp"
@@ -174,143 +173,40 @@ const nlohmann::json* CriterionAt(const nlohmann::json& sizing, const std::strin
 }
 
 // ---------------------------------------------------------------------------------------------
-// HDF5: a handle that closes itself, and the few writes the sweep file needs
-
-class H5Handle {
- public:
-  H5Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id_ < 0) throw OutputError("HDF5: cannot " + what);
-  }
-  H5Handle(H5Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
-  H5Handle(const H5Handle&) = delete;
-  H5Handle& operator=(const H5Handle&) = delete;
-  H5Handle& operator=(H5Handle&&) = delete;
-  ~H5Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-/// Silences HDF5's own error-stack printing while it lives.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
-  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
-
- private:
-  H5E_auto2_t handler_ = nullptr;
-  void* data_ = nullptr;
-};
-
-void Check(herr_t status, const std::string& what) {
-  if (status < 0) throw OutputError("HDF5: cannot write " + what);
-}
-
-H5Handle VariableLengthString() {
-  H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "make a string type");
-  Check(H5Tset_size(type, H5T_VARIABLE), "a string type");
-  Check(H5Tset_cset(type, H5T_CSET_UTF8), "a string type");
-  return type;
-}
-
-void WriteStringAttribute(hid_t node, const std::string& name, const std::string& value) {
-  const H5Handle type = VariableLengthString();
-  const H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a dataspace");
-  const H5Handle attribute(H5Acreate2(node, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                           H5Aclose, "create attribute " + name);
-  const char* text = value.c_str();
-  Check(H5Awrite(attribute, type, &text), "attribute " + name);
-}
-
-void WriteStringsAttribute(hid_t node, const std::string& name,
-                           const std::vector<std::string>& values) {
-  const H5Handle type = VariableLengthString();
-  const hsize_t size = values.size();
-  const H5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
-  const H5Handle attribute(H5Acreate2(node, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                           H5Aclose, "create attribute " + name);
-  std::vector<const char*> texts;
-  for (const auto& value : values) texts.push_back(value.c_str());
-  Check(H5Awrite(attribute, type, texts.data()), "attribute " + name);
-}
-
-void WriteIntegersAttribute(hid_t node, const std::string& name, const std::vector<int>& values) {
-  const hsize_t size = values.size();
-  const H5Handle space =
-      values.size() == 1
-          ? H5Handle(H5Screate(H5S_SCALAR), H5Sclose, "make a dataspace")
-          : H5Handle(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
-  const H5Handle attribute(
-      H5Acreate2(node, name.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-      "create attribute " + name);
-  Check(H5Awrite(attribute, H5T_NATIVE_INT, values.data()), "attribute " + name);
-}
+// Writing (the shared HDF5 pieces are in tools/hdf5_file.hpp)
 
 /// One 1-D dataset of the column, with its `unit` (and, for a varied key, `key`) attribute.
+/// The text column (`error`) is variable-length UTF-8.
 void WriteColumn(hid_t group, const SweepColumn& column) {
   const hsize_t size = column.is_text ? column.texts.size() : column.numbers.size();
-  const H5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  const Handle space(Check(H5Screate_simple(1, &size, nullptr), "H5Screate_simple", "make a dataspace"),
+                     H5Sclose);
   const auto create = [&](hid_t file_type) {
-    return H5Handle(H5Dcreate2(group, column.name.c_str(), file_type, space, H5P_DEFAULT,
-                               H5P_DEFAULT, H5P_DEFAULT),
-                    H5Dclose, "create dataset " + column.name);
+    return Handle(Check(H5Dcreate2(group, column.name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                   H5P_DEFAULT, H5P_DEFAULT),
+                        "H5Dcreate2", "create dataset " + column.name),
+                  H5Dclose);
+  };
+  const auto write = [&](const Handle& dataset, hid_t memory_type, const void* data) {
+    Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite",
+          "write " + column.name);
+    WriteStringAttribute(dataset.get(), "unit", column.unit);
   };
   if (column.is_text) {
-    const H5Handle type = VariableLengthString();
-    const H5Handle dataset = create(type);
+    const Handle type(Check(H5Tcopy(H5T_C_S1), "H5Tcopy", "make a string type"), H5Tclose);
+    Check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size", "make a string type");
+    Check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset", "make a string type");
     std::vector<const char*> texts;
     for (const auto& text : column.texts) texts.push_back(text.c_str());
-    Check(H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()), column.name);
-    WriteStringAttribute(dataset, "unit", column.unit);
+    write(create(type.get()), type.get(), texts.data());
   } else if (column.is_flag) {
-    const H5Handle dataset = create(H5T_STD_I8LE);
     std::vector<signed char> flags;
     for (double value : column.numbers) flags.push_back(value != 0.0 ? 1 : 0);
-    Check(H5Dwrite(dataset, H5T_NATIVE_SCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, flags.data()),
-          column.name);
-    WriteStringAttribute(dataset, "unit", column.unit);
+    write(create(H5T_STD_I8LE), H5T_NATIVE_SCHAR, flags.data());
   } else {
-    const H5Handle dataset = create(H5T_IEEE_F64LE);
-    Check(
-        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()),
-        column.name);
-    WriteStringAttribute(dataset, "unit", column.unit);
-    if (!column.key.empty()) WriteStringAttribute(dataset, "key", column.key);
-  }
-}
-
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
-
-/// Writes through `write(temporary_path)`, then renames: the file is complete or absent.
-template <typename Write>
-void WriteAtomically(const std::string& path, Write write) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path temporary =
-      target.parent_path() / fmt::format(".{}.{}.partial", target.filename().string(), getpid());
-  try {
-    write(temporary.string());
-    fs::rename(temporary, target);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw;
+    const Handle dataset = create(H5T_IEEE_F64LE);
+    write(dataset, H5T_NATIVE_DOUBLE, column.numbers.data());
+    if (!column.key.empty()) WriteStringAttribute(dataset.get(), "key", column.key);
   }
 }
 
@@ -550,25 +446,32 @@ void WriteSweepHdf5(const Sweep& sweep, const std::string& path) {
     varied_keys.push_back(axis.key);
     grid_shape.push_back(axis.count);
   }
-  WriteAtomically(path, [&](const std::string& temporary) {
-    const H5Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                        H5Fclose, "create " + temporary);
-    WriteStringAttribute(file, "coldgas_version", COLDGAS_VERSION);
-    WriteStringAttribute(file, "scenario_text", sweep.scenario.text);
-    WriteStringAttribute(file, "created_utc", UtcNow());
-    WriteIntegersAttribute(file, "schema_version", {1});
-    WriteStringsAttribute(file, "varied_keys", varied_keys);
-    WriteIntegersAttribute(file, "grid_shape", grid_shape);  // the points, row-major
-    const H5Handle points(H5Gcreate2(file, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                          H5Gclose, "create /points");
-    for (const auto& column : columns) WriteColumn(points, column);
-  });
+  try {
+    TemporaryFile temporary(path);
+    {
+      Handle file(Check(H5Fcreate(temporary.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                        "H5Fcreate", "create " + temporary.path()),
+                  H5Fclose);
+      WriteRootAttributes(file.get(), sweep.scenario.text, kResultSchemaVersion);
+      WriteStringsAttribute(file.get(), "varied_keys", varied_keys);
+      WriteIntsAttribute(file.get(), "grid_shape", grid_shape);  // the points, row-major
+      {
+        const Handle points = MakeGroup(file.get(), "points");
+        for (const auto& column : columns) WriteColumn(points.get(), column);
+      }
+      if (!file.Close()) throw OutputError("HDF5: cannot close " + temporary.path());
+    }
+    temporary.Commit();
+  } catch (const FileWriteError& error) {
+    throw OutputError(error.what());
+  }
 }
 
 void WriteSweepCsv(const Sweep& sweep, const std::string& path) {
   const std::vector<SweepColumn> columns = SweepColumns(sweep);
-  WriteAtomically(path, [&](const std::string& temporary) {
-    std::ofstream file(temporary, std::ios::binary);
+  TemporaryFile temporary(path);
+  {
+    std::ofstream file(temporary.path(), std::ios::binary);
     for (std::size_t c = 0; c < columns.size(); ++c) {
       file << (c > 0 ? "," : "") << columns[c].name;
     }
@@ -580,8 +483,13 @@ void WriteSweepCsv(const Sweep& sweep, const std::string& path) {
       file << '\n';
     }
     file.close();
-    if (!file) throw OutputError("cannot write " + temporary);
-  });
+    if (!file) throw OutputError("cannot write " + temporary.path());
+  }
+  try {
+    temporary.Commit();
+  } catch (const FileWriteError& error) {
+    throw OutputError(error.what());
+  }
 }
 
 nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path) {
@@ -628,7 +536,7 @@ int RunSweep(const SweepArgs& args) {
   try {
     if (hdf5) WriteSweepHdf5(sweep, output);
     if (!hdf5 && !output.empty()) WriteSweepCsv(sweep, output);
-  } catch (const std::exception& error) {  // OutputError, or the filesystem's own
+  } catch (const std::exception& error) {  // OutputError
     std::cerr << fmt::format("coldgas sweep: cannot write {}: {}\n", output, error.what());
     return 1;
   }

@@ -1,0 +1,142 @@
+// The HDF5 writing shared by the result file and the sweep file (tools/hdf5_file.hpp).
+#include "tools/hdf5_file.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace coldgas {
+
+namespace fs = std::filesystem;
+
+Handle::Handle(Handle&& other) noexcept
+    : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+  if (this != &other) {
+    Close();
+    id_ = std::exchange(other.id_, H5I_INVALID_HID);
+    close_ = other.close_;
+  }
+  return *this;
+}
+
+bool Handle::Close() {
+  const bool ok = id_ < 0 || close_(id_) >= 0;
+  id_ = H5I_INVALID_HID;
+  return ok;
+}
+
+QuietHdf5Errors::QuietHdf5Errors() {
+  H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+QuietHdf5Errors::~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
+
+hid_t Check(hid_t result, const char* call, const std::string& what) {
+  if (result < 0) throw FileWriteError(fmt::format("HDF5: cannot {} ({} failed)", what, call));
+  return result;
+}
+
+Handle MakeGroup(hid_t parent, const std::string& name) {
+  return Handle(Check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2",
+                      "create group " + name),
+                H5Gclose);
+}
+
+namespace {
+
+void WriteAttribute(hid_t object, const std::string& name, hid_t file_type, hid_t memory_type, hid_t space,
+                    const void* data) {
+  Handle attribute(Check(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), "H5Acreate2",
+                         "create attribute " + name),
+                   H5Aclose);
+  Check(H5Awrite(attribute.get(), memory_type, data), "H5Awrite", "write attribute " + name);
+}
+
+Handle ScalarSpace() { return Handle(Check(H5Screate(H5S_SCALAR), "H5Screate", "create a scalar space"), H5Sclose); }
+
+Handle ListSpace(std::size_t count) {
+  const hsize_t size = count;
+  return Handle(Check(H5Screate_simple(1, &size, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
+}
+
+/// Fixed-length UTF-8 strings, each padded with NULs to the longest (at least 1 byte).
+void WriteTexts(hid_t object, const std::string& name, const std::vector<std::string>& values, hid_t space) {
+  std::size_t size = 1;
+  for (const auto& value : values) size = std::max(size, value.size());
+  Handle type(Check(H5Tcopy(H5T_C_S1), "H5Tcopy", "copy a string type"), H5Tclose);
+  Check(H5Tset_size(type.get(), size), "H5Tset_size", "size a string type");
+  Check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset", "set UTF-8");
+  std::string buffer(values.size() * size, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) buffer.replace(i * size, values[i].size(), values[i]);
+  WriteAttribute(object, name, type.get(), type.get(), space, buffer.data());
+}
+
+}  // namespace
+
+void WriteStringAttribute(hid_t object, const std::string& name, const std::string& value) {
+  WriteTexts(object, name, {value}, ScalarSpace().get());
+}
+
+void WriteStringsAttribute(hid_t object, const std::string& name, const std::vector<std::string>& values) {
+  WriteTexts(object, name, values, ListSpace(values.size()).get());
+}
+
+void WriteIntAttribute(hid_t object, const std::string& name, std::int64_t value) {
+  WriteAttribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, ScalarSpace().get(), &value);
+}
+
+void WriteIntsAttribute(hid_t object, const std::string& name, const std::vector<int>& values) {
+  const Handle space = values.size() == 1 ? ScalarSpace() : ListSpace(values.size());
+  WriteAttribute(object, name, H5T_STD_I32LE, H5T_NATIVE_INT, space.get(), values.data());
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+void WriteRootAttributes(hid_t file, const std::string& scenario_text, int schema_version) {
+  WriteStringAttribute(file, "coldgas_version", COLDGAS_VERSION);
+  WriteStringAttribute(file, "scenario_text", scenario_text);
+  WriteStringAttribute(file, "created_utc", NowUtc());
+  WriteIntAttribute(file, "schema_version", schema_version);
+}
+
+TemporaryFile::TemporaryFile(const std::string& target) : target_(target) {
+  static std::atomic<int> counter{0};
+  const fs::path path(target);
+  path_ = (path.parent_path() / fmt::format(".{}.{}.{}.tmp", path.filename().string(), getpid(), ++counter)).string();
+}
+
+void TemporaryFile::Commit() {
+  std::error_code error;
+  fs::rename(path_, target_, error);
+  if (error) {
+    Remove();
+    throw FileWriteError(fmt::format("cannot rename '{}' to '{}': {}", path_, target_, error.message()));
+  }
+  done_ = true;
+}
+
+void TemporaryFile::Remove() {
+  if (done_) return;
+  std::error_code ignored;
+  fs::remove(path_, ignored);
+  done_ = true;
+}
+
+}  // namespace coldgas
