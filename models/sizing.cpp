@@ -76,6 +76,7 @@ class NozzleSolver {
       }
       case 4: {  // F_e, p_0b: (4.1 + 4.2b) -> 4.3 -> 4.4 -> 4.5
         const double f = *d.thrust_N, p0 = *d.stagnation_pressure_Pa;
+        CheckThroatFitsTheFeedLine(f, p0);
         const double m = OptimalExitMach([&](double m) { return Point{ThroatAreaForThrustAt(f, p0, m), p0}; });
         return Complete(f, p0, ThroatAreaForThrustAt(f, p0, m), m);
       }
@@ -128,6 +129,18 @@ class NozzleSolver {
   struct Point { double throat_area_m2; double stagnation_pressure_Pa; };
 
   double Thrust(double ag, double m, double p0) const { return NozzleThrust(ag, m, p0, pa_, lambda_, k_); }
+
+  /// Even an infinitely long nozzle (eq. 4.2 as M_s -> inf, p_a = 0: F = lambda k sqrt(2/(k-1)) J_1 p_0b A_g)
+  /// needs this throat for F_e; one as wide as the feed line has no nozzle inlet (eq. 4.6).
+  void CheckThroatFitsTheFeedLine(double f, double p0) const {
+    const double smallest_throat = f / (lambda_ * k_ * std::sqrt(2.0 / (k_ - 1.0)) * NozzleJ1(k_) * p0);
+    const double inlet = CircleArea(s_.feed_line.diameter_m);
+    if (smallest_throat >= inlet) {
+      throw NoSolutionError("eq. 4.6", fmt::format(
+          "F_e = {:.6g} N at p_0b = {:.6g} Pa needs a throat of at least {:.4g} mm, not narrower than the nozzle "
+          "inlet, the feed-line diameter ({:.4g} mm)", f, p0, Mm(CircleDiameter(smallest_throat)), Mm(s_.feed_line.diameter_m)));
+    }
+  }
   double PressureForThrust(double f, double ag, double m) const {
     return StagnationPressureForThrust(f, ag, m, pa_, lambda_, k_);
   }
@@ -347,6 +360,12 @@ SizingResult SizeDesign(const Scenario& s) {
     case FiringTimeChoice::kGivenCoastTime:
       timing = TimingFromCoastTime(s.design.coast_time_s, cost.timing_constant_s2);
       break;
+  }
+  // The N_c corrections must fit in the mission: one correction time t_f (eq. 2.12) per interval.
+  if (s.mission.corrections * timing.correction_time_s > s.mission.duration_s) {
+    throw NoSolutionError("eq. 2.12", fmt::format(
+        "{} corrections of t_f = {:.4g} s each take longer than the mission ({:.4g} s)", s.mission.corrections,
+        timing.correction_time_s, s.mission.duration_s));
   }
   r.firing_time_optimised = s.design.firing_time == FiringTimeChoice::kOptimal;
   r.firing_time_s = timing.firing_time_s;

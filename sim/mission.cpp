@@ -21,6 +21,8 @@ constexpr int kWitnessCount = 2;
 /// With output = "full", the fewest samples (integrator steps) a phase is resolved with: a
 /// one-step method would otherwise cross a jet in one step, and its series would be two points.
 constexpr double kFullOutputStepsPerPhase = 8.0;
+/// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
+constexpr double kRelaxedTimeConstants = 40.0;
 
 /// The constant plant the replay integrates: everything derived once from the scenario and the
 /// sizing, never changed during the replay.
@@ -360,7 +362,8 @@ bool Replay::IntegratePhase(Phase phase, double t_begin, double t_end, StateVect
     // First step (one-step methods only; CVODE picks its own): the rest of the phase, which the
     // solution is smooth enough to cross in one step. With output = "full" the steps are the
     // samples: at most a 1/kFullOutputStepsPerPhase of the phase, so the series resolves it.
-    const double rest_of_phase = t_end - t;
+    // A relaxing rest starts with one time constant: its solution changes on that scale.
+    const double rest_of_phase = phase == Phase::kRest ? std::min(t_end - t, plant_.rewarming_time_constant_s) : t_end - t;
     const double max_step = full_output_ ? (t_end - t_begin) / kFullOutputStepsPerPhase : 0.0;
     integrator_.Reinit(t, y, max_step > 0.0 ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
@@ -402,7 +405,16 @@ void Replay::HandleEvent(Witness witness, double t, const StateVector& y) {
 
 void Replay::Rest(double t_begin, double t_end, StateVector& y) {
   if (plant_.relaxation) {
-    if (t_end > t_begin) RunPhase(Phase::kRest, t_begin, t_end, y);
+    // Newton re-warming, integrated for at most kRelaxedTimeConstants time constants: past them
+    // T - T_i has decayed by e^-40 = 4e-18, below the resolution of T_i in a double, so T is T_i.
+    // (Integrating a short tau over a whole rest of ~1e4-1e5 tau would only make the explicit
+    // method crawl at its stability limit.)
+    const double relaxed_until = std::min(t_end, t_begin + kRelaxedTimeConstants * plant_.rewarming_time_constant_s);
+    if (relaxed_until > t_begin) RunPhase(Phase::kRest, t_begin, relaxed_until, y);
+    if (relaxed_until < t_end) {
+      y[StateIndex::kGasTemperature] = plant_.initial_temperature_K;
+      if (full_output_) RecordSample(t_end, y);
+    }
     return;
   }
   // "equilibrium": nothing moves during the rest; the gas is back at T_i at its end (fig. 2.5, 4-5).

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,20 @@ void SetUpLogging(int verbosity, bool quiet) {
   }
 }
 
+/// An -o path must name a file in an existing directory; otherwise it is bad input (exit 2),
+/// found before any work is done. A write that fails later (a full disk) is exit 1.
+void CheckOutputPath(const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path file(path);
+  if (std::filesystem::is_directory(file)) {
+    throw coldgas::ScenarioError(fmt::format("-o {}: is a directory; expected a file name", path));
+  }
+  const std::filesystem::path directory = file.has_parent_path() ? file.parent_path() : ".";
+  if (!std::filesystem::is_directory(directory)) {
+    throw coldgas::ScenarioError(fmt::format("-o {}: the directory '{}' does not exist", path, directory.string()));
+  }
+}
+
 void PrintError(const std::string& kind, const std::exception& error) {
   std::fflush(stdout);
   fmt::print(stderr, "coldgas: {}: {}\n", kind, error.what());
@@ -173,7 +188,11 @@ int main(int argc, char** argv) {
   try {
     if (size->parsed()) return coldgas::RunSize(scenario_args);
     if (select->parsed()) return coldgas::RunSelect(select_paths, scenario_args.overrides, scenario_args.json);
-    if (simulate->parsed()) return coldgas::RunSimulate(scenario_args, output_path);
+    if (simulate->parsed()) {
+      CheckOutputPath(output_path);
+      return coldgas::RunSimulate(scenario_args, output_path);
+    }
+    CheckOutputPath(sweep_args.output_path);
     sweep_args.progress = !no_progress;
     return coldgas::RunSweep(sweep_args);
   } catch (const coldgas::ScenarioError& error) {

@@ -310,6 +310,10 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
     throw ScenarioError(fmt::format("--vary {}: LO {:g} of {} is above HI {:g}", spec, axis.low,
                                     axis.key, axis.high));
   }
+  if (axis.count == 1 && axis.low != axis.high) {
+    throw ScenarioError(fmt::format("--vary {}: one point (N = 1) of {} cannot span {:g} to {:g}; "
+                                    "give LO = HI, or N >= 2", spec, axis.key, axis.low, axis.high));
+  }
   return axis;
 }
 

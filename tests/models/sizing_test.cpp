@@ -92,6 +92,16 @@ TEST(Sizing, AThroatWiderThanThePipeHasNoNozzleInlet) {
   }
 }
 
+TEST(Sizing, AThrustNeedingAThroatWiderThanThePipeNamesEq46) {
+  // 1e6 N at 3 bar needs A_g >= F/(C_F,max p_0b) ~ 1.9 m2, against the 4 mm feed line.
+  try {
+    SizeDesign(Given(1e6, 3e5, {}, {}, 0.0));
+    FAIL();
+  } catch (const NoSolutionError& e) {
+    EXPECT_EQ(e.equation(), "eq. 4.6");
+  }
+}
+
 TEST(Sizing, MoreThrustThanTheThroatCanGiveHasNoExitMach) {
   // Case 7: at p_0b = 3 bar a 1 mm throat gives at most C_F,max p_0b A_g = 0.43 N.
   try {
@@ -99,6 +109,17 @@ TEST(Sizing, MoreThrustThanTheThroatCanGiveHasNoExitMach) {
     FAIL();
   } catch (const NoSolutionError& e) {
     EXPECT_EQ(e.equation(), "eq. 4.2");
+  }
+}
+
+TEST(Sizing, AMissionShorterThanItsCorrectionsIsRefused) {
+  Scenario s = Given(0.8, 3e5, {}, {}, 0.0);
+  s.mission.duration_s = 100.0;  // 1000 corrections of t_f = 0.92 s need 920 s
+  try {
+    SizeDesign(s);
+    FAIL();
+  } catch (const NoSolutionError& e) {
+    EXPECT_EQ(e.equation(), "eq. 2.12");
   }
 }
 

@@ -348,6 +348,25 @@ TEST(Rewarming, RelaxationFollowsItsExponential) {
   }
 }
 
+// A short time constant (1 s against a rest of 63071 s): the gas is back at T_i long before the
+// next correction, so the replay must equal the equilibrium closed forms (2.36-2.39) at every
+// correction, to the 1e-9 of the design tests. (Integrating the whole rest with an explicit
+// method at this stiffness used to fail as a numerical error.)
+TEST(Rewarming, ShortTimeConstantReachesEquilibrium) {
+  for (const char* tau : {"simulation.rewarming_time_constant_s=1", "simulation.rewarming_time_constant_s=1e-3"}) {
+    const Replayed r = Replay("default.toml", {"simulation.rewarming=relaxation", tau, "simulation.corrections=20"});
+    ASSERT_EQ(r.recorder.rows.size(), 20u) << tau;
+    for (const auto& row : r.recorder.rows) {
+      const TankClosedForm cf = TankAfterCorrections(row.index, r.design.initial_gas_mass_kg, r.design.gas_per_correction_kg,
+                                                     r.design.initial_pressure_Pa, r.scenario.satellite.temperature_K,
+                                                     r.scenario.gas.heat_capacity_ratio);
+      ASSERT_EQ(row.start_temperature_K, r.scenario.satellite.temperature_K) << tau << " n = " << row.index;
+      ASSERT_LT(Relative(row.start_pressure_Pa, cf.start_pressure_Pa), 1e-9) << tau << " n = " << row.index;
+      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << tau << " n = " << row.index;
+    }
+  }
+}
+
 // Disturbance torque tau_d: with it the profile is no longer symmetric. Exact: the angle is a
 // quadratic in each phase, psi(t_f) = dpsi + tau_d t_f^2 / (2 I), the rate left tau_d t_f / I.
 TEST(Attitude, DisturbanceTorqueAddsItsExactDrift) {

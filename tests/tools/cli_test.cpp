@@ -112,6 +112,17 @@ TEST_F(CliTest, MissingFileExitsTwoNamingIt) {
   EXPECT_TRUE(Contains(run.errors, path)) << run.errors;
 }
 
+// An -o that cannot be a file is bad input, found before any work: exit 2, nothing written.
+TEST_F(CliTest, UnwritableOutputPathExitsTwoNamingIt) {
+  const std::string scenario = fmt::format("'{}/scenarios/default.toml'", COLDGAS_SOURCE_DIR);
+  const RunResult missing = Coldgas("simulate " + scenario + " -o /nonexistent_coldgas_dir/run.h5");
+  EXPECT_EQ(missing.status, 2) << missing.errors;
+  EXPECT_NE(missing.errors.find("/nonexistent_coldgas_dir"), std::string::npos) << missing.errors;
+  const RunResult directory = Coldgas(fmt::format("sweep {} --vary design.thrust_N=0.5:1:2 -o '{}'", scenario, folder_.string()));
+  EXPECT_EQ(directory.status, 2) << directory.errors;
+  EXPECT_NE(directory.errors.find("is a directory"), std::string::npos) << directory.errors;
+}
+
 TEST_F(CliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(Coldgas("").status, 2);
   EXPECT_EQ(Coldgas("frobnicate").status, 2);

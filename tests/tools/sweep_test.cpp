@@ -203,6 +203,11 @@ TEST(Sweep, ValueTheLoaderRejectsIsRecordedWithTheLoadersMessage) {
   EXPECT_TRUE(sweep.points[1].solved) << sweep.points[1].error;
 }
 
+TEST(Sweep, OnePointCannotSpanARange) {
+  EXPECT_THROW(ParseSweepAxis("design.thrust_N=0.4:2.0:1"), ScenarioError);
+  EXPECT_EQ(ParseSweepAxis("design.thrust_N=0.8:0.8:1").count, 1);
+}
+
 TEST(Sweep, UnknownKeyIsBadInputForTheWholeSweep) {
   EXPECT_THROW(SweepDesigns(kScenario, {}, {ParseSweepAxis("design.thrust=0.5:1:2")}, {}),
                ScenarioError);
