@@ -235,6 +235,13 @@ bool SizingResult::passes_all() const {
   return std::all_of(criteria.begin(), criteria.end(), [](const Criterion& c) { return c.pass; });
 }
 
+CostInputs DesignCostInputs(const Scenario& s, const SizingResult& r) {
+  return {s.costs, s.tank, s.mission, s.thrusters.count, r.mass_flow_kg_per_s, r.final_pressure_Pa,
+          s.satellite.temperature_K, s.gas.gas_constant_J_per_kgK, s.gas.heat_capacity_ratio,
+          TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, s.thrusters.count, r.thrust_N,
+                         s.satellite.thruster_arm_m)};
+}
+
 int SolveCase(const DesignVariables& d) {
   const bool f = d.thrust_N.has_value(), p = d.stagnation_pressure_Pa.has_value();
   const bool g = d.throat_diameter_m.has_value(), s = d.exit_diameter_m.has_value();
@@ -314,9 +321,7 @@ SizingResult SizeDesign(const Scenario& s) {
   r.final_pressure_Pa = p_f;
 
   // Residual fraction (eq. 4.17 or given), then the end-of-life tank state (eq. 4.18-4.19)
-  CostInputs cost{s.costs, s.tank, s.mission, nb, 0.0, p_f, t_i, R, k,
-                  TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, nb, r.thrust_N,
-                                 s.satellite.thruster_arm_m)};
+  CostInputs cost = DesignCostInputs(s, r);  // mdot follows from eq. 4.45 below; eq. 4.17 needs none
   r.residual_fraction_optimised = !s.design.residual_fraction.has_value();
   r.residual_fraction = s.design.residual_fraction ? *s.design.residual_fraction : OptimalResidualFraction(cost);
   r.initial_pressure_Pa = InitialPressure(p_f, r.residual_fraction, s.mission.corrections, k);  // eq. 4.18

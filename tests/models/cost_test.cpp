@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include "models/cost.hpp"
-#include "models/maneuver.hpp"
 #include "models/sizing.hpp"
 
 namespace coldgas {
@@ -23,17 +22,11 @@ Scenario Case8(EquationSet equations) {
   return s;
 }
 
-CostInputs InputsOf(const Scenario& s, const SizingResult& r) {
-  return {s.costs, s.tank, s.mission, s.thrusters.count, r.mass_flow_kg_per_s, r.final_pressure_Pa,
-          s.satellite.temperature_K, s.gas.gas_constant_J_per_kgK, s.gas.heat_capacity_ratio,
-          TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, s.thrusters.count, r.thrust_N,
-                         s.satellite.thruster_arm_m)};
-}
 
 TEST(Cost, OptimalFiringTimeMinimisesTheTextCost) {
   const Scenario s = Case8(EquationSet::kReportText);
   const SizingResult r = SizeDesign(s);
-  const CostInputs in = InputsOf(s, r);
+  const CostInputs in = DesignCostInputs(s, r);
   const double t1 = OptimalFiringTime(in, r.residual_fraction, s.model);
   const double c0 = TotalCost(in, r.residual_fraction, t1, s.model);
   const double h = 1e-4 * t1;
@@ -49,7 +42,7 @@ TEST(Cost, OptimalResidualFractionZeroesTheCostDerivative) {
   for (EquationSet eq : {EquationSet::kReportText, EquationSet::kReportProgram}) {
     const Scenario s = Case8(eq);
     const SizingResult r = SizeDesign(s);
-    const CostInputs in = InputsOf(s, r);
+    const CostInputs in = DesignCostInputs(s, r);
     const double x = OptimalResidualFraction(in);
     EXPECT_DOUBLE_EQ(x, r.residual_fraction);
     const double h = 1e-5 * x;
@@ -65,7 +58,7 @@ TEST(Cost, TheProgramsFiringTimeDoesNotMinimiseItsOwnCost) {
   // Digest sec. 8 item 3: "case 8 costs 406.89 at 0.448 s, 405.94 at 0.482 s" (printed to 0.01).
   const Scenario s = Case8(EquationSet::kReportProgram);
   const SizingResult r = SizeDesign(s);
-  const CostInputs in = InputsOf(s, r);
+  const CostInputs in = DesignCostInputs(s, r);
   EXPECT_NEAR(r.firing_time_s, 0.448, 0.0005);
   EXPECT_NEAR(r.total_cost, 406.89, 0.005 + 0.01);
   EXPECT_NEAR(TotalCost(in, r.residual_fraction, 0.482, s.model), 405.94, 0.005 + 0.01);

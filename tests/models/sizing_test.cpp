@@ -173,10 +173,7 @@ TEST_P(TextEquations, EachOptimumOptimisesWhatItClaims) {
                                   {"model.equations=report-text"});
   ASSERT_EQ(s.model.fanno_log_coefficient_half, false);
   const SizingResult r = SizeDesign(s);
-  const CostInputs in{s.costs, s.tank, s.mission, s.thrusters.count, r.mass_flow_kg_per_s, r.final_pressure_Pa,
-                      s.satellite.temperature_K, s.gas.gas_constant_J_per_kgK, s.gas.heat_capacity_ratio,
-                      TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, s.thrusters.count,
-                                     r.thrust_N, s.satellite.thruster_arm_m)};
+  const CostInputs in = DesignCostInputs(s, r);
   // t_1 of eq. 4.46 is the minimum of C_T of eq. 4.49
   const auto cost_at = [&](double t1) { return TotalCost(in, r.residual_fraction, t1, s.model); };
   EXPECT_NEAR(cost_at(r.firing_time_s), r.total_cost, 1e-12 * r.total_cost);
