@@ -17,9 +17,9 @@
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
-#include "tools/result_file.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace {
 
@@ -80,7 +80,7 @@ void ReplayWith(benchmark::State& state, int corrections, IntegratorMethod metho
   sim::MissionResult result;
   for (auto _ : state) {
     StreamingLedger ledger;
-    result = sim::ReplayMission(mission.scenario, mission.design, ledger, {method});
+    result = sim::ReplayMission(mission.scenario, mission.scenario.simulation, mission.design, ledger, {method});
     benchmark::DoNotOptimize(ledger.checksum);
   }
   SetWorkCounters(state, result, corrections);
@@ -152,7 +152,7 @@ void BM_ReplayToResultFile(benchmark::State& state) {
   sim::MissionResult result;
   for (auto _ : state) {
     ResultFileWriter writer(path, mission.scenario, mission.design, sizing);
-    result = sim::ReplayMission(mission.scenario, mission.design, writer);
+    result = sim::ReplayMission(mission.scenario, mission.scenario.simulation, mission.design, writer);
     writer.Commit({});
   }
   std::filesystem::remove(path);

@@ -9,8 +9,8 @@
 namespace coldgas {
 namespace {
 
-Scenario ReportCase8() {
-  Scenario s;  // the chapter-5 inputs are the defaults
+SystemParams ReportCase8() {
+  SystemParams s;  // the chapter-5 inputs are the defaults
   s.model = ModelOptionsFor(EquationSet::kReportProgram);
   s.design.thrust_N = 0.8;
   s.design.stagnation_pressure_Pa = 3e5;
@@ -18,13 +18,13 @@ Scenario ReportCase8() {
 }
 
 void BM_SizeDefault(benchmark::State& state) {
-  const Scenario s = ReportCase8();
+  const SystemParams s = ReportCase8();
   for (auto _ : state) benchmark::DoNotOptimize(SizeDesign(s));
 }
 BENCHMARK(BM_SizeDefault)->Unit(benchmark::kMicrosecond);
 
 void BM_SizeThreeGiven(benchmark::State& state) {
-  Scenario s = ReportCase8();
+  SystemParams s = ReportCase8();
   s.design.throat_diameter_m = SizeDesign(s).throat_diameter_m;  // Table 4.2 case 7: eq. 4.2 solved for M_s
   for (auto _ : state) benchmark::DoNotOptimize(SizeDesign(s));
 }

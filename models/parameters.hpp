@@ -1,7 +1,7 @@
 #pragma once
-/// The validated inputs of one coldgas scenario (../shared/docs/scenario-format.md), as plain
-/// structs. The loader (tools/scenario.*) fills and range-checks them once; inside models/ and sim/
-/// they are assumed valid and never changed. SI throughout: angles in radians here (the file says
+/// The physical inputs of one coldgas scenario (docs/scenario-format.md), as plain structs. The
+/// loader (tools/io/) fills and range-checks them once; inside models/ and sim/ they are assumed
+/// valid and never changed. SI throughout: angles in radians here (the file says
 /// degrees), durations in seconds (the file says days for the mission).
 
 #include <optional>
@@ -105,33 +105,10 @@ struct LimitParams {
   double max_throat_diameter_m = 2.0e-3;     //           D_g <= 2.0 mm
 };
 
-enum class MassFlowModel { kDesign, kStagnation };
-enum class RewarmingModel { kEquilibrium, kRelaxation };
-enum class OutputLevel { kCorrections, kFull };
-enum class InertiaModel { kSatellite, kWithNozzles };
-/// The integrator of the replay (sim/cvode_integrator.hpp says why the default is the default).
-enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
-
-/// The time-domain replay ([simulation]); every key has a default.
-struct SimulationParams {
-  MassFlowModel mass_flow = MassFlowModel::kDesign;
-  RewarmingModel rewarming = RewarmingModel::kEquilibrium;
-  double rewarming_time_constant_s = 3600.0;
-  std::optional<double> correction_interval_s;  // default: mission duration / corrections
-  std::optional<int> corrections;               // default: mission.corrections
-  bool continue_until_depleted = false;
-  double disturbance_torque_Nm = 0.0;
-  OutputLevel output = OutputLevel::kCorrections;
-  InertiaModel inertia = InertiaModel::kSatellite;  // I_s as the report's timing, or I_t = I_s + N_b I_b
-  double relative_tolerance = 1e-12;
-  double absolute_tolerance_scale = 1e-12;  // times each state's natural scale
-  IntegratorMethod integrator = IntegratorMethod::kArkodeErk;
-};
-
-struct Scenario {
-  std::string path;   // the file it came from
-  std::string text;   // the TOML as read, after --set overrides
-  std::string title;
+/// The cold-gas system and its mission as the report's sizing takes them: every physical input,
+/// nothing about how the replay is run (sim/simulation_params.hpp) or where it was read from
+/// (tools/io/scenario.hpp).
+struct SystemParams {
   GasParams gas;
   SatelliteParams satellite;
   ThrusterParams thrusters;
@@ -142,7 +119,6 @@ struct Scenario {
   DesignVariables design;
   ModelOptions model;
   LimitParams limits;
-  SimulationParams simulation;
 };
 
 }  // namespace coldgas

@@ -41,7 +41,7 @@ struct NozzleSolution {
 
 class NozzleSolver {
  public:
-  explicit NozzleSolver(const Scenario& s)
+  explicit NozzleSolver(const SystemParams& s)
       : s_(s), k_(s.gas.heat_capacity_ratio), pa_(s.satellite.ambient_pressure_Pa),
         lambda_(DivergenceFactor(s.thrusters.half_angle_rad)) {}
 
@@ -218,7 +218,7 @@ class NozzleSolver {
     return FindRoot(residual, bracket->lo, bracket->hi, "eq. 4.2");
   }
 
-  const Scenario& s_;
+  const SystemParams& s_;
   double k_, pa_, lambda_;
 };
 
@@ -235,7 +235,7 @@ bool SizingResult::passes_all() const {
   return std::all_of(criteria.begin(), criteria.end(), [](const Criterion& c) { return c.pass; });
 }
 
-CostInputs DesignCostInputs(const Scenario& s, const SizingResult& r) {
+CostInputs DesignCostInputs(const SystemParams& s, const SizingResult& r) {
   return {s.costs, s.tank, s.mission, s.thrusters.count, r.mass_flow_kg_per_s, r.final_pressure_Pa,
           s.satellite.temperature_K, s.gas.gas_constant_J_per_kgK, s.gas.heat_capacity_ratio,
           TimingConstant(s.satellite.inertia_kgm2, s.mission.correction_angle_rad, s.thrusters.count, r.thrust_N,
@@ -279,7 +279,7 @@ std::vector<Criterion> EvaluateCriteria(const SizingResult& r, const LimitParams
   return criteria;
 }
 
-SizingResult SizeDesign(const Scenario& s) {
+SizingResult SizeDesign(const SystemParams& s) {
   const double k = s.gas.heat_capacity_ratio, R = s.gas.gas_constant_J_per_kgK;
   const double t_i = s.satellite.temperature_K;
   const int nb = s.thrusters.count;

@@ -94,11 +94,11 @@ int SolveCase(const DesignVariables& design);
 
 /// Sizes the design the scenario describes. Throws NoSolutionError (no solution for the given
 /// variables: which equation, and why) or NumericalError.
-SizingResult SizeDesign(const Scenario& scenario);
+SizingResult SizeDesign(const SystemParams& scenario);
 
 /// What the cost model (eq. 4.17, 4.46, 4.49) needs of a scenario and its design: F_e, p_f and
 /// mdot are read from `design` (mdot may still be 0 where only eq. 4.17 is wanted).
-CostInputs DesignCostInputs(const Scenario& scenario, const SizingResult& design);
+CostInputs DesignCostInputs(const SystemParams& scenario, const SizingResult& design);
 
 /// Evaluates the five design criteria of chapter 4 on a sized design.
 std::vector<Criterion> EvaluateCriteria(const SizingResult& design, const LimitParams& limits,

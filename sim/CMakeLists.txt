@@ -1,6 +1,6 @@
-# The time-domain engine. cvode_integrator.cpp is the only file that includes SUNDIALS.
+# The time-domain engine. ode_integrator.cpp is the only file that includes SUNDIALS.
 add_library(coldgas_sim
-  cvode_integrator.cpp
+  ode_integrator.cpp
   mission.cpp
 )
 add_library(coldgas::sim ALIAS coldgas_sim)

@@ -177,22 +177,21 @@ class MissionSystem final : public OdeSystem {
   std::array<Witness, kWitnessCount> witnesses_{Witness::kNone, Witness::kNone};
 };
 
-Plant MakePlant(const Scenario& scenario, const SizingResult& design) {
-  const auto& sim = scenario.simulation;
-  Plant plant;
-  plant.gas_constant_J_per_kgK = scenario.gas.gas_constant_J_per_kgK;
-  plant.k = scenario.gas.heat_capacity_ratio;
+Plant MakePlant(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design) {
+    Plant plant;
+  plant.gas_constant_J_per_kgK = params.gas.gas_constant_J_per_kgK;
+  plant.k = params.gas.heat_capacity_ratio;
   plant.tank_volume_m3 = design.tank_volume_m3;
-  plant.initial_temperature_K = scenario.satellite.temperature_K;
+  plant.initial_temperature_K = params.satellite.temperature_K;
   plant.initial_gas_mass_kg = design.initial_gas_mass_kg;
   plant.exhausted_mass_kg = kExhaustedMassFraction * design.initial_gas_mass_kg;
   plant.regulated_pressure_Pa = design.stagnation_pressure_Pa;
   plant.final_pressure_Pa = design.final_pressure_Pa;
   plant.feed_line_ratio = design.feed_line_stagnation_ratio;
-  plant.nozzles_per_jet = 0.5 * scenario.thrusters.count;
+  plant.nozzles_per_jet = 0.5 * params.thrusters.count;
   plant.design_thrust_N = design.thrust_N;
   plant.design_mass_flow_kg_per_s = design.mass_flow_kg_per_s;
-  plant.stagnation_mass_flow = sim.mass_flow == MassFlowModel::kStagnation;
+  plant.stagnation_mass_flow = simulation.mass_flow == MassFlowModel::kStagnation;
   // eq. 4.45 is linear in p_0 and goes as 1/sqrt(T_0): one evaluation gives the coefficient.
   plant.choked_flow_coefficient =
       ChokedMassFlow(design.throat_area_m2, design.stagnation_pressure_Pa, plant.initial_temperature_K, plant.k,
@@ -201,21 +200,21 @@ Plant MakePlant(const Scenario& scenario, const SizingResult& design) {
   // eq. 4.2 is affine in p_0b: F = a p_0 - b; two evaluations give a and b.
   const auto thrust_at = [&](double stagnation_pressure_Pa) {
     return NozzleThrust(design.throat_area_m2, design.exit_mach, stagnation_pressure_Pa,
-                        scenario.satellite.ambient_pressure_Pa, design.thrust_coefficient_factor, plant.k);
+                        params.satellite.ambient_pressure_Pa, design.thrust_coefficient_factor, plant.k);
   };
   plant.thrust_offset_N = -thrust_at(0.0);
   plant.thrust_per_pressure_m2 = (thrust_at(design.stagnation_pressure_Pa) + plant.thrust_offset_N) / design.stagnation_pressure_Pa;
   plant.cutoff_pressure_Pa = plant.thrust_offset_N > 0.0 ? plant.thrust_offset_N / plant.thrust_per_pressure_m2 : 0.0;
-  plant.arm_m = scenario.satellite.thruster_arm_m;
-  plant.inertia_kgm2 = sim.inertia == InertiaModel::kWithNozzles ? design.total_inertia_kgm2 : scenario.satellite.inertia_kgm2;
-  plant.disturbance_torque_Nm = sim.disturbance_torque_Nm;
-  plant.relaxation = sim.rewarming == RewarmingModel::kRelaxation;
-  plant.rewarming_time_constant_s = sim.rewarming_time_constant_s;
+  plant.arm_m = params.satellite.thruster_arm_m;
+  plant.inertia_kgm2 = simulation.inertia == InertiaModel::kWithNozzles ? design.total_inertia_kgm2 : params.satellite.inertia_kgm2;
+  plant.disturbance_torque_Nm = simulation.disturbance_torque_Nm;
+  plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
+  plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   return plant;
 }
 
 /// Stops with the offending numbers when the sizing handed over something no replay can use.
-void CheckDesign(const Scenario& scenario, const SizingResult& design, double interval_s) {
+void CheckDesign(const SystemParams& params, const SizingResult& design, double interval_s) {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw NoSolutionError("replay", what);
   };
@@ -227,7 +226,7 @@ void CheckDesign(const Scenario& scenario, const SizingResult& design, double in
   require(design.final_pressure_Pa > 0.0 && design.feed_line_stagnation_ratio > 0.0,
           fmt::format("final pressure {} Pa / feed-line ratio {} not positive", design.final_pressure_Pa,
                       design.feed_line_stagnation_ratio));
-  require(scenario.thrusters.count >= 2, fmt::format("{} thrusters: a couple needs at least 2", scenario.thrusters.count));
+  require(params.thrusters.count >= 2, fmt::format("{} thrusters: a couple needs at least 2", params.thrusters.count));
   const double correction_s = 2.0 * design.firing_time_s + design.coast_time_s;
   if (interval_s < correction_s) {
     throw NoSolutionError("simulation.correction_interval_s",
@@ -240,15 +239,16 @@ void CheckDesign(const Scenario& scenario, const SizingResult& design, double in
 /// Drives the integrator through the phases of the corrections and fills the ledger.
 class Replay {
  public:
-  Replay(const Scenario& scenario, const SizingResult& design, MissionRecorder& recorder, const ReplayOptions& options)
-      : scenario_(scenario),
+  Replay(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design, MissionRecorder& recorder, const ReplayOptions& options)
+      : params_(params),
+        simulation_(simulation),
         design_(design),
         recorder_(recorder),
-        plant_(MakePlant(scenario, design)),
+        plant_(MakePlant(params, simulation, design)),
         system_(plant_),
-        integrator_(system_, MakeIntegratorOptions(scenario, design, options)),
-        full_output_(scenario.simulation.output == OutputLevel::kFull),
-        interval_s_(CorrectionInterval(scenario)) {
+        integrator_(system_, MakeIntegratorOptions(params, simulation, design, options)),
+        full_output_(simulation.output == OutputLevel::kFull),
+        interval_s_(CorrectionInterval(params, simulation)) {
     const int directions[kWitnessCount] = {-1, -1};  // every witness is falling
     integrator_.Reinit(0.0, StateVector{plant_.initial_gas_mass_kg, plant_.initial_temperature_K, 0.0, 0.0});
     integrator_.SetRoots(kWitnessCount, directions);
@@ -257,19 +257,19 @@ class Replay {
   MissionResult Run();
 
  private:
-  static IntegratorOptions MakeIntegratorOptions(const Scenario& scenario, const SizingResult& design,
+  static IntegratorOptions MakeIntegratorOptions(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
                                                  const ReplayOptions& options) {
     // Absolute tolerance: each state's natural scale times the scenario's factor.
-    const double angle_scale_rad = scenario.mission.correction_angle_rad;
+    const double angle_scale_rad = params.mission.correction_angle_rad;
     const double rate_scale_rad_per_s = angle_scale_rad / (design.firing_time_s + design.coast_time_s);  // peak rate
-    const double factor = scenario.simulation.absolute_tolerance_scale;
+    const double factor = simulation.absolute_tolerance_scale;
     IntegratorOptions integrator;
-    integrator.relative_tolerance = scenario.simulation.relative_tolerance;
+    integrator.relative_tolerance = simulation.relative_tolerance;
     integrator.absolute_tolerance[StateIndex::kGasMass] = factor * design.initial_gas_mass_kg;
-    integrator.absolute_tolerance[StateIndex::kGasTemperature] = factor * scenario.satellite.temperature_K;
+    integrator.absolute_tolerance[StateIndex::kGasTemperature] = factor * params.satellite.temperature_K;
     integrator.absolute_tolerance[StateIndex::kAngle] = factor * angle_scale_rad;
     integrator.absolute_tolerance[StateIndex::kRate] = factor * rate_scale_rad_per_s;
-    integrator.method = options.method.value_or(scenario.simulation.integrator);
+    integrator.method = options.method.value_or(simulation.integrator);
     return integrator;
   }
 
@@ -328,7 +328,8 @@ class Replay {
   void HandleEvent(Witness witness, double t, const StateVector& y);
   void Rest(double t_begin, double t_end, StateVector& y);
 
-  const Scenario& scenario_;
+  const SystemParams& params_;
+  const SimulationParams& simulation_;
   const SizingResult& design_;
   MissionRecorder& recorder_;
   Plant plant_;
@@ -425,14 +426,14 @@ void Replay::Rest(double t_begin, double t_end, StateVector& y) {
 }
 
 MissionResult Replay::Run() {
-  const int scheduled = ScheduledCorrections(scenario_);
-  const int design_corrections = scenario_.mission.corrections;  // N_c
-  const bool until_depleted = scenario_.simulation.continue_until_depleted;
+  const int scheduled = ScheduledCorrections(params_, simulation_);
+  const int design_corrections = params_.mission.corrections;  // N_c
+  const bool until_depleted = simulation_.continue_until_depleted;
   const int cap = std::max(scheduled, 100 * design_corrections);  // keeps "until depleted" finite
   const double firing_s = design_.firing_time_s;
   const double coast_s = design_.coast_time_s;
   const double correction_s = 2.0 * firing_s + coast_s;  // eq. 2.12
-  const double target_deg = scenario_.mission.correction_angle_rad * kDegreesPerRadian;
+  const double target_deg = params_.mission.correction_angle_rad * kDegreesPerRadian;
 
   result_.correction_interval_s = interval_s_;
   result_.end_of_life_correction = std::min(design_corrections, scheduled);
@@ -490,19 +491,19 @@ MissionResult Replay::Run() {
 
 }  // namespace
 
-double CorrectionInterval(const Scenario& scenario) {
-  if (scenario.simulation.correction_interval_s) return *scenario.simulation.correction_interval_s;
-  return scenario.mission.duration_s / scenario.mission.corrections;
+double CorrectionInterval(const SystemParams& params, const SimulationParams& simulation) {
+  if (simulation.correction_interval_s) return *simulation.correction_interval_s;
+  return params.mission.duration_s / params.mission.corrections;
 }
 
-int ScheduledCorrections(const Scenario& scenario) {
-  return scenario.simulation.corrections.value_or(scenario.mission.corrections);
+int ScheduledCorrections(const SystemParams& params, const SimulationParams& simulation) {
+  return simulation.corrections.value_or(params.mission.corrections);
 }
 
-MissionResult ReplayMission(const Scenario& scenario, const SizingResult& design, MissionRecorder& recorder,
+MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design, MissionRecorder& recorder,
                             const ReplayOptions& options) {
-  CheckDesign(scenario, design, CorrectionInterval(scenario));
-  Replay replay(scenario, design, recorder, options);
+  CheckDesign(params, design, CorrectionInterval(params, simulation));
+  Replay replay(params, simulation, design, recorder, options);
   return replay.Run();
 }
 

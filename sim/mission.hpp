@@ -21,9 +21,10 @@
 #include <optional>
 
 #include "models/parameters.hpp"
+#include "sim/simulation_params.hpp"
 #include "models/sizing.hpp"
-#include "sim/cvode_integrator.hpp"
-#include "sim/ledger.hpp"
+#include "sim/ode_integrator.hpp"
+#include "sim/recorder.hpp"
 
 namespace coldgas::sim {
 
@@ -67,12 +68,12 @@ inline constexpr double kExhaustedMassFraction = 1e-9;
 /// Replays the mission the scenario describes with the sized design, streaming every row into
 /// `recorder`. Throws NumericalError (with the state) if the integrator fails, NoSolutionError
 /// if the schedule is impossible (a correction interval shorter than the correction).
-MissionResult ReplayMission(const Scenario& scenario, const SizingResult& design, MissionRecorder& recorder,
-                            const ReplayOptions& options = {});
+MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
+                            MissionRecorder& recorder, const ReplayOptions& options = {});
 
 /// The correction interval the replay uses: simulation.correction_interval_s or T_m / N_c.
-double CorrectionInterval(const Scenario& scenario);
+double CorrectionInterval(const SystemParams& params, const SimulationParams& simulation);
 /// The number of corrections scheduled: simulation.corrections or N_c.
-int ScheduledCorrections(const Scenario& scenario);
+int ScheduledCorrections(const SystemParams& params, const SimulationParams& simulation);
 
 }  // namespace coldgas::sim

@@ -1,19 +1,19 @@
-# GoogleTest suites, mirroring the folders they test. COLDGAS_SOURCE_DIR and COLDGAS_SHARED_DIR
-# let tests find the scenarios and ../shared/seed/table53_printed.json.
-set(COLDGAS_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder beside the checkout")
+# GoogleTest suites, mirroring the folders they test. COLDGAS_SOURCE_DIR lets tests find what the
+# checkout holds: the scenarios and the verification data in tests/data/ (nothing outside it).
 
-function(coldgas_test name)
+# coldgas_test(NAME LIBRARY source...): a suite that links only the layer it tests.
+function(coldgas_test name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE coldgas::io GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    COLDGAS_SHARED_DIR="${COLDGAS_SHARED_DIR}"
     COLDGAS_BINARY="$<TARGET_FILE:coldgas>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 include(GoogleTest)
 
-coldgas_test(test_models
+# models/ alone, and the Table 5.3 / 5.1 verification (which reads the report's scenario files).
+coldgas_test(test_models coldgas::io
   models/gas_test.cpp
   models/nozzle_test.cpp
   models/feed_line_test.cpp
@@ -23,14 +23,16 @@ coldgas_test(test_models
   models/sizing_test.cpp
   models/table53_test.cpp
 )
-coldgas_test(test_sim
+coldgas_test(test_sim coldgas::io
   sim/mission_test.cpp
-  tools/result_file_test.cpp
 )
-coldgas_test(test_tools
-  tools/scenario_test.cpp
-  tools/cli_test.cpp
-  tools/size_command_test.cpp
-  tools/sweep_test.cpp
+coldgas_test(test_io coldgas::io
+  tools/io/scenario_test.cpp
+  tools/io/result_file_test.cpp
+)
+coldgas_test(test_cli coldgas::cli
+  tools/cli/cli_test.cpp
+  tools/cli/size_command_test.cpp
+  tools/cli/sweep_test.cpp
   tools/plot_test.cpp
 )

@@ -1,18 +1,27 @@
-# The outside world: scenario loading, reports, result files, the coldgas command line.
+# The outside world, split by job:
+#   io/   the I/O library (coldgas::io): the scenario loader, the result and sweep writers
+#   cli/  the coldgas command line, the only code that writes to standard output
+#   *.py, *.sh  the scripts: plots, setup, the default run, the test run
 add_library(coldgas_io
-  scenario.cpp          # TOML scenario loader and --set overrides (scenario-format.md)
-  size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
-  simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
-  hdf5_file.cpp         # the HDF5 writing the result and sweep files share
-  result_file.cpp       # HDF5 result file writer (results-format.md)
-  sweep_command.cpp     # coldgas sweep
+  io/scenario.cpp       # TOML scenario loader and --set overrides (docs/scenario-format.md)
+  io/hdf5_file.cpp      # the HDF5 writing the result and sweep files share
+  io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
+  io/sizing_report.cpp  # the size JSON object and the readable sizing report
 )
 add_library(coldgas::io ALIAS coldgas_io)
 target_include_directories(coldgas_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(coldgas_io PUBLIC coldgas::models coldgas::sim
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt hdf5::hdf5
-  Threads::Threads)
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt hdf5::hdf5)
 target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
 
-add_executable(coldgas main.cpp)
-target_link_libraries(coldgas PRIVATE coldgas::io CLI11::CLI11)
+# The command line: its subcommands as a library (the tests call them), and the executable.
+add_library(coldgas_cli
+  cli/size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
+  cli/simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
+  cli/sweep_command.cpp     # coldgas sweep
+)
+add_library(coldgas::cli ALIAS coldgas_cli)
+target_link_libraries(coldgas_cli PUBLIC coldgas::io spdlog::spdlog Threads::Threads)
+
+add_executable(coldgas cli/main.cpp)
+target_link_libraries(coldgas PRIVATE coldgas::cli CLI11::CLI11)

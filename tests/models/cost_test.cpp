@@ -12,10 +12,10 @@
 namespace coldgas {
 namespace {
 
-// The report's selected design (Table 5.1 case 8: F_e = 0.8 N, p_0b = 3 daN/cm2); the Scenario
+// The report's selected design (Table 5.1 case 8: F_e = 0.8 N, p_0b = 3 daN/cm2); the SystemParams
 // defaults are the chapter-5 inputs.
-Scenario Case8(EquationSet equations) {
-  Scenario s;
+SystemParams Case8(EquationSet equations) {
+  SystemParams s;
   s.model = ModelOptionsFor(equations);
   s.design.thrust_N = 0.8;
   s.design.stagnation_pressure_Pa = 3e5;
@@ -24,7 +24,7 @@ Scenario Case8(EquationSet equations) {
 
 
 TEST(Cost, OptimalFiringTimeMinimisesTheTextCost) {
-  const Scenario s = Case8(EquationSet::kReportText);
+  const SystemParams s = Case8(EquationSet::kReportText);
   const SizingResult r = SizeDesign(s);
   const CostInputs in = DesignCostInputs(s, r);
   const double t1 = OptimalFiringTime(in, r.residual_fraction, s.model);
@@ -40,7 +40,7 @@ TEST(Cost, OptimalFiringTimeMinimisesTheTextCost) {
 
 TEST(Cost, OptimalResidualFractionZeroesTheCostDerivative) {
   for (EquationSet eq : {EquationSet::kReportText, EquationSet::kReportProgram}) {
-    const Scenario s = Case8(eq);
+    const SystemParams s = Case8(eq);
     const SizingResult r = SizeDesign(s);
     const CostInputs in = DesignCostInputs(s, r);
     const double x = OptimalResidualFraction(in);
@@ -56,7 +56,7 @@ TEST(Cost, OptimalResidualFractionZeroesTheCostDerivative) {
 
 TEST(Cost, TheProgramsFiringTimeDoesNotMinimiseItsOwnCost) {
   // Digest sec. 8 item 3: "case 8 costs 406.89 at 0.448 s, 405.94 at 0.482 s" (printed to 0.01).
-  const Scenario s = Case8(EquationSet::kReportProgram);
+  const SystemParams s = Case8(EquationSet::kReportProgram);
   const SizingResult r = SizeDesign(s);
   const CostInputs in = DesignCostInputs(s, r);
   EXPECT_NEAR(r.firing_time_s, 0.448, 0.0005);

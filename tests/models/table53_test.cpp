@@ -1,9 +1,10 @@
 // Verification against the report's printed Table 5.3 (the ten designs of Table 5.1), field by
 // field, with the 1985 program's equations ("report-program"). The expected values are read from
-// ../shared/seed/table53_printed.json, never copied by hand. Each printed value must be matched
-// within its `expected_residual` (how far a faithful re-implementation of the 1985 program lands,
-// in units of the last printed digit; the JSON says why where it is not zero) plus one unit of the
-// last printed digit (the rounding of the printout itself).
+// tests/data/table53_printed.json (its provenance: tests/data/README.md), never copied by hand.
+// Each printed value must be matched within its `expected_residual` (how far a faithful
+// re-implementation of the 1985 program lands, in units of the last printed digit; the JSON says
+// why where it is not zero) plus one unit of the last printed digit (the rounding of the printout
+// itself).
 
 #include <cmath>
 #include <fstream>
@@ -16,14 +17,14 @@
 #include <nlohmann/json.hpp>
 
 #include "models/sizing.hpp"
-#include "tools/scenario.hpp"
+#include "tools/io/scenario.hpp"
 
 namespace coldgas {
 namespace {
 
 nlohmann::json ReadTable53() {
-  std::ifstream in(std::string(COLDGAS_SHARED_DIR) + "/seed/table53_printed.json");
-  if (!in) throw std::runtime_error("cannot open " COLDGAS_SHARED_DIR "/seed/table53_printed.json");
+  std::ifstream in(std::string(COLDGAS_SOURCE_DIR) + "/tests/data/table53_printed.json");
+  if (!in) throw std::runtime_error("cannot open " COLDGAS_SOURCE_DIR "/tests/data/table53_printed.json");
   return nlohmann::json::parse(in);
 }
 

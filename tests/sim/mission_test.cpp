@@ -15,7 +15,7 @@
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
-#include "tools/scenario.hpp"
+#include "tools/io/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {
@@ -46,7 +46,7 @@ Replayed Replay(Scenario scenario) {
   Replayed r;
   r.design = SizeDesign(scenario);
   r.scenario = std::move(scenario);
-  r.result = ReplayMission(r.scenario, r.design, r.recorder);
+  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder);
   return r;
 }
 
@@ -221,7 +221,7 @@ TEST(Events, RegulatorDropoutAtItsExactTime) {
   ASSERT_GT(t_star, 1e-3);                                        // mid-jet, not at a phase end
   ASSERT_LT(t_star, 2 * d.firing_time_s + d.coast_time_s - 1e-3);
   EXPECT_NEAR(dropout.local_time_s, t_star, 1e-9);
-  EXPECT_NEAR(dropout.time_s, n_c * CorrectionInterval(s) + t_star, 1e-6);  // global: 6e7 s in doubles
+  EXPECT_NEAR(dropout.time_s, n_c * CorrectionInterval(s, s.simulation) + t_star, 1e-6);  // global: 6e7 s in doubles
   EXPECT_NEAR(dropout.before.pressure_Pa / d.final_pressure_Pa, 1.0, 1e-11);
   EXPECT_NEAR(dropout.before.gas_mass_kg / m_star, 1.0, 1e-11);
   // The thrust is continuous through the dropout (p_0 = p_f / ratio = p_0b), then falls.
@@ -308,7 +308,7 @@ TEST(Events, TankMassFloorMidJet) {
   d.final_pressure_Pa = 1e-15 * d.initial_pressure_Pa;
   d.feed_line_stagnation_ratio = d.final_pressure_Pa / d.stagnation_pressure_Pa;
   MemoryRecorder recorder;
-  const MissionResult result = ReplayMission(s, d, recorder);
+  const MissionResult result = ReplayMission(s, s.simulation, d, recorder);
   ASSERT_FALSE(recorder.events.empty());
   const EventRecord& e = recorder.events.front();
   EXPECT_EQ(e.kind, EventKind::kTankExhausted);
@@ -335,7 +335,7 @@ TEST(Rewarming, RelaxationFollowsItsExponential) {
                                              "simulation.corrections=50"});
   const double t_i = r.scenario.satellite.temperature_K;
   const double tau = 30000.0;
-  const double rest_s = CorrectionInterval(r.scenario) - (2 * r.design.firing_time_s + r.design.coast_time_s);
+  const double rest_s = CorrectionInterval(r.scenario, r.scenario.simulation) - (2 * r.design.firing_time_s + r.design.coast_time_s);
   ASSERT_EQ(r.recorder.rows.size(), 50u);
   for (std::size_t i = 1; i < r.recorder.rows.size(); ++i) {
     const auto& previous = r.recorder.rows[i - 1];
@@ -392,7 +392,7 @@ TEST(Integrator, FailureIsANumericalErrorWithTheState) {
     SCOPED_TRACE(flag_prefix);
     NullRecorder sink;
     try {
-      ReplayMission(s, d, sink, {method});
+      ReplayMission(s, s.simulation, d, sink, {method});
       FAIL() << "expected a NumericalError";
     } catch (const NumericalError& e) {
       const std::string message = e.what();

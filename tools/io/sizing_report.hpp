@@ -1,12 +1,12 @@
 #pragma once
 /// The sizing as the outside world sees it: the `coldgas size --json` object of
-/// ../shared/docs/results-format.md, and the readable printout modelled on the report's.
+/// docs/results-format.md, and the readable printout modelled on the report's.
 
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "models/parameters.hpp"
+#include "tools/io/scenario.hpp"
 #include "models/sizing.hpp"
 
 namespace coldgas {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "models/parameters.hpp"
+#include "sim/simulation_params.hpp"
 
 namespace coldgas {
 
@@ -18,6 +19,16 @@ namespace coldgas {
 class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// One scenario file as read: the system it describes (models/parameters.hpp), how to replay it
+/// (sim/simulation_params.hpp), and where it came from. A Scenario is a SystemParams, so the
+/// sizing takes it as it is.
+struct Scenario : SystemParams {
+  std::string path;   // the file it came from
+  std::string text;   // the TOML as read, after --set overrides
+  std::string title;
+  SimulationParams simulation;
 };
 
 /// Reads and validates a scenario file, then applies the overrides ("section.key=value") in order.

@@ -1,8 +1,8 @@
-// The scenario loader (tools/scenario.cpp) against the rules of ../shared/docs/scenario-format.md:
+// The scenario loader (tools/io/scenario.cpp) against the rules of docs/scenario-format.md:
 // one test per rejection rule, each asserting the message names the key (and the file, line and
 // value where there are ones), then the shipped scenario files and the --set overrides.
 
-#include "tools/scenario.hpp"
+#include "tools/io/scenario.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -609,8 +609,8 @@ TEST(ScenarioOverrides, MoveTheDesignToOtherVariables) {
 
 TEST(ScenarioFiles, TheTenCasesOfTable51) {
   // What each case of the report's Table 5.1 gives (F_e in N, p_0b in daN/cm2, D_g in mm; 0: not
-  // given), as ../shared/seed/table53_printed.json records it. Kept here so that the test needs
-  // nothing outside the checkout.
+  // given), as tests/data/table53_printed.json records it (each case's `given` and `table51`),
+  // written out here so that a change to the scenario files is caught independently of the JSON.
   struct Given {
     double thrust_N, pressure_daN_per_cm2, throat_mm;
   };

@@ -40,7 +40,7 @@
 #include <cstdint>
 #include <string>
 
-#include "models/parameters.hpp"
+#include "sim/simulation_params.hpp"
 #include "sim/state.hpp"
 
 namespace coldgas::sim {

@@ -16,8 +16,8 @@
 #include <spdlog/spdlog.h>
 
 #include "models/errors.hpp"
-#include "tools/commands.hpp"
-#include "tools/scenario.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/scenario.hpp"
 
 namespace {
 

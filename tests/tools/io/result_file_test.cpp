@@ -13,9 +13,9 @@
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
-#include "tools/result_file.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
 namespace {
@@ -106,7 +106,7 @@ TEST(ResultFile, LayoutLengthsUnitsAndValuesReadBack) {
   const SizingResult design = SizeDesign(scenario);
   ResultFileWriter writer(path.string(), scenario, design, SizingJson(scenario, design));
   Tee recorded(writer);
-  const sim::MissionResult result = sim::ReplayMission(scenario, design, recorded);
+  const sim::MissionResult result = sim::ReplayMission(scenario, scenario.simulation, design, recorded);
   writer.Commit({{"corrections_simulated", result.corrections_simulated}});
   ASSERT_EQ(Listing(dir), std::vector<std::string>{"run.h5"});  // renamed, no temporary left
 
@@ -225,7 +225,7 @@ TEST(ResultFile, FailedReplayLeavesNoFile) {
   {
     ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
     EXPECT_TRUE(fs::exists(writer.temporary_path()));
-    EXPECT_THROW(sim::ReplayMission(scenario, design, writer), NumericalError);
+    EXPECT_THROW(sim::ReplayMission(scenario, scenario.simulation, design, writer), NumericalError);
   }
   EXPECT_TRUE(Listing(dir).empty());
   fs::remove_all(dir);
@@ -238,7 +238,7 @@ TEST(ResultFile, FailedCommitLeavesNoTemporary) {
   const SizingResult design = SizeDesign(scenario);
   fs::create_directories(dir / "run.h5" / "occupied");
   ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
-  sim::ReplayMission(scenario, design, writer);
+  sim::ReplayMission(scenario, scenario.simulation, design, writer);
   EXPECT_THROW(writer.Commit({}), ResultFileError);
   EXPECT_EQ(Listing(dir), std::vector<std::string>{"run.h5"});
   EXPECT_TRUE(fs::is_directory(dir / "run.h5"));

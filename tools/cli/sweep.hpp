@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "models/parameters.hpp"
+#include "tools/io/scenario.hpp"
 
 namespace coldgas {
 

@@ -1,5 +1,5 @@
 // The CVODE / ARKODE wrapper: the one file of coldgas that includes SUNDIALS (6.4 API).
-#include "sim/cvode_integrator.hpp"
+#include "sim/ode_integrator.hpp"
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>

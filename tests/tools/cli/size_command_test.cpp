@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "models/sizing.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
 namespace {

@@ -1,5 +1,5 @@
 // The HDF5 result file (C API). See result_file.hpp and ../shared/docs/results-format.md.
-#include "tools/result_file.hpp"
+#include "tools/io/result_file.hpp"
 
 #include <hdf5.h>
 
@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 
 #include "models/tank.hpp"
-#include "tools/hdf5_file.hpp"
+#include "tools/io/hdf5_file.hpp"
 
 namespace coldgas {
 

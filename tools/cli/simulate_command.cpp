@@ -15,10 +15,10 @@
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
-#include "tools/commands.hpp"
-#include "tools/result_file.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
 
@@ -232,11 +232,11 @@ int RunSimulate(const ScenarioArgs& args, const std::string& output_path) {
   std::unique_ptr<ResultFileWriter> file;
   if (!output_path.empty()) file = std::make_unique<ResultFileWriter>(output_path, scenario, design, SizingJson(scenario, design));
   SimulateRecorder recorder(file.get());
-  spdlog::info("replaying {} corrections ({} mass flow, {} re-warming){}", sim::ScheduledCorrections(scenario),
+  spdlog::info("replaying {} corrections ({} mass flow, {} re-warming){}", sim::ScheduledCorrections(scenario, scenario.simulation),
                MassFlowName(scenario.simulation.mass_flow), RewarmingName(scenario.simulation.rewarming),
                scenario.simulation.continue_until_depleted ? ", then on until the design fails" : "");
   const auto start = std::chrono::steady_clock::now();
-  const sim::MissionResult result = sim::ReplayMission(scenario, design, recorder);
+  const sim::MissionResult result = sim::ReplayMission(scenario, scenario.simulation, design, recorder);
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("{} corrections replayed in {:.3f} ms, {} supported, {} events", result.corrections_simulated,
                wall_time_s * 1e3, result.corrections_supported, result.events);

@@ -21,12 +21,12 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
-#include "tools/commands.hpp"
-#include "tools/hdf5_file.hpp"
-#include "tools/result_file.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
-#include "tools/sweep.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/hdf5_file.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
+#include "tools/cli/sweep.hpp"
 
 namespace coldgas {
 namespace {

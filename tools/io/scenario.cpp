@@ -10,7 +10,7 @@
 /// sections (a misspelt key explains a "missing" one, so these come before); then unknown --set
 /// keys; then missing keys; last the rules that join several keys ([design], [limits]).
 
-#include "tools/scenario.hpp"
+#include "tools/io/scenario.hpp"
 
 #include <algorithm>
 #include <cctype>

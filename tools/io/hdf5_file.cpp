@@ -1,5 +1,5 @@
 // The HDF5 writing shared by the result file and the sweep file (tools/hdf5_file.hpp).
-#include "tools/hdf5_file.hpp"
+#include "tools/io/hdf5_file.hpp"
 
 #include <unistd.h>
 

@@ -2,7 +2,7 @@
 // whatever the thread count; a point without a solution is recorded and the sweep goes on; the
 // sweep file (results-format.md "Sweep file") reads back as the contract names it.
 
-#include "tools/sweep.hpp"
+#include "tools/cli/sweep.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -18,9 +18,9 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
-#include "tools/commands.hpp"
-#include "tools/scenario.hpp"
-#include "tools/size_report.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
 namespace {

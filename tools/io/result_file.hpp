@@ -16,9 +16,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "models/parameters.hpp"
+#include "tools/io/scenario.hpp"
 #include "models/sizing.hpp"
-#include "sim/ledger.hpp"
+#include "sim/recorder.hpp"
 
 namespace coldgas {
 

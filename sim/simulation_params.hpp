@@ -1,0 +1,33 @@
+#pragma once
+/// How the replay is run ([simulation] of docs/scenario-format.md): the physics switches of the
+/// time-domain model and the integrator's settings. Nothing here changes the sizing.
+
+#include <optional>
+
+namespace coldgas {
+
+enum class MassFlowModel { kDesign, kStagnation };
+enum class RewarmingModel { kEquilibrium, kRelaxation };
+enum class OutputLevel { kCorrections, kFull };
+enum class InertiaModel { kSatellite, kWithNozzles };
+/// The integrator of the replay (sim/ode_integrator.hpp says why the default is the default).
+enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
+
+/// The time-domain replay ([simulation]); every key has a default.
+struct SimulationParams {
+  MassFlowModel mass_flow = MassFlowModel::kDesign;
+  RewarmingModel rewarming = RewarmingModel::kEquilibrium;
+  double rewarming_time_constant_s = 3600.0;
+  std::optional<double> correction_interval_s;  // default: mission duration / corrections
+  std::optional<int> corrections;               // default: mission.corrections
+  bool continue_until_depleted = false;
+  double disturbance_torque_Nm = 0.0;
+  OutputLevel output = OutputLevel::kCorrections;
+  InertiaModel inertia = InertiaModel::kSatellite;  // I_s as the report's timing, or I_t = I_s + N_b I_b
+  double relative_tolerance = 1e-12;
+  double absolute_tolerance_scale = 1e-12;  // times each state's natural scale
+  IntegratorMethod integrator = IntegratorMethod::kArkodeErk;
+};
+
+
+}  // namespace coldgas

@@ -1,0 +1,122 @@
+// coldgas size / select: one design's sizing report or JSON, or several designs compared.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "models/errors.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
+
+namespace coldgas {
+
+namespace {
+constexpr double kBar = 1e5;  // Pa; the report's daN/cm^2
+}  // namespace
+
+int RunSize(const ScenarioArgs& args) {
+  const Scenario scenario = LoadScenario(args.path, args.overrides);
+  spdlog::info("sizing {} (Table 4.2 case {})", args.path, SolveCase(scenario.design));
+  const SizingResult design = SizeDesign(scenario);
+  if (args.json) {
+    std::cout << SizingJson(scenario, design).dump(2) << "\n";
+  } else {
+    std::cout << SizingReport(scenario, design);
+  }
+  return 0;
+}
+
+int RunSelect(const std::vector<std::string>& paths, const std::vector<std::string>& overrides, bool json) {
+  struct Row {
+    std::string path;
+    std::optional<Scenario> scenario;
+    std::optional<SizingResult> design;
+    std::string error;  // the model's reason where it has no solution
+  };
+  std::vector<Row> rows;
+  for (const std::string& path : paths) {
+    Row row{path, LoadScenario(path, overrides), std::nullopt, ""};
+    try {
+      row.design = SizeDesign(*row.scenario);
+    } catch (const NoSolutionError& e) {
+      row.error = e.what();
+    }
+    rows.push_back(std::move(row));
+  }
+  const Row* cheapest = nullptr;
+  for (const Row& row : rows) {
+    if (row.design && row.design->passes_all() && (!cheapest || row.design->total_cost < cheapest->design->total_cost)) {
+      cheapest = &row;
+    }
+  }
+  const auto failing = [](const SizingResult& d) {
+    std::vector<std::string> names;
+    for (const Criterion& c : d.criteria) if (!c.pass) names.push_back(c.name);
+    return names;
+  };
+  if (json) {
+    nlohmann::json out{{"designs", nlohmann::json::array()}, {"cheapest_passing", nullptr}};
+    for (const Row& row : rows) {
+      nlohmann::json item{{"scenario", row.path}, {"title", row.scenario->title}, {"solved", row.design.has_value()}};
+      if (row.design) {
+        const SizingResult& d = *row.design;
+        item.update({{"thrust_N", d.thrust_N}, {"throat_diameter_m", d.throat_diameter_m},
+                     {"stagnation_pressure_Pa", d.stagnation_pressure_Pa}, {"initial_pressure_Pa", d.initial_pressure_Pa},
+                     {"tank_diameter_m", d.tank_diameter_m},
+                     {"diameter_to_thickness", d.tank_diameter_m / d.tank_wall_thickness_m},
+                     {"firing_time_s", d.firing_time_s}, {"total_cost", d.total_cost},
+                     {"passes_all", d.passes_all()}, {"failed_criteria", failing(d)}});
+      } else {
+        item["error"] = row.error;
+      }
+      out["designs"].push_back(item);
+    }
+    if (cheapest) out["cheapest_passing"] = cheapest->path;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  // Table 5.1 of the report; values computed rather than given in parentheses, as it prints them.
+  std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>6} {:>8}  {}\n", "design", "F_e", "D_g",
+                           "p_0b", "p_i", "D_r", "D_r/e_p", "t_1", "C_T", "fails");
+  std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>6} {:>8}\n", "", "[N]", "[mm]", "[bar]",
+                           "[bar]", "[mm]", "[-]", "[s]", "");
+  const auto maybe_given = [](double value, bool given, int decimals) {
+    const std::string text = fmt::format("{:.{}f}", value, decimals);
+    return given ? text : "(" + text + ")";
+  };
+  for (const Row& row : rows) {
+    const std::string name = std::filesystem::path(row.path).stem().string();
+    if (!row.design) {
+      std::cout << fmt::format("{:<28} no solution: {}\n", name, row.error);
+      continue;
+    }
+    const SizingResult& d = *row.design;
+    const auto has = [&](const char* key) { return std::find(d.given.begin(), d.given.end(), key) != d.given.end(); };
+    std::string fails;
+    for (const std::string& n : failing(d)) fails += (fails.empty() ? "" : ", ") + n;
+    std::cout << fmt::format("{:<28} {:>8} {:>8} {:>8} {:>8.2f} {:>7.1f} {:>7.2f} {:>6.3f} {:>8.2f}  {}{}\n", name,
+                             maybe_given(d.thrust_N, has("thrust_N"), 3),
+                             maybe_given(d.throat_diameter_m * 1e3, has("throat_diameter_m"), 2),
+                             maybe_given(d.stagnation_pressure_Pa / kBar, has("stagnation_pressure_Pa"), 2),
+                             d.initial_pressure_Pa / kBar, d.tank_diameter_m * 1e3,
+                             d.tank_diameter_m / d.tank_wall_thickness_m, d.firing_time_s, d.total_cost,
+                             fails.empty() ? "-" : fails, &row == cheapest ? "   <== cheapest passing" : "");
+  }
+  if (cheapest) {
+    std::cout << fmt::format("\ncheapest design passing all five criteria: {} (C_T = {:.2f})\n  {}\n", cheapest->path,
+                             cheapest->design->total_cost, cheapest->scenario->title);
+  } else {
+    std::cout << "\nno design passes all five criteria\n";
+  }
+  return 0;
+}
+
+}  // namespace coldgas
