@@ -53,7 +53,7 @@ const Mission& SizedMission(int corrections) {
 class StreamingLedger final : public sim::MissionRecorder {
  public:
   void OnCorrection(const sim::CorrectionRecord& row) override {
-    checksum += row.end_pressure_Pa + row.end_temperature_K + row.end_gas_mass_kg + row.achieved_angle_deg;
+    checksum += row.end.pressure_Pa + row.end.temperature_K + row.end.gas_mass_kg + row.achieved_angle_rad;
   }
   double checksum = 0.0;
 };
@@ -118,9 +118,7 @@ void BM_ClosedFormDefaultMission(benchmark::State& state) {
     for (int n = 1; n <= n_c; ++n) {
       const TankClosedForm cf = TankAfterCorrections(n, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
       row.index = n;
-      row.end_pressure_Pa = cf.end_pressure_Pa;
-      row.end_temperature_K = cf.end_temperature_K;
-      row.end_gas_mass_kg = cf.end_gas_mass_kg;
+      row.end = {cf.end_pressure_Pa, cf.end_temperature_K, cf.end_gas_mass_kg};
       ledger.OnCorrection(row);
     }
     benchmark::DoNotOptimize(ledger.checksum);

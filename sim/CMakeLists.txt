@@ -1,6 +1,7 @@
 # The time-domain engine. ode_integrator.cpp is the only file that includes SUNDIALS.
 add_library(coldgas_sim
   ode_integrator.cpp
+  records.cpp
   mission.cpp
 )
 add_library(coldgas::sim ALIAS coldgas_sim)

@@ -281,13 +281,15 @@ class Replay {
     return Feed::kUnregulated;
   }
 
+  TankState Tank(const StateVector& y) const {
+    return {plant_.Pressure(y.data()), y[StateIndex::kGasTemperature], y[StateIndex::kGasMass]};
+  }
+
   EventState Observe(const StateVector& y, Feed feed, Phase phase) const {
     EventState state;
-    state.pressure_Pa = plant_.Pressure(y.data());
-    state.temperature_K = y[StateIndex::kGasTemperature];
-    state.gas_mass_kg = y[StateIndex::kGasMass];
-    state.angle_deg = y[StateIndex::kAngle] * kDegreesPerRadian;
-    state.rate_deg_per_s = y[StateIndex::kRate] * kDegreesPerRadian;
+    state.tank = Tank(y);
+    state.angle_rad = y[StateIndex::kAngle];
+    state.rate_rad_per_s = y[StateIndex::kRate];
     if (phase == Phase::kFirstJet || phase == Phase::kSecondJet) {
       const NozzleFlow flow = JetFlow(plant_, feed, y.data());
       state.thrust_N = flow.thrust_N;
@@ -301,11 +303,9 @@ class Replay {
     const EventState observed = Observe(y, mode.feed, mode.phase);
     Sample sample;
     sample.time_s = correction_start_s_ + local_time_s;
-    sample.tank_pressure_Pa = observed.pressure_Pa;
-    sample.tank_temperature_K = observed.temperature_K;
-    sample.tank_gas_mass_kg = observed.gas_mass_kg;
-    sample.attitude_angle_deg = observed.angle_deg;
-    sample.attitude_rate_deg_per_s = observed.rate_deg_per_s;
+    sample.tank = observed.tank;
+    sample.attitude_angle_rad = observed.angle_rad;
+    sample.attitude_rate_rad_per_s = observed.rate_rad_per_s;
     sample.thrust_N = observed.thrust_N;
     sample.phase = mode.phase;
     sample.correction = correction_;
@@ -448,9 +448,7 @@ MissionResult Replay::Run() {
     CorrectionRecord row;
     row.index = n;
     row.start_time_s = correction_start_s_;
-    row.start_pressure_Pa = plant_.Pressure(y.data());
-    row.start_temperature_K = y[StateIndex::kGasTemperature];
-    row.start_gas_mass_kg = y[StateIndex::kGasMass];
+    row.start = Tank(y);
     row.firing_time_s = firing_s;
     row.coast_time_s = coast_s;
 
@@ -458,26 +456,25 @@ MissionResult Replay::Run() {
     if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
     regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
 
-    row.end_pressure_Pa = plant_.Pressure(y.data());
-    row.end_temperature_K = y[StateIndex::kGasTemperature];
-    row.end_gas_mass_kg = y[StateIndex::kGasMass];
-    row.achieved_angle_deg = y[StateIndex::kAngle] * kDegreesPerRadian;
-    row.end_rate_deg_per_s = y[StateIndex::kRate] * kDegreesPerRadian;
-    row.gas_used_kg = row.start_gas_mass_kg - row.end_gas_mass_kg;
+    row.end = Tank(y);
+    row.achieved_angle_rad = y[StateIndex::kAngle];
+    row.end_rate_rad_per_s = y[StateIndex::kRate];
+    row.gas_used_kg = row.start.gas_mass_kg - row.end.gas_mass_kg;
     row.regulated = regulated;
     recorder_.OnCorrection(row);
 
     result_.corrections_simulated = n;
     all_supported = all_supported && regulated;
     if (all_supported) result_.corrections_supported = n;
-    const double error_deg = std::abs(row.achieved_angle_deg - target_deg);
+    const double achieved_deg = row.achieved_angle_rad * kDegreesPerRadian;
+    const double error_deg = std::abs(achieved_deg - target_deg);
     result_.max_correction_error_deg = std::max(result_.max_correction_error_deg, error_deg);
     if (regulated && all_supported) {
       result_.max_supported_correction_error_deg = std::max(result_.max_supported_correction_error_deg, error_deg);
     }
-    result_.final_angle_deg = row.achieved_angle_deg;
+    result_.final_angle_deg = achieved_deg;
     if (n == result_.end_of_life_correction) {
-      result_.end_of_life = {row.end_pressure_Pa, row.end_temperature_K, row.end_gas_mass_kg};
+      result_.end_of_life = row.end;
     }
 
     // Past the schedule only while "until depleted" and the corrections still hold.

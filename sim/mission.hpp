@@ -24,16 +24,10 @@
 #include "sim/simulation_params.hpp"
 #include "models/sizing.hpp"
 #include "sim/ode_integrator.hpp"
+#include "sim/records.hpp"
 #include "sim/recorder.hpp"
 
 namespace coldgas::sim {
-
-/// The tank at one instant.
-struct TankState {
-  double pressure_Pa = 0.0;
-  double temperature_K = 0.0;
-  double gas_mass_kg = 0.0;
-};
 
 struct MissionResult {
   int corrections_simulated = 0;

@@ -22,6 +22,7 @@ coldgas_test(test_models coldgas::io
   models/cost_test.cpp
   models/sizing_test.cpp
   models/table53_test.cpp
+  models/helmholtz_test.cpp
 )
 coldgas_test(test_sim coldgas::io
   sim/mission_test.cpp

@@ -19,9 +19,10 @@ add_library(coldgas_cli
   cli/size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
   cli/simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
   cli/sweep_command.cpp     # coldgas sweep
+  cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
-target_link_libraries(coldgas_cli PUBLIC coldgas::io spdlog::spdlog Threads::Threads)
+target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)
 
 add_executable(coldgas cli/main.cpp)
 target_link_libraries(coldgas PRIVATE coldgas::cli CLI11::CLI11)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tank pressure over a coldgas mission replay, and one correction in time.
 
-Reads only the HDF5 result file of `coldgas simulate` (../shared/docs/results-format.md):
+Reads only the HDF5 result file of `coldgas simulate` (docs/results-format.md):
 
   left   the tank pressure at the start and at the end of every correction, replay against the
          closed form of eq. 2.36/2.37, with the regulator limit p_f (eq. 4.11) and the regulator

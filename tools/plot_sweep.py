@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The design space of a coldgas sweep: where the designs are feasible and what they cost.
 
-Reads only the sweep file of `coldgas sweep -o SWEEP.h5` (../shared/docs/results-format.md).
+Reads only the sweep file of `coldgas sweep -o SWEEP.h5` (docs/results-format.md).
 
   two varied keys  the feasible region (every criterion's margin >= 0) filled and hatched,
                    total-cost contours where the model has a solution, the boundary of each

@@ -2,7 +2,7 @@
 # The main job (README command 1, after tools/setup.sh): builds coldgas (Release, in build/) and
 # runs it on scenarios/default.toml, the report's selected design (INPE-3638 Table 5.1 case 8):
 #   out/default_size.txt       the sizing report (given data, global values, timings, stations, criteria)
-#   out/default_size.json      the same as JSON (../shared/docs/results-format.md)
+#   out/default_size.json      the same as JSON (docs/results-format.md)
 #   out/default.h5             the mission replay: 1000 corrections, with the time series
 #   out/default_simulate.txt   the replay against the closed form of the report
 #   out/default_pressure.png   tank pressure over the mission and one correction in time

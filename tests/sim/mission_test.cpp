@@ -21,6 +21,8 @@ namespace coldgas::sim {
 namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+double AchievedDeg(const CorrectionRecord& row) { return row.achieved_angle_rad * kDegreesPerRadian; }
+double EndRateDegPerS(const CorrectionRecord& row) { return row.end_rate_rad_per_s * kDegreesPerRadian; }
 
 std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
 
@@ -82,13 +84,13 @@ TEST(DesignMassFlow, EveryReportCaseReplaysTheClosedForms) {
     for (const auto& row : r.recorder.rows) {
       const TankClosedForm cf =
           TankAfterCorrections(row.index, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
-      ASSERT_LT(Relative(row.start_pressure_Pa, cf.start_pressure_Pa), 1e-9) << "n = " << row.index;  // eq. 2.36
-      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;      // eq. 2.37
-      ASSERT_LT(Relative(row.end_temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;  // eq. 2.38
-      ASSERT_LT(Relative(row.end_gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;      // eq. 2.39
+      ASSERT_LT(Relative(row.start.pressure_Pa, cf.start_pressure_Pa), 1e-9) << "n = " << row.index;  // eq. 2.36
+      ASSERT_LT(Relative(row.end.pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;      // eq. 2.37
+      ASSERT_LT(Relative(row.end.temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;  // eq. 2.38
+      ASSERT_LT(Relative(row.end.gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;      // eq. 2.39
       // eq. 2.11: every correction turns the satellite by delta psi and leaves it at rest.
-      ASSERT_LT(std::abs(row.achieved_angle_deg - target_deg), 1e-9) << "n = " << row.index;
-      ASSERT_LT(std::abs(row.end_rate_deg_per_s), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(AchievedDeg(row) - target_deg), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(EndRateDegPerS(row)), 1e-9) << "n = " << row.index;
       ASSERT_TRUE(row.regulated) << "n = " << row.index;
     }
     // End of life (eq. 2.40-2.42 = 2.37-2.39 at n = N_c): the design ends at p_f, T_f, m_f.
@@ -153,13 +155,13 @@ TEST(StagnationMassFlow, JetsEndOfLifeAndSupportedCorrectionsMatchTheExactRecurs
   for (const auto& row : r.recorder.rows) {
     if (!row.regulated) break;
     SCOPED_TRACE(row.index);
-    ASSERT_LT(Relative(row.start_gas_mass_kg, tank.mass_kg), 1e-9);
+    ASSERT_LT(Relative(row.start.gas_mass_kg, tank.mass_kg), 1e-9);
     const ExactTank after_first = ExactStagnationJet(tank, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
     const ExactTank after_second =
         ExactStagnationJet(after_first, d.firing_time_s, nozzles_per_jet, choked, d.stagnation_pressure_Pa, k);
-    ASSERT_LT(Relative(row.end_gas_mass_kg, after_second.mass_kg), 1e-9);
-    ASSERT_LT(Relative(row.end_temperature_K, after_second.temperature_K), 1e-9);
-    ASSERT_LT(Relative(row.end_pressure_Pa, pressure(after_second)), 1e-9);
+    ASSERT_LT(Relative(row.end.gas_mass_kg, after_second.mass_kg), 1e-9);
+    ASSERT_LT(Relative(row.end.temperature_K, after_second.temperature_K), 1e-9);
+    ASSERT_LT(Relative(row.end.pressure_Pa, pressure(after_second)), 1e-9);
     if (row.index == s.mission.corrections) {
       exact_end_of_life_mass_kg = after_second.mass_kg;
       EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, after_second.mass_kg), 1e-9);
@@ -222,16 +224,16 @@ TEST(Events, RegulatorDropoutAtItsExactTime) {
   ASSERT_LT(t_star, 2 * d.firing_time_s + d.coast_time_s - 1e-3);
   EXPECT_NEAR(dropout.local_time_s, t_star, 1e-9);
   EXPECT_NEAR(dropout.time_s, n_c * CorrectionInterval(s, s.simulation) + t_star, 1e-6);  // global: 6e7 s in doubles
-  EXPECT_NEAR(dropout.before.pressure_Pa / d.final_pressure_Pa, 1.0, 1e-11);
-  EXPECT_NEAR(dropout.before.gas_mass_kg / m_star, 1.0, 1e-11);
+  EXPECT_NEAR(dropout.before.tank.pressure_Pa / d.final_pressure_Pa, 1.0, 1e-11);
+  EXPECT_NEAR(dropout.before.tank.gas_mass_kg / m_star, 1.0, 1e-11);
   // The thrust is continuous through the dropout (p_0 = p_f / ratio = p_0b), then falls.
   EXPECT_NEAR(dropout.after.thrust_N / dropout.before.thrust_N, 1.0, 1e-9);
   const CorrectionRecord& failing = r.recorder.rows.back();
   EXPECT_FALSE(failing.regulated);
-  EXPECT_LT(failing.end_pressure_Pa, d.final_pressure_Pa);
+  EXPECT_LT(failing.end.pressure_Pa, d.final_pressure_Pa);
   // After the dropout the thrust falls with p: the correction falls short (the second jet also
   // brakes less, so the rate left over is positive).
-  EXPECT_GT(std::abs(failing.achieved_angle_deg - 1.0) + std::abs(failing.end_rate_deg_per_s), 1e-9);
+  EXPECT_GT(std::abs(AchievedDeg(failing) - 1.0) + std::abs(EndRateDegPerS(failing)), 1e-9);
 }
 
 // Zero coast: the profile is bang-bang, eq. 2.11 with t_d = 0 gives dpsi = alpha t_1^2.
@@ -243,11 +245,11 @@ TEST(Events, ZeroCoastTime) {
   ASSERT_EQ(r.design.coast_time_s, 0.0);
   ASSERT_EQ(r.recorder.rows.size(), 20u);
   for (const auto& row : r.recorder.rows) {
-    EXPECT_NEAR(row.achieved_angle_deg, 1.0, 1e-9);  // tolerance as above
+    EXPECT_NEAR(AchievedDeg(row), 1.0, 1e-9);  // tolerance as above
     EXPECT_EQ(row.coast_time_s, 0.0);
     const TankClosedForm cf = TankAfterCorrections(row.index, r.design.initial_gas_mass_kg, r.design.gas_per_correction_kg,
                                                    r.design.initial_pressure_Pa, r.scenario.satellite.temperature_K, 1.4);
-    EXPECT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9);
+    EXPECT_LT(Relative(row.end.pressure_Pa, cf.end_pressure_Pa), 1e-9);
   }
   for (const auto& sample : r.recorder.samples) ASSERT_NE(sample.phase, Phase::kCoast);
 }
@@ -258,7 +260,7 @@ TEST(Events, SingleCorrection) {
   ASSERT_EQ(r.result.corrections_simulated, 1);
   ASSERT_EQ(r.recorder.rows.size(), 1u);
   EXPECT_EQ(r.result.corrections_supported, 1);
-  EXPECT_NEAR(r.recorder.rows[0].achieved_angle_deg, 1.0, 1e-9);
+  EXPECT_NEAR(AchievedDeg(r.recorder.rows[0]), 1.0, 1e-9);
   EXPECT_LT(Relative(r.result.end_of_life.pressure_Pa, r.design.final_pressure_Pa), 1e-9);
   EXPECT_LT(Relative(r.result.end_of_life.gas_mass_kg, r.design.residual_gas_mass_kg), 1e-9);
 }
@@ -289,13 +291,13 @@ TEST(Events, TankRunsOutMidJet) {
   const double jet_start = exhausted->phase == Phase::kFirstJet ? 0.0 : d.firing_time_s + d.coast_time_s;
   EXPECT_GT(exhausted->local_time_s, jet_start + 1e-6);  // mid-jet
   EXPECT_LT(exhausted->local_time_s, jet_start + d.firing_time_s - 1e-6);
-  EXPECT_NEAR(exhausted->before.pressure_Pa / d.feed_line_stagnation_ratio / p_cutoff, 1.0, 1e-9);
+  EXPECT_NEAR(exhausted->before.tank.pressure_Pa / d.feed_line_stagnation_ratio / p_cutoff, 1.0, 1e-9);
   EXPECT_EQ(exhausted->after.thrust_N, 0.0);
   EXPECT_EQ(exhausted->after.mass_flow_kg_per_s, 0.0);
   // That correction and the later ones fall far short of their angle.
   const auto& row = r.recorder.rows[static_cast<std::size_t>(exhausted->correction - 1)];
   EXPECT_FALSE(row.regulated);
-  EXPECT_GT(std::abs(row.achieved_angle_deg - 1.0), 1e-3);
+  EXPECT_GT(std::abs(AchievedDeg(row) - 1.0), 1e-3);
   EXPECT_LT(r.recorder.rows.back().gas_used_kg, 1e-3 * d.gas_per_correction_kg);
 }
 
@@ -322,7 +324,7 @@ TEST(Events, TankMassFloorMidJet) {
   EXPECT_EQ(e.correction, full_corrections + 1);
   // Tolerance 1e-7 s: the exact time is a difference of two numbers of ~1000 s of flowing time.
   EXPECT_NEAR(e.local_time_s, t_star, 1e-7);
-  EXPECT_NEAR(e.before.gas_mass_kg / floor, 1.0, 1e-6);
+  EXPECT_NEAR(e.before.tank.gas_mass_kg / floor, 1.0, 1e-6);
   EXPECT_EQ(result.corrections_supported, full_corrections);
   EXPECT_EQ(e.after.thrust_N, 0.0);
 }
@@ -340,11 +342,11 @@ TEST(Rewarming, RelaxationFollowsItsExponential) {
   for (std::size_t i = 1; i < r.recorder.rows.size(); ++i) {
     const auto& previous = r.recorder.rows[i - 1];
     const auto& row = r.recorder.rows[i];
-    const double expected = t_i - (t_i - previous.end_temperature_K) * std::exp(-rest_s / tau);
-    ASSERT_LT(Relative(row.start_temperature_K, expected), 1e-9) << "n = " << row.index;
-    ASSERT_LT(t_i - row.start_temperature_K, 0.2 * (t_i - previous.end_temperature_K));  // not equilibrium
-    ASSERT_GT(t_i - row.start_temperature_K, 0.05 * (t_i - previous.end_temperature_K));
-    ASSERT_EQ(row.start_gas_mass_kg, previous.end_gas_mass_kg);  // isochoric, closed
+    const double expected = t_i - (t_i - previous.end.temperature_K) * std::exp(-rest_s / tau);
+    ASSERT_LT(Relative(row.start.temperature_K, expected), 1e-9) << "n = " << row.index;
+    ASSERT_LT(t_i - row.start.temperature_K, 0.2 * (t_i - previous.end.temperature_K));  // not equilibrium
+    ASSERT_GT(t_i - row.start.temperature_K, 0.05 * (t_i - previous.end.temperature_K));
+    ASSERT_EQ(row.start.gas_mass_kg, previous.end.gas_mass_kg);  // isochoric, closed
   }
 }
 
@@ -360,9 +362,9 @@ TEST(Rewarming, ShortTimeConstantReachesEquilibrium) {
       const TankClosedForm cf = TankAfterCorrections(row.index, r.design.initial_gas_mass_kg, r.design.gas_per_correction_kg,
                                                      r.design.initial_pressure_Pa, r.scenario.satellite.temperature_K,
                                                      r.scenario.gas.heat_capacity_ratio);
-      ASSERT_EQ(row.start_temperature_K, r.scenario.satellite.temperature_K) << tau << " n = " << row.index;
-      ASSERT_LT(Relative(row.start_pressure_Pa, cf.start_pressure_Pa), 1e-9) << tau << " n = " << row.index;
-      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << tau << " n = " << row.index;
+      ASSERT_EQ(row.start.temperature_K, r.scenario.satellite.temperature_K) << tau << " n = " << row.index;
+      ASSERT_LT(Relative(row.start.pressure_Pa, cf.start_pressure_Pa), 1e-9) << tau << " n = " << row.index;
+      ASSERT_LT(Relative(row.end.pressure_Pa, cf.end_pressure_Pa), 1e-9) << tau << " n = " << row.index;
     }
   }
 }
@@ -374,8 +376,8 @@ TEST(Attitude, DisturbanceTorqueAddsItsExactDrift) {
   const double t_f = 2 * r.design.firing_time_s + r.design.coast_time_s;
   const double inertia = r.scenario.satellite.inertia_kgm2;
   for (const auto& row : r.recorder.rows) {
-    EXPECT_NEAR(row.achieved_angle_deg, 1.0 + 1e-3 * t_f * t_f / (2 * inertia) * kDegreesPerRadian, 1e-9);
-    EXPECT_NEAR(row.end_rate_deg_per_s, 1e-3 * t_f / inertia * kDegreesPerRadian, 1e-9);
+    EXPECT_NEAR(AchievedDeg(row), 1.0 + 1e-3 * t_f * t_f / (2 * inertia) * kDegreesPerRadian, 1e-9);
+    EXPECT_NEAR(EndRateDegPerS(row), 1e-3 * t_f / inertia * kDegreesPerRadian, 1e-9);
   }
 }
 
@@ -424,11 +426,11 @@ TEST(Integrator, EveryMethodReplaysTheClosedForms) {
     for (const auto& row : r.recorder.rows) {
       const TankClosedForm cf =
           TankAfterCorrections(row.index, d.initial_gas_mass_kg, d.gas_per_correction_kg, d.initial_pressure_Pa, t_i, k);
-      ASSERT_LT(Relative(row.end_pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;
-      ASSERT_LT(Relative(row.end_temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;
-      ASSERT_LT(Relative(row.end_gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;
-      ASSERT_LT(std::abs(row.achieved_angle_deg - 1.0), 1e-9) << "n = " << row.index;
-      ASSERT_LT(std::abs(row.end_rate_deg_per_s), 1e-9) << "n = " << row.index;
+      ASSERT_LT(Relative(row.end.pressure_Pa, cf.end_pressure_Pa), 1e-9) << "n = " << row.index;
+      ASSERT_LT(Relative(row.end.temperature_K, cf.end_temperature_K), 1e-9) << "n = " << row.index;
+      ASSERT_LT(Relative(row.end.gas_mass_kg, cf.end_gas_mass_kg), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(AchievedDeg(row) - 1.0), 1e-9) << "n = " << row.index;
+      ASSERT_LT(std::abs(EndRateDegPerS(row)), 1e-9) << "n = " << row.index;
     }
   }
 }

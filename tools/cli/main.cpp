@@ -17,6 +17,7 @@
 
 #include "models/errors.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/optimize_command.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace {
@@ -63,6 +64,17 @@ Examples:
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 -o sweep.csv
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:9 --json --threads 2 --no-progress)";
+
+const char* const kOptimizeExamples = R"(
+Without --free, the free keys are the nozzle variables the scenario gives, over their default ranges:
+  design.thrust_N 0.4:2.0 N, design.stagnation_pressure_Pa 2e5:8e5 Pa,
+  design.throat_diameter_m 0.8e-3:2.0e-3 m, design.exit_diameter_m 0.01:0.1 m.
+Examples:
+  coldgas optimize scenarios/default.toml
+  coldgas optimize scenarios/default.toml --json > optimum.json
+  coldgas optimize scenarios/default.toml --free design.thrust_N=0.4:2.0 --objective total_mass_kg
+  coldgas optimize scenarios/default.toml --set limits.max_tank_diameter_m=0.3
+  tools/plot_sweep.py sweep.h5 --optimum optimum.json)";
 
 /// --set KEY=VALUE, repeatable; each occurrence takes exactly one value.
 void AddOverrideOption(CLI::App& command, std::vector<std::string>& overrides) {
@@ -132,6 +144,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> select_paths;
   std::string output_path;
   coldgas::SweepArgs sweep_args;
+  coldgas::OptimizeArgs optimize_args;
   bool no_progress = false;
 
   CLI::App* size = app.add_subcommand("size", "Size the design of one scenario (report ch. 4) and report it");
@@ -172,6 +185,29 @@ int main(int argc, char** argv) {
   AddOverrideOption(*sweep, sweep_args.scenario.overrides);
   sweep->footer(kSweepExamples);
 
+  CLI::App* optimize = app.add_subcommand(
+      "optimize", "Find the cheapest design of a box of scenario keys that passes all five criteria");
+  optimize->add_option("scenario", optimize_args.scenario.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  optimize->add_option("--free", optimize_args.free,
+                       "A free key and its bounds, e.g. design.thrust_N=0.4:2.0 (repeatable; default below)")
+      ->type_name("KEY=LO:HI")
+      ->allow_extra_args(false);
+  optimize->add_option("--objective", optimize_args.objective, "What to minimise")
+      ->type_name("total_cost|total_mass_kg");
+  optimize->add_option("--grid", optimize_args.grid_points,
+                       "Coarse-grid points per axis (0: 33, 13, 7, ... for 1, 2, 3, ... free keys)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1000));
+  optimize->add_option("--starts", optimize_args.starts, "COBYLA runs from the grid's best points")
+      ->type_name("N")
+      ->check(CLI::Range(1, 100));
+  optimize->add_option("--threads", optimize_args.threads, "Worker threads (0: all cores)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 4096));
+  AddJsonFlag(*optimize, optimize_args.scenario.json);
+  AddOverrideOption(*optimize, optimize_args.scenario.overrides);
+  optimize->footer(kOptimizeExamples);
+
   app.footer(kExamples);
 
   try {
@@ -192,6 +228,7 @@ int main(int argc, char** argv) {
       CheckOutputPath(output_path);
       return coldgas::RunSimulate(scenario_args, output_path);
     }
+    if (optimize->parsed()) return coldgas::RunOptimize(optimize_args);
     CheckOutputPath(sweep_args.output_path);
     sweep_args.progress = !no_progress;
     return coldgas::RunSweep(sweep_args);

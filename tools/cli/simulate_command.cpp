@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,9 +68,13 @@ nlohmann::json OptionalNumber(const std::optional<double>& value) {
 }
 
 nlohmann::json EventStateJson(const sim::EventState& s) {
-  return {{"pressure_Pa", s.pressure_Pa},       {"temperature_K", s.temperature_K},
-          {"gas_mass_kg", s.gas_mass_kg},       {"angle_deg", s.angle_deg},
-          {"rate_deg_per_s", s.rate_deg_per_s}, {"thrust_N", s.thrust_N},
+  constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+  return {{"pressure_Pa", s.tank.pressure_Pa},
+          {"temperature_K", s.tank.temperature_K},
+          {"gas_mass_kg", s.tank.gas_mass_kg},
+          {"angle_deg", s.angle_rad * kDegreesPerRadian},
+          {"rate_deg_per_s", s.rate_rad_per_s * kDegreesPerRadian},
+          {"thrust_N", s.thrust_N},
           {"mass_flow_kg_per_s", s.mass_flow_kg_per_s}};
 }
 
@@ -194,7 +199,7 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
     for (const auto& e : events) {
       line(fmt::format("  {:<18} correction {:>6} {:<10} t = {:.9g} s (local {:.9f} s): p {:.6g} -> thrust {:.6g} N -> {:.6g} N",
                        sim::EventName(e.kind), e.correction, sim::PhaseName(e.phase), e.time_s, e.local_time_s,
-                       e.before.pressure_Pa, e.before.thrust_N, e.after.thrust_N));
+                       e.before.tank.pressure_Pa, e.before.thrust_N, e.after.thrust_N));
     }
   }
   const EndOfLifeComparison eol = CompareEndOfLife(scenario, design, result);

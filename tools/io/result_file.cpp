@@ -1,4 +1,4 @@
-// The HDF5 result file (C API). See result_file.hpp and ../shared/docs/results-format.md.
+// The HDF5 result file (C API). See result_file.hpp and docs/results-format.md.
 #include "tools/io/result_file.hpp"
 
 #include <hdf5.h>
@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <span>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -115,6 +116,27 @@ class Column {
   std::vector<std::int64_t> integers_;
 };
 
+hid_t IntegerFileType(sim::ColumnType type) {
+  switch (type) {
+    case sim::ColumnType::kInt8: return H5T_STD_I8LE;
+    case sim::ColumnType::kInt32: return H5T_STD_I32LE;
+    default: return H5T_STD_I64LE;
+  }
+}
+
+/// Appends one record's row: each field's value to its column.
+template <typename Record>
+void Append(const std::vector<Column*>& columns, std::span<const sim::RecordField<Record>> fields, const Record& record) {
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const double value = fields[i].value(record);
+    if (fields[i].type == sim::ColumnType::kReal) {
+      columns[i]->Push(value);
+    } else {
+      columns[i]->PushInteger(static_cast<std::int64_t>(value));
+    }
+  }
+}
+
 /// A group of equal-length columns.
 class Table {
  public:
@@ -128,6 +150,20 @@ class Table {
   }
   Column& Integer(const std::string& name, hid_t file_type, const std::string& unit) {
     return columns_.emplace_back(group_.get(), name, file_type, true, unit, chunk_rows_, compress_);
+  }
+  /// One column per field of a record, in the table's order (sim/records.hpp).
+  template <typename Record>
+  std::vector<Column*> Columns(std::span<const sim::RecordField<Record>> fields) {
+    std::vector<Column*> columns;
+    for (const auto& field : fields) {
+      Column& column = field.type == sim::ColumnType::kReal
+                           ? Real(field.name, field.unit)
+                           : Integer(field.name, IntegerFileType(field.type), field.unit);
+      if (field.codes != nullptr) WriteStringAttribute(column.id(), "codes", field.codes);
+      if (field.description != nullptr) WriteStringAttribute(column.id(), "description", field.description);
+      columns.push_back(&column);
+    }
+    return columns;
   }
   hid_t group() const { return group_.get(); }
   void Flush() {
@@ -219,17 +255,8 @@ struct ResultFileWriter::Impl {
   std::unique_ptr<Table> corrections, closed_form, timeseries, events;
   // Closed-form inputs (eq. 2.35-2.39)
   double initial_mass_kg = 0, mass_per_correction_kg = 0, initial_pressure_Pa = 0, initial_temperature_K = 0, k = 0;
-  // Columns, in the order of results-format.md
-  struct CorrectionColumns {
-    Column *index, *start_time, *start_p, *start_T, *start_m, *end_p, *end_T, *end_m, *firing, *coast, *angle, *regulated,
-        *end_rate, *gas_used;
-  } c{};
-  struct ClosedFormColumns { Column *index, *start_p, *start_m, *end_p, *end_T, *end_m; } f{};
-  struct SampleColumns { Column *time, *p, *T, *m, *angle, *rate, *thrust, *phase, *correction; } s{};
-  struct EventColumns {
-    Column *kind, *correction, *phase, *time, *local_time;
-    Column *before[7], *after[7];
-  } e{};
+  // One column per field of each record, in the order of its field table.
+  std::vector<Column*> correction_columns, closed_form_columns, sample_columns, event_columns;
 
   void CloseAll() {
     for (auto* table : {corrections.get(), closed_form.get(), timeseries.get(), events.get()}) {
@@ -267,62 +294,17 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
     }
 
     m.corrections = std::make_unique<Table>(file, "corrections", kCorrectionChunkRows, true);
-    Table& c = *m.corrections;
-    m.c.index = &c.Integer("index", H5T_STD_I64LE, "1");
-    m.c.start_time = &c.Real("start_time_s");
-    m.c.start_p = &c.Real("start_pressure_Pa");
-    m.c.start_T = &c.Real("start_temperature_K");
-    m.c.start_m = &c.Real("start_gas_mass_kg");
-    m.c.end_p = &c.Real("end_pressure_Pa");
-    m.c.end_T = &c.Real("end_temperature_K");
-    m.c.end_m = &c.Real("end_gas_mass_kg");
-    m.c.firing = &c.Real("firing_time_s");
-    m.c.coast = &c.Real("coast_time_s");
-    m.c.angle = &c.Real("achieved_angle_deg");
-    m.c.regulated = &c.Integer("regulated", H5T_STD_I8LE, "1");
-    m.c.end_rate = &c.Real("end_rate_deg_per_s");
-    m.c.gas_used = &c.Real("gas_used_kg");
-    WriteStringAttribute(m.c.regulated->id(), "description", "1 while the regulator held p_0b through both jets");
-
+    m.correction_columns = m.corrections->Columns(sim::CorrectionFields());
     m.closed_form = std::make_unique<Table>(file, "closed_form", kCorrectionChunkRows, true);
-    Table& f = *m.closed_form;
-    m.f.index = &f.Integer("index", H5T_STD_I64LE, "1");
-    m.f.start_p = &f.Real("start_pressure_Pa");
-    m.f.start_m = &f.Real("start_gas_mass_kg");
-    m.f.end_p = &f.Real("end_pressure_Pa");
-    m.f.end_T = &f.Real("end_temperature_K");
-    m.f.end_m = &f.Real("end_gas_mass_kg");
-    WriteStringAttribute(f.group(), "equations",
+    m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
+    WriteStringAttribute(m.closed_form->group(), "equations",
                          "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");
-
     if (scenario.simulation.output == OutputLevel::kFull) {
       m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
-      Table& t = *m.timeseries;
-      m.s.time = &t.Real("time_s");
-      m.s.p = &t.Real("tank_pressure_Pa");
-      m.s.T = &t.Real("tank_temperature_K");
-      m.s.m = &t.Real("tank_gas_mass_kg");
-      m.s.angle = &t.Real("attitude_angle_deg");
-      m.s.rate = &t.Real("attitude_rate_deg_per_s");
-      m.s.thrust = &t.Real("thrust_N");
-      m.s.phase = &t.Integer("phase", H5T_STD_I8LE, "1");
-      WriteStringAttribute(m.s.phase->id(), "codes", "0 rest, 1 first jet, 2 coast, 3 second jet");
-      m.s.correction = &t.Integer("correction", H5T_STD_I32LE, "1");  // n of each sample (an addition)
+      m.sample_columns = m.timeseries->Columns(sim::SampleFields());
     }
-
     m.events = std::make_unique<Table>(file, "events", 256, false);
-    Table& e = *m.events;
-    m.e.kind = &e.Integer("kind", H5T_STD_I8LE, "1");
-    WriteStringAttribute(m.e.kind->id(), "codes", "0 regulator_dropout, 1 tank_exhausted");
-    m.e.correction = &e.Integer("correction", H5T_STD_I64LE, "1");
-    m.e.phase = &e.Integer("phase", H5T_STD_I8LE, "1");
-    WriteStringAttribute(m.e.phase->id(), "codes", "0 rest, 1 first jet, 2 coast, 3 second jet");
-    m.e.time = &e.Real("time_s");
-    m.e.local_time = &e.Real("local_time_s");
-    static const char* kFields[7] = {"pressure_Pa", "temperature_K", "gas_mass_kg", "angle_deg",
-                                     "rate_deg_per_s", "thrust_N", "mass_flow_kg_per_s"};
-    for (int i = 0; i < 7; ++i) m.e.before[i] = &e.Real(std::string("before_") + kFields[i]);
-    for (int i = 0; i < 7; ++i) m.e.after[i] = &e.Real(std::string("after_") + kFields[i]);
+    m.event_columns = m.events->Columns(sim::EventFields());
   });
 }
 
@@ -331,68 +313,20 @@ ResultFileWriter::~ResultFileWriter() = default;  // Impl closes everything, the
 const std::string& ResultFileWriter::temporary_path() const { return impl_->temporary.path(); }
 
 void ResultFileWriter::OnCorrection(const sim::CorrectionRecord& row) {
-  auto& c = impl_->c;
-  c.index->PushInteger(row.index);
-  c.start_time->Push(row.start_time_s);
-  c.start_p->Push(row.start_pressure_Pa);
-  c.start_T->Push(row.start_temperature_K);
-  c.start_m->Push(row.start_gas_mass_kg);
-  c.end_p->Push(row.end_pressure_Pa);
-  c.end_T->Push(row.end_temperature_K);
-  c.end_m->Push(row.end_gas_mass_kg);
-  c.firing->Push(row.firing_time_s);
-  c.coast->Push(row.coast_time_s);
-  c.angle->Push(row.achieved_angle_deg);
-  c.regulated->PushInteger(row.regulated ? 1 : 0);
-  c.end_rate->Push(row.end_rate_deg_per_s);
-  c.gas_used->Push(row.gas_used_kg);
-
-  // The same correction in the closed forms, eq. 2.35-2.39.
-  const Impl& m = *impl_;
-  auto& f = impl_->f;
-  f.index->PushInteger(row.index);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (m.initial_mass_kg - row.index * m.mass_per_correction_kg > 0.0) {
-    const TankClosedForm cf = TankAfterCorrections(row.index, m.initial_mass_kg, m.mass_per_correction_kg,
-                                                   m.initial_pressure_Pa, m.initial_temperature_K, m.k);
-    f.start_p->Push(cf.start_pressure_Pa);
-    f.start_m->Push(cf.start_gas_mass_kg);
-    f.end_p->Push(cf.end_pressure_Pa);
-    f.end_T->Push(cf.end_temperature_K);
-    f.end_m->Push(cf.end_gas_mass_kg);
-  } else {
-    for (Column* column : {f.start_p, f.start_m, f.end_p, f.end_T, f.end_m}) column->Push(nan);
-  }
+  Impl& m = *impl_;
+  Append(m.correction_columns, sim::CorrectionFields(), row);
+  Append(m.closed_form_columns, sim::ClosedFormFields(),
+         sim::ClosedFormRow(row.index, m.initial_mass_kg, m.mass_per_correction_kg, m.initial_pressure_Pa,
+                            m.initial_temperature_K, m.k));
 }
 
 void ResultFileWriter::OnEvent(const sim::EventRecord& event) {
-  auto& e = impl_->e;
-  e.kind->PushInteger(static_cast<int>(event.kind));
-  e.correction->PushInteger(event.correction);
-  e.phase->PushInteger(static_cast<int>(event.phase));
-  e.time->Push(event.time_s);
-  e.local_time->Push(event.local_time_s);
-  const auto push = [](Column* const* columns, const sim::EventState& state) {
-    const double values[7] = {state.pressure_Pa, state.temperature_K, state.gas_mass_kg, state.angle_deg,
-                              state.rate_deg_per_s, state.thrust_N, state.mass_flow_kg_per_s};
-    for (int i = 0; i < 7; ++i) columns[i]->Push(values[i]);
-  };
-  push(e.before, event.before);
-  push(e.after, event.after);
+  Append(impl_->event_columns, sim::EventFields(), event);
 }
 
 void ResultFileWriter::OnSample(const sim::Sample& sample) {
   if (!impl_->timeseries) return;
-  auto& s = impl_->s;
-  s.time->Push(sample.time_s);
-  s.p->Push(sample.tank_pressure_Pa);
-  s.T->Push(sample.tank_temperature_K);
-  s.m->Push(sample.tank_gas_mass_kg);
-  s.angle->Push(sample.attitude_angle_deg);
-  s.rate->Push(sample.attitude_rate_deg_per_s);
-  s.thrust->Push(sample.thrust_N);
-  s.phase->PushInteger(static_cast<int>(sample.phase));
-  s.correction->PushInteger(sample.correction);
+  Append(impl_->sample_columns, sim::SampleFields(), sample);
 }
 
 void ResultFileWriter::Commit(const nlohmann::json& summary) {

@@ -139,7 +139,7 @@ TEST(ResultFile, LayoutLengthsUnitsAndValuesReadBack) {
   const std::vector<double> regulated = ReadDoubles(file, "/corrections/regulated");
   ASSERT_EQ(end_pressure.size(), rows);
   for (std::size_t i = 0; i < rows; ++i) {
-    ASSERT_EQ(end_pressure[i], recorded.rows[i].end_pressure_Pa);  // bit for bit
+    ASSERT_EQ(end_pressure[i], recorded.rows[i].end.pressure_Pa);  // bit for bit
     ASSERT_EQ(regulated[i], recorded.rows[i].regulated ? 1.0 : 0.0);
   }
   // /closed_form/: same length; at n = N_c it is the sizing's end of life.

@@ -1,0 +1,99 @@
+// The field tables of the replay's records: the one place their names and units are listed.
+#include "sim/records.hpp"
+
+#include <limits>
+#include <numbers>
+
+namespace coldgas::sim {
+
+namespace {
+
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kPhaseCodes = "0 rest, 1 first jet, 2 coast, 3 second jet";
+
+using C = CorrectionRecord;
+constexpr RecordField<C> kCorrectionFields[] = {
+    {"index", "1", ColumnType::kInt64, [](const C& r) { return double(r.index); }},
+    {"start_time_s", "s", ColumnType::kReal, [](const C& r) { return r.start_time_s; }},
+    {"start_pressure_Pa", "Pa", ColumnType::kReal, [](const C& r) { return r.start.pressure_Pa; }},
+    {"start_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.start.temperature_K; }},
+    {"start_gas_mass_kg", "kg", ColumnType::kReal, [](const C& r) { return r.start.gas_mass_kg; }},
+    {"end_pressure_Pa", "Pa", ColumnType::kReal, [](const C& r) { return r.end.pressure_Pa; }},
+    {"end_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.end.temperature_K; }},
+    {"end_gas_mass_kg", "kg", ColumnType::kReal, [](const C& r) { return r.end.gas_mass_kg; }},
+    {"firing_time_s", "s", ColumnType::kReal, [](const C& r) { return r.firing_time_s; }},
+    {"coast_time_s", "s", ColumnType::kReal, [](const C& r) { return r.coast_time_s; }},
+    {"achieved_angle_deg", "deg", ColumnType::kReal, [](const C& r) { return r.achieved_angle_rad * kDegreesPerRadian; }},
+    {"regulated", "1", ColumnType::kInt8, [](const C& r) { return r.regulated ? 1.0 : 0.0; }, nullptr,
+     "1 while the regulator held p_0b through both jets"},
+    {"end_rate_deg_per_s", "deg/s", ColumnType::kReal, [](const C& r) { return r.end_rate_rad_per_s * kDegreesPerRadian; }},
+    {"gas_used_kg", "kg", ColumnType::kReal, [](const C& r) { return r.gas_used_kg; }},
+};
+
+using F = ClosedFormRecord;
+constexpr RecordField<F> kClosedFormFields[] = {
+    {"index", "1", ColumnType::kInt64, [](const F& r) { return double(r.index); }},
+    {"start_pressure_Pa", "Pa", ColumnType::kReal, [](const F& r) { return r.defined ? r.tank.start_pressure_Pa : kNaN; }},
+    {"start_gas_mass_kg", "kg", ColumnType::kReal, [](const F& r) { return r.defined ? r.tank.start_gas_mass_kg : kNaN; }},
+    {"end_pressure_Pa", "Pa", ColumnType::kReal, [](const F& r) { return r.defined ? r.tank.end_pressure_Pa : kNaN; }},
+    {"end_temperature_K", "K", ColumnType::kReal, [](const F& r) { return r.defined ? r.tank.end_temperature_K : kNaN; }},
+    {"end_gas_mass_kg", "kg", ColumnType::kReal, [](const F& r) { return r.defined ? r.tank.end_gas_mass_kg : kNaN; }},
+};
+
+using S = Sample;
+constexpr RecordField<S> kSampleFields[] = {
+    {"time_s", "s", ColumnType::kReal, [](const S& r) { return r.time_s; }},
+    {"tank_pressure_Pa", "Pa", ColumnType::kReal, [](const S& r) { return r.tank.pressure_Pa; }},
+    {"tank_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.temperature_K; }},
+    {"tank_gas_mass_kg", "kg", ColumnType::kReal, [](const S& r) { return r.tank.gas_mass_kg; }},
+    {"attitude_angle_deg", "deg", ColumnType::kReal, [](const S& r) { return r.attitude_angle_rad * kDegreesPerRadian; }},
+    {"attitude_rate_deg_per_s", "deg/s", ColumnType::kReal,
+     [](const S& r) { return r.attitude_rate_rad_per_s * kDegreesPerRadian; }},
+    {"thrust_N", "N", ColumnType::kReal, [](const S& r) { return r.thrust_N; }},
+    {"phase", "1", ColumnType::kInt8, [](const S& r) { return double(static_cast<int>(r.phase)); }, kPhaseCodes},
+    {"correction", "1", ColumnType::kInt32, [](const S& r) { return double(r.correction); }},
+};
+
+using E = EventRecord;
+#define COLDGAS_EVENT_STATE(side)                                                                                      \
+  {#side "_pressure_Pa", "Pa", ColumnType::kReal, [](const E& r) { return r.side.tank.pressure_Pa; }},                \
+      {#side "_temperature_K", "K", ColumnType::kReal, [](const E& r) { return r.side.tank.temperature_K; }},         \
+      {#side "_gas_mass_kg", "kg", ColumnType::kReal, [](const E& r) { return r.side.tank.gas_mass_kg; }},            \
+      {#side "_angle_deg", "deg", ColumnType::kReal, [](const E& r) { return r.side.angle_rad * kDegreesPerRadian; }}, \
+      {#side "_rate_deg_per_s", "deg/s", ColumnType::kReal,                                                            \
+       [](const E& r) { return r.side.rate_rad_per_s * kDegreesPerRadian; }},                                          \
+      {#side "_thrust_N", "N", ColumnType::kReal, [](const E& r) { return r.side.thrust_N; }},                         \
+      {#side "_mass_flow_kg_per_s", "kg/s", ColumnType::kReal, [](const E& r) { return r.side.mass_flow_kg_per_s; }}
+constexpr RecordField<E> kEventFields[] = {
+    {"kind", "1", ColumnType::kInt8, [](const E& r) { return double(static_cast<int>(r.kind)); },
+     "0 regulator_dropout, 1 tank_exhausted"},
+    {"correction", "1", ColumnType::kInt64, [](const E& r) { return double(r.correction); }},
+    {"phase", "1", ColumnType::kInt8, [](const E& r) { return double(static_cast<int>(r.phase)); }, kPhaseCodes},
+    {"time_s", "s", ColumnType::kReal, [](const E& r) { return r.time_s; }},
+    {"local_time_s", "s", ColumnType::kReal, [](const E& r) { return r.local_time_s; }},
+    COLDGAS_EVENT_STATE(before),
+    COLDGAS_EVENT_STATE(after),
+};
+#undef COLDGAS_EVENT_STATE
+
+}  // namespace
+
+ClosedFormRecord ClosedFormRow(int index, double initial_mass_kg, double mass_per_correction_kg,
+                               double initial_pressure_Pa, double initial_temperature_K, double k) {
+  ClosedFormRecord row;
+  row.index = index;
+  row.defined = initial_mass_kg - index * mass_per_correction_kg > 0.0;
+  if (row.defined) {
+    row.tank = TankAfterCorrections(index, initial_mass_kg, mass_per_correction_kg, initial_pressure_Pa,
+                                    initial_temperature_K, k);
+  }
+  return row;
+}
+
+std::span<const RecordField<CorrectionRecord>> CorrectionFields() { return kCorrectionFields; }
+std::span<const RecordField<ClosedFormRecord>> ClosedFormFields() { return kClosedFormFields; }
+std::span<const RecordField<Sample>> SampleFields() { return kSampleFields; }
+std::span<const RecordField<EventRecord>> EventFields() { return kEventFields; }
+
+}  // namespace coldgas::sim
