@@ -32,9 +32,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)  # libnlopt-cxx-dev (studies/)
 
 add_subdirectory(models)
 add_subdirectory(sim)
+add_subdirectory(studies)
 add_subdirectory(tools)
 
 include(CTest)

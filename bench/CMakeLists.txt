@@ -5,3 +5,6 @@ target_compile_definitions(bench_mission PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_S
 
 add_executable(bench_sizing sizing_bench.cpp)
 target_link_libraries(bench_sizing PRIVATE coldgas::models benchmark::benchmark)
+
+add_executable(bench_eos eos_bench.cpp)
+target_link_libraries(bench_eos PRIVATE coldgas::models benchmark::benchmark)

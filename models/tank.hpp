@@ -4,6 +4,7 @@
 /// flows (p ~ m^k, T ~ m^(k-1) at fixed volume), unchanged through the coast, and re-warms at
 /// constant volume to T_i between corrections. Index n counts corrections from 1.
 
+#include "models/equation_of_state.hpp"
 #include "models/parameters.hpp"
 
 namespace coldgas {
@@ -45,5 +46,25 @@ struct TankShell {
 };
 TankShell SizeTankShell(const TankParams& tank, double initial_gas_mass_kg, double initial_pressure_Pa,
                         double initial_temperature_K, double gas_constant_J_per_kgK, bool first_order_mass);
+
+/// The tank in the time domain: gas of mass m at temperature T in the rigid volume V (eq. 4.53),
+/// losing what the open nozzles take and heated by its wall. Its state rates:
+///   dm/dt = -(gas out),  dT/dt from the first law (models/equation_of_state.hpp).
+struct TankRates {
+  double mass_kg_per_s = 0.0;
+  double temperature_K_per_s = 0.0;
+};
+template <TankEquationOfState Gas>
+TankRates TankBalance(const Gas& gas, double volume_m3, double mass_kg, double temperature_K, double outflow_kg_per_s,
+                      double wall_heating_K_per_s) {
+  const double mass_rate = -outflow_kg_per_s;
+  return {mass_rate, TankTemperatureRate(gas, mass_kg, temperature_K, volume_m3, mass_rate, wall_heating_K_per_s)};
+}
+
+/// Newton re-warming through the wall towards T_w with time constant tau, as the heating it gives
+/// the gas: q = (T_w - T)/tau [K/s] (the "relaxation" model between corrections).
+inline double NewtonWallHeating(double wall_temperature_K, double temperature_K, double time_constant_s) {
+  return (wall_temperature_K - temperature_K) / time_constant_s;
+}
 
 }  // namespace coldgas

@@ -18,7 +18,7 @@ struct StateIndex {
 };
 
 /// The phase of a correction (report sec. 2.1). The numeric codes are those of the HDF5
-/// `/timeseries/phase` dataset (../shared/docs/results-format.md): never renumber.
+/// `/timeseries/phase` dataset (docs/results-format.md): never renumber.
 enum class Phase : std::int8_t {
   kRest = 0,        // between corrections: the tank re-warms at constant volume
   kFirstJet = 1,    // +alpha for t_1: N_b/2 nozzles flow, the tank expands isentropically

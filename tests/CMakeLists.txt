@@ -35,5 +35,10 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
   tools/cli/size_command_test.cpp
   tools/cli/sweep_test.cpp
+  tools/cli/output_test.cpp
   tools/plot_test.cpp
+)
+# studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
+coldgas_test(test_studies coldgas::cli
+  studies/optimize_test.cpp
 )

@@ -3,8 +3,13 @@
 #   cli/  the coldgas command line, the only code that writes to standard output
 #   *.py, *.sh  the scripts: plots, setup, the default run, the test run
 add_library(coldgas_io
-  io/scenario.cpp       # TOML scenario loader and --set overrides (docs/scenario-format.md)
+  io/scenario.cpp        # the reader: TOML scenario in, validated Scenario out (docs/scenario-format.md)
+  io/scenario_schema.cpp # every key once: type, unit, default, range, meaning, typed access
+  io/scenario_text.cpp   # Scenario::text with the --set values written in
+  io/suggestions.cpp     # "did you mean"
+  io/toml_values.cpp     # --set values read as their key's type, TOML text of values
   io/hdf5_file.cpp      # the HDF5 writing the result and sweep files share
+  io/sweep_file.cpp     # the sweep file, HDF5 or CSV (docs/results-format.md)
   io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
 )

@@ -10,12 +10,16 @@ Reads only the sweep file of `coldgas sweep -o SWEEP.h5` (docs/results-format.md
   one varied key   total cost and every criterion's margin against the varied key, the
                    feasible stretch shaded, the same marks.
 
-Exit status: 0 plotted, 2 bad input (no such file, not a sweep file).
+With --optimum OPTIMUM.json (what `coldgas optimize --json` prints) the optimum is marked too, a
+red diamond where it sits on the feasible region's boundary, with its objective and active criteria.
 
-    tools/plot_sweep.py SWEEP.h5 [-o FILE.png|.pdf|.svg]
+Exit status: 0 plotted, 2 bad input (no such file, not a sweep file, an optimum of other keys).
+
+    tools/plot_sweep.py SWEEP.h5 [-o FILE.png|.pdf|.svg] [--optimum OPTIMUM.json]
 """
 
 import argparse
+import json
 import pathlib
 import sys
 import tomllib
@@ -118,7 +122,40 @@ def cheapest_text(sweep, best):
     return "cheapest feasible\n" + "\n".join(lines)
 
 
-def plot_plane(sweep, axis):
+def read_optimum(path, sweep):
+    """The optimum of `coldgas optimize --json`: its value of each varied key, its total cost and
+    the label to print. Every varied key of the sweep must be one of its free keys."""
+    try:
+        optimum = json.loads(pathlib.Path(path).read_text())
+        values = optimum["optimum"]
+        design = optimum["design"]
+    except FileNotFoundError:
+        raise InputError(f"no such file: {path}") from None
+    except (json.JSONDecodeError, KeyError, TypeError):
+        raise InputError(f"{path} is not the output of coldgas optimize --json") from None
+    keys = [sweep.keys.get(name, name) for name in sweep.varied]
+    missing = [key for key in keys if key not in values]
+    if missing:
+        raise InputError(f"{path}: the optimum has no value of {', '.join(missing)} "
+                         f"(its free keys: {', '.join(values)})")
+    active = ", ".join(optimum.get("active_criteria", [])) or "none"
+    lines = [f"{key} = {values[key]:.6g}" for key in keys]
+    lines.append(f"{optimum.get('objective_name', 'objective')} = {optimum.get('objective', 0.0):.6g}")
+    lines.append(f"active: {active}")
+    return [values[key] for key in keys], design.get("total_cost"), "optimum\n" + "\n".join(lines)
+
+
+def mark_optimum(axis, xy, text, handles):
+    axis.plot(*xy, marker="D", color="red", markeredgecolor="black", markersize=10, ls="none",
+              zorder=5)
+    axis.annotate(text, xy=xy, xytext=(18, -60), textcoords="offset points", fontsize=8,
+                  bbox=dict(boxstyle="round", fc="white", ec="red", alpha=0.9),
+                  arrowprops=dict(arrowstyle="->", color="red"))
+    handles.append(Line2D([], [], marker="D", color="red", markeredgecolor="black", markersize=9,
+                          ls="none", label="optimum (coldgas optimize)"))
+
+
+def plot_plane(sweep, axis, optimum=None):
     """Two varied keys: the feasible region, cost contours, criterion boundaries."""
     x_name, y_name = sweep.varied
     shape = sweep.grid_shape if len(sweep.grid_shape) == 2 else (
@@ -185,6 +222,10 @@ def plot_plane(sweep, axis):
         handles.append(Line2D([], [], marker="*", color="gold", markeredgecolor="black",
                               markersize=12, ls="none", label="cheapest feasible"))
 
+    if optimum is not None:
+        values, _, text = optimum
+        mark_optimum(axis, values, text, handles)
+
     axis.set_xlabel(sweep.label(x_name))
     axis.set_ylabel(sweep.label(y_name))
     axis.ticklabel_format(style="sci", scilimits=(-3, 4))
@@ -207,7 +248,7 @@ def feasible_spans(x, feasible):
     return spans
 
 
-def plot_line(sweep, cost_axis, margin_axis):
+def plot_line(sweep, cost_axis, margin_axis, optimum=None):
     """One varied key: total cost and every margin against it."""
     (name,) = sweep.varied
     x = sweep.number(name)
@@ -253,6 +294,10 @@ def plot_line(sweep, cost_axis, margin_axis):
                            textcoords="offset points", fontsize=8,
                            bbox=dict(boxstyle="round", fc="white", ec="0.4", alpha=0.9),
                            arrowprops=dict(arrowstyle="->", color="0.2"))
+    if optimum is not None:
+        values, total_cost, text = optimum
+        mark_optimum(cost_axis, (values[0], total_cost), text, handles)
+        margin_axis.axvline(values[0], color="red", ls="--", lw=1.0)
     cost_axis.legend(handles=handles, loc="upper right", fontsize=8)
     if solved.any():
         margin_axis.legend(loc="best", fontsize=8)
@@ -263,6 +308,8 @@ def main(argv=None):
     parser.add_argument("sweep", help="HDF5 sweep file of `coldgas sweep -o SWEEP.h5`")
     parser.add_argument("-o", "--output", help="image file (.png, .pdf, .svg); "
                         "default: SWEEP.png beside the sweep file")
+    parser.add_argument("--optimum", metavar="OPTIMUM.json",
+                        help="mark the optimum of `coldgas optimize --json` on the plot")
     args = parser.parse_args(argv)
     output = args.output or str(pathlib.Path(args.sweep).with_suffix(".png"))
     try:
@@ -274,10 +321,11 @@ def main(argv=None):
         fixed = "".join(f", {text}" for text in sweep.fixed)
         figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points{fixed}",
                         fontsize=11)
+        optimum = read_optimum(args.optimum, sweep) if args.optimum else None
         if len(sweep.varied) == 2:
-            plot_plane(sweep, figure.subplots())
+            plot_plane(sweep, figure.subplots(), optimum)
         else:
-            plot_line(sweep, *figure.subplots(2, 1, sharex=True))
+            plot_line(sweep, *figure.subplots(2, 1, sharex=True), optimum)
         figure.savefig(output, dpi=DPI)
     except InputError as error:
         print(f"plot_sweep: {error}", file=sys.stderr)

@@ -13,7 +13,7 @@ set -euo pipefail
 packages=(
   build-essential cmake g++ pkg-config
   libsundials-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  libspdlog-dev libfmt-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libspdlog-dev libfmt-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   python3 python3-matplotlib python3-h5py python3-numpy
 )
 

@@ -131,13 +131,16 @@ TEST(ReferenceEos, CoolPropStatesOfEachFluid) {
       SCOPED_TRACE(std::string(f.name) + " " + name);
       const double t = st["T_K"], rho = st["rho_mol_per_m3"];
       const FluidState s = StateFromDensityTemperature(f, rho * M(f), t);
-      // p: 1e-10 relative, the rounding of delta (1 + delta alphar_d) in a liquid, where
-      // 1 + delta alphar_d ~ 4e-4 is a difference of order-one sums. Except: the 'critical' and
-      // 'reducing' p of nitrogen and argon are the paper's p_c, not the equation's p at
-      // (T_c, rho_c), which is 1.3e-7 (N2) and 2e-7 (Ar) higher: 3e-7 there. Argon's triple_vapor
-      // p is the liquid's; the equation gives 68892.770 Pa at that rho (4.3e-6 higher): 1e-5.
-      double p_tolerance = 1e-10;
-      if ((name == "critical" || name == "reducing") && f.name != "helium") p_tolerance = 3e-7;
+      // p: 1e-12 relative. Except: the 'critical' and 'reducing' p of nitrogen and argon are the
+      // paper's p_c, not the equation's p at (T_c, rho_c), which is 1.31e-7 (N2) and 1.12e-7 (Ar)
+      // higher (a 50-digit evaluation of the equation agrees): 2e-7 there. In the triple-point
+      // liquid, 1 + delta alphar_d ~ 1e-3 is a difference of order-one sums and CoolProp's p carries
+      // that rounding: argon's is 3.70e-10 from the 50-digit value (ours 8e-13 from it), nitrogen's
+      // 8e-12: 1e-9 there. Argon's triple_vapor p is the liquid's; the equation gives 68892.770 Pa at
+      // that rho (4.3e-6 higher; file caveat): 1e-5.
+      double p_tolerance = 1e-12;
+      if ((name == "critical" || name == "reducing") && f.name != "helium") p_tolerance = 2e-7;
+      if (name == "triple_liquid") p_tolerance = 1e-9;
       if (name == "triple_vapor" && f.name == "argon") p_tolerance = 1e-5;
       EXPECT_NEAR(s.pressure_Pa / st["p_Pa"].get<double>(), 1.0, p_tolerance);
       if (name == "reducing" && f.name != "helium") continue;  // h, s not of this equation (file caveat)
@@ -281,25 +284,37 @@ TEST(ReferenceEos, NoTransportDataForHeliumAndArgon) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// alpha's derivatives by central differences of the value and of the first derivatives:
+// alpha's derivatives by five-point differences in ln(tau) and ln(delta) (x d/dx = d/d ln x) of
+// the value and of the first derivatives:
 //   delta da/ddelta = d, tau da/dtau = t, delta dd/ddelta = d + dd, tau dt/dtau = t + tt,
-//   tau dd/dtau = dt. Step 1e-5 relative: truncation ~1e-10, rounding ~1e-11 of the term sizes;
-// tolerance 1e-7 (1 + |value|).
+//   tau dd/dtau = dt. The Gaussian terms vary on scales 1/sqrt(beta) ~ 0.03-0.06 in tau (at
+// tau = 1.05 nitrogen's alphar has tau^3 d3/dtau3 ~ 3e4), so the step is small, 1e-4 in ln x:
+// truncation ~4e6 h^4 ~ 1e-9, rounding ~1e-16/1e-4 of the term sizes (< 10) ~ 1e-11. Tolerance
+// 1e-7 (1 + |value|).
 
 struct ReducedPoint { double tau, delta; };
 
+// d/d(ln x) of g at x by the five-point stencil, h = 1e-4.
+double LogDerivative(const std::function<double(double)>& g, double x) {
+  const double h = 1e-4;
+  return (-g(x * std::exp(2 * h)) + 8 * g(x * std::exp(h)) - 8 * g(x * std::exp(-h)) + g(x * std::exp(-2 * h))) / (12 * h);
+}
+
 void ExpectDerivativesMatch(const std::function<AlphaDerivatives(double, double)>& alpha, ReducedPoint at) {
-  const double h = 1e-5;
   const AlphaDerivatives c = alpha(at.tau, at.delta);
-  const AlphaDerivatives dp = alpha(at.tau, at.delta * (1 + h)), dm = alpha(at.tau, at.delta * (1 - h));
-  const AlphaDerivatives tp = alpha(at.tau * (1 + h), at.delta), tm = alpha(at.tau * (1 - h), at.delta);
+  auto in_delta = [&](double AlphaDerivatives::*field) {
+    return LogDerivative([&](double d) { return alpha(at.tau, d).*field; }, at.delta);
+  };
+  auto in_tau = [&](double AlphaDerivatives::*field) {
+    return LogDerivative([&](double t) { return alpha(t, at.delta).*field; }, at.tau);
+  };
   auto tol = [](double v) { return 1e-7 * (1.0 + std::fabs(v)); };
-  EXPECT_NEAR((dp.a - dm.a) / (2 * h), c.d, tol(c.d));
-  EXPECT_NEAR((tp.a - tm.a) / (2 * h), c.t, tol(c.t));
-  EXPECT_NEAR((dp.d - dm.d) / (2 * h), c.d + c.dd, tol(c.d + c.dd));
-  EXPECT_NEAR((tp.t - tm.t) / (2 * h), c.t + c.tt, tol(c.t + c.tt));
-  EXPECT_NEAR((tp.d - tm.d) / (2 * h), c.dt, tol(c.dt));
-  EXPECT_NEAR((dp.t - dm.t) / (2 * h), c.dt, tol(c.dt));
+  EXPECT_NEAR(in_delta(&AlphaDerivatives::a), c.d, tol(c.d));
+  EXPECT_NEAR(in_tau(&AlphaDerivatives::a), c.t, tol(c.t));
+  EXPECT_NEAR(in_delta(&AlphaDerivatives::d), c.d + c.dd, tol(c.d + c.dd));
+  EXPECT_NEAR(in_tau(&AlphaDerivatives::t), c.t + c.tt, tol(c.t + c.tt));
+  EXPECT_NEAR(in_tau(&AlphaDerivatives::d), c.dt, tol(c.dt));
+  EXPECT_NEAR(in_delta(&AlphaDerivatives::t), c.dt, tol(c.dt));
 }
 
 TEST(Helmholtz, DerivativesMatchFiniteDifferences) {
@@ -374,8 +389,8 @@ TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
 // The ideal-gas limit: at 1e-7 of the critical density Z - 1 and c_p/c_p0 - 1 are of order
 // B rho ~ 1e-7; tolerance 1e-5. c_p0 is computed here from the ideal-gas terms of the data file
 // (c_p0/R = 1 + c - sum n t (t-1) tau^t + sum n x^2 e^x/(e^x - 1)^2, x = theta tau); for the
-// monatomic gases it is 5/2 R exactly. For nitrogen it is also the JANAF value at 298.15 K,
-// 29.124 J/(mol K) (Chase 1998, printed to 3 decimals).
+// monatomic gases it is 5/2 R exactly. For nitrogen it is also near the JANAF value at 298.15 K,
+// 29.124 J/(mol K) (Chase 1998).
 
 double IdealCp_J_per_molK(const nlohmann::json& d, double temperature_K) {
   const double r = d["gas_constant_J_per_mol_K"], tau = d["reducing"]["T_K"].get<double>() / temperature_K;
@@ -409,12 +424,15 @@ TEST(RealGas, IdealGasLimitAtLowDensity) {
       const double cp0 = IdealCp_J_per_molK(d, t);
       EXPECT_NEAR(s.compressibility, 1.0, 1e-5);
       EXPECT_NEAR(s.cp_J_per_kgK * M(f) / cp0, 1.0, 1e-5);
-      if (f.name != "nitrogen") EXPECT_NEAR(cp0, 2.5 * f.gas_constant_J_per_molK, 1e-12);
+      if (f.name != "nitrogen") {
+        EXPECT_NEAR(cp0, 2.5 * f.gas_constant_J_per_molK, 1e-12);
+      }
       EXPECT_NEAR(s.speed_of_sound_m_per_s,
                   std::sqrt(cp0 / (cp0 - f.gas_constant_J_per_molK) * f.SpecificGasConstant_J_per_kgK() * t), 1e-5 * s.speed_of_sound_m_per_s);
     }
   }
-  EXPECT_NEAR(IdealCp_J_per_molK(ReadData("nitrogen_span2000.json"), 298.15), 29.124, 5e-4);
+  // JANAF and the equation's c_p0 are separate fits of the spectroscopic values: 1e-4 relative.
+  EXPECT_NEAR(IdealCp_J_per_molK(ReadData("nitrogen_span2000.json"), 298.15), 29.124, 3e-3);
 }
 
 TEST(RealGas, ReferenceStatesOfEnthalpyAndEntropy) {
@@ -445,7 +463,10 @@ TEST(RealGas, ReferenceStatesOfEnthalpyAndEntropy) {
 
 // ---------------------------------------------------------------------------------------------
 // Inversions round trip to 1e-12 relative: rho -> p -> rho, T -> u -> T, T -> s -> T, over gas and
-// supercritical states (and a guess far off, and none).
+// supercritical states (and a guess far off, and none). Near the critical point rho(p) is
+// ill-conditioned: p/(rho (dp/drho)_T) reaches 270 at nitrogen's 126.3 K, 313.3 kg/m3, so the
+// rounding of p (~2e-15) becomes ~6e-13 in rho; there the tolerance is 1e-14 times that factor
+// (when above 1e-12), and p itself must round-trip to 1e-13.
 
 TEST(RealGas, InversionsRoundTripTo1e12) {
   const std::vector<std::pair<const Fluid*, std::vector<StatePoint>>> cases = {
@@ -462,7 +483,10 @@ TEST(RealGas, InversionsRoundTripTo1e12) {
       ASSERT_FALSE(CheckDensityTemperature(*fluid, pt.density_kg_per_m3, pt.temperature_K).has_value());
       const double rho = DensityFromPressureTemperature(*fluid, s.pressure_Pa, pt.temperature_K);
       const double rho_error = std::fabs(rho / pt.density_kg_per_m3 - 1.0);
-      EXPECT_LE(rho_error, 1e-12);
+      const double dp_drho = s.speed_of_sound_m_per_s * s.speed_of_sound_m_per_s * s.cv_J_per_kgK / s.cp_J_per_kgK;
+      const double condition = s.pressure_Pa / (pt.density_kg_per_m3 * dp_drho);
+      EXPECT_LE(rho_error, std::max(1e-12, 1e-14 * condition)) << "condition " << condition;
+      EXPECT_NEAR(PressureFromDensityTemperature(*fluid, rho, pt.temperature_K) / s.pressure_Pa, 1.0, 1e-13);
       for (const double guess : {0.0, pt.temperature_K * 1.1, fluid->maximum_temperature_K}) {
         const double t_u = TemperatureFromDensityEnergy(*fluid, pt.density_kg_per_m3, s.internal_energy_J_per_kg, guess);
         const double t_s = TemperatureFromDensityEntropy(*fluid, pt.density_kg_per_m3, s.entropy_J_per_kgK, guess);
@@ -481,9 +505,67 @@ TEST(RealGas, InversionsRoundTripTo1e12) {
 TEST(RealGas, DensityFromPressureTemperatureMatchesPressureTo1e12) {
   // p -> rho -> p, including states near the critical point where rho itself is ill-conditioned.
   const Fluid& n2 = Nitrogen();
-  for (const auto [p, t] : {std::pair{3.4e6, 126.3}, {3.39e6, 126.19}, {1e4, 63.2}, {2.2e9, 1000.0}, {1e9, 300.0}}) {
+  for (const auto& [p, t] : {std::pair{3.4e6, 126.3}, {3.39e6, 126.19}, {1e4, 63.2}, {2.2e9, 1000.0}, {1e9, 300.0}}) {
     const double rho = DensityFromPressureTemperature(n2, p, t);
     EXPECT_NEAR(PressureFromDensityTemperature(n2, rho, t) / p, 1.0, 1e-12) << p << " Pa, " << t << " K";
+  }
+}
+
+TEST(RealGas, InversionsConvergeOverTheWholeRange) {
+  // A 40 x 40 grid of (p, T) per fluid, geometric from 1 kPa to p_max and T_min to T_max: every
+  // gas or supercritical state (the others are refused, as CheckPressureTemperature says) gives a
+  // density whose p matches to 1e-12, and T(rho, u), T(rho, s) from a guess at the other end of
+  // the range round-trip to 1e-12. The data files have no melting lines, so the grid reaches into
+  // the solid region (helium above ~2.5 MPa at 2.2 K, ~100 MPa at 15 K, where its equation is
+  // extrapolated); a state where the equation has c_v <= 0 is no fluid and is skipped (none is,
+  // on this grid).
+  int solved = 0, not_fluid = 0;
+  for (const FluidData& data : kFluids) {
+    const Fluid& f = data.fluid;
+    for (int i = 0; i < 40; ++i) {
+      const double t = f.minimum_temperature_K * std::pow(f.maximum_temperature_K / f.minimum_temperature_K, i / 39.0);
+      for (int j = 0; j < 40; ++j) {
+        const double p = 1e3 * std::pow(f.maximum_pressure_Pa / 1e3, j / 39.0);
+        SCOPED_TRACE(testing::Message() << f.name << " " << p << " Pa " << t << " K");
+        if (CheckPressureTemperature(f, p, t).has_value()) {
+          EXPECT_THROW(DensityFromPressureTemperature(f, p, t), NoSolutionError);
+          continue;
+        }
+        const double rho = DensityFromPressureTemperature(f, p, t);
+        EXPECT_NEAR(PressureFromDensityTemperature(f, rho, t) / p, 1.0, 1e-12);
+        const FluidState s = StateFromDensityTemperature(f, rho, t);
+        if (!(s.cv_J_per_kgK > 0.0)) {
+          ++not_fluid;
+          continue;
+        }
+        const double far_guess = t > std::sqrt(f.minimum_temperature_K * f.maximum_temperature_K) ? f.minimum_temperature_K
+                                                                                                   : f.maximum_temperature_K;
+        EXPECT_NEAR(TemperatureFromDensityEnergy(f, rho, s.internal_energy_J_per_kg, far_guess) / t, 1.0, 1e-12);
+        EXPECT_NEAR(TemperatureFromDensityEntropy(f, rho, s.entropy_J_per_kgK, far_guess) / t, 1.0, 1e-12);
+        ++solved;
+      }
+    }
+  }
+  std::printf("whole-range grid: %d gas or supercritical (p, T) states inverted, %d with c_v <= 0 skipped\n", solved,
+              not_fluid);
+}
+
+TEST(RealGas, TemperatureInversionsKeepToTheBranchWithPositiveCv) {
+  // Helium at 339.435 kg/m3 (100 MPa at 5.95 K, beyond the melting line, where the equation is
+  // extrapolated): c_v < 0 below 3.9 K, so u(T) has a second, spurious root near 2.4 K for the u
+  // of 5.95 K. From a guess at 1500 K the inversion must find 5.95 K (to 1e-12), and refuse a u
+  // below the minimum of u(T) on the c_v > 0 branch (about 54000 J/kg near 4 K).
+  const Fluid& he = Helium();
+  const double rho = 339.435, t = 5.94944;
+  ASSERT_LT(StateFromDensityTemperature(he, rho, 2.5).cv_J_per_kgK, 0.0);
+  const FluidState s = StateFromDensityTemperature(he, rho, t);
+  EXPECT_NEAR(TemperatureFromDensityEnergy(he, rho, s.internal_energy_J_per_kg, 1500.0) / t, 1.0, 1e-12);
+  EXPECT_NEAR(TemperatureFromDensityEntropy(he, rho, s.entropy_J_per_kgK, 1500.0) / t, 1.0, 1e-12);
+  try {
+    TemperatureFromDensityEnergy(he, rho, 50000.0, 1500.0);
+    FAIL() << "expected NoSolutionError";
+  } catch (const NoSolutionError& e) {
+    EXPECT_NE(std::string(e.what()).find("c_v <= 0"), std::string::npos) << e.what();
   }
 }
 
@@ -504,7 +586,7 @@ TEST(RealGas, OutOfValidityStatesAreReported) {
   ExpectViolation(CheckPressureTemperature(n2, 1e5, 1100.0), Validity::kAboveMaximumTemperature, "1100 K");
   ExpectViolation(CheckPressureTemperature(n2, -1.0, 300.0), Validity::kNotPositive, "nitrogen");
   ExpectViolation(CheckDensityTemperature(n2, 100.0, 100.0), Validity::kTwoPhase, "nitrogen at 100 K and 100 kg/m3");
-  ExpectViolation(CheckDensityTemperature(n2, 1100.0, 300.0), Validity::kAboveMaximumPressure, "nitrogen at 300 K");
+  ExpectViolation(CheckDensityTemperature(n2, 1400.0, 300.0), Validity::kAboveMaximumPressure, "nitrogen at 300 K");  // 2.9 GPa
   ExpectViolation(CheckPressureTemperature(Helium(), 1e5, 2.0), Validity::kBelowMinimumTemperature, "lambda point");
   ExpectViolation(CheckPressureTemperature(Argon(), 5e6, 140.0), Validity::kCondensed, "argon at 140 K");
 
@@ -548,9 +630,11 @@ TEST(RealGas, InversionsThrowForInvalidStates) {
   } catch (const NoSolutionError& e) {
     EXPECT_NE(std::string(e.what()).find("nitrogen"), std::string::npos) << e.what();
   }
-  // Energy below what the gas has at the triple point at this density; entropy above 1000 K's.
-  const double u_triple = StateFromDensityTemperature(n2, 1.0, n2.minimum_temperature_K).internal_energy_J_per_kg;
-  expect_no_solution([&] { TemperatureFromDensityEnergy(n2, 1.0, u_triple - 1000.0); }, "below the triple point");
+  // Energy below what the gas has at the triple point at 0.1 kg/m3 (the saturated vapour there has
+  // 0.674 kg/m3); at 1 kg/m3 the gas meets the dome first, at 65.45 K.
+  const double u_triple = StateFromDensityTemperature(n2, 0.1, n2.minimum_temperature_K).internal_energy_J_per_kg;
+  expect_no_solution([&] { TemperatureFromDensityEnergy(n2, 0.1, u_triple - 1000.0); }, "below the triple point");
+  expect_no_solution([&] { TemperatureFromDensityEnergy(n2, 1.0, u_triple - 1000.0); }, "two-phase dome");
   const double s_hot = StateFromDensityTemperature(n2, 1.0, 1000.0).entropy_J_per_kgK;
   expect_no_solution([&] { TemperatureFromDensityEntropy(n2, 1.0, s_hot + 100.0); }, "above the validity limit");
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// The subcommands of the coldgas command line. Each returns the process exit status and lets
 /// the three kinds of error through (ScenarioError, NoSolutionError, NumericalError); main()
-/// turns them into messages and exit codes 2, 3 and 4 (../shared/docs/results-format.md).
+/// turns them into messages and exit codes 2, 3 and 4 (docs/results-format.md).
 
 #include <string>
 #include <vector>

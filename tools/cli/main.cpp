@@ -1,6 +1,6 @@
 /// The coldgas command line: size, select, simulate and sweep a cold-gas attitude-control system
 /// (report INPE-3638). This file only parses the command line, sets up logging and turns the three
-/// kinds of error into messages and exit statuses (../shared/docs/results-format.md):
+/// kinds of error into messages and exit statuses (docs/results-format.md):
 ///   0 success (a design that fails a criterion is a success), 2 bad input (scenario, key, value,
 ///   command line), 3 no solution of the model, 4 numerical failure, 1 anything else.
 
@@ -38,7 +38,7 @@ Examples:
 
 Exit status: 0 success (also when a design fails a criterion), 2 bad input, 3 no solution of the
 model for the given variables, 4 numerical failure.
-Scenario keys, units and ranges: scenarios/README.md.)";
+Scenario keys, units and ranges: docs/scenario-format.md; result fields: docs/results-format.md.)";
 
 const char* const kSizeExamples = R"(
 Examples:

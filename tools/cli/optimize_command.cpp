@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "models/errors.hpp"
@@ -399,7 +400,7 @@ nlohmann::json OptimizeJson(const ScenarioStudy& study, const OptimizeResult& re
     shadow_prices[p.criterion] = {
         {"limit_key", p.limit.key},
         {"limit", p.limit.limit},
-        {"limit_unit", p.limit.unit},
+        {"limit_unit", p.limit.unit.empty() ? "1" : p.limit.unit},
         {"relax", p.limit.relax_direction > 0 ? "raise" : "lower"},
         {"objective_fall_per_unit", p.objective_fall_per_unit},
         {"d_objective_d_limit", p.d_objective_d_limit},
@@ -411,6 +412,10 @@ nlohmann::json OptimizeJson(const ScenarioStudy& study, const OptimizeResult& re
   }
   nlohmann::json starts = nlohmann::json::array();
   for (const auto& x : result.start_points) starts.push_back(Values(study, x));
+  nlohmann::json on_bound = nlohmann::json::object();
+  for (std::size_t j = 0; j < result.bound_side.size(); ++j) {
+    if (result.bound_side[j] != 0) on_bound[study.free()[j].key] = result.bound_side[j] < 0 ? "lower" : "upper";
+  }
   nlohmann::json margins = nlohmann::json::object();
   for (const Margin& m : result.optimum.evaluation.margins) margins[m.name] = m.value;
 
@@ -431,6 +436,7 @@ nlohmann::json OptimizeJson(const ScenarioStudy& study, const OptimizeResult& re
       {"optimum", Values(study, result.optimum.x)},
       {"box", box},
       {"active_criteria", result.active},
+      {"on_box_bound", on_bound},
       {"margins", margins},
       {"shadow_prices", shadow_prices},
       {"scenario_design", comparison},

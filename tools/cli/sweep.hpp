@@ -1,7 +1,7 @@
 #pragma once
 /// Design sweeps (`coldgas sweep`): the chapter-4 sizing over a grid of one or two scenario keys,
 /// every point loaded, validated and sized as `coldgas size --set KEY=value` would, in parallel,
-/// then written as the sweep file of ../shared/docs/results-format.md (HDF5 or CSV).
+/// then written as the sweep file of docs/results-format.md (HDF5 or CSV).
 /// The engine lives here so tests can compare a sweep with single sizing runs; RunSweep
 /// (tools/commands.hpp) is the command around it.
 

@@ -1,5 +1,5 @@
 #pragma once
-/// What the two HDF5 files of ../shared/docs/results-format.md (the result file,
+/// What the two HDF5 files of docs/results-format.md (the result file,
 /// tools/result_file.hpp, and the sweep file, tools/sweep.hpp) write the same way: a handle that
 /// closes itself, a check that names the failed HDF5 call, string and integer attributes, the
 /// root attributes, and a temporary file renamed into place, so a file is complete or absent.

@@ -1,5 +1,5 @@
 #pragma once
-/// The HDF5 result file of `coldgas simulate -o RESULT.h5` (../shared/docs/results-format.md):
+/// The HDF5 result file of `coldgas simulate -o RESULT.h5` (docs/results-format.md):
 /// root attributes, /sizing/ (one scalar dataset per number of the size JSON), /corrections/ and
 /// /closed_form/ (one row per correction), /timeseries/ (output = "full"), /events/ (an addition:
 /// one row per state event). Every dataset carries a `unit` attribute.

@@ -1,5 +1,5 @@
 #pragma once
-/// Scenario loading (../shared/docs/scenario-format.md): TOML in, validated Scenario out.
+/// Scenario loading (docs/scenario-format.md): TOML in, validated Scenario out.
 /// Every rule of the format is kept here, at the door: unknown keys and sections are errors with
 /// a "did you mean", required keys must be there, every value is type- and range-checked, and
 /// --set KEY=VALUE overrides go through the same checks. Errors name file, key, line, value and

@@ -75,7 +75,7 @@ TEST_F(CliTest, BadScenarioFileExitsTwoNamingFileLineAndKey) {
   const RunResult run = Coldgas("size '" + path + "'");
   EXPECT_EQ(run.status, 2) << run.errors;
   EXPECT_TRUE(Contains(run.errors, "coldgas: error: " + path + ":")) << run.errors;
-  EXPECT_TRUE(Contains(run.errors, "key 'gas.heat_capacity_ratio' = 0.9: expected a number > 1")) << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "key 'gas.heat_capacity_ratio' = 0.9: expected a number in [1.01, 1.7]")) << run.errors;
   EXPECT_EQ(run.output, "");
 }
 

@@ -3,6 +3,7 @@
 // value where there are ones), then the shipped scenario files and the --set overrides.
 
 #include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -165,13 +166,19 @@ TEST(ScenarioRejects, UnknownKeyFarFromAnyKnownOneHasNoSuggestion) {
   EXPECT_NOT_CONTAINS(error, "did you mean");
 }
 
+/// "expected ..." as the schema states the key's type and range (scenario_schema.cpp).
+std::string Expected(const std::string& key) {
+  const ScenarioKey* found = FindScenarioKey(key);
+  return found != nullptr ? "expected " + found->Expectation() : "(no key " + key + ")";
+}
+
 // ---------------------------------------------------------------------------------------------
 // Rejections: missing keys and wrong types.
 
 TEST(ScenarioRejects, MissingRequiredKey) {
   const std::string text = Replace(kMinimal, "heat_capacity_ratio = 1.4\n", "");
   EXPECT_EQ(ErrorOf(text), At(text, "[gas]") +
-                               ": missing required key 'gas.heat_capacity_ratio': expected a number > 1");
+                               ": missing required key 'gas.heat_capacity_ratio': expected a number in [1.01, 1.7]");
 }
 
 TEST(ScenarioRejects, MissingRequiredSection) {
@@ -185,12 +192,12 @@ TEST(ScenarioRejects, MissingRequiredSection) {
 TEST(ScenarioRejects, WrongTypeStringForNumber) {
   const std::string text = Replace(kMinimal, "heat_capacity_ratio = 1.4", "heat_capacity_ratio = \"1.4\"");
   EXPECT_EQ(ErrorOf(text), At(text, "heat_capacity_ratio") +
-                               ": key 'gas.heat_capacity_ratio' = \"1.4\": expected a number > 1");
+                               ": key 'gas.heat_capacity_ratio' = \"1.4\": expected a number in [1.01, 1.7]");
 }
 
 TEST(ScenarioRejects, WrongTypeFloatForInteger) {
   const std::string text = Replace(kMinimal, "count = 4", "count = 4.5");
-  EXPECT_EQ(ErrorOf(text), At(text, "count = 4.5") + ": key 'thrusters.count' = 4.5: expected an integer >= 2");
+  EXPECT_EQ(ErrorOf(text), At(text, "count = 4.5") + ": key 'thrusters.count' = 4.5: expected an integer in [2, 64]");
 }
 
 TEST(ScenarioRejects, WrongTypeNumberForBoolean) {
@@ -227,7 +234,7 @@ TEST(ScenarioRejects, MissingFileNamesThePath) {
 TEST(ScenarioRejects, RangeGreaterThanOne) {
   const std::string text = Replace(kMinimal, "heat_capacity_ratio = 1.4", "heat_capacity_ratio = 0.9");
   EXPECT_EQ(ErrorOf(text), At(text, "heat_capacity_ratio") +
-                               ": key 'gas.heat_capacity_ratio' = 0.9: expected a number > 1");
+                               ": key 'gas.heat_capacity_ratio' = 0.9: expected a number in [1.01, 1.7]");
 }
 
 TEST(ScenarioRejects, RangePositive) {
@@ -246,7 +253,7 @@ TEST(ScenarioRejects, RangePositive) {
   for (const auto& [line, key] : cases) {
     const std::string name = line.substr(0, line.find(' '));
     const std::string text = Replace(kMinimal, line, name + " = 0.0");
-    EXPECT_EQ(ErrorOf(text), At(text, name + " = 0.0") + ": key '" + key + "' = 0.0: expected a number > 0");
+    EXPECT_EQ(ErrorOf(text), At(text, name + " = 0.0") + ": key '" + key + "' = 0.0: " + Expected(key));
   }
 }
 
@@ -260,51 +267,51 @@ TEST(ScenarioRejects, RangeNonNegative) {
   for (const auto& [line, key] : cases) {
     const std::string name = line.substr(0, line.find(' '));
     const std::string text = Replace(kMinimal, line, name + " = -1.0");
-    EXPECT_EQ(ErrorOf(text), At(text, name + " = -1.0") + ": key '" + key + "' = -1.0: expected a number >= 0");
+    EXPECT_EQ(ErrorOf(text), At(text, name + " = -1.0") + ": key '" + key + "' = -1.0: " + Expected(key));
   }
 }
 
 TEST(ScenarioRejects, RangeOpenInterval) {
-  for (const std::string angle : {"0.0", "90.0", "-5.0"}) {
+  for (const std::string angle : {"0.0", "90.0", "-5.0", "0.5", "45.5"}) {
     const std::string text = Replace(kMinimal, "half_angle_deg = 15.0", "half_angle_deg = " + angle);
     EXPECT_EQ(ErrorOf(text), At(text, "half_angle_deg") + ": key 'thrusters.half_angle_deg' = " + angle +
-                                 ": expected a number in (0, 90)");
+                                 ": expected a number in [1, 45]");
   }
 }
 
 TEST(ScenarioRejects, RangeAtLeastOne) {
   const std::string text = Replace(kMinimal, "safety_factor = 1.4", "safety_factor = 0.9");
-  EXPECT_EQ(ErrorOf(text), At(text, "safety_factor") + ": key 'tank.safety_factor' = 0.9: expected a number >= 1");
+  EXPECT_EQ(ErrorOf(text), At(text, "safety_factor") + ": key 'tank.safety_factor' = 0.9: expected a number in [1, 10]");
 }
 
 TEST(ScenarioRejects, RangeIntegerAtLeastOne) {
   const std::string text = Replace(kMinimal, "corrections = 1000", "corrections = 0");
-  EXPECT_EQ(ErrorOf(text), At(text, "corrections = 0") + ": key 'mission.corrections' = 0: expected an integer >= 1");
+  EXPECT_EQ(ErrorOf(text), At(text, "corrections = 0") + ": key 'mission.corrections' = 0: expected an integer in [1, 1e+06]");
 }
 
 TEST(ScenarioRejects, RangeIntegerBeyondInt) {
   const std::string text = Replace(kMinimal, "corrections = 1000", "corrections = 10000000000");
-  EXPECT_CONTAINS(ErrorOf(text), "key 'mission.corrections' = 10000000000: expected an integer >= 1, at most");
+  EXPECT_CONTAINS(ErrorOf(text), "key 'mission.corrections' = 10000000000: expected an integer in [1, 1e+06]");
 }
 
 TEST(ScenarioRejects, ThrusterCountOdd) {
   const std::string text = Replace(kMinimal, "count = 4", "count = 3");
-  EXPECT_CONTAINS(ErrorOf(text), At(text, "count = 3") + ": key 'thrusters.count' = 3: expected an even integer >= 2");
+  EXPECT_CONTAINS(ErrorOf(text), At(text, "count = 3") + ": key 'thrusters.count' = 3: expected an even integer in [2, 64]");
 }
 
 TEST(ScenarioRejects, ThrusterCountBelowTwo) {
   const std::string text = Replace(kMinimal, "count = 4", "count = 0");
-  EXPECT_CONTAINS(ErrorOf(text), "key 'thrusters.count' = 0: expected an integer >= 2");
+  EXPECT_CONTAINS(ErrorOf(text), "key 'thrusters.count' = 0: expected an integer in [2, 64]");
 }
 
 TEST(ScenarioRejects, NotFinite) {
   for (const std::string value : {"nan", "inf", "-inf"}) {
     const std::string text = Replace(kMinimal, "inertia_kgm2 = 9.7", "inertia_kgm2 = " + value);
     EXPECT_CONTAINS(ErrorOf(text), "key 'satellite.inertia_kgm2' = ");
-    EXPECT_CONTAINS(ErrorOf(text), ": expected a number > 0");
+    EXPECT_CONTAINS(ErrorOf(text), ": " + Expected("satellite.inertia_kgm2"));
   }
   const std::string torque = kMinimal + "[simulation]\ndisturbance_torque_Nm = nan\n";
-  EXPECT_CONTAINS(ErrorOf(torque), "key 'simulation.disturbance_torque_Nm' = nan: expected a finite number");
+  EXPECT_CONTAINS(ErrorOf(torque), "key 'simulation.disturbance_torque_Nm' = nan: expected a number in [-100, 100]");
 }
 
 TEST(ScenarioRejects, RangeClosedInterval) {
@@ -316,24 +323,24 @@ TEST(ScenarioRejects, RangeClosedInterval) {
 TEST(ScenarioRejects, ResidualFractionOutsideZeroOne) {
   const std::string text = kMinimal + "residual_fraction = 1.5\n";
   EXPECT_EQ(ErrorOf(text), At(text, "residual_fraction") +
-                               ": key 'design.residual_fraction' = 1.5: expected \"optimal\" or a number in (0, 1)");
+                               ": key 'design.residual_fraction' = 1.5: expected \"optimal\" or a number in [1e-06, 0.999]");
 }
 
 TEST(ScenarioRejects, OptimalMisspelt) {
   const std::string text = kMinimal + "firing_time_s = \"optimum\"\n";
   EXPECT_EQ(ErrorOf(text), At(text, "firing_time_s") +
-                               ": key 'design.firing_time_s' = \"optimum\": expected \"optimal\" or a number > 0");
+                               ": key 'design.firing_time_s' = \"optimum\": expected \"optimal\" or a number in [0.0001, 100000]");
 }
 
 TEST(ScenarioRejects, CoastTimeNegative) {
   const std::string text = kMinimal + "coast_time_s = -0.1\n";
-  EXPECT_CONTAINS(ErrorOf(text), "key 'design.coast_time_s' = -0.1: expected a number >= 0");
+  EXPECT_CONTAINS(ErrorOf(text), "key 'design.coast_time_s' = -0.1: expected a number in [0, 1e+07]");
 }
 
 TEST(ScenarioRejects, LimitNotPositive) {
   const std::string text = kMinimal + "[limits]\nmax_tank_diameter_m = -0.28\n";
   EXPECT_CONTAINS(ErrorOf(text), At(text, "max_tank_diameter_m") +
-                                       ": key 'limits.max_tank_diameter_m' = -0.28: expected a number > 0");
+                                       ": key 'limits.max_tank_diameter_m' = -0.28: expected a number in [0.001, 100]");
 }
 
 TEST(ScenarioRejects, LimitMinimumNotBelowMaximum) {
@@ -394,14 +401,14 @@ TEST(ScenarioRejects, SetUnknownKeyWithoutSection) {
 
 TEST(ScenarioRejects, SetValueOfTheWrongType) {
   EXPECT_EQ(ErrorOf(kMinimal, {"design.thrust_N=fast"}),
-            kPath + ": --set design.thrust_N=fast: key 'design.thrust_N' = fast: expected a number > 0");
-  EXPECT_CONTAINS(ErrorOf(kMinimal, {"mission.corrections=500.5"}), "--set mission.corrections=500.5: key 'mission.corrections' = 500.5: expected an integer >= 1");
+            kPath + ": --set design.thrust_N=fast: key 'design.thrust_N' = fast: expected a number in [1e-06, 10000]");
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"mission.corrections=500.5"}), "--set mission.corrections=500.5: key 'mission.corrections' = 500.5: expected an integer in [1, 1e+06]");
   EXPECT_CONTAINS(ErrorOf(kMinimal, {"simulation.continue_until_depleted=yes"}), "key 'simulation.continue_until_depleted' = yes: expected true or false");
 }
 
 TEST(ScenarioRejects, SetValueOutOfRange) {
   EXPECT_EQ(ErrorOf(kMinimal, {"gas.heat_capacity_ratio=0.9"}),
-            kPath + ": --set gas.heat_capacity_ratio=0.9: key 'gas.heat_capacity_ratio' = 0.9: expected a number > 1");
+            kPath + ": --set gas.heat_capacity_ratio=0.9: key 'gas.heat_capacity_ratio' = 0.9: expected a number in [1.01, 1.7]");
 }
 
 TEST(ScenarioRejects, SetBadEnumString) {
@@ -668,6 +675,16 @@ TEST(ScenarioFiles, LoadKeepsPathAndText) {
   const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   EXPECT_EQ(scenario.path, path);
   EXPECT_EQ(scenario.text, text);
+}
+
+// Issue 8: "--set design.thrust_N=1_000" is valid TOML for a number and was refused as "expected
+// a number". A --set value is read as TOML reads it, underscores between digits included.
+TEST(ScenarioOverrides, TomlUnderscoresInNumbers) {
+  EXPECT_EQ(ParseScenario(kMinimal, kPath, {"design.thrust_N=1_0.2_5"}).design.thrust_N, 10.25);
+  EXPECT_EQ(ParseScenario(kMinimal, kPath, {"mission.corrections=1_000"}).mission.corrections, 1000);
+  // Not TOML either: still refused, with the key's range.
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"design.thrust_N=1__0"}), "key 'design.thrust_N' = 1__0: expected a number");
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"mission.corrections=_1"}), "key 'mission.corrections' = _1: expected an integer");
 }
 
 }  // namespace

@@ -1,0 +1,383 @@
+// coldgas optimize (studies/optimize.hpp, tools/cli/optimize_command.hpp): the optimiser on a
+// problem with a closed-form optimum and shadow price, then on the default scenario against a
+// fine sweep, a bracketing search, moved limits, thread counts and grids, then the command line.
+
+#include "studies/optimize.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "models/errors.hpp"
+#include "models/sizing.hpp"
+#include "tools/cli/optimize_command.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_report.hpp"
+
+namespace coldgas {
+namespace {
+
+const std::string kScenario = COLDGAS_SOURCE_DIR "/scenarios/default.toml";
+const std::string kColdgas = COLDGAS_BINARY;
+
+// ---------------------------------------------------------------------------------------------
+// The optimiser alone
+
+/// Minimise x + 2y on the disc x^2 + y^2 <= 1 (margin 1 - x^2 - y^2 >= 0) in [-2, 2]^2: the
+/// optimum is -(1, 2)/sqrt(5) with f = -sqrt(5). The margin relaxed to >= -t is the disc of radius
+/// sqrt(1 + t), where f = -sqrt(5 (1 + t)), so the shadow price -df/dt at t = 0 is sqrt(5)/2.
+Evaluation Disc(const std::vector<double>& x) {
+  return {true, x[0] + 2.0 * x[1], {{"disc", 1.0 - x[0] * x[0] - x[1] * x[1]}}};
+}
+
+TEST(Optimizer, FindsTheClosedFormOptimumAndShadowPriceOfADisc) {
+  const Box box{{"x", "y"}, {-2.0, -2.0}, {2.0, 2.0}};
+  const OptimizeResult result = Optimize(box, Disc, OptimizeOptions{});
+  ASSERT_TRUE(result.feasible);
+  const double root5 = std::sqrt(5.0);
+  // The objective to the 1e-9 relative the optimiser converges to; x then to about its square
+  // root (f is flat along the circle to first order), so 1e-4.
+  EXPECT_NEAR(result.optimum.evaluation.objective, -root5, 1e-9 * root5);
+  EXPECT_NEAR(result.optimum.x[0], -1.0 / root5, 1e-4);
+  EXPECT_NEAR(result.optimum.x[1], -2.0 / root5, 1e-4);
+  EXPECT_GE(result.optimum.evaluation.margins[0].value, 0.0);  // it passes, not a rounding error outside
+  ASSERT_EQ(result.active, std::vector<std::string>{"disc"});
+  ASSERT_EQ(result.shadow_prices.size(), 1u);
+  // Central difference with h = 1e-4: truncation (h^2/6) |f'''| ~ 1e-9 here; the two re-optimised
+  // objectives carry 1e-9 relative each, i.e. 2.2e-9 / 2e-4 ~ 1e-5 in the price. So 1e-4.
+  EXPECT_NEAR(result.shadow_prices[0].price, root5 / 2.0, 1e-4);
+  EXPECT_EQ(result.bound_side, (std::vector<int>{0, 0}));
+}
+
+TEST(Optimizer, ReportsTheLeastViolatedPointOfAnInfeasibleBox) {
+  // margin = x - 2 on [0, 1]: never >= 0; the least violated point is x = 1 (margin -1).
+  const Box box{{"x"}, {0.0}, {1.0}};
+  const auto evaluate = [](const std::vector<double>& x) { return Evaluation{true, x[0], {{"low", x[0] - 2.0}}}; };
+  const OptimizeResult result = Optimize(box, evaluate, OptimizeOptions{});
+  EXPECT_FALSE(result.feasible);
+  ASSERT_EQ(result.least_violated.x.size(), 1u);
+  EXPECT_NEAR(result.least_violated.x[0], 1.0, 1e-9);  // on the bound: the grid has it exactly
+  EXPECT_NEAR(WorstViolation(result.least_violated.evaluation), 1.0, 1e-9);
+}
+
+TEST(Optimizer, PassesOnWhatTheEvaluatorThrows) {
+  const Box box{{"x"}, {0.0}, {1.0}};
+  const auto evaluate = [](const std::vector<double>& x) -> Evaluation {
+    if (x[0] > 0.5) throw std::runtime_error("broken evaluator");
+    return {true, x[0], {}};
+  };
+  EXPECT_THROW(Optimize(box, evaluate, OptimizeOptions{}), std::runtime_error);
+  EXPECT_THROW(Optimize(Box{{"x"}, {1.0}, {0.0}}, Disc, OptimizeOptions{}), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The default scenario
+
+OptimizeResult OptimizeStudy(const ScenarioStudy& study, OptimizeOptions options = {}) {
+  return Optimize(study.box(), [&study](const std::vector<double>& x) { return study.Evaluate(x); }, options);
+}
+
+/// The default box of the issue: thrust 0.4-2.0 N, p_0b 2-8 bar (also DefaultFreeKeys of default.toml).
+ScenarioStudy DefaultStudy(std::vector<std::string> overrides = {}) {
+  return ScenarioStudy(kScenario, std::move(overrides),
+                       {{"design.thrust_N", 0.4, 2.0}, {"design.stagnation_pressure_Pa", 2e5, 8e5}},
+                       OptimizeObjective::kTotalCost);
+}
+
+/// The study's evaluator over a grid of n0 x n1 points, two threads, by index.
+std::vector<EvaluatedPoint> FineSweep(const ScenarioStudy& study, int n0, int n1) {
+  std::vector<EvaluatedPoint> points(static_cast<std::size_t>(n0) * n1);
+  const Box box = study.box();
+  const auto work = [&](std::size_t begin, std::size_t step) {
+    for (std::size_t i = begin; i < points.size(); i += step) {
+      const std::vector<double> x{box.lower[0] + (box.upper[0] - box.lower[0]) * (i / n1) / (n0 - 1),
+                                  box.lower[1] + (box.upper[1] - box.lower[1]) * (i % n1) / (n1 - 1)};
+      points[i] = {x, study.Evaluate(x)};
+    }
+  };
+  std::thread other(work, 1, 2);
+  work(0, 2);
+  other.join();
+  return points;
+}
+
+class DefaultOptimum : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    study_ = new ScenarioStudy(DefaultStudy());
+    result_ = new OptimizeResult(OptimizeStudy(*study_, OptimizeOptions{.threads = 2}));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete study_;
+  }
+  static inline ScenarioStudy* study_ = nullptr;
+  static inline OptimizeResult* result_ = nullptr;
+};
+
+TEST_F(DefaultOptimum, PassesAllFiveCriteriaWhenSizedAsSizeWould) {
+  ASSERT_TRUE(result_->feasible);
+  const Scenario scenario = LoadScenario(kScenario, study_->OverridesAt(result_->optimum.x));
+  const SizingResult design = SizeDesign(scenario);
+  EXPECT_TRUE(design.passes_all());
+  EXPECT_EQ(design.total_cost, result_->optimum.evaluation.objective);  // the same computation, bit for bit
+}
+
+TEST_F(DefaultOptimum, IsBelowEveryFeasiblePointOfAFineSweepAndTheSweepsBest) {
+  // 81 x 61 points: 0.02 N by 0.1 bar, four times finer than the 33 x 25 sweep that found 390.21.
+  const std::vector<EvaluatedPoint> sweep = FineSweep(*study_, 81, 61);
+  const double optimum = result_->optimum.evaluation.objective;
+  double cheapest = std::numeric_limits<double>::infinity();
+  std::size_t feasible = 0;
+  for (const EvaluatedPoint& point : sweep) {
+    if (!point.evaluation.solved || WorstViolation(point.evaluation) > 0.0) continue;
+    ++feasible;
+    EXPECT_LE(optimum, point.evaluation.objective) << point.x[0] << " N, " << point.x[1] << " Pa";
+    cheapest = std::min(cheapest, point.evaluation.objective);
+  }
+  EXPECT_GT(feasible, 100u);
+  EXPECT_LT(optimum, 390.21);   // the 33 x 25 sweep's best, 0.95 N at 3 bar
+  EXPECT_LT(optimum, 406.89);   // the report's choice, Table 5.1 case 8
+  // And not absurdly below: the fine sweep's best lies within 0.5 % (one grid step of cost).
+  EXPECT_LT(cheapest - optimum, 0.005 * optimum);
+}
+
+TEST_F(DefaultOptimum, ItsActiveCriteriaAreTheOnesWithZeroMargin) {
+  const Scenario scenario = LoadScenario(kScenario, study_->OverridesAt(result_->optimum.x));
+  std::vector<std::string> zero_margin;
+  for (const Criterion& c : SizeDesign(scenario).criteria) {
+    if (std::abs(c.margin) <= 1e-6) {
+      zero_margin.push_back(c.name);
+    } else {
+      EXPECT_GT(c.margin, 1e-3) << c.name << ": an inactive criterion has room, far from the 1e-6 line";
+    }
+  }
+  EXPECT_EQ(result_->active, zero_margin);
+  // Two criteria hold the default optimum: the valves' firing time and the tank's diameter.
+  EXPECT_EQ(result_->active, (std::vector<std::string>{"min_firing_time", "max_tank_diameter"}));
+  EXPECT_EQ(result_->bound_side, (std::vector<int>{0, 0}));
+}
+
+/// The optimum with one limit moved (the whole optimisation again, from its own grid).
+double OptimumWith(const std::string& key, double limit) {
+  const ScenarioStudy study = DefaultStudy({fmt::format("{}={:.17g}", key, limit)});
+  const OptimizeResult result = OptimizeStudy(study, OptimizeOptions{.threads = 2});
+  EXPECT_TRUE(result.feasible);
+  return result.optimum.evaluation.objective;
+}
+
+TEST_F(DefaultOptimum, MovingAnActiveLimitChangesTheOptimumByItsShadowPrice) {
+  const Scenario scenario = LoadScenario(kScenario, study_->OverridesAt(result_->optimum.x));
+  const SizingResult design = SizeDesign(scenario);
+  const std::vector<LimitPrice> prices = LimitPrices(*result_, design);
+  ASSERT_EQ(prices.size(), 2u);
+  for (const LimitPrice& price : prices) {
+    // A central difference of full re-optimisations with the limit moved by +-0.1 %. The optimum
+    // bends with the limit (a one-sided 1 % step of the tank diameter differs by 3 %), which the
+    // central difference cancels to O(step^2); each optimum carries 1e-9 relative (4e-7 of 386),
+    // 2e-6 of the price here. 0.5 % is well above both and far below a wrong unit or sign.
+    const double step = 1e-3 * price.limit.limit;
+    const double up = OptimumWith(price.limit.key, price.limit.limit + step);
+    const double down = OptimumWith(price.limit.key, price.limit.limit - step);
+    const double derivative = (up - down) / (2.0 * step);
+    EXPECT_NEAR(price.d_objective_d_limit, derivative, 5e-3 * std::abs(derivative)) << price.limit.key;
+    EXPECT_GT(price.objective_fall_per_unit, 0.0) << "relaxing a binding limit saves";
+  }
+  const auto firing = std::find_if(prices.begin(), prices.end(),
+                                   [](const LimitPrice& p) { return p.criterion == "min_firing_time"; });
+  ASSERT_NE(firing, prices.end());
+  EXPECT_EQ(firing->limit.key, "limits.min_firing_time_s");
+  EXPECT_GT(firing->d_objective_d_limit, 0.0);  // a minimum: raising it costs, lowering it saves
+}
+
+TEST_F(DefaultOptimum, IsTheSameForOneAndTwoThreadsAndFromOtherGrids) {
+  const OptimizeResult one = OptimizeStudy(*study_, OptimizeOptions{.threads = 1});
+  EXPECT_EQ(one.optimum.x, result_->optimum.x);  // bit for bit: the same evaluations in the same order
+  EXPECT_EQ(one.optimum.evaluation.objective, result_->optimum.evaluation.objective);
+  EXPECT_EQ(one.evaluations, result_->evaluations);
+  for (int points : {7, 21}) {
+    const OptimizeResult other = OptimizeStudy(*study_, OptimizeOptions{.grid_points_per_axis = points, .threads = 2});
+    ASSERT_TRUE(other.feasible);
+    // Both converged to 1e-9 relative of the same vertex of two smooth constraints.
+    EXPECT_NEAR(other.optimum.evaluation.objective, result_->optimum.evaluation.objective,
+                2e-9 * result_->optimum.evaluation.objective) << points << " points per axis";
+    for (std::size_t j = 0; j < 2; ++j) {
+      EXPECT_NEAR(other.optimum.x[j], result_->optimum.x[j], 1e-6 * result_->optimum.x[j]) << points;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// One free key against a bracketing search
+
+/// The least objective of a one-key study by a search of its own: a 401-point scan for the best
+/// feasible point, then either bisection of the feasibility boundary next to it (where the cost
+/// still falls across it) or golden-section search between its neighbours (where it is a minimum
+/// of the objective), each to 1e-13 of the box width.
+double BracketedOptimum(const ScenarioStudy& study) {
+  const Box box = study.box();
+  const double lo = box.lower[0], hi = box.upper[0];
+  const auto f = [&](double x) { return study.Evaluate({x}); };
+  const auto passes = [](const Evaluation& e) { return e.solved && WorstViolation(e) <= 0.0; };
+  constexpr int kScan = 401;
+  std::vector<double> xs(kScan);
+  std::vector<Evaluation> es(kScan);
+  int best = -1;
+  for (int i = 0; i < kScan; ++i) {
+    xs[i] = lo + (hi - lo) * i / (kScan - 1);
+    es[i] = f(xs[i]);
+    if (passes(es[i]) && (best < 0 || es[i].objective < es[best].objective)) best = i;
+  }
+  EXPECT_GE(best, 0);
+  const double width_tolerance = 1e-13 * (hi - lo);
+  for (int side : {-1, +1}) {
+    const int j = best + side;
+    if (j < 0 || j >= kScan || passes(es[j])) continue;
+    double in = xs[best], out = xs[j];  // the boundary lies between them
+    while (std::abs(out - in) > width_tolerance) {
+      const double mid = 0.5 * (in + out);
+      (passes(f(mid)) ? in : out) = mid;
+    }
+    if (f(in).objective < es[best].objective) return f(in).objective;
+  }
+  double a = xs[std::max(best - 1, 0)], b = xs[std::min(best + 1, kScan - 1)];
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  while (b - a > width_tolerance) {
+    const double c = b - g * (b - a), d = a + g * (b - a);
+    (f(c).objective < f(d).objective ? b : a) = (f(c).objective < f(d).objective ? d : c);
+  }
+  return f(0.5 * (a + b)).objective;
+}
+
+TEST(OneFreeKey, ThrustAtThreeBarMatchesABracketingSearch) {
+  // p_0b as the scenario gives it (3 bar): the cost falls with thrust until t_1 reaches 0.4 s.
+  const ScenarioStudy study(kScenario, {}, {{"design.thrust_N", 0.4, 2.0}}, OptimizeObjective::kTotalCost);
+  const OptimizeResult result = OptimizeStudy(study, OptimizeOptions{.threads = 2});
+  ASSERT_TRUE(result.feasible);
+  const double bracketed = BracketedOptimum(study);
+  // Both to 1e-9 relative (the optimiser's stated tolerance; the bisection's 1e-13 width is finer).
+  EXPECT_NEAR(result.optimum.evaluation.objective, bracketed, 1e-9 * bracketed);
+  EXPECT_EQ(result.active, std::vector<std::string>{"min_firing_time"});
+}
+
+TEST(OneFreeKey, PressureOfLeastMassMatchesAGoldenSectionSearch) {
+  // The least total mass over p_0b at 0.4 N is a minimum of the objective inside the feasible
+  // stretch (no criterion active): COBYLA's linear models must still converge to it.
+  const ScenarioStudy study(kScenario, {"design.thrust_N=0.4"}, {{"design.stagnation_pressure_Pa", 2e5, 8e5}},
+                            OptimizeObjective::kTotalMass);
+  const OptimizeResult result = OptimizeStudy(study, OptimizeOptions{.threads = 2});
+  ASSERT_TRUE(result.feasible);
+  EXPECT_TRUE(result.active.empty());
+  EXPECT_EQ(result.bound_side, std::vector<int>{0});
+  const double bracketed = BracketedOptimum(study);
+  EXPECT_NEAR(result.optimum.evaluation.objective, bracketed, 1e-9 * bracketed);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command
+
+struct Output {
+  int status = -1;
+  std::string text;
+};
+
+Output RunColdgas(const std::string& arguments) {
+  Output output;
+  FILE* pipe = popen((kColdgas + " " + arguments + " 2>/dev/null").c_str(), "r");
+  if (pipe == nullptr) return output;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.text.append(buffer, n);
+  const int status = pclose(pipe);
+  output.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
+TEST(OptimizeCommand, JsonHasTheOptimumItsCriteriaPricesAndDesign) {
+  const Output out = RunColdgas("optimize " + kScenario + " --json --threads 2 -q");
+  ASSERT_EQ(out.status, 0) << out.text;
+  const nlohmann::json json = nlohmann::json::parse(out.text);
+  EXPECT_EQ(json["objective_name"], "total_cost");
+  EXPECT_LT(json["objective"].get<double>(), 390.21);
+  ASSERT_TRUE(json["optimum"].contains("design.thrust_N"));
+  ASSERT_TRUE(json["optimum"].contains("design.stagnation_pressure_Pa"));
+  EXPECT_EQ(json["active_criteria"], nlohmann::json({"min_firing_time", "max_tank_diameter"}));
+  EXPECT_EQ(json["shadow_prices"]["min_firing_time"]["limit_key"], "limits.min_firing_time_s");
+  EXPECT_EQ(json["shadow_prices"]["max_tank_diameter"]["relax"], "raise");
+  EXPECT_GT(json["evaluations"].get<int>(), json["grid_evaluations"].get<int>());
+  EXPECT_FALSE(json["start_points"].empty());
+  // design: what `coldgas size --json --set` prints at the optimum's values.
+  std::vector<std::string> overrides;
+  for (const auto& [key, value] : json["optimum"].items()) {
+    overrides.push_back(fmt::format("{}={:.17g}", key, value.get<double>()));
+  }
+  const Scenario scenario = LoadScenario(kScenario, overrides);
+  EXPECT_EQ(json["design"], nlohmann::json::parse(SizingJson(scenario, SizeDesign(scenario)).dump()));
+  EXPECT_EQ(json["design"]["total_cost"], json["objective"]);
+  EXPECT_EQ(json["scenario_design"]["objective"].get<double>(), SizeDesign(LoadScenario(kScenario)).total_cost);
+}
+
+TEST(OptimizeCommand, ReportNamesTheActiveLimitsAndTheReportsDesign) {
+  const Output out = RunColdgas("optimize " + kScenario + " --threads 2 -q");
+  ASSERT_EQ(out.status, 0) << out.text;
+  for (const char* part : {"OPTIMUM", "limits.min_firing_time_s", "limits.max_tank_diameter_m", "shadow price",
+                           "406.89", "all five criteria pass", "evaluations"}) {
+    EXPECT_NE(out.text.find(part), std::string::npos) << part;
+  }
+}
+
+TEST(OptimizeCommand, AnInfeasibleBoxIsExitThreeAndABadBoundExitTwo) {
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --set limits.max_tank_diameter_m=0.2 -q").status, 3);
+  spdlog::set_level(spdlog::level::off);  // RunOptimize's log line
+  OptimizeArgs infeasible;
+  infeasible.scenario = {kScenario, {"limits.max_tank_diameter_m=0.2"}, false};
+  EXPECT_THROW(RunOptimize(infeasible), NoSolutionError);
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free design.thrust_N=-1:2 -q").status, 2);
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free design.thrust_N=2:1 -q").status, 2);
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free mission.corrections=500:1500 -q").status, 2);
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free no.such_key=1:2 -q").status, 2);
+  EXPECT_EQ(RunColdgas("optimize " + kScenario + " --objective speed -q").status, 2);
+}
+
+TEST(OptimizeCommand, TheSweepPlotMarksTheOptimumOfTheSameKeysOnly) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("coldgas_optimize_plot_{}", getpid());
+  fs::create_directories(dir);
+  const auto file = [&](const char* name) { return (dir / name).string(); };
+  const auto shell = [](const std::string& command) {
+    const int raw = std::system((command + " 2>/dev/null").c_str());  // stdout as each command redirects it
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  };
+  ASSERT_EQ(shell(fmt::format("{} sweep {} --vary design.thrust_N=0.4:2.0:9 --vary "
+                              "design.stagnation_pressure_Pa=2e5:8e5:7 --no-progress -q -o {} >/dev/null",
+                              kColdgas, kScenario, file("sweep.h5"))), 0);
+  ASSERT_EQ(shell(fmt::format("{} optimize {} --json -q > {}", kColdgas, kScenario, file("optimum.json"))), 0);
+  ASSERT_EQ(shell(fmt::format("{} optimize {} --free design.thrust_N=0.4:2 --json -q > {}", kColdgas, kScenario,
+                              file("thrust.json"))), 0);
+  const std::string plot = ">/dev/null /usr/bin/python3 " COLDGAS_SOURCE_DIR "/tools/plot_sweep.py " + file("sweep.h5");
+  EXPECT_EQ(shell(plot + " -o " + file("plane.png") + " --optimum " + file("optimum.json")), 0);
+  EXPECT_GT(fs::file_size(file("plane.png")), 10000u);
+  // The one-key optimum has no stagnation pressure to place on the plane: bad input.
+  EXPECT_EQ(shell(plot + " -o " + file("other.png") + " --optimum " + file("thrust.json")), 2);
+  EXPECT_EQ(shell(plot + " -o " + file("other.png") + " --optimum " + file("missing.json")), 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace coldgas

@@ -1,0 +1,294 @@
+// The scenario's keys: the one table of names, types, units, defaults, ranges and meanings.
+//
+// The ranges are those the models can honour: at both ends of every range `size` and `simulate`
+// either succeed with finite numbers or refuse with the equation that has no solution (exit 3);
+// tests/tools/io/scenario_bounds_test.cpp runs both at every bound. They are wide: engineering
+// values sit well inside them, and the sizing report warns where a value looks like a slip of
+// units (tools/io/sizing_report.cpp).
+#include "tools/io/scenario_schema.hpp"
+
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace coldgas {
+
+namespace {
+
+constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
+constexpr double kSecondsPerDay = 86400.0;
+
+constexpr Bounds Closed(double low, double high) { return {low, high, false, false}; }
+constexpr Bounds LeftOpen(double low, double high) { return {low, high, true, false}; }
+constexpr Bounds NoBounds() { return {}; }
+
+// How a numeric key reads and writes the typed scenario: `path` is its member ("satellite.inertia_kgm2").
+#define COLDGAS_NUMBER(path)                                                       \
+  [](const Scenario& s) -> std::optional<double> { return s.path; },               \
+      [](Scenario& s, double v) { s.path = v; }
+#define COLDGAS_INTEGER(path)                                                      \
+  [](const Scenario& s) -> std::optional<double> { return double(s.path); },       \
+      [](Scenario& s, double v) { s.path = static_cast<int>(v); }
+#define COLDGAS_OPTIONAL_NUMBER(path)                                              \
+  [](const Scenario& s) -> std::optional<double> { return s.path; },               \
+      [](Scenario& s, double v) { s.path = v; }
+#define COLDGAS_OPTIONAL_INTEGER(path)                                             \
+  [](const Scenario& s) -> std::optional<double> {                                 \
+    return s.path ? std::optional<double>(*s.path) : std::nullopt;                 \
+  },                                                                               \
+      [](Scenario& s, double v) { s.path = static_cast<int>(v); }
+
+using K = KeyType;
+using P = Presence;
+
+// The firing time and the coast time are one choice (eq. 4.46 / 4.47 / 4.47a): setting one
+// replaces the other, as a --set of one does in the file.
+std::optional<double> GetFiringTime(const Scenario& s) {
+  if (s.design.firing_time != FiringTimeChoice::kGivenFiringTime) return std::nullopt;
+  return s.design.firing_time_s;
+}
+void SetFiringTime(Scenario& s, double v) {
+  s.design.firing_time = FiringTimeChoice::kGivenFiringTime;
+  s.design.firing_time_s = v;
+}
+std::optional<double> GetCoastTime(const Scenario& s) {
+  if (s.design.firing_time != FiringTimeChoice::kGivenCoastTime) return std::nullopt;
+  return s.design.coast_time_s;
+}
+void SetCoastTime(Scenario& s, double v) {
+  s.design.firing_time = FiringTimeChoice::kGivenCoastTime;
+  s.design.coast_time_s = v;
+}
+
+const ScenarioKey kKeys[] = {
+    {"title", K::kString, P::kDefault, "", 1.0, NoBounds(), "the file name without .toml",
+     "a name for the reports and result files"},
+
+    // [gas]
+    {"gas.name", K::kString, P::kDefault, "", 1.0, NoBounds(), "\"nitrogen\"", "the gas, for the reports"},
+    {"gas.heat_capacity_ratio", K::kNumber, P::kRequired, "1", 1.0, Closed(1.01, 1.7), "",
+     "k = c_p / c_v of the perfect gas", {}, COLDGAS_NUMBER(gas.heat_capacity_ratio)},
+    {"gas.gas_constant_J_per_kgK", K::kNumber, P::kRequired, "J/(kg K)", 1.0, Closed(10.0, 5000.0), "",
+     "R, the specific gas constant", {}, COLDGAS_NUMBER(gas.gas_constant_J_per_kgK)},
+    {"gas.cp_J_per_kgK", K::kNumber, P::kDefault, "J/(kg K)", 1.0, Closed(10.0, 1.0e5), "k R / (k - 1)",
+     "c_p, reported only", {}, COLDGAS_NUMBER(gas.cp_J_per_kgK)},
+
+    // [satellite]
+    {"satellite.inertia_kgm2", K::kNumber, P::kRequired, "kg m^2", 1.0, Closed(1e-4, 1e7), "",
+     "I_s about the maneuver axis, nozzles excluded", {}, COLDGAS_NUMBER(satellite.inertia_kgm2)},
+    {"satellite.thruster_arm_m", K::kNumber, P::kRequired, "m", 1.0, Closed(1e-3, 100.0), "",
+     "R_a, the arm of each couple", {}, COLDGAS_NUMBER(satellite.thruster_arm_m)},
+    {"satellite.temperature_K", K::kNumber, P::kRequired, "K", 1.0, Closed(10.0, 1000.0), "",
+     "T_i, the tank temperature the thermal control holds", {}, COLDGAS_NUMBER(satellite.temperature_K)},
+    {"satellite.ambient_pressure_Pa", K::kNumber, P::kRequired, "Pa", 1.0, Closed(0.0, 2.0e5), "",
+     "p_a around the nozzles (0 in orbit)", {}, COLDGAS_NUMBER(satellite.ambient_pressure_Pa)},
+
+    // [thrusters]
+    {"thrusters.count", K::kInteger, P::kRequired, "1", 1.0, Closed(2.0, 64.0), "",
+     "N_b, even: half of them fire each way, as couples", {}, COLDGAS_INTEGER(thrusters.count)},
+    {"thrusters.half_angle_deg", K::kNumber, P::kRequired, "deg", kRadiansPerDegree, Closed(1.0, 45.0), "",
+     "theta, the half angle of the conical divergent", {}, COLDGAS_NUMBER(thrusters.half_angle_rad)},
+    {"thrusters.wall_thickness_m", K::kNumber, P::kRequired, "m", 1.0, Closed(1e-5, 0.05), "",
+     "e_b, the divergent's wall", {}, COLDGAS_NUMBER(thrusters.wall_thickness_m)},
+    {"thrusters.base_mass_kg", K::kNumber, P::kRequired, "kg", 1.0, Closed(0.0, 10.0), "",
+     "m_b0, a nozzle's mass without its divergent", {}, COLDGAS_NUMBER(thrusters.base_mass_kg)},
+    {"thrusters.density_kg_per_m3", K::kNumber, P::kRequired, "kg/m^3", 1.0, Closed(100.0, 25000.0), "",
+     "rho_b, the nozzle material", {}, COLDGAS_NUMBER(thrusters.density_kg_per_m3)},
+
+    // [feed_line]
+    {"feed_line.diameter_m", K::kNumber, P::kRequired, "m", 1.0, Closed(2e-4, 0.1), "",
+     "D_T, also the nozzle inlet diameter (eq. 4.16)", {}, COLDGAS_NUMBER(feed_line.diameter_m)},
+    {"feed_line.length_m", K::kNumber, P::kRequired, "m", 1.0, Closed(1e-3, 100.0), "",
+     "L_T, the equivalent length of one nozzle's line", {}, COLDGAS_NUMBER(feed_line.length_m)},
+    {"feed_line.friction_factor", K::kNumber, P::kRequired, "1", 1.0, Closed(0.0, 0.1), "",
+     "f, Darcy friction factor", {}, COLDGAS_NUMBER(feed_line.friction_factor)},
+
+    // [tank]
+    {"tank.density_kg_per_m3", K::kNumber, P::kRequired, "kg/m^3", 1.0, Closed(100.0, 25000.0), "",
+     "rho_r, the shell material", {}, COLDGAS_NUMBER(tank.density_kg_per_m3)},
+    {"tank.yield_strength_Pa", K::kNumber, P::kRequired, "Pa", 1.0, Closed(1e5, 1e10), "",
+     "sigma_e of the shell", {}, COLDGAS_NUMBER(tank.yield_strength_Pa)},
+    {"tank.youngs_modulus_Pa", K::kNumber, P::kRequired, "Pa", 1.0, Closed(1e7, 1e13), "",
+     "E of the shell", {}, COLDGAS_NUMBER(tank.youngs_modulus_Pa)},
+    {"tank.safety_factor", K::kNumber, P::kRequired, "1", 1.0, Closed(1.0, 10.0), "",
+     "s: the allowed stress is sigma_e / s", {}, COLDGAS_NUMBER(tank.safety_factor)},
+
+    // [mission]
+    {"mission.corrections", K::kInteger, P::kRequired, "1", 1.0, Closed(1.0, 1.0e6), "",
+     "N_c, the corrections of the mission", {}, COLDGAS_INTEGER(mission.corrections)},
+    {"mission.correction_angle_deg", K::kNumber, P::kRequired, "deg", kRadiansPerDegree, Closed(1e-6, 180.0), "",
+     "delta psi of every correction", {}, COLDGAS_NUMBER(mission.correction_angle_rad)},
+    {"mission.duration_days", K::kNumber, P::kRequired, "days", kSecondsPerDay, Closed(1e-3, 36525.0), "",
+     "T_m, the mission's duration", {}, COLDGAS_NUMBER(mission.duration_s)},
+    {"mission.cost", K::kNumber, P::kRequired, "cost unit", 1.0, Closed(1e-3, 1e15), "",
+     "C_m, the cost of the mission per unit of time lost (eq. 4.49)", {}, COLDGAS_NUMBER(mission.cost)},
+
+    // [costs]
+    {"costs.gas_per_kg", K::kNumber, P::kRequired, "cost unit/kg", 1.0, Closed(0.0, 1e12), "",
+     "C_g1, the gas", {}, COLDGAS_NUMBER(costs.gas_per_kg)},
+    {"costs.tank_fixed", K::kNumber, P::kRequired, "cost unit", 1.0, Closed(0.0, 1e12), "",
+     "C_r1, the tank's fixed cost", {}, COLDGAS_NUMBER(costs.tank_fixed)},
+    {"costs.tank_per_kg", K::kNumber, P::kRequired, "cost unit/kg", 1.0, Closed(0.0, 1e12), "",
+     "C_r2, the tank per kg of shell", {}, COLDGAS_NUMBER(costs.tank_per_kg)},
+
+    // [design]
+    {"design.thrust_N", K::kNumber, P::kOptional, "N", 1.0, Closed(1e-6, 1e4), "",
+     "F_e, per nozzle (a nozzle variable)", {}, COLDGAS_OPTIONAL_NUMBER(design.thrust_N)},
+    {"design.stagnation_pressure_Pa", K::kNumber, P::kOptional, "Pa", 1.0, Closed(1.0, 1e8), "",
+     "p_0b, held by the regulator (a nozzle variable)", {}, COLDGAS_OPTIONAL_NUMBER(design.stagnation_pressure_Pa)},
+    {"design.throat_diameter_m", K::kNumber, P::kOptional, "m", 1.0, Closed(1e-6, 1.0), "",
+     "D_g (a nozzle variable)", {}, COLDGAS_OPTIONAL_NUMBER(design.throat_diameter_m)},
+    {"design.exit_diameter_m", K::kNumber, P::kOptional, "m", 1.0, Closed(1e-6, 10.0), "",
+     "D_s (a nozzle variable)", {}, COLDGAS_OPTIONAL_NUMBER(design.exit_diameter_m)},
+    {"design.residual_fraction", K::kOptimalOrNumber, P::kDefault, "1", 1.0, Closed(1e-6, 0.999), "\"optimal\"",
+     "x_m, the gas left at the end of life; \"optimal\": eq. 4.17", {}, COLDGAS_OPTIONAL_NUMBER(design.residual_fraction)},
+    {"design.firing_time_s", K::kOptimalOrNumber, P::kDefault, "s", 1.0, Closed(1e-4, 1e5), "\"optimal\"",
+     "t_1, each jet; \"optimal\": eq. 4.46 (not with coast_time_s)", {}, GetFiringTime, SetFiringTime},
+    {"design.coast_time_s", K::kNumber, P::kOptional, "s", 1.0, Closed(0.0, 1e7), "",
+     "t_d between the jets, instead of firing_time_s (eq. 4.47a)", {}, GetCoastTime, SetCoastTime},
+
+    // [model]
+    {"model.equations", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"report-text\"",
+     "the printed equations, or the 1985 program's (reproduces Table 5.3)", "report-text, report-program"},
+    {"model.fanno_log_coefficient_half", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "as the equation set",
+     "digest item 1: eq. 4.7's log coefficient 0.5, not (k+1)/2"},
+    {"model.firing_time_without_one", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "as the equation set",
+     "digest item 2: eq. 4.46's tank bracket lacks its \"1 +\""},
+    {"model.time_cost_doubled", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "as the equation set",
+     "digest item 3: eq. 4.49's time term t_1 + 2b/t_1"},
+    {"model.tank_mass_first_order", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "as the equation set",
+     "digest item 4: eq. 4.56 m_T = m_i + rho_r pi e_p D_r^2"},
+    {"model.fanno_stagnation_exponent_printed", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "as the equation set",
+     "eq. 4.9's exponent k/(k-1) as printed, not (k+1)/(2(k-1))"},
+
+    // [limits]
+    {"limits.max_initial_pressure_Pa", K::kNumber, P::kDefault, "Pa", 1.0, Closed(1e3, 1e9), "1.9e7",
+     "p_i at most this", {}, COLDGAS_NUMBER(limits.max_initial_pressure_Pa)},
+    {"limits.min_firing_time_s", K::kNumber, P::kDefault, "s", 1.0, Closed(1e-6, 1e5), "0.4",
+     "t_1 at least this", {}, COLDGAS_NUMBER(limits.min_firing_time_s)},
+    {"limits.max_tank_diameter_m", K::kNumber, P::kDefault, "m", 1.0, Closed(1e-3, 100.0), "0.28",
+     "D_r at most this", {}, COLDGAS_NUMBER(limits.max_tank_diameter_m)},
+    {"limits.max_diameter_to_thickness", K::kNumber, P::kDefault, "1", 1.0, Closed(1.0, 1e6), "0.2 E / sigma_ad",
+     "D_r / e_p at most this", {}, COLDGAS_OPTIONAL_NUMBER(limits.max_diameter_to_thickness)},
+    {"limits.min_throat_diameter_m", K::kNumber, P::kDefault, "m", 1.0, Closed(1e-6, 1.0), "8e-4",
+     "D_g at least this", {}, COLDGAS_NUMBER(limits.min_throat_diameter_m)},
+    {"limits.max_throat_diameter_m", K::kNumber, P::kDefault, "m", 1.0, Closed(1e-6, 1.0), "2e-3",
+     "D_g at most this", {}, COLDGAS_NUMBER(limits.max_throat_diameter_m)},
+
+    // [simulation]
+    {"simulation.mass_flow", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"design\"",
+     "the sized mass flow, or choked flow from the stagnation state", "design, stagnation"},
+    {"simulation.rewarming", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"equilibrium\"",
+     "the rest: back to T_i at its end, or Newton relaxation with a time constant", "equilibrium, relaxation"},
+    {"simulation.rewarming_time_constant_s", K::kNumber, P::kDefault, "s", 1.0, Closed(1e-3, 1e9), "3600",
+     "tau of the relaxation", {}, COLDGAS_NUMBER(simulation.rewarming_time_constant_s)},
+    {"simulation.correction_interval_s", K::kNumber, P::kOptional, "s", 1.0, Closed(1e-3, 1e10), "T_m / N_c",
+     "from one correction's start to the next's (at least one correction, t_f)", {},
+     COLDGAS_OPTIONAL_NUMBER(simulation.correction_interval_s)},
+    {"simulation.corrections", K::kInteger, P::kOptional, "1", 1.0, Closed(1.0, 1e7), "mission.corrections",
+     "the corrections scheduled in the replay", {}, COLDGAS_OPTIONAL_INTEGER(simulation.corrections)},
+    {"simulation.continue_until_depleted", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "false",
+     "go on past the schedule while the corrections hold (at most 100 N_c)"},
+    {"simulation.disturbance_torque_Nm", K::kNumber, P::kDefault, "N m", 1.0, Closed(-100.0, 100.0), "0",
+     "a constant torque about the maneuver axis during the corrections", {},
+     COLDGAS_NUMBER(simulation.disturbance_torque_Nm)},
+    {"simulation.output", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"corrections\"",
+     "what the result file holds: a row per correction, or every integrator step too", "corrections, full"},
+    {"simulation.inertia", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"satellite\"",
+     "I_s as the report's timing, or I_t = I_s + N_b I_b (eq. 3.14)", "satellite, with_nozzles"},
+    {"simulation.relative_tolerance", K::kNumber, P::kDefault, "1", 1.0, Closed(1e-15, 1e-3), "1e-12",
+     "the integrator's relative tolerance", {}, COLDGAS_NUMBER(simulation.relative_tolerance)},
+    {"simulation.absolute_tolerance_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(1e-15, 1e-3), "1e-12",
+     "each state's absolute tolerance over its natural scale", {},
+     COLDGAS_NUMBER(simulation.absolute_tolerance_scale)},
+    {"simulation.integrator", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"arkode-erk\"",
+     "ARKODE explicit Runge-Kutta, CVODE Adams, or CVODE BDF", "arkode-erk, cvode-adams, cvode-bdf"},
+};
+
+#undef COLDGAS_NUMBER
+#undef COLDGAS_INTEGER
+#undef COLDGAS_OPTIONAL_NUMBER
+#undef COLDGAS_OPTIONAL_INTEGER
+
+}  // namespace
+
+std::string Bounds::Describe() const {
+  const bool has_low = std::isfinite(low);
+  const bool has_high = std::isfinite(high);
+  if (has_low && has_high) {
+    return fmt::format("in {}{:g}, {:g}{}", low_open ? '(' : '[', low, high, high_open ? ')' : ']');
+  }
+  if (has_low) return fmt::format("{} {:g}", low_open ? ">" : ">=", low);
+  if (has_high) return fmt::format("{} {:g}", high_open ? "<" : "<=", high);
+  return "";
+}
+
+std::string NumberExpectation(const Bounds& bounds, bool integer) {
+  const std::string range = bounds.Describe();
+  if (integer) return range.empty() ? "an integer" : "an integer " + range;
+  return range.empty() ? "a finite number" : "a number " + range;
+}
+
+std::string ScenarioKey::Expectation() const {
+  switch (type) {
+    case KeyType::kNumber: return NumberExpectation(bounds, false);
+    case KeyType::kInteger: return NumberExpectation(bounds, true);
+    case KeyType::kOptimalOrNumber: return fmt::format("\"optimal\" or {}", NumberExpectation(bounds, false));
+    case KeyType::kBoolean: return "true or false";
+    case KeyType::kString: return "a string";
+    case KeyType::kChoice: {
+      std::string expected = "one of ";
+      std::string_view rest = choices;
+      for (bool first = true; !rest.empty(); first = false) {
+        const std::size_t comma = rest.find(", ");
+        expected += fmt::format("{}\"{}\"", first ? "" : ", ", rest.substr(0, comma));
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 2);
+      }
+      return expected;
+    }
+  }
+  return "";
+}
+
+std::span<const ScenarioKey> ScenarioKeys() { return kKeys; }
+
+const ScenarioKey* FindScenarioKey(std::string_view dotted) {
+  for (const ScenarioKey& key : kKeys) {
+    if (key.key == dotted) return &key;
+  }
+  return nullptr;
+}
+
+std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_value) {
+  const bool integer = key.type == KeyType::kInteger;
+  if (!key.bounds.Contains(file_value) || (integer && file_value != std::floor(file_value))) {
+    return fmt::format("key '{}' = {}: expected {}", key.key, file_value, key.Expectation());
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
+  const DesignVariables& design = scenario.design;
+  const int given = design.thrust_N.has_value() + design.stagnation_pressure_Pa.has_value() +
+                    design.throat_diameter_m.has_value() + design.exit_diameter_m.has_value();
+  if (given != 2 && given != 3) {
+    return fmt::format("[design] gives {} of the nozzle variables 'design.thrust_N', "
+                       "'design.stagnation_pressure_Pa', 'design.throat_diameter_m', "
+                       "'design.exit_diameter_m': give 2 (the exit Mach number is then optimised, "
+                       "eq. 4.1) or 3 (it is not)",
+                       given);
+  }
+  if (scenario.thrusters.count % 2 != 0) {
+    return fmt::format("key 'thrusters.count' = {}: expected an even integer (half of the thrusters "
+                       "fire each way, as couples)",
+                       scenario.thrusters.count);
+  }
+  if (!(scenario.limits.min_throat_diameter_m < scenario.limits.max_throat_diameter_m)) {
+    return fmt::format("key 'limits.min_throat_diameter_m' = {}: expected less than "
+                       "'limits.max_throat_diameter_m' = {}",
+                       scenario.limits.min_throat_diameter_m, scenario.limits.max_throat_diameter_m);
+  }
+  return std::nullopt;
+}
+
+}  // namespace coldgas

@@ -1,0 +1,94 @@
+#pragma once
+/// The scenario's keys, once: one row per key (TOML key, type, unit in the file and its factor to
+/// SI, default, allowed range, one-line meaning) and, for the numeric keys, how the value is read
+/// from and written into the typed Scenario. This table drives the loader (every numeric key is
+/// read and range-checked through it), --set, the sweep axes and the Monte Carlo dispersions (any
+/// numeric key can be set on a typed Scenario without re-parsing TOML), and the key tables of
+/// docs/scenario-format.md (a test checks that the document and this table agree).
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "tools/io/scenario.hpp"
+
+namespace coldgas {
+
+/// An interval a number must lie in; an open end excludes its bound. Every number must also be
+/// finite (TOML allows inf and nan).
+struct Bounds {
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+  bool low_open = false;
+  bool high_open = false;
+
+  bool Contains(double x) const {
+    if (!std::isfinite(x)) return false;
+    const bool above_low = low_open ? x > low : x >= low;
+    const bool below_high = high_open ? x < high : x <= high;
+    return above_low && below_high;
+  }
+  /// "> 1", ">= 0", "in (0, 90)", "in [1e-15, 0.001]", or "" when any finite number will do.
+  std::string Describe() const;
+};
+
+/// "a number in (0, 1e+06]", "an integer in [1, 1000000]", "a finite number".
+std::string NumberExpectation(const Bounds& bounds, bool integer);
+
+enum class KeyType {
+  kNumber,           // a float (an integer is read as one)
+  kInteger,
+  kBoolean,
+  kString,
+  kChoice,           // one of the named strings
+  kOptimalOrNumber,  // "optimal" or a number
+};
+
+/// Whether a key must be given.
+enum class Presence {
+  kRequired,
+  kDefault,   // left out: `default_text` (the struct's default, or a value derived from others)
+  kOptional,  // left out: nothing (an optional input, or a choice the model makes)
+};
+
+struct ScenarioKey {
+  std::string_view key;         // "design.thrust_N"
+  KeyType type;
+  Presence presence;
+  std::string_view unit;        // in the file: "N", "deg", "days", "1"; "" for text
+  double si_per_file_unit;      // the value inside = the file's value x this (deg -> rad, days -> s)
+  Bounds bounds;                // in the file's unit
+  std::string_view default_text;  // as docs/scenario-format.md shows it; "" when required
+  std::string_view meaning;       // one line
+  std::string_view choices = {};  // kChoice: the allowed strings, comma-separated
+  /// Numeric keys (kNumber, kInteger, kOptimalOrNumber): the value in SI, empty where the key is
+  /// left out (or "optimal"); and how a value (SI) is set on a typed scenario, as --set would.
+  std::optional<double> (*get)(const Scenario&) = nullptr;
+  void (*set)(Scenario&, double si_value) = nullptr;
+
+  bool numeric() const { return set != nullptr; }
+  std::string_view section() const { return key.substr(0, key.find('.')); }
+  std::string_view name() const { return key.substr(key.find('.') + 1); }
+  /// "a number in (0, 1e6]" etc.: what the loader says it expected.
+  std::string Expectation() const;
+};
+
+/// Every key of the format, in the order of the documents (section by section).
+std::span<const ScenarioKey> ScenarioKeys();
+
+/// The key named `dotted` ("design.thrust_N"), or null.
+const ScenarioKey* FindScenarioKey(std::string_view dotted);
+
+/// The message when `file_value` (in the key's file unit) is not allowed for `key`, or empty:
+/// out of range, not finite, or not an integer for an integer key.
+std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_value);
+
+/// The rules that join several keys (two or three nozzle variables; the throat limits in order),
+/// on a typed scenario: the first broken one, named with its keys, or empty. The loader checks
+/// the same rules with file lines; a sweep or a Monte Carlo checks each point with this.
+std::optional<std::string> CheckScenarioRules(const Scenario& scenario);
+
+}  // namespace coldgas

@@ -1,0 +1,225 @@
+// The sweep file of `coldgas sweep -o`, HDF5 or CSV (tools/io/sweep_file.hpp).
+#include "tools/io/sweep_file.hpp"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+
+#include "models/sizing.hpp"
+#include "tools/io/hdf5_file.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/sizing_report.hpp"
+
+namespace coldgas {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The shortest text that reads back as the same double; integral values without an exponent.
+std::string FormatValue(double value) {
+  if (value == std::floor(value) && std::abs(value) < 1e15) {
+    return fmt::format("{:.0f}", value);
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Columns
+
+/// The numeric fields of one size JSON object (top level, then the design block), in order.
+void CollectNumericNames(const nlohmann::json& sizing, std::vector<std::string>& names,
+                         std::set<std::string>& seen) {
+  const auto collect = [&](const nlohmann::json& block) {
+    for (const auto& [name, value] : block.items()) {
+      if (value.is_number() && seen.insert(name).second) names.push_back(name);
+    }
+  };
+  collect(sizing);
+  if (sizing.contains("design")) collect(sizing["design"]);
+}
+
+double NumberAt(const nlohmann::json& sizing, const std::string& name) {
+  for (const auto* block : {&sizing, sizing.contains("design") ? &sizing["design"] : nullptr}) {
+    if (block != nullptr && block->contains(name) && (*block)[name].is_number()) {
+      return (*block)[name].get<double>();
+    }
+  }
+  return kNaN;
+}
+
+const nlohmann::json* CriterionAt(const nlohmann::json& sizing, const std::string& name) {
+  if (!sizing.contains("criteria")) return nullptr;
+  for (const auto& criterion : sizing["criteria"]) {
+    if (criterion.value("name", "") == name) return &criterion;
+  }
+  return nullptr;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing (the shared HDF5 pieces are in tools/io/hdf5_file.hpp)
+
+/// One 1-D dataset of the column, with its `unit` (and, for a varied key, `key`) attribute.
+/// The text column (`error`) is variable-length UTF-8.
+void WriteColumn(hid_t group, const SweepColumn& column) {
+  const hsize_t size = column.is_text ? column.texts.size() : column.numbers.size();
+  const Handle space(Check(H5Screate_simple(1, &size, nullptr), "H5Screate_simple", "make a dataspace"),
+                     H5Sclose);
+  const auto create = [&](hid_t file_type) {
+    return Handle(Check(H5Dcreate2(group, column.name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                   H5P_DEFAULT, H5P_DEFAULT),
+                        "H5Dcreate2", "create dataset " + column.name),
+                  H5Dclose);
+  };
+  const auto write = [&](const Handle& dataset, hid_t memory_type, const void* data) {
+    Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite",
+          "write " + column.name);
+    WriteStringAttribute(dataset.get(), "unit", column.unit);
+  };
+  if (column.is_text) {
+    const Handle type(Check(H5Tcopy(H5T_C_S1), "H5Tcopy", "make a string type"), H5Tclose);
+    Check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size", "make a string type");
+    Check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset", "make a string type");
+    std::vector<const char*> texts;
+    for (const auto& text : column.texts) texts.push_back(text.c_str());
+    write(create(type.get()), type.get(), texts.data());
+  } else if (column.is_flag) {
+    std::vector<signed char> flags;
+    for (double value : column.numbers) flags.push_back(value != 0.0 ? 1 : 0);
+    write(create(H5T_STD_I8LE), H5T_NATIVE_SCHAR, flags.data());
+  } else {
+    const Handle dataset = create(H5T_IEEE_F64LE);
+    write(dataset, H5T_NATIVE_DOUBLE, column.numbers.data());
+    if (!column.key.empty()) WriteStringAttribute(dataset.get(), "key", column.key);
+  }
+}
+
+std::string CsvField(const SweepColumn& column, std::size_t row) {
+  if (column.is_text) {
+    std::string quoted = "\"";
+    for (char c : column.texts[row]) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+  }
+  const double value = column.numbers[row];
+  if (column.is_flag) return value != 0.0 ? "1" : "0";
+  return std::isnan(value) ? "nan" : FormatValue(value);
+}
+
+}  // namespace
+
+std::vector<SweepColumn> SweepColumns(const Sweep& sweep) {
+  std::vector<SweepColumn> columns;
+  // One numeric column: value(point) for every point.
+  const auto add = [&](const std::string& name, const std::string& unit, bool is_flag,
+                       auto value) -> SweepColumn& {
+    SweepColumn column;
+    column.name = name;
+    column.unit = unit;
+    column.is_flag = is_flag;
+    for (const SweepPoint& point : sweep.points) column.numbers.push_back(value(point));
+    return columns.emplace_back(std::move(column));
+  };
+
+  std::set<std::string> taken;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    const SweepAxis& axis = sweep.axes[a];
+    const auto value = [a](const SweepPoint& p) { return p.values[a]; };
+    add(axis.name, UnitFromName(axis.name), false, value).key = axis.key;
+    taken.insert(axis.name);
+  }
+  add("solved", "1", true, [](const SweepPoint& p) { return p.solved ? 1.0 : 0.0; });
+  add("feasible", "1", true, [](const SweepPoint& p) { return p.feasible ? 1.0 : 0.0; });
+
+  // The sized quantities: every numeric field the size JSON has, even where no point solved
+  // (an empty result gives the names); a varied key keeps its grid value under its own name.
+  std::vector<std::string> names;
+  std::vector<std::string> criteria;
+  CollectNumericNames(SizingJson(sweep.scenario, SizingResult{}), names, taken);
+  for (const auto& point : sweep.points) {
+    if (!point.solved) continue;
+    CollectNumericNames(point.sizing, names, taken);
+    for (const auto& criterion : point.sizing.value("criteria", nlohmann::json::array())) {
+      const std::string name = criterion.value("name", "");
+      if (std::find(criteria.begin(), criteria.end(), name) == criteria.end()) {
+        criteria.push_back(name);
+      }
+    }
+  }
+  for (const auto& name : names) {
+    add(name, UnitFromName(name), false,
+        [&name](const SweepPoint& p) { return p.solved ? NumberAt(p.sizing, name) : kNaN; });
+  }
+  for (const auto& name : criteria) {
+    add("pass_" + name, "1", true, [&name](const SweepPoint& p) {
+      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
+      return criterion != nullptr && criterion->value("pass", false) ? 1.0 : 0.0;
+    });
+    add("margin_" + name, "1", false, [&name](const SweepPoint& p) {
+      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
+      return criterion != nullptr ? criterion->value("margin", kNaN) : kNaN;
+    });
+  }
+
+  SweepColumn error;
+  error.name = "error";
+  error.is_text = true;
+  for (const auto& point : sweep.points) error.texts.push_back(point.error);
+  columns.push_back(std::move(error));
+  return columns;
+}
+
+void WriteSweepHdf5(const Sweep& sweep, const std::string& path) {
+  const std::vector<SweepColumn> columns = SweepColumns(sweep);
+  const QuietHdf5Errors quiet;  // a failure is reported once, as a FileWriteError
+  std::vector<std::string> varied_keys;
+  std::vector<int> grid_shape;
+  for (const auto& axis : sweep.axes) {
+    varied_keys.push_back(axis.key);
+    grid_shape.push_back(axis.count);
+  }
+  TemporaryFile temporary(path);
+  {
+    Handle file(Check(H5Fcreate(temporary.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                      "H5Fcreate", "create " + temporary.path()),
+                H5Fclose);
+    WriteRootAttributes(file.get(), sweep.scenario.text, kResultSchemaVersion);
+    WriteStringsAttribute(file.get(), "varied_keys", varied_keys);
+    WriteIntsAttribute(file.get(), "grid_shape", grid_shape);  // the points, row-major
+    {
+      const Handle points = MakeGroup(file.get(), "points");
+      for (const auto& column : columns) WriteColumn(points.get(), column);
+    }
+    if (!file.Close()) throw FileWriteError("HDF5: cannot close " + temporary.path());
+  }
+  temporary.Commit();
+}
+
+void WriteSweepCsv(const Sweep& sweep, const std::string& path) {
+  const std::vector<SweepColumn> columns = SweepColumns(sweep);
+  TemporaryFile temporary(path);
+  {
+    std::ofstream file(temporary.path(), std::ios::binary);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      file << (c > 0 ? "," : "") << columns[c].name;
+    }
+    file << '\n';
+    for (std::size_t row = 0; row < sweep.points.size(); ++row) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        file << (c > 0 ? "," : "") << CsvField(columns[c], row);
+      }
+      file << '\n';
+    }
+    file.close();
+    if (!file) throw FileWriteError("cannot write " + temporary.path());
+  }
+  temporary.Commit();
+}
+
+}  // namespace coldgas

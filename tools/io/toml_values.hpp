@@ -1,0 +1,41 @@
+#pragma once
+/// Values between the command line, TOML and messages: a --set VALUE read as its key's type, a
+/// value written as TOML text, a TOML node shown as the user wrote it.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include <toml++/toml.h>
+
+namespace coldgas {
+
+std::string_view Trim(std::string_view text);
+
+/// A number as C++ reads it, or TOML's form of one (with '_' between digits: 1_000); empty when
+/// it is neither.
+std::optional<double> ParseNumber(std::string_view text);
+std::optional<std::int64_t> ParseInteger(std::string_view text);
+
+/// What a key accepts, which decides how a --set VALUE is read.
+enum class ValueKind { kNumber, kInteger, kBoolean, kString, kNumberOrString };
+
+using OverrideValue = std::variant<double, std::int64_t, bool, std::string>;
+
+/// The --set VALUE read as `kind`, or empty when it cannot be read as one.
+std::optional<OverrideValue> CoerceOverride(std::string_view text, ValueKind kind);
+
+/// A number as the shortest text that reads back the same, kept recognisable as a float (0.0).
+std::string ShowNumber(double number);
+/// A TOML basic string: in double quotes, with quotes, backslashes and control characters escaped.
+std::string TomlString(std::string_view text);
+/// The TOML text of a --set value.
+std::string TomlText(const OverrideValue& value);
+/// The value as it would be written in TOML, for messages.
+std::string Show(const toml::node& node);
+/// "section.key" ("key" at the top level).
+std::string Dotted(std::string_view section, std::string_view key);
+
+}  // namespace coldgas
