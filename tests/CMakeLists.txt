@@ -29,7 +29,10 @@ coldgas_test(test_sim coldgas::io
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
+  tools/io/scenario_schema_test.cpp
+  tools/io/scenario_bounds_test.cpp
   tools/io/result_file_test.cpp
+  tools/io/output_file_test.cpp
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

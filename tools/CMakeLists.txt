@@ -1,22 +1,32 @@
 # The outside world, split by job:
-#   io/   the I/O library (coldgas::io): the scenario loader, the result and sweep writers
+#   io/   the I/O library: the scenario loader (coldgas::scenario, what comes in) and the writers
+#         of the results (coldgas::io, what goes out)
 #   cli/  the coldgas command line, the only code that writes to standard output
 #   *.py, *.sh  the scripts: plots, setup, the default run, the test run
-add_library(coldgas_io
+# Data flows one way: coldgas::scenario -> models/sizing, sim/replay, studies/ -> coldgas::io -> cli.
+add_library(coldgas_scenario
   io/scenario.cpp        # the reader: TOML scenario in, validated Scenario out (docs/scenario-format.md)
   io/scenario_schema.cpp # every key once: type, unit, default, range, meaning, typed access
   io/scenario_text.cpp   # Scenario::text with the --set values written in
   io/suggestions.cpp     # "did you mean"
   io/toml_values.cpp     # --set values read as their key's type, TOML text of values
+)
+add_library(coldgas::scenario ALIAS coldgas_scenario)
+target_include_directories(coldgas_scenario PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(coldgas_scenario PUBLIC coldgas::models tomlplusplus::tomlplusplus PRIVATE fmt::fmt)
+
+add_library(coldgas_io
+  io/output_file.cpp    # output paths, temporaries renamed into place, their removal on signals
   io/hdf5_file.cpp      # the HDF5 writing the result and sweep files share
   io/sweep_file.cpp     # the sweep file, HDF5 or CSV (docs/results-format.md)
   io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
+  io/sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
 )
 add_library(coldgas::io ALIAS coldgas_io)
 target_include_directories(coldgas_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(coldgas_io PUBLIC coldgas::models coldgas::sim
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt hdf5::hdf5)
+target_link_libraries(coldgas_io PUBLIC coldgas::scenario coldgas::studies coldgas::sim
+  nlohmann_json::nlohmann_json fmt::fmt hdf5::hdf5)
 target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
 
 # The command line: its subcommands as a library (the tests call them), and the executable.

@@ -1,107 +1,35 @@
-// coldgas sweep: the chapter-4 sizing over a grid of one or two scenario keys (tools/sweep.hpp).
+// coldgas sweep: the chapter-4 sizing over a grid of one or two scenario keys (studies/sweep.hpp),
+// its summary (text or JSON) and its file (tools/io/sweep_file.hpp).
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <charconv>
 #include <chrono>
-#include <cmath>
-#include <exception>
-#include <fstream>
 #include <iostream>
-#include <limits>
-#include <mutex>
-#include <sstream>
-#include <stdexcept>
-#include <thread>
+#include <string>
 
-#include "models/errors.hpp"
-#include "models/sizing.hpp"
+#include "studies/sweep.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/sweep_summary.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/sizing_report.hpp"
 #include "tools/io/sweep_file.hpp"
-#include "tools/cli/sweep.hpp"
 
 namespace coldgas {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double ParseNumber(const std::string& text, const std::string& spec, const char* what) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-    throw ScenarioError(fmt::format("--vary {}: {} \"{}\" is not a number", spec, what, text));
-  }
-  return value;
-}
-
-/// The shortest text that reads back as the same double; integral values without an exponent,
-/// so an integer key ("mission.corrections=1000") reads them as integers.
-std::string FormatValue(double value) {
-  if (value == std::floor(value) && std::abs(value) < 1e15) {
-    return fmt::format("{:.0f}", value);
-  }
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-// ---------------------------------------------------------------------------------------------
-// The grid
-
-/// Why a point failed, so a sweep the loader rejects everywhere can be reported as bad input.
-enum class PointFailure { kNone, kRejectedByLoader, kNoSolution };
-
-PointFailure SizePoint(const std::string& text, const std::string& path,
-                       std::vector<std::string> overrides, const std::vector<SweepAxis>& axes,
-                       SweepPoint& point) {
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    overrides.push_back(axes[a].key + "=" + FormatValue(point.values[a]));
-  }
-  Scenario scenario;
-  try {
-    scenario = ParseScenario(text, path, overrides);
-  } catch (const ScenarioError& error) {
-    point.error = error.what();
-    return PointFailure::kRejectedByLoader;
-  }
-  try {
-    const SizingResult design = SizeDesign(scenario);  // with its criteria evaluated
-    point.sizing = SizingJson(scenario, design);
-    point.feasible = design.passes_all();
-    point.solved = true;
-    return PointFailure::kNone;
-  } catch (const NoSolutionError& error) {
-    point.error = error.what();
-  } catch (const NumericalError& error) {
-    point.error = error.what();
-  }
-  return PointFailure::kNoSolution;
-}
-
-/// The grid points, row-major: the last axis varies fastest.
-std::vector<SweepPoint> Grid(const std::vector<SweepAxis>& axes) {
-  const int inner = axes.size() == 2 ? axes[1].count : 1;
-  std::vector<SweepPoint> points(static_cast<std::size_t>(axes[0].count) * inner);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].values.push_back(axes[0].Value(static_cast<int>(i) / inner));
-    if (axes.size() == 2) points[i].values.push_back(axes[1].Value(static_cast<int>(i) % inner));
-  }
-  return points;
+/// The few sized quantities the summary prints, by their names in the size JSON.
+double SizingNumber(const SizingResult& design, const std::string& name) {
+  if (name == "total_cost") return design.total_cost;
+  if (name == "firing_time_s") return design.firing_time_s;
+  if (name == "initial_pressure_Pa") return design.initial_pressure_Pa;
+  if (name == "tank_diameter_m") return design.tank_diameter_m;
+  if (name == "throat_diameter_m") return design.throat_diameter_m;
+  return design.total_mass_kg;
 }
 
 void DrawProgress(std::size_t done, std::size_t total, double elapsed_s) {
@@ -112,49 +40,17 @@ void DrawProgress(std::size_t done, std::size_t total, double elapsed_s) {
             << std::flush;
 }
 
-/// A progress bar on stderr while the workers run, once the sweep has taken a second.
-void ShowProgress(const std::atomic<std::size_t>& done, const std::atomic<bool>& stop,
-                  std::size_t total, Clock::time_point start) {
-  const auto elapsed_s = [&] {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  };
-  bool drawn = false;
-  while (done < total && !stop) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (elapsed_s() > 1.0) {
-      DrawProgress(done, total, elapsed_s());
+/// A progress bar on stderr, drawn once the sweep has taken a second, and closed at the end.
+std::function<void(std::size_t, std::size_t)> ProgressBar() {
+  const auto start = Clock::now();
+  return [start, drawn = false](std::size_t done, std::size_t total) mutable {
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (elapsed_s > 1.0 || (drawn && done == total)) {
+      DrawProgress(done, total, elapsed_s);
       drawn = true;
     }
-  }
-  if (drawn) {
-    DrawProgress(done, total, elapsed_s());
-    std::cerr << '\n';
-  }
-}
-
-/// A number of the size JSON (top level, then the design block), or NaN.
-double NumberAt(const nlohmann::json& sizing, const std::string& name) {
-  for (const auto* block : {&sizing, sizing.contains("design") ? &sizing["design"] : nullptr}) {
-    if (block != nullptr && block->contains(name) && (*block)[name].is_number()) {
-      return (*block)[name].get<double>();
-    }
-  }
-  return kNaN;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Summaries
-
-/// The solved, feasible point of least total cost (the first of equals), or nullptr.
-const SweepPoint* CheapestFeasible(const Sweep& sweep) {
-  const SweepPoint* cheapest = nullptr;
-  for (const auto& point : sweep.points) {
-    if (point.feasible && (cheapest == nullptr || NumberAt(point.sizing, "total_cost") <
-                                                      NumberAt(cheapest->sizing, "total_cost"))) {
-      cheapest = &point;
-    }
-  }
-  return cheapest;
+    if (drawn && done == total) std::cerr << '\n';
+  };
 }
 
 std::size_t CountIf(const Sweep& sweep, bool SweepPoint::*flag) {
@@ -180,7 +76,7 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
     }
     for (const char* name : {"total_cost", "firing_time_s", "initial_pressure_Pa",
                              "tank_diameter_m", "throat_diameter_m", "total_mass_kg"}) {
-      text += fmt::format("  {:<34} {:.6g} {}\n", name, NumberAt(best->sizing, name),
+      text += fmt::format("  {:<34} {:.6g} {}\n", name, SizingNumber(best->design, name),
                           UnitFromName(name));
     }
   } else {
@@ -195,111 +91,6 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
 }
 
 }  // namespace
-
-// -----------------------------------------------------------------------------------------------
-
-double SweepAxis::Value(int i) const {
-  if (count == 1) return low;
-  if (i == count - 1) return high;
-  return low + (high - low) * i / (count - 1);
-}
-
-SweepAxis ParseSweepAxis(const std::string& spec) {
-  const std::size_t equals = spec.find('=');
-  if (equals == std::string::npos || equals == 0) {
-    throw ScenarioError(
-        fmt::format("--vary {}: expected KEY=LO:HI:N, e.g. design.thrust_N=0.4:2.0:33", spec));
-  }
-  SweepAxis axis;
-  axis.key = spec.substr(0, equals);
-  axis.name = axis.key.substr(axis.key.rfind('.') + 1);
-  std::vector<std::string> parts;
-  std::istringstream range(spec.substr(equals + 1));
-  for (std::string part; std::getline(range, part, ':');) parts.push_back(part);
-  if (parts.size() != 3) {
-    throw ScenarioError(fmt::format("--vary {}: the range of {} must be LO:HI:N", spec, axis.key));
-  }
-  axis.low = ParseNumber(parts[0], spec, "LO");
-  axis.high = ParseNumber(parts[1], spec, "HI");
-  const auto [end, error] =
-      std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
-  if (error != std::errc() || end != parts[2].data() + parts[2].size() || axis.count < 1) {
-    throw ScenarioError(
-        fmt::format("--vary {}: N \"{}\" of {} must be an integer >= 1", spec, parts[2], axis.key));
-  }
-  if (axis.low > axis.high) {
-    throw ScenarioError(fmt::format("--vary {}: LO {:g} of {} is above HI {:g}", spec, axis.low,
-                                    axis.key, axis.high));
-  }
-  if (axis.count == 1 && axis.low != axis.high) {
-    throw ScenarioError(fmt::format("--vary {}: one point (N = 1) of {} cannot span {:g} to {:g}; "
-                                    "give LO = HI, or N >= 2", spec, axis.key, axis.low, axis.high));
-  }
-  return axis;
-}
-
-Sweep SweepDesigns(const std::string& path, const std::vector<std::string>& overrides,
-                   const std::vector<SweepAxis>& axes, const SweepOptions& options) {
-  if (axes.empty() || axes.size() > 2) {
-    throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
-  }
-  if (axes.size() == 2 && axes[0].name == axes[1].name) {
-    throw ScenarioError(
-        fmt::format("--vary {} and --vary {}: the two keys would share the "
-                    "dataset name {}",
-                    axes[0].key, axes[1].key, axes[0].name));
-  }
-  if (options.threads < 0) {
-    throw ScenarioError(fmt::format("--threads {}: must be >= 0 (0: all cores)", options.threads));
-  }
-  const auto start = Clock::now();
-  const std::string text = ReadFile(path);
-  Sweep sweep;
-  sweep.scenario = ParseScenario(text, path, overrides);  // a bad scenario fails the whole sweep
-  sweep.axes = axes;
-
-  sweep.points = Grid(axes);
-
-  // A pool of workers takes the points in turn; each result goes to its own index.
-  const std::size_t total = sweep.points.size();
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  sweep.threads =
-      static_cast<int>(std::min<std::size_t>(options.threads > 0 ? options.threads : cores, total));
-  std::vector<PointFailure> failures(total, PointFailure::kNone);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr internal_error;  // a broken invariant: stops the sweep, rethrown below
-  std::mutex internal_error_mutex;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < total && !stop; i = next++) {
-      try {
-        failures[i] = SizePoint(text, path, overrides, axes, sweep.points[i]);
-      } catch (...) {
-        const std::lock_guard lock(internal_error_mutex);
-        if (!internal_error) internal_error = std::current_exception();
-        stop = true;
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int t = 0; t < sweep.threads; ++t) workers.emplace_back(work);
-
-  if (options.progress && isatty(STDERR_FILENO)) ShowProgress(done, stop, total, start);
-  for (auto& worker : workers) worker.join();
-  if (internal_error) std::rethrow_exception(internal_error);
-
-  // Every value rejected by the loader (an unknown or non-numeric key, say): bad input.
-  if (std::all_of(failures.begin(), failures.end(),
-                  [](PointFailure f) { return f == PointFailure::kRejectedByLoader; })) {
-    std::string keys;
-    for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
-    throw ScenarioError(fmt::format("--vary {}: every value was rejected, e.g.: {}", keys,
-                                    sweep.points.front().error));
-  }
-  sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  return sweep;
-}
 
 nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path) {
   nlohmann::json summary;
@@ -318,8 +109,8 @@ nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_pa
     for (std::size_t a = 0; a < sweep.axes.size(); ++a) values[sweep.axes[a].key] = best->values[a];
     summary["cheapest_feasible"] = {{"index", best - sweep.points.data()},
                                     {"values", values},
-                                    {"total_cost", NumberAt(best->sizing, "total_cost")},
-                                    {"sizing", best->sizing}};
+                                    {"total_cost", best->design.total_cost},
+                                    {"sizing", SizingJson(ScenarioAt(sweep.scenario, sweep.axes, best->values), best->design)}};
   }
   summary["threads"] = sweep.threads;
   summary["wall_time_s"] = sweep.wall_time_s;
@@ -340,8 +131,10 @@ int RunSweep(const SweepArgs& args) {
   std::vector<SweepAxis> axes;
   for (const auto& spec : args.vary) axes.push_back(ParseSweepAxis(spec));
 
-  const Sweep sweep = SweepDesigns(args.scenario.path, args.scenario.overrides, axes,
-                                   SweepOptions{args.threads, args.progress});
+  const Scenario scenario = LoadScenario(args.scenario.path, args.scenario.overrides);
+  SweepOptions options{args.threads, {}};
+  if (args.progress && isatty(STDERR_FILENO)) options.progress = ProgressBar();
+  const Sweep sweep = SweepDesigns(scenario, axes, options);
   try {
     if (hdf5) WriteSweepHdf5(sweep, output);
     if (!hdf5 && !output.empty()) WriteSweepCsv(sweep, output);

@@ -67,7 +67,7 @@ struct ScenarioKey {
   /// Numeric keys (kNumber, kInteger, kOptimalOrNumber): the value in SI, empty where the key is
   /// left out (or "optimal"); and how a value (SI) is set on a typed scenario, as --set would.
   std::optional<double> (*get)(const Scenario&) = nullptr;
-  void (*set)(Scenario&, double si_value) = nullptr;
+  void (*set)(Scenario&, double value_si) = nullptr;
 
   bool numeric() const { return set != nullptr; }
   std::string_view section() const { return key.substr(0, key.find('.')); }

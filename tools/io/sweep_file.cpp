@@ -14,7 +14,7 @@
 #include "models/sizing.hpp"
 #include "tools/io/hdf5_file.hpp"
 #include "tools/io/result_file.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "tools/io/sizing_fields.hpp"
 
 namespace coldgas {
 namespace {
@@ -34,50 +34,19 @@ std::string FormatValue(double value) {
 // ---------------------------------------------------------------------------------------------
 // Columns
 
-/// The numeric fields of one size JSON object (top level, then the design block), in order.
-void CollectNumericNames(const nlohmann::json& sizing, std::vector<std::string>& names,
-                         std::set<std::string>& seen) {
-  const auto collect = [&](const nlohmann::json& block) {
-    for (const auto& [name, value] : block.items()) {
-      if (value.is_number() && seen.insert(name).second) names.push_back(name);
-    }
-  };
-  collect(sizing);
-  if (sizing.contains("design")) collect(sizing["design"]);
-}
 
-double NumberAt(const nlohmann::json& sizing, const std::string& name) {
-  for (const auto* block : {&sizing, sizing.contains("design") ? &sizing["design"] : nullptr}) {
-    if (block != nullptr && block->contains(name) && (*block)[name].is_number()) {
-      return (*block)[name].get<double>();
-    }
-  }
-  return kNaN;
-}
 
-const nlohmann::json* CriterionAt(const nlohmann::json& sizing, const std::string& name) {
-  if (!sizing.contains("criteria")) return nullptr;
-  for (const auto& criterion : sizing["criteria"]) {
-    if (criterion.value("name", "") == name) return &criterion;
-  }
-  return nullptr;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Writing (the shared HDF5 pieces are in tools/io/hdf5_file.hpp)
 
 /// One 1-D dataset of the column, with its `unit` (and, for a varied key, `key`) attribute.
 /// The text column (`error`) is variable-length UTF-8.
-void WriteColumn(hid_t group, const SweepColumn& column) {
+void WriteColumn(Hdf5File& file, hid_t group, const SweepColumn& column) {
   const hsize_t size = column.is_text ? column.texts.size() : column.numbers.size();
   const Handle space(Check(H5Screate_simple(1, &size, nullptr), "H5Screate_simple", "make a dataspace"),
                      H5Sclose);
-  const auto create = [&](hid_t file_type) {
-    return Handle(Check(H5Dcreate2(group, column.name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT, H5P_DEFAULT),
-                        "H5Dcreate2", "create dataset " + column.name),
-                  H5Dclose);
-  };
+  const auto create = [&](hid_t file_type) { return file.CreateDataset(group, column.name, file_type, space.get()); };
   const auto write = [&](const Handle& dataset, hid_t memory_type, const void* data) {
     Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite",
           "write " + column.name);
@@ -137,33 +106,51 @@ std::vector<SweepColumn> SweepColumns(const Sweep& sweep) {
   add("solved", "1", true, [](const SweepPoint& p) { return p.solved ? 1.0 : 0.0; });
   add("feasible", "1", true, [](const SweepPoint& p) { return p.feasible ? 1.0 : 0.0; });
 
-  // The sized quantities: every numeric field the size JSON has, even where no point solved
-  // (an empty result gives the names); a varied key keeps its grid value under its own name.
-  std::vector<std::string> names;
+  // The sized quantities: the numeric fields of the size JSON (sizing_fields.hpp), in the order
+  // the JSON object lists them (top level, then the design block, each by name); a varied key
+  // keeps its grid value under its own name.
+  std::vector<const SizingField*> fields;
+  for (const bool design_block : {false, true}) {
+    std::vector<const SizingField*> block;
+    for (const SizingField& field : SizingFields()) {
+      if (field.in_design_block == design_block) block.push_back(&field);
+    }
+    std::sort(block.begin(), block.end(), [](const SizingField* a, const SizingField* b) {
+      return std::string_view(a->name) < std::string_view(b->name);
+    });
+    for (const SizingField* field : block) {
+      if (taken.insert(field->name).second) fields.push_back(field);
+    }
+  }
+  for (const SizingField* field : fields) {
+    add(field->name, UnitFromName(field->name), false,
+        [field](const SweepPoint& p) { return p.solved ? field->value(p.design) : kNaN; });
+  }
+  // Every criterion a solved point has, in the order of the sizing's list.
   std::vector<std::string> criteria;
-  CollectNumericNames(SizingJson(sweep.scenario, SizingResult{}), names, taken);
   for (const auto& point : sweep.points) {
     if (!point.solved) continue;
-    CollectNumericNames(point.sizing, names, taken);
-    for (const auto& criterion : point.sizing.value("criteria", nlohmann::json::array())) {
-      const std::string name = criterion.value("name", "");
-      if (std::find(criteria.begin(), criteria.end(), name) == criteria.end()) {
-        criteria.push_back(name);
+    for (const Criterion& criterion : point.design.criteria) {
+      if (std::find(criteria.begin(), criteria.end(), criterion.name) == criteria.end()) {
+        criteria.push_back(criterion.name);
       }
     }
   }
-  for (const auto& name : names) {
-    add(name, UnitFromName(name), false,
-        [&name](const SweepPoint& p) { return p.solved ? NumberAt(p.sizing, name) : kNaN; });
-  }
+  const auto criterion_of = [](const SweepPoint& p, const std::string& name) -> const Criterion* {
+    if (!p.solved) return nullptr;
+    for (const Criterion& criterion : p.design.criteria) {
+      if (criterion.name == name) return &criterion;
+    }
+    return nullptr;
+  };
   for (const auto& name : criteria) {
-    add("pass_" + name, "1", true, [&name](const SweepPoint& p) {
-      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
-      return criterion != nullptr && criterion->value("pass", false) ? 1.0 : 0.0;
+    add("pass_" + name, "1", true, [&](const SweepPoint& p) {
+      const Criterion* criterion = criterion_of(p, name);
+      return criterion != nullptr && criterion->pass ? 1.0 : 0.0;
     });
-    add("margin_" + name, "1", false, [&name](const SweepPoint& p) {
-      const nlohmann::json* criterion = CriterionAt(p.sizing, name);
-      return criterion != nullptr ? criterion->value("margin", kNaN) : kNaN;
+    add("margin_" + name, "1", false, [&](const SweepPoint& p) {
+      const Criterion* criterion = criterion_of(p, name);
+      return criterion != nullptr ? criterion->margin : kNaN;
     });
   }
 
@@ -184,19 +171,17 @@ void WriteSweepHdf5(const Sweep& sweep, const std::string& path) {
     varied_keys.push_back(axis.key);
     grid_shape.push_back(axis.count);
   }
-  TemporaryFile temporary(path);
+  TemporaryFile temporary(path);  // removed on a throw, after the file is closed
   {
-    Handle file(Check(H5Fcreate(temporary.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                      "H5Fcreate", "create " + temporary.path()),
-                H5Fclose);
+    Hdf5File file(temporary.path());
     WriteRootAttributes(file.get(), sweep.scenario.text, kResultSchemaVersion);
     WriteStringsAttribute(file.get(), "varied_keys", varied_keys);
     WriteIntsAttribute(file.get(), "grid_shape", grid_shape);  // the points, row-major
     {
       const Handle points = MakeGroup(file.get(), "points");
-      for (const auto& column : columns) WriteColumn(points.get(), column);
+      for (const auto& column : columns) WriteColumn(file, points.get(), column);
     }
-    if (!file.Close()) throw FileWriteError("HDF5: cannot close " + temporary.path());
+    if (!file.Close()) throw FileWriteError(fmt::format("HDF5: cannot write '{}' (closing it failed)", temporary.path()));
   }
   temporary.Commit();
 }
@@ -217,7 +202,7 @@ void WriteSweepCsv(const Sweep& sweep, const std::string& path) {
       file << '\n';
     }
     file.close();
-    if (!file) throw FileWriteError("cannot write " + temporary.path());
+    if (!file) throw FileWriteError(fmt::format("cannot write '{}'", temporary.path()));
   }
   temporary.Commit();
 }

@@ -7,9 +7,21 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/sweep.hpp"
+#include "studies/sweep.hpp"
 
 namespace coldgas {
+
+/// One column of the sweep file: a varied key, a sized quantity, a flag, or the error text.
+struct SweepColumn {
+  std::string name;
+  std::string unit;                // "1" for pure numbers and flags, "" for text
+  std::string key;                 // the full scenario key, for a varied key only
+  bool is_flag = false;            // 1/0, stored as integers
+  bool is_text = false;            // `error`
+  std::vector<double> numbers;     // one per point; NaN where not solved
+  std::vector<std::string> texts;  // one per point, for is_text
+};
+
 
 /// The columns of the sweep file in their order: the varied keys, `solved`, `feasible`, every
 /// numeric field of the size JSON's top level and `design` block, `pass_<criterion>` and

@@ -2,7 +2,7 @@
 // whatever the thread count; a point without a solution is recorded and the sweep goes on; the
 // sweep file (results-format.md "Sweep file") reads back as the contract names it.
 
-#include "tools/cli/sweep.hpp"
+#include "studies/sweep.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -21,6 +21,7 @@
 #include "tools/cli/commands.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/sizing_report.hpp"
+#include "tools/io/sweep_file.hpp"
 
 namespace coldgas {
 namespace {
@@ -39,6 +40,17 @@ const std::string kScenario = COLDGAS_SOURCE_DIR "/scenarios/default.toml";
 nlohmann::json SingleSizing(const std::vector<std::string>& overrides) {
   const Scenario scenario = LoadScenario(kScenario, overrides);
   return SizingJson(scenario, SizeDesign(scenario));
+}
+
+/// The sweep of the default scenario with `overrides` (as `coldgas sweep --set` gives them).
+Sweep SweepDesigns(const std::string& path, const std::vector<std::string>& overrides,
+                   const std::vector<SweepAxis>& axes, const SweepOptions& options) {
+  return SweepDesigns(LoadScenario(path, overrides), axes, options);
+}
+
+/// The size JSON of point i, as `coldgas size --json` prints it for the point's values.
+nlohmann::json PointJson(const Sweep& sweep, std::size_t i) {
+  return SizingJson(ScenarioAt(sweep.scenario, sweep.axes, sweep.points[i].values), sweep.points[i].design);
 }
 
 /// A fresh directory for one test's files, removed at the end.
@@ -137,8 +149,8 @@ TEST(Sweep, EveryPointEqualsTheSingleSizingRunForOneAndTwoThreads) {
     const nlohmann::json single =
         SingleSizing({fmt::format("design.thrust_N={}", thrust),
                       fmt::format("design.stagnation_pressure_Pa={}", pressure)});
-    EXPECT_EQ(one.points[i].sizing, single) << "point " << i;
-    EXPECT_EQ(two.points[i].sizing, single) << "point " << i;
+    EXPECT_EQ(PointJson(one, i), single) << "point " << i;
+    EXPECT_EQ(PointJson(two, i), single) << "point " << i;
     EXPECT_EQ(one.points[i].feasible, two.points[i].feasible);
   }
   ExpectSameColumns(SweepColumns(one), SweepColumns(two));
@@ -154,8 +166,7 @@ TEST(Sweep, UserOverridesApplyToEveryPoint) {
   const Sweep sweep = SweepDesigns(kScenario, overrides,
                                    {ParseSweepAxis("design.thrust_N=0.8:0.8:1")}, {.threads = 1});
   ASSERT_TRUE(sweep.points.at(0).solved) << sweep.points[0].error;
-  EXPECT_EQ(sweep.points[0].sizing,
-            SingleSizing({"mission.corrections=500", "design.thrust_N=0.8"}));
+  EXPECT_EQ(PointJson(sweep, 0), SingleSizing({"mission.corrections=500", "design.thrust_N=0.8"}));
 }
 
 TEST(Sweep, PointWithoutSolutionIsRecordedWithItsReasonAndTheSweepGoesOn) {
@@ -194,13 +205,50 @@ TEST(Sweep, PointWithoutSolutionIsRecordedWithItsReasonAndTheSweepGoesOn) {
   }
 }
 
-TEST(Sweep, ValueTheLoaderRejectsIsRecordedWithTheLoadersMessage) {
+TEST(Sweep, ValueTheKeyDoesNotTakeIsRecordedWithTheLoadersMessage) {
+  // 100, 100.5, 101 corrections: the middle one is not an integer, as --set would say.
   const Sweep sweep =
-      SweepDesigns(kScenario, {}, {ParseSweepAxis("design.thrust_N=-0.8:0.8:2")}, {.threads = 1});
-  ASSERT_EQ(sweep.points.size(), 2u);
-  EXPECT_FALSE(sweep.points[0].solved);
-  EXPECT_TRUE(HasText(sweep.points[0].error, "thrust_N"));
-  EXPECT_TRUE(sweep.points[1].solved) << sweep.points[1].error;
+      SweepDesigns(kScenario, {}, {ParseSweepAxis("mission.corrections=100:101:3")}, {.threads = 1});
+  ASSERT_EQ(sweep.points.size(), 3u);
+  EXPECT_TRUE(sweep.points[0].solved) << sweep.points[0].error;
+  EXPECT_FALSE(sweep.points[1].solved);
+  EXPECT_TRUE(HasText(sweep.points[1].error, "key 'mission.corrections' = 100.5: expected an integer in [1, 1e+06]"));
+  EXPECT_TRUE(sweep.points[2].solved) << sweep.points[2].error;
+}
+
+TEST(SweepAxis, EndsOutsideTheKeysRangeAreBadInputUpFront) {
+  try {
+    ParseSweepAxis("design.thrust_N=-0.8:0.8:2");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(HasText(error.what(), "-0.8 is outside the range of design.thrust_N: expected a number in [1e-06, 10000]"));
+  }
+  EXPECT_THROW(ParseSweepAxis("simulation.output=1:2:2"), ScenarioError);  // not numeric
+}
+
+// Issue 8, item 7: (high - low) overflowed for -1e308:1e308, and a grid too large for memory
+// ended in std::bad_alloc. The values are exact at both ends and finite between; the size is
+// refused up front, with the count.
+TEST(SweepAxis, ExtremeEndsGiveExactFiniteValuesAndHugeGridsAreRefused) {
+  const SweepAxis wide{"simulation.disturbance_torque_Nm", "disturbance_torque_Nm", -1.7e308, 1.7e308, 3};
+  EXPECT_EQ(wide.Value(0), -1.7e308);
+  EXPECT_EQ(wide.Value(1), 0.0);
+  EXPECT_EQ(wide.Value(2), 1.7e308);
+  const SweepAxis tenths{"design.thrust_N", "thrust_N", 0.1, 0.7, 7};
+  EXPECT_EQ(tenths.Value(6), 0.7);  // the end as given, not 0.1 + 6 x 0.1
+  try {
+    ParseSweepAxis("design.thrust_N=0.4:2:2147483647");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(HasText(error.what(), "2147483647 points of design.thrust_N are more than a sweep may have"));
+  }
+  try {
+    SweepDesigns(kScenario, {}, {ParseSweepAxis("design.thrust_N=0.4:2:2000"),
+                                 ParseSweepAxis("design.stagnation_pressure_Pa=2e5:8e5:2000")}, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(HasText(error.what(), "4000000 points are more than a sweep may have"));
+  }
 }
 
 TEST(Sweep, OnePointCannotSpanARange) {
@@ -300,7 +348,7 @@ TEST(SweepFile, Hdf5HasTheContractsDatasetsAttributesAndUnits) {
                                        "throat_diameter_m",
                                        "exit_diameter_m",
                                        "mass_flow_kg_per_s"};
-  for (const auto& criterion : sweep.points[0].sizing.at("criteria")) {
+  for (const auto& criterion : PointJson(sweep, 0).at("criteria")) {
     expected.push_back("pass_" + criterion.at("name").get<std::string>());
     expected.push_back("margin_" + criterion.at("name").get<std::string>());
   }
@@ -323,7 +371,7 @@ TEST(SweepFile, Hdf5HasTheContractsDatasetsAttributesAndUnits) {
   for (std::size_t i = 0; i < sweep.points.size(); ++i) {
     if (sweep.points[i].solved) {
       EXPECT_EQ(initial_pressure[i],
-                sweep.points[i].sizing.at("initial_pressure_Pa").get<double>());
+                sweep.points[i].design.initial_pressure_Pa);
     } else {
       EXPECT_TRUE(std::isnan(initial_pressure[i]));
     }

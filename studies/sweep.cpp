@@ -1,0 +1,191 @@
+// Design sweeps over typed scenarios (studies/sweep.hpp).
+#include "studies/sweep.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "models/errors.hpp"
+#include "studies/parallel_map.hpp"
+#include "tools/io/scenario_schema.hpp"
+#include "tools/io/suggestions.hpp"
+
+namespace coldgas {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ParseBound(const std::string& text, const std::string& spec, const char* what) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    throw ScenarioError(fmt::format("--vary {}: {} \"{}\" is not a number", spec, what, text));
+  }
+  return value;
+}
+
+/// The numeric key of the schema that `dotted` names, or a ScenarioError saying why not.
+const ScenarioKey& NumericKey(const std::string& dotted, const std::string& spec) {
+  const ScenarioKey* key = FindScenarioKey(dotted);
+  if (key == nullptr) {
+    std::vector<std::string> known;
+    for (const ScenarioKey& k : ScenarioKeys()) {
+      if (k.numeric()) known.emplace_back(k.key);
+    }
+    throw ScenarioError(fmt::format("--vary {}: unknown key '{}'{}", spec, dotted, DidYouMean(dotted, known, false)));
+  }
+  if (!key->numeric()) {
+    throw ScenarioError(fmt::format("--vary {}: key '{}' is not numeric (it takes {}): only numeric keys can be varied",
+                                    spec, dotted, key->Expectation()));
+  }
+  return *key;
+}
+
+std::vector<SweepPoint> Grid(const std::vector<SweepAxis>& axes) {
+  const std::size_t inner = axes.size() == 2 ? static_cast<std::size_t>(axes[1].count) : 1;
+  std::vector<SweepPoint> points(static_cast<std::size_t>(axes[0].count) * inner);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].values.push_back(axes[0].Value(static_cast<int>(i / inner)));
+    if (axes.size() == 2) points[i].values.push_back(axes[1].Value(static_cast<int>(i % inner)));
+  }
+  return points;
+}
+
+/// Why a point failed, so a sweep whose every value is refused can be reported as bad input.
+enum class PointFailure { kNone, kRefused, kNoSolution };
+
+PointFailure SizePoint(const Scenario& base, const std::vector<SweepAxis>& axes, SweepPoint& point) {
+  Scenario scenario;
+  try {
+    scenario = ScenarioAt(base, axes, point.values);
+  } catch (const ScenarioError& error) {
+    point.error = error.what();
+    return PointFailure::kRefused;
+  }
+  try {
+    point.design = SizeDesign(scenario);  // with its criteria evaluated
+    point.feasible = point.design.passes_all();
+    point.solved = true;
+    return PointFailure::kNone;
+  } catch (const NoSolutionError& error) {
+    point.error = error.what();
+  } catch (const NumericalError& error) {
+    point.error = error.what();
+  }
+  return PointFailure::kNoSolution;
+}
+
+}  // namespace
+
+double SweepAxis::Value(int i) const {
+  if (count == 1) return low;
+  return std::lerp(low, high, static_cast<double>(i) / (count - 1));  // exact at both ends
+}
+
+SweepAxis ParseSweepAxis(const std::string& spec) {
+  const std::size_t equals = spec.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ScenarioError(fmt::format("--vary {}: expected KEY=LO:HI:N, e.g. design.thrust_N=0.4:2.0:33", spec));
+  }
+  SweepAxis axis;
+  axis.key = spec.substr(0, equals);
+  axis.name = axis.key.substr(axis.key.rfind('.') + 1);
+  std::vector<std::string> parts;
+  std::istringstream range(spec.substr(equals + 1));
+  for (std::string part; std::getline(range, part, ':');) parts.push_back(part);
+  if (parts.size() != 3) {
+    throw ScenarioError(fmt::format("--vary {}: the range of {} must be LO:HI:N", spec, axis.key));
+  }
+  const ScenarioKey& key = NumericKey(axis.key, spec);
+  axis.low = ParseBound(parts[0], spec, "LO");
+  axis.high = ParseBound(parts[1], spec, "HI");
+  const auto [end, error] = std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
+  if (error != std::errc() || end != parts[2].data() + parts[2].size() || axis.count < 1) {
+    throw ScenarioError(fmt::format("--vary {}: N \"{}\" of {} must be an integer from 1 to {}", spec, parts[2],
+                                    axis.key, kMaxSweepPoints));
+  }
+  if (static_cast<std::size_t>(axis.count) > kMaxSweepPoints) {
+    throw ScenarioError(fmt::format("--vary {}: {} points of {} are more than a sweep may have ({})", spec,
+                                    axis.count, axis.key, kMaxSweepPoints));
+  }
+  if (axis.low > axis.high) {
+    throw ScenarioError(fmt::format("--vary {}: LO {:g} of {} is above HI {:g}", spec, axis.low, axis.key, axis.high));
+  }
+  if (axis.count == 1 && axis.low != axis.high) {
+    throw ScenarioError(fmt::format("--vary {}: one point (N = 1) of {} cannot span {:g} to {:g}; "
+                                    "give LO = HI, or N >= 2",
+                                    spec, axis.key, axis.low, axis.high));
+  }
+  for (const double end_value : {axis.low, axis.high}) {
+    if (!key.bounds.Contains(end_value)) {
+      throw ScenarioError(fmt::format("--vary {}: {:g} is outside the range of {}: expected {}", spec, end_value,
+                                      axis.key, key.Expectation()));
+    }
+  }
+  return axis;
+}
+
+Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes, const std::vector<double>& values) {
+  Scenario point = scenario;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const ScenarioKey* key = FindScenarioKey(axes[a].key);
+    if (const auto refused = CheckKeyValue(*key, values[a])) {
+      throw ScenarioError(fmt::format("{}: --vary {}: {}", scenario.path, axes[a].key, *refused));
+    }
+    key->set(point, values[a] * key->si_per_file_unit);
+  }
+  if (const auto broken = CheckScenarioRules(point)) {
+    throw ScenarioError(fmt::format("{}: --vary: {}", scenario.path, *broken));
+  }
+  return point;
+}
+
+Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options) {
+  if (axes.empty() || axes.size() > 2) throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
+  if (axes.size() == 2 && axes[0].name == axes[1].name) {
+    throw ScenarioError(fmt::format("--vary {} and --vary {}: the two keys would share the dataset name {}",
+                                    axes[0].key, axes[1].key, axes[0].name));
+  }
+  if (options.threads < 0) {
+    throw ScenarioError(fmt::format("--threads {}: must be >= 0 (0: all cores)", options.threads));
+  }
+  const std::size_t total = static_cast<std::size_t>(axes[0].count) * (axes.size() == 2 ? axes[1].count : 1);
+  if (total > kMaxSweepPoints) {
+    throw ScenarioError(fmt::format("--vary {} x {}: {} points are more than a sweep may have ({}, about 3 GB)",
+                                    axes.front().key, axes.back().key, total, kMaxSweepPoints));
+  }
+  const auto start = Clock::now();
+  Sweep sweep;
+  sweep.scenario = scenario;
+  sweep.axes = axes;
+  sweep.points = Grid(axes);
+  sweep.threads = studies::ThreadsFor(total, options.threads);
+  const std::vector<PointFailure> failures = studies::ParallelMap(
+      total, {options.threads, options.progress},
+      [&](std::size_t i) { return SizePoint(sweep.scenario, axes, sweep.points[i]); });
+
+  if (std::all_of(failures.begin(), failures.end(), [](PointFailure f) { return f == PointFailure::kRefused; })) {
+    std::string keys;
+    for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
+    throw ScenarioError(fmt::format("--vary {}: every value was refused, e.g.: {}", keys, sweep.points.front().error));
+  }
+  sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return sweep;
+}
+
+const SweepPoint* CheapestFeasible(const Sweep& sweep) {
+  const SweepPoint* cheapest = nullptr;
+  for (const auto& point : sweep.points) {
+    if (point.feasible && (cheapest == nullptr || point.design.total_cost < cheapest->design.total_cost)) {
+      cheapest = &point;
+    }
+  }
+  return cheapest;
+}
+
+}  // namespace coldgas

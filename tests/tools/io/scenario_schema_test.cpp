@@ -1,0 +1,144 @@
+// The schema (tools/io/scenario_schema.*) against the loader and against docs/scenario-format.md:
+// the key tables of the document, the loader's --set and the schema's typed setters must agree,
+// so that a sweep or a Monte Carlo that sets a key on a typed scenario does what --set does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
+
+namespace coldgas {
+namespace {
+
+std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
+
+struct DocumentedKey {
+  std::string type, unit, default_text, range;
+  int line = 0;
+};
+
+/// Every row `| `key` | type | unit | default | range | meaning |` of docs/scenario-format.md.
+std::map<std::string, DocumentedKey> DocumentedKeys() {
+  std::ifstream file(SourcePath("docs/scenario-format.md"));
+  std::map<std::string, DocumentedKey> keys;
+  const std::regex row(R"(^\| `([a-z_.]+)` \| ([^|]*) \| ([^|]*) \| ([^|]*) \| ([^|]*) \|)");
+  int line_number = 0;
+  for (std::string line; std::getline(file, line);) {
+    ++line_number;
+    std::smatch match;
+    if (!std::regex_search(line, match, row)) continue;
+    const auto trim = [](std::string text) {
+      while (!text.empty() && text.back() == ' ') text.pop_back();
+      while (!text.empty() && text.front() == ' ') text.erase(0, 1);
+      return text;
+    };
+    keys[match[1]] = {trim(match[2]), trim(match[3]), trim(match[4]), trim(match[5]), line_number};
+  }
+  return keys;
+}
+
+std::string TypeName(KeyType type) {
+  switch (type) {
+    case KeyType::kNumber: return "number";
+    case KeyType::kInteger: return "integer";
+    case KeyType::kBoolean: return "boolean";
+    case KeyType::kString: return "string";
+    case KeyType::kChoice: return "choice";
+    case KeyType::kOptimalOrNumber: return "number or \"optimal\"";
+  }
+  return "";
+}
+
+/// "[1e-4, 1e7]" (with an optional ", even" or ", < other" after it) read back as Bounds.
+Bounds ParseRange(std::string range) {
+  if (range.starts_with("\"optimal\" or ")) range.erase(0, std::string("\"optimal\" or ").size());
+  const std::regex interval(R"(^([\[(])([-0-9.e+]+), ([-0-9.e+]+)([\])]))");
+  std::smatch match;
+  if (!std::regex_search(range, match, interval)) return {};
+  return {std::stod(match[2]), std::stod(match[3]), match[1] == "(", match[4] == ")"};
+}
+
+TEST(ScenarioSchema, TheDocumentListsEveryKeyAsTheSchemaHasIt) {
+  const std::map<std::string, DocumentedKey> documented = DocumentedKeys();
+  ASSERT_GT(documented.size(), 50u) << "docs/scenario-format.md: no key table found";
+  std::set<std::string> schema_keys;
+  for (const ScenarioKey& key : ScenarioKeys()) {
+    schema_keys.emplace(key.key);
+    const auto found = documented.find(std::string(key.key));
+    if (found == documented.end()) {
+      ADD_FAILURE() << "docs/scenario-format.md has no row for " << key.key;
+      continue;
+    }
+    const DocumentedKey& doc = found->second;
+    const std::string where = fmt::format("docs/scenario-format.md:{} ({})", doc.line, key.key);
+    EXPECT_EQ(doc.type, TypeName(key.type)) << where;
+    EXPECT_EQ(doc.unit, std::string(key.unit)) << where;
+    const std::string expected_default = key.presence == Presence::kRequired ? "required"
+                                         : key.default_text.empty()          ? "not given"
+                                                                             : std::string(key.default_text);
+    EXPECT_EQ(doc.default_text, expected_default) << where;
+    if (key.numeric()) {
+      const Bounds bounds = ParseRange(doc.range);
+      EXPECT_EQ(bounds.low, key.bounds.low) << where << ": range " << doc.range;
+      EXPECT_EQ(bounds.high, key.bounds.high) << where << ": range " << doc.range;
+      EXPECT_EQ(bounds.low_open, key.bounds.low_open) << where;
+      EXPECT_EQ(bounds.high_open, key.bounds.high_open) << where;
+    }
+  }
+  for (const auto& [name, doc] : documented) {
+    EXPECT_TRUE(schema_keys.contains(name)) << "docs/scenario-format.md:" << doc.line << " documents " << name
+                                            << ", which the loader does not know";
+  }
+}
+
+/// A value inside the key's range, different from the default scenario's, in the file's unit.
+double InsideValue(const ScenarioKey& key, const Scenario& scenario) {
+  const std::optional<double> current = key.get(scenario);
+  double value = current ? *current / key.si_per_file_unit * 1.25 : 0.5 * (key.bounds.low + key.bounds.high);
+  if (key.type == KeyType::kInteger) value = std::round(value) + 2.0;
+  if (!key.bounds.Contains(value)) value = key.bounds.low;
+  return value;
+}
+
+// A --set through the loader and the schema's typed setter give the same scenario: every numeric
+// key reads back the value set, in SI, bit for bit, and no other key moves.
+TEST(ScenarioSchema, TypedSetEqualsSetOnTheCommandLine) {
+  const std::string path = SourcePath("scenarios/default.toml");
+  const Scenario base = LoadScenario(path);
+  for (const ScenarioKey& key : ScenarioKeys()) {
+    if (!key.numeric()) continue;
+    const double value = InsideValue(key, base);
+    const std::string text = fmt::format("{}={}", key.key, value);
+    const Scenario loaded = LoadScenario(path, {text});
+    Scenario typed = base;
+    key.set(typed, value * key.si_per_file_unit);
+    for (const ScenarioKey& other : ScenarioKeys()) {
+      if (!other.numeric()) continue;
+      EXPECT_EQ(other.get(loaded), other.get(typed)) << "--set " << text << ": " << other.key;
+    }
+    EXPECT_EQ(loaded.design.firing_time, typed.design.firing_time) << text;
+    ASSERT_TRUE(key.get(typed).has_value()) << text;
+    EXPECT_EQ(*key.get(typed), value * key.si_per_file_unit) << text;
+  }
+}
+
+TEST(ScenarioSchema, CheckKeyValueNamesKeyValueAndRange) {
+  const ScenarioKey* corrections = FindScenarioKey("mission.corrections");
+  ASSERT_NE(corrections, nullptr);
+  EXPECT_EQ(CheckKeyValue(*corrections, 500.5), "key 'mission.corrections' = 500.5: expected an integer in [1, 1e+06]");
+  EXPECT_EQ(CheckKeyValue(*corrections, 500.0), std::nullopt);
+  EXPECT_TRUE(CheckKeyValue(*corrections, std::nan("")).has_value());
+  EXPECT_EQ(FindScenarioKey("design.thrust"), nullptr);
+}
+
+}  // namespace
+}  // namespace coldgas
