@@ -13,6 +13,7 @@ endif()
 option(COLDGAS_WERROR "Treat warnings as errors" OFF)
 option(COLDGAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COLDGAS_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(COLDGAS_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs CMAKE_CXX_COMPILER=clang++)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(COLDGAS_WERROR)
@@ -33,17 +34,44 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)  # libnlopt-cxx-dev (studies/)
+# MPI (libopenmpi-dev): coldgas montecarlo splits its runs over the processes of an mpirun.
+find_package(MPI COMPONENTS CXX QUIET)
+option(COLDGAS_MPI "Build coldgas montecarlo with MPI (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
+# The Python module (python/): on by default when pybind11-dev is there, built for Debian's
+# /usr/bin/python3 (the one with numpy), not whatever python3 comes first on PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the coldgas module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)  # pybind11 finds Python with CMake's FindPython, honouring Python_EXECUTABLE
+find_package(pybind11 2.10 CONFIG QUIET)
+# Off in sanitizer and fuzzing builds: an instrumented module cannot be loaded by an uninstrumented python3.
+set(coldgas_python_default OFF)
+if(pybind11_FOUND AND NOT COLDGAS_SANITIZE AND NOT COLDGAS_FUZZ)
+  set(coldgas_python_default ON)
+endif()
+option(COLDGAS_PYTHON "Build the Python module coldgas in build/python (needs pybind11-dev)" ${coldgas_python_default})
+if(COLDGAS_FUZZ)
+  include(fuzz/instrument.cmake)  # before the libraries: they are instrumented too
+endif()
 
 add_subdirectory(models)
 add_subdirectory(sim)
 add_subdirectory(studies)
 add_subdirectory(tools)
+if(COLDGAS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+if(COLDGAS_PYTHON)
+  add_subdirectory(python)  # after include(CTest): it registers its pytest run
+endif()
+include(cmake/install.cmake)  # cmake --install: the executable, libraries, headers, coldgasConfig.cmake
 
 if(COLDGAS_BENCHMARKS)
   find_package(benchmark REQUIRED)

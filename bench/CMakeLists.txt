@@ -1,6 +1,8 @@
 # Google Benchmark binaries: speed is measured here, never in timed tests.
+# Boost.odeint (header-only, Debian libboost-dev): the bare reference loop of issue 15, benchmarks only.
+find_package(Boost 1.74 REQUIRED)
 add_executable(bench_mission mission_bench.cpp)
-target_link_libraries(bench_mission PRIVATE coldgas::io benchmark::benchmark)
+target_link_libraries(bench_mission PRIVATE coldgas::io benchmark::benchmark Boost::headers)
 target_compile_definitions(bench_mission PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_sizing sizing_bench.cpp)
@@ -8,3 +10,7 @@ target_link_libraries(bench_sizing PRIVATE coldgas::models benchmark::benchmark)
 
 add_executable(bench_eos eos_bench.cpp)
 target_link_libraries(bench_eos PRIVATE coldgas::models benchmark::benchmark)
+
+add_executable(bench_sweep sweep_bench.cpp)
+target_link_libraries(bench_sweep PRIVATE coldgas::io benchmark::benchmark)
+target_compile_definitions(bench_sweep PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

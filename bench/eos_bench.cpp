@@ -5,6 +5,7 @@
 // densities so that no result is constant.
 
 #include <array>
+#include <string>
 
 #include <benchmark/benchmark.h>
 

@@ -1,12 +1,40 @@
 // Speed of the mission replay (sim/mission.*) against the closed-form recursion it reproduces
-// (eq. 2.35-2.39), with the integrator's work per correction, and how both scale with the number
-// of corrections, for each integrator of [simulation] integrator. Run: bench_mission
-// [--benchmark_filter=...]; the ratio replay / closed form of the default mission is printed at
-// the end. Compare CPU time (the machine may be shared) and the per-correction work counters.
+// (eq. 2.35-2.39) and against a bare Boost.odeint loop of the same schedule, with the
+// integrator's work per correction, and how both scale with the number of corrections, for each
+// integrator of [simulation] integrator. Run: bench_mission [--benchmark_filter=...]; the ratio
+// replay / closed form of the default mission is printed at the end. Compare CPU time (the
+// machine may be shared: repeat, take medians, compare with the odeint reference of the same run)
+// and the per-correction work counters.
+//
+// History (2-core AMD EPYC build machine, shared; CPU time, medians of repetitions):
+// - ARKODE ERK replay, before issue 15: 1000 corrections 3.5 ms (4.3-4.9 ms loaded); 3.0 steps, 24
+//   RHS, 6 witness evaluations a correction. cvode-adams 24 ms (26.6 steps, 45.7 RHS, 29.6
+//   witness evaluations), cvode-bdf 67 ms (61.5 steps, 77.2 RHS, 64.5 witness evaluations); the
+//   closed form 26 us. 10^5 corrections: ERK 3.35 us a correction, Adams 1.9 s in all.
+//   (Before the ERK: Adams alone, 23.5 ms.) The Fehlberg 8(7) pair took the same 3 steps at 2.1x
+//   the time; Verner 6(5) 1.3x and less accurate where m/mdot ~ t_1.
+// - Issue 15 (callgrind instructions per correction, default mission, simulate --json, the
+//   startup subtracted by differencing 1000 and 11000 corrections):
+//     before                                   38.1 k  (3.35 us)
+//     own vector kernels (sim/ode_integrator.cpp: linear combination, scale, linear sum, WRMS
+//     norm, abs, inv, min reading the serial content directly, bitwise the library's results)
+//                                              29.3 k  (-23 %)
+//     the linear combination unrolled for the 4-element state
+//                                              26.6 k  (-30 % in all)
+//   Of the 26.6 k, SUNDIALS' own bookkeeping (ERKStep's stage loop and solution assembly,
+//   arkEvolve, the initial setup after each of the 3 resets, the step controller, the root
+//   checks before and after each step, the Hermite interpolation at every stop time, which
+//   also costs an 8th RHS per phase) is ~15 k, the vector kernels ~5 k, the right-hand side
+//   and witnesses ~2.5 k, the replay itself ~2 k. A reset per phase is unavoidable with ERKStep
+//   6.4: its first stage reuses f(t_n) of the last step, so a mode change without a reset fails
+//   the error test (measured: a jump in the RHS at a stop time without ERKStepReset fails with
+//   ARK_ERR_FAILURE).
 #include <benchmark/benchmark.h>
+#include <boost/numeric/odeint.hpp>
 
 #include <sys/resource.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -105,6 +133,59 @@ BENCHMARK(BM_ReplayDefaultMissionAdams)->Unit(benchmark::kMillisecond);
 void BM_ReplayDefaultMissionBdf(benchmark::State& state) { ReplayWith(state, 1000, IntegratorMethod::kCvodeBdf); }
 BENCHMARK(BM_ReplayDefaultMissionBdf)->Unit(benchmark::kMillisecond);
 
+// The reference of issue 15: the default mission's replay written by hand with Boost.odeint (a
+// controlled Dormand-Prince 5(4) at rtol = atol = 1e-12, one integrate_adaptive call per phase
+// with the phase as the first step, the schedule known in advance, no events, no recording but
+// the same streamed row). Its state and right-hand side are the replay's ("design" mass flow,
+// equilibrium re-warming); its error control is odeint's (scalar tolerances), not SUNDIALS'.
+void BM_OdeintReference(benchmark::State& state) {
+  using namespace boost::numeric::odeint;
+  using Vector = std::array<double, 4>;
+  const int corrections = static_cast<int>(state.range(0));
+  const Mission& mission = SizedMission(corrections);
+  const auto& d = mission.design;
+  const auto& s = mission.scenario;
+  const double k = s.gas.heat_capacity_ratio;
+  const double t_i = s.satellite.temperature_K;
+  const double nozzles = 0.5 * s.thrusters.count;
+  const double mass_rate = -nozzles * d.mass_flow_kg_per_s;
+  const double torque = nozzles * d.thrust_N * s.satellite.thruster_arm_m;
+  const double inertia = s.satellite.inertia_kgm2;
+  double sign = 1.0;
+  bool jet = true;
+  const auto rhs = [&](const Vector& y, Vector& dydt, double) {
+    dydt[0] = jet ? mass_rate : 0.0;
+    dydt[1] = jet ? (k - 1.0) * y[1] * mass_rate / y[0] : 0.0;
+    dydt[2] = y[3];
+    dydt[3] = jet ? sign * torque / inertia : 0.0;
+  };
+  const double t1 = d.firing_time_s, td = d.coast_time_s;
+  for (auto _ : state) {
+    auto stepper = make_controlled<runge_kutta_dopri5<Vector>>(1e-12, 1e-12);
+    StreamingLedger ledger;
+    sim::CorrectionRecord row;
+    Vector y{d.initial_gas_mass_kg, t_i, 0.0, 0.0};
+    for (int n = 1; n <= corrections; ++n) {
+      y[2] = y[3] = 0.0;
+      jet = true, sign = 1.0;
+      integrate_adaptive(stepper, rhs, y, 0.0, t1, t1);
+      jet = false;
+      integrate_adaptive(stepper, rhs, y, t1, t1 + td, td);
+      jet = true, sign = -1.0;
+      integrate_adaptive(stepper, rhs, y, t1 + td, 2 * t1 + td, t1);
+      row.index = n;
+      row.end = {y[0] * s.gas.gas_constant_J_per_kgK * y[1] / d.tank_volume_m3, y[1], y[0]};
+      row.achieved_angle_rad = y[2];
+      ledger.OnCorrection(row);
+      y[1] = t_i;  // equilibrium re-warming
+    }
+    benchmark::DoNotOptimize(ledger.checksum);
+  }
+  state.counters["time_per_correction"] = benchmark::Counter(
+      static_cast<double>(corrections), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_OdeintReference)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
 // The closed forms of eq. 2.35-2.39 for every correction of the same mission, into the same ledger.
 void BM_ClosedFormDefaultMission(benchmark::State& state) {
   const Mission& mission = SizedMission(1000);
@@ -140,6 +221,11 @@ void BM_ReplayScalingAdams(benchmark::State& state) {
   ReplayWith(state, static_cast<int>(state.range(0)), IntegratorMethod::kCvodeAdams);
 }
 BENCHMARK(BM_ReplayScalingAdams)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_ReplayScalingBdf(benchmark::State& state) {
+  ReplayWith(state, static_cast<int>(state.range(0)), IntegratorMethod::kCvodeBdf);
+}
+BENCHMARK(BM_ReplayScalingBdf)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 // The whole HDF5 result file streamed (create, /sizing/, rows in chunks, commit), memory flat.
 void BM_ReplayToResultFile(benchmark::State& state) {

@@ -8,6 +8,7 @@ add_library(coldgas_models
   maneuver.cpp
   cost.cpp
   sizing.cpp
+  as_built.cpp          # the as-built hardware in the design the replay flies ([as_built])
   helmholtz.cpp         # generic Helmholtz equation of state (alpha0, alphar and derivatives)
   real_gas.cpp          # real-gas properties, inversions, validity, transport
   fluids/fluid.cpp      # gas lookup, ancillary curves
@@ -16,5 +17,5 @@ add_library(coldgas_models
   fluids/argon.cpp
 )
 add_library(coldgas::models ALIAS coldgas_models)
-target_include_directories(coldgas_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coldgas_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
 target_link_libraries(coldgas_models PUBLIC fmt::fmt)  # error messages only

@@ -11,10 +11,13 @@
 ///                    + sum n_i delta^d_i tau^t_i exp(-eta_i (delta - eps_i)^2 - beta_i (tau - gamma_i)^2)
 ///
 /// Each evaluation returns the value and all derivatives up to second order (incl. the mixed one)
-/// in one pass over the terms, without allocation. Exponents t that are multiples of 1/8 (every
-/// nitrogen and argon term) are computed from square roots and products, not pow().
+/// in one pass over the terms, without allocation. The factors the terms share (delta^k, tau^k,
+/// exp(-delta^l)) are computed once per evaluation; exponents t that are multiples of 1/8 (every
+/// nitrogen and argon term) come from three square roots and products, not pow(); the others
+/// (helium) take one exp each, folded into the Gaussian's own exp.
 
 #include <span>
+#include <stdexcept>
 
 namespace coldgas {
 
@@ -31,14 +34,88 @@ struct IdealPart {
   double offset_a2 = 0.0;
 };
 
-struct ResidualPowerTerm { double n; int d; double t; int l; };  // n delta^d tau^t exp(-delta^l)
-struct GaussianTerm {
-  double n; int d; double t; double eta; double beta; double gamma; double epsilon;
+/// tau^t is taken as tau^q (tau^(1/8))^r when 8t is a non-negative integer below 256 (q = whole,
+/// r = eighths), else as exp(t ln tau) (r = -1). Decoded once, when the term is built.
+struct TauExponent {
+  int whole = 0;
+  int eighths = -1;
+  constexpr explicit TauExponent(double t) {
+    const double t8 = 8.0 * t;
+    if (t8 >= 0.0 && t8 < 256.0 && t8 == static_cast<double>(static_cast<int>(t8))) {
+      whole = static_cast<int>(t8) / 8;
+      eighths = static_cast<int>(t8) % 8;
+    }
+  }
 };
 
+/// n delta^d tau^t exp(-delta^l) (no exp factor when l = 0); 0 <= d, l < 32. The last four
+/// members are derived once, for the evaluation.
+struct ResidualPowerTerm {
+  constexpr ResidualPowerTerm(double n_, int d_, double t_, int l_)
+      : n(n_), d(d_), t(t_), l(l_), tau(t_),
+        d_real(d_), l_real(l_), l_squared(double(l_) * l_), t_t_minus_1(t_ * (t_ - 1.0)) {}
+  double n;
+  int d;
+  double t;
+  int l;
+  TauExponent tau;
+  double d_real;
+  double l_real;
+  double l_squared;
+  double t_t_minus_1;
+};
+
+/// n delta^d tau^t exp(-eta (delta - epsilon)^2 - beta (tau - gamma)^2); 0 <= d < 32.
+struct GaussianTerm {
+  constexpr GaussianTerm(double n_, int d_, double t_, double eta_, double beta_, double gamma_, double epsilon_)
+      : n(n_), d(d_), t(t_), eta(eta_), beta(beta_), gamma(gamma_), epsilon(epsilon_), tau(t_) {}
+  double n;
+  int d;
+  double t;
+  double eta;
+  double beta;
+  double gamma;
+  double epsilon;
+  TauExponent tau;
+};
+
+/// The residual terms and what an evaluation has to prepare for them (the highest powers of
+/// delta and tau, the l of exp(-delta^l), whether any tau^t needs tau^(1/8) or ln tau), found
+/// once when the part is built.
 struct ResidualPart {
-  std::span<const ResidualPowerTerm> power{};
-  std::span<const GaussianTerm> gaussian{};
+  static constexpr int kMaxPower = 32;
+  constexpr ResidualPart(std::span<const ResidualPowerTerm> power_terms, std::span<const GaussianTerm> gaussian_terms)
+      : power(power_terms), gaussian(gaussian_terms) {
+    auto note_tau = [&](const TauExponent& e) {
+      if (e.eighths < 0) {
+        needs_log_tau = true;
+      } else {
+        max_tau_power = e.whole > max_tau_power ? e.whole : max_tau_power;
+        needs_tau_eighths = needs_tau_eighths || e.eighths > 0;
+      }
+    };
+    for (const ResidualPowerTerm& term : power) {
+      max_delta_power = term.d > max_delta_power ? term.d : max_delta_power;
+      max_delta_power = term.l > max_delta_power ? term.l : max_delta_power;
+      max_l = term.l > max_l ? term.l : max_l;
+      note_tau(term.tau);
+      if (term.d < 0 || term.l < 0 || term.d >= kMaxPower || term.l >= kMaxPower) {
+        throw std::invalid_argument("residual term exponent outside 0..31");
+      }
+    }
+    for (const GaussianTerm& term : gaussian) {
+      max_delta_power = term.d > max_delta_power ? term.d : max_delta_power;
+      note_tau(term.tau);
+      if (term.d < 0 || term.d >= kMaxPower) throw std::invalid_argument("residual term exponent outside 0..31");
+    }
+  }
+  std::span<const ResidualPowerTerm> power;
+  std::span<const GaussianTerm> gaussian;
+  int max_delta_power = 0;
+  int max_tau_power = 0;
+  int max_l = 0;
+  bool needs_tau_eighths = false;
+  bool needs_log_tau = false;
 };
 
 /// alpha and its reduced derivatives: d = delta alpha_delta, dd = delta^2 alpha_delta,delta,

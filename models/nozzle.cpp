@@ -116,4 +116,26 @@ double StagnationPressureForOptimalMach(const ThrusterParams& thrusters, const S
               (2.0 * lambda - lambda * m2 - 1.0));
 }
 
+NozzleFlowLaw MakeNozzleFlowLaw(double throat_area_m2, double exit_mach, double ambient_pressure_Pa, double lambda,
+                                double k, double gas_constant_J_per_kgK, double reference_temperature_K,
+                                double design_pressure_Pa, double design_thrust_N, double design_mass_flow_kg_per_s,
+                                bool choked_at_gas_temperature) {
+  NozzleFlowLaw law;
+  law.design_pressure_Pa = design_pressure_Pa;
+  law.design_thrust_N = design_thrust_N;
+  law.design_mass_flow_kg_per_s = design_mass_flow_kg_per_s;
+  law.choked_at_gas_temperature = choked_at_gas_temperature;
+  // eq. 4.45 is linear in p_0 and goes as 1/sqrt(T_0): one evaluation gives C.
+  law.choked_flow_coefficient =
+      ChokedMassFlow(throat_area_m2, design_pressure_Pa, reference_temperature_K, k, gas_constant_J_per_kgK) *
+      std::sqrt(reference_temperature_K) / design_pressure_Pa;
+  // eq. 4.2 is affine in p_0: F = a p_0 - b; two evaluations give a and b.
+  const auto thrust_at = [&](double stagnation_pressure_Pa) {
+    return NozzleThrust(throat_area_m2, exit_mach, stagnation_pressure_Pa, ambient_pressure_Pa, lambda, k);
+  };
+  law.thrust_offset_N = -thrust_at(0.0);
+  law.thrust_per_pressure_m2 = (thrust_at(design_pressure_Pa) + law.thrust_offset_N) / design_pressure_Pa;
+  return law;
+}
+
 }  // namespace coldgas

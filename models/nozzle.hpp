@@ -5,6 +5,8 @@
 ///   e = (k+1)/(2(k-1)),  J_1 = (2/(k+1))^e,  J_2 = 1 + (k-1)/2 M_s^2   (eq. 3.12).
 /// With p_0b held by the regulator the thrust does not depend on T_0 (app. A).
 
+#include <cmath>
+
 #include "models/parameters.hpp"
 
 namespace coldgas {
@@ -60,5 +62,56 @@ double OptimalExitMachResidual(const ThrusterParams& thrusters, const SatelliteP
 /// Only meaningful for p_a > 0: with p_a = 0 it returns 0.
 double StagnationPressureForOptimalMach(const ThrusterParams& thrusters, const SatelliteParams& satellite,
                                         double throat_area_m2, double exit_mach, double k);
+
+/// A sized nozzle away from its design point, as the replay needs it: thrust and mass flow at any
+/// inlet stagnation state (p_0, T_0). Eq. 4.2 is affine in p_0, F = a p_0 - b, with
+/// b = p_a A_g J_1 J_2^(k/(k-1)-1/2)/M_s (0 in vacuum); eq. 4.45 is linear in p_0 and goes as
+/// 1/sqrt(T_0), mdot = C p_0/sqrt(T_0).
+struct NozzleFlowLaw {
+  double design_pressure_Pa = 0.0;         // p_0b
+  double design_thrust_N = 0.0;            // F_e at p_0b (eq. 4.2)
+  double design_mass_flow_kg_per_s = 0.0;  // mdot as sized (eq. 4.45 at the sizing's temperature)
+  double thrust_per_pressure_m2 = 0.0;     // a
+  double thrust_offset_N = 0.0;            // b
+  double choked_flow_coefficient = 0.0;    // C
+  bool choked_at_gas_temperature = false;  // mdot = C p_0/sqrt(T_0); else the sized mdot scaled by p_0/p_0b
+};
+
+/// The flow law of the nozzle (A_g, M_s, lambda) sized for F_e and mdot at p_0b; C from eq. 4.45
+/// at T_ref, a and b from two evaluations of eq. 4.2.
+NozzleFlowLaw MakeNozzleFlowLaw(double throat_area_m2, double exit_mach, double ambient_pressure_Pa, double lambda,
+                                double k, double gas_constant_J_per_kgK, double reference_temperature_K,
+                                double design_pressure_Pa, double design_thrust_N, double design_mass_flow_kg_per_s,
+                                bool choked_at_gas_temperature);
+
+/// The inlet stagnation pressure below which the nozzle makes no thrust, b/a (0 in vacuum).
+inline double CutoffPressure(const NozzleFlowLaw& law) {
+  return law.thrust_offset_N > 0.0 ? law.thrust_offset_N / law.thrust_per_pressure_m2 : 0.0;
+}
+
+/// Thrust and mass flow of one nozzle.
+struct NozzleFlow {
+  double thrust_N = 0.0;
+  double mass_flow_kg_per_s = 0.0;
+};
+
+/// At its design point p_0b, held by the regulator: the design thrust (app. A: it does not depend
+/// on T_0), and the sized mdot or eq. 4.45 at the gas temperature T_0.
+inline NozzleFlow DesignPointFlow(const NozzleFlowLaw& law, double stagnation_temperature_K) {
+  const double mass_flow = law.choked_at_gas_temperature
+                               ? law.choked_flow_coefficient * law.design_pressure_Pa / std::sqrt(stagnation_temperature_K)
+                               : law.design_mass_flow_kg_per_s;
+  return {law.design_thrust_N, mass_flow};
+}
+
+/// Off its design point, at p_0: F = a p_0 - b (eq. 4.2); mdot from eq. 4.45 at T_0, or the sized
+/// mdot scaled by p_0/p_0b (choked flow is linear in p_0 at the temperature the sizing assumed).
+inline NozzleFlow OffDesignFlow(const NozzleFlowLaw& law, double stagnation_pressure_Pa, double stagnation_temperature_K) {
+  const double thrust = law.thrust_per_pressure_m2 * stagnation_pressure_Pa - law.thrust_offset_N;
+  const double mass_flow = law.choked_at_gas_temperature
+                               ? law.choked_flow_coefficient * stagnation_pressure_Pa / std::sqrt(stagnation_temperature_K)
+                               : law.design_mass_flow_kg_per_s * stagnation_pressure_Pa / law.design_pressure_Pa;
+  return {thrust, mass_flow};
+}
 
 }  // namespace coldgas

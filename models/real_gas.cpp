@@ -16,8 +16,8 @@ namespace {
 
 constexpr double kBoltzmann_J_per_K = 1.380649e-23;
 
-// The densest state any of the three equations is asked about is far below 20 rho_r
-// (nitrogen at 63 K and 2200 MPa is about 3.5 rho_r): the upper end of the density bracket.
+// The upper end of the density bracket: the densest states in range, at T_min and p_max, are
+// 4.6 rho_r (nitrogen), 8.4 rho_r (helium) and 3.8 rho_r (argon).
 constexpr double kMaximumReducedDensity = 20.0;
 
 // The limits of the validity range, widened by 1e-9 relative so that a state computed at a limit
@@ -27,7 +27,9 @@ double LowestTemperature(const Fluid& fluid) { return fluid.minimum_temperature_
 double HighestTemperature(const Fluid& fluid) { return fluid.maximum_temperature_K * (1.0 + kLimitSlack); }
 double HighestPressure(const Fluid& fluid) { return fluid.maximum_pressure_Pa * (1.0 + kLimitSlack); }
 
-std::string PressureText(double pressure_Pa) { return fmt::format("{:.6g} Pa ({:.6g} bar)", pressure_Pa, pressure_Pa * 1e-5); }
+std::string PressureText(double pressure_Pa) {
+  return fmt::format("{:.6g} Pa ({:.6g} bar)", pressure_Pa, pressure_Pa * 1e-5);
+}
 
 std::string StateAtPressure(const Fluid& fluid, double pressure_Pa, double temperature_K) {
   return fmt::format("{} at {:.6g} K and {}", fluid.name, temperature_K, PressureText(pressure_Pa));
@@ -94,7 +96,9 @@ NewtonOutcome NewtonInRange(Eval&& eval, double x, double lo, double hi, double 
   return {x, NewtonStatus::kNoConvergence};
 }
 
-double ReducedTemperature(const Fluid& fluid, double temperature_K) { return fluid.reducing_temperature_K / temperature_K; }
+double ReducedTemperature(const Fluid& fluid, double temperature_K) {
+  return fluid.reducing_temperature_K / temperature_K;
+}
 
 double ReducedDensity(const Fluid& fluid, double density_kg_per_m3) {
   return density_kg_per_m3 / (fluid.molar_mass_kg_per_mol * fluid.reducing_density_mol_per_m3);
@@ -241,7 +245,7 @@ bool DeepInsideDome(const Fluid& fluid, double delta, double temperature_K) {
 
 enum class Property { kInternalEnergy, kEntropy };
 
-// T from (rho, u) or (rho, s), both increasing in T at fixed rho.
+// T from (rho, u) or (rho, s), both increasing in T at fixed rho where c_v > 0 (see DeepInsideDome).
 double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, double target, double guess_K,
                                  Property property) {
   const bool energy = property == Property::kInternalEnergy;
@@ -267,7 +271,7 @@ double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, d
     return std::pair{r * (ideal.t + residual.t - ideal.a - residual.a) - target, cv / temperature_K};
   };
   const double lo = LowestTemperature(fluid), hi = HighestTemperature(fluid);
-  const double start = guess_K > 0.0 ? std::clamp(guess_K, lo, hi) : std::clamp(2.0 * fluid.critical_temperature_K, lo, hi);
+  const double start = std::clamp(guess_K > 0.0 ? guess_K : 2.0 * fluid.critical_temperature_K, lo, hi);
   // A relative step of 1e-9 leaves an error of order 1e-18 (T^2 |du2/dT2| / c_v is of order one).
   const NewtonOutcome outcome = NewtonInRange(eval, start, lo, hi, 1e-9);
   switch (outcome.status) {
@@ -289,7 +293,8 @@ double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, d
                                         "density (outside the fluid region it describes) and above it {} is higher",
                                         state(), outcome.x, energy ? "u" : "s"));
     case NewtonStatus::kNoConvergence:
-      throw NumericalError(fmt::format("{}: {}: no convergence of T, last {:.17g} K", fluid.equation, state(), outcome.x));
+      throw NumericalError(
+          fmt::format("{}: {}: no convergence of T, last {:.17g} K", fluid.equation, state(), outcome.x));
   }
   const double temperature_K = outcome.x;
   ThrowUnlessValid(fluid, density_kg_per_m3, temperature_K, density_kg_per_m3 * r * temperature_K * last_z, state);
@@ -320,6 +325,9 @@ FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per
   s.cp_J_per_kgK = s.cv_J_per_kgK + r * a * a / b;
   s.speed_of_sound_m_per_s = std::sqrt(rt * (b - a * a / tt));
   s.joule_thomson_K_per_Pa = -(residual.d + residual.dd + residual.dt) / (a * a - tt * b) / (r * density_kg_per_m3);
+  s.dp_drho_at_constant_T_m2_per_s2 = rt * b;
+  s.dp_dT_at_constant_rho_Pa_per_K = density_kg_per_m3 * r * a;
+  s.du_drho_at_constant_T_J_m3_per_kg2 = rt * residual.dt / density_kg_per_m3;
   return s;
 }
 
@@ -335,7 +343,8 @@ double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, do
     if (!(root == DensityRoot::kLiquid && violation->kind == Validity::kCondensed)) Throw(fluid, *violation);
   }
   const double tau = ReducedTemperature(fluid, temperature_K);
-  const double target = pressure_Pa / (fluid.reducing_density_mol_per_m3 * fluid.gas_constant_J_per_molK * temperature_K);
+  const double target =
+      pressure_Pa / (fluid.reducing_density_mol_per_m3 * fluid.gas_constant_J_per_molK * temperature_K);
   auto eval = [&](double delta) {  // delta (1 + delta alphar_d) - p/(rho_r R T), slope B
     const AlphaDerivatives residual = ResidualAlpha(fluid.residual, tau, delta);
     return std::pair{delta * (1.0 + residual.d) - target, 1.0 + 2.0 * residual.d + residual.dd};
@@ -377,14 +386,16 @@ double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, do
   const NewtonOutcome outcome = NewtonInRange(eval, guess, lo, hi, 1e-12);
   if (outcome.status != NewtonStatus::kConverged) {
     throw NumericalError(fmt::format("{}: {}: no density found (last {:.17g} kg/m3)", fluid.equation,
-                                     StateAtPressure(fluid, pressure_Pa, temperature_K), MassDensity(fluid, outcome.x)));
+                                     StateAtPressure(fluid, pressure_Pa, temperature_K),
+                                     MassDensity(fluid, outcome.x)));
   }
   return MassDensity(fluid, outcome.x);
 }
 
 double TemperatureFromDensityEnergy(const Fluid& fluid, double density_kg_per_m3, double internal_energy_J_per_kg,
                                     double guess_K) {
-  return TemperatureFromDensityAnd(fluid, density_kg_per_m3, internal_energy_J_per_kg, guess_K, Property::kInternalEnergy);
+  return TemperatureFromDensityAnd(fluid, density_kg_per_m3, internal_energy_J_per_kg, guess_K,
+                                   Property::kInternalEnergy);
 }
 
 double TemperatureFromDensityEntropy(const Fluid& fluid, double density_kg_per_m3, double entropy_J_per_kgK,
@@ -409,7 +420,8 @@ SaturationState SaturationFromTemperature(const Fluid& fluid, double temperature
                          MassDensity(fluid, saturation->vapour_delta)};
 }
 
-std::optional<ValidityViolation> CheckPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K) {
+std::optional<ValidityViolation> CheckPressureTemperature(const Fluid& fluid, double pressure_Pa,
+                                                          double temperature_K) {
   if (!(pressure_Pa > 0.0) || !(temperature_K > 0.0)) {
     return ValidityViolation{Validity::kNotPositive, fmt::format("{}: p and T must be positive",
                                                                  StateAtPressure(fluid, pressure_Pa, temperature_K))};
@@ -437,7 +449,8 @@ std::optional<ValidityViolation> CheckDensityTemperature(const Fluid& fluid, dou
   return CheckDome(fluid, ReducedDensity(fluid, density_kg_per_m3), temperature_K, state);
 }
 
-TransportProperties TransportFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
+TransportProperties TransportFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3,
+                                                    double temperature_K) {
   if (fluid.transport == nullptr) {
     throw NoSolutionError(std::string(fluid.equation), fmt::format("no transport correlation for {}", fluid.name));
   }
@@ -478,7 +491,8 @@ TransportProperties TransportFromDensityTemperature(const Fluid& fluid, double d
       const double dp_drho = fluid.gas_constant_J_per_molK * t_K * (1.0 + 2.0 * r.d + r.dd);
       return fluid.critical_pressure_Pa * molar_density / (rho_c * rho_c) / dp_drho;
     };
-    const double delta_chi = chi(temperature_K) - chi(tr.reference_temperature_K) * tr.reference_temperature_K / temperature_K;
+    const double t_ref = tr.reference_temperature_K;
+    const double delta_chi = chi(temperature_K) - chi(t_ref) * t_ref / temperature_K;
     if (delta_chi > 0.0) {
       const double xi = tr.xi0_m * std::pow(delta_chi / tr.big_gamma, tr.nu / tr.gamma);
       const FluidState s = StateFromDensityTemperature(fluid, density_kg_per_m3, temperature_K);

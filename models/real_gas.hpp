@@ -11,10 +11,12 @@
 ///
 /// Validity: the equations hold from the triple point (helium: lambda point) to the published
 /// maximum temperature and pressure, in the single-phase region (the limits are applied with a
-/// relative slack of 1e-9, so that a state computed at a limit is not refused for its rounding). StateFromDensityTemperature and
-/// PressureFromDensityTemperature evaluate the equation as given, without checks (the caller asks
-/// CheckDensityTemperature). The inversions throw NoSolutionError, naming the fluid and the state,
-/// when the state they find or are asked for is outside the validity range or not a gas.
+/// relative slack of 1e-9, so that a state computed at a limit is not refused for its rounding).
+/// StateFromDensityTemperature and PressureFromDensityTemperature evaluate the equation as given,
+/// without checks (the caller asks CheckDensityTemperature). The inversions throw NoSolutionError,
+/// naming the fluid and the state, when the state they find or are asked for is outside the
+/// validity range or not a gas. The data have no melting lines: a compressed state beyond the
+/// melting line is not recognised as such (except where the equation gives c_v <= 0 there).
 
 #include <optional>
 #include <string>
@@ -35,6 +37,10 @@ struct FluidState {
   double cp_J_per_kgK = 0.0;
   double speed_of_sound_m_per_s = 0.0;
   double joule_thomson_K_per_Pa = 0.0;    // (dT/dp)_h
+  // The partial derivatives a rigid tank's first law needs (models/equation_of_state.hpp):
+  double dp_drho_at_constant_T_m2_per_s2 = 0.0;     // (dp/drho)_T = R T B
+  double dp_dT_at_constant_rho_Pa_per_K = 0.0;      // (dp/dT)_rho = rho R A
+  double du_drho_at_constant_T_J_m3_per_kg2 = 0.0;  // (du/drho)_T = R T delta tau alphar_dt / rho
 };
 
 /// Every property at (rho, T), from one pass over the ideal and one over the residual terms.
@@ -49,16 +55,18 @@ enum class DensityRoot { kGas, kLiquid };
 
 /// rho from (p, T): Newton steps on p(rho) at fixed T inside a bracket, bisection when a step
 /// would leave it; below T_c the bracket ends at the saturated vapour (gas) or starts at the
-/// saturated liquid (liquid). Stops when the Newton step is below 1e-12 relative. Throws NoSolutionError for a
-/// (p, T) outside the validity range, and for a gas at or above the saturation pressure (or a
-/// liquid below it).
+/// saturated liquid (liquid). Stops when the Newton step is below 1e-12 relative. Throws
+/// NoSolutionError for a (p, T) outside the validity range, and for a gas at or above the
+/// saturation pressure (or a liquid below it).
 double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K,
                                       DensityRoot root = DensityRoot::kGas);
 
 /// T from (rho, u) and from (rho, s): Newton on u(T) (slope c_v) and s(T) (slope c_v/T) at fixed
-/// rho inside [T_min, T_max], until the step is below 1e-9 relative (the error after it is ~1e-18). guess_K > 0 (e.g. the previous step's T)
-/// saves iterations. Throws NoSolutionError when the root is outside [T_min, T_max], above the
-/// pressure limit or inside the two-phase dome.
+/// rho inside [T_min, T_max], until the step is below 1e-9 relative (the error after it is
+/// ~1e-18). guess_K > 0 (e.g. the previous step's T) saves iterations. A T deep inside the dome,
+/// or where the equation has c_v <= 0 (beyond the melting line), counts as too low: the root is
+/// sought above it. Throws NoSolutionError when the root is outside [T_min, T_max], above the
+/// pressure limit, inside the two-phase dome, or does not exist on the c_v > 0 branch.
 double TemperatureFromDensityEnergy(const Fluid& fluid, double density_kg_per_m3,
                                     double internal_energy_J_per_kg, double guess_K = 0.0);
 double TemperatureFromDensityEntropy(const Fluid& fluid, double density_kg_per_m3,

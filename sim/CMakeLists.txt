@@ -5,5 +5,5 @@ add_library(coldgas_sim
   mission.cpp
 )
 add_library(coldgas::sim ALIAS coldgas_sim)
-target_include_directories(coldgas_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coldgas_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
 target_link_libraries(coldgas_sim PUBLIC coldgas::models PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial fmt::fmt)

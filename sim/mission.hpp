@@ -19,6 +19,7 @@
 ///                      pressure at which the thrust vanishes (0 when p_a = 0): the jet stops.
 
 #include <optional>
+#include <string>
 
 #include "models/parameters.hpp"
 #include "sim/simulation_params.hpp"
@@ -29,7 +30,16 @@
 
 namespace coldgas::sim {
 
+/// Why a replay ended, as a solver's summary says why it stopped.
+enum class Termination {
+  kScheduleCompleted = 0,  // every scheduled correction was replayed
+  kDesignFailed = 1,       // "until depleted": past the schedule, a correction was not regulated through both jets
+  kCorrectionCap = 2,      // "until depleted": still regulated at the cap of max(scheduled, 100 N_c) corrections
+};
+
 struct MissionResult {
+  Termination termination = Termination::kScheduleCompleted;
+  std::string termination_message;  // one line: why, and after how many corrections
   int corrections_simulated = 0;
   int corrections_supported = 0;   // corrections from the first on, each regulated through both jets
   std::optional<double> regulator_dropout_time_s;  // global time of the first dropout
@@ -46,7 +56,8 @@ struct MissionResult {
 
 /// Knobs that are not part of the scenario: for benchmarks and method comparisons.
 struct ReplayOptions {
-  std::optional<IntegratorMethod> method;  // overrides the scenario's simulation.integrator
+  std::optional<IntegratorMethod> method{};  // overrides the scenario's simulation.integrator
+  std::optional<double> initial_temperature_K{};  // the gas temperature at t = 0 (default T_i; T_i stays the re-warming target)
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

@@ -10,7 +10,9 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -32,22 +34,127 @@ N_Vector Vector(void* p) { return static_cast<N_Vector>(p); }
 /// whole-phase steps ~1e-8 off where m/mdot ~ t_1 (Events.SingleCorrection) and fails the error
 /// test after a dropout (Events.RegulatorDropoutAtItsExactTime).
 constexpr ARKODE_ERKTableID kErkTable = ARKODE_DORMAND_PRINCE_7_4_5;
-/// N_VLinearCombination for a short serial vector: z = sum c_i X_i, element by element in one
-/// pass (z may be one of the X_i). The serial library's version was a quarter of the ERK replay's
-/// time on a 4-vector, mostly call and loop overhead; this one takes 20% off the replay's
-/// instructions (callgrind, default mission). The sum is formed in the library's order.
-int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
-  const sunindextype n = N_VGetLength_Serial(z);
-  realtype* zd = N_VGetArrayPointer_Serial(z);
-  realtype* xd[32];
-  if (nvec < 1 || nvec > 32) return -1;
-  for (int i = 0; i < nvec; ++i) xd[i] = N_VGetArrayPointer_Serial(X[i]);
-  for (sunindextype j = 0; j < n; ++j) {
-    realtype sum = c[0] * xd[0][j];
-    for (int i = 1; i < nvec; ++i) sum += c[i] * xd[i][j];
-    zd[j] = sum;
+// The replay's own vector kernels. The state has 4 elements: the serial library's kernels spend
+// most of their time in calls (N_VGetArrayPointer_Serial per vector, a helper per case) and loop
+// set-up, not in arithmetic. These read the serial content directly, in one pass, and compute
+// every element exactly as the library does (the same operations in the same order, the same
+// special cases where they round differently), so the replay is bitwise the same.
+// (bench/mission_bench.cpp: what they bought.)
+constexpr sunindextype kShortVector = 16;  // the stack accumulator's size; longer vectors loop twice
+
+/// z = sum_i c_i X_i for a vector of N elements known at compile time (the loops unroll).
+template <int N>
+int FixedLinearCombination(int nvec, const realtype* c, N_Vector* X, realtype* zd) {
+  realtype sum[N];
+  const realtype* x0 = NV_DATA_S(X[0]);
+  for (int j = 0; j < N; ++j) sum[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const realtype ci = c[i];
+    const realtype* xi = NV_DATA_S(X[i]);
+    for (int j = 0; j < N; ++j) sum[j] += ci * xi[j];
   }
+  for (int j = 0; j < N; ++j) zd[j] = sum[j];
   return 0;
+}
+
+/// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
+int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  if (nvec < 1) return -1;
+  realtype* zd = NV_DATA_S(z);
+  if (n == 4) return FixedLinearCombination<4>(nvec, c, X, zd);  // the replay's state
+  if (n > kShortVector) {
+    for (sunindextype j = 0; j < n; ++j) {
+      realtype sum = c[0] * NV_DATA_S(X[0])[j];
+      for (int i = 1; i < nvec; ++i) sum += c[i] * NV_DATA_S(X[i])[j];
+      zd[j] = sum;
+    }
+    return 0;
+  }
+  realtype sum[kShortVector];
+  const realtype* x0 = NV_DATA_S(X[0]);
+  for (sunindextype j = 0; j < n; ++j) sum[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const realtype ci = c[i];
+    const realtype* xi = NV_DATA_S(X[i]);
+    for (sunindextype j = 0; j < n; ++j) sum[j] += ci * xi[j];
+  }
+  for (sunindextype j = 0; j < n; ++j) zd[j] = sum[j];
+  return 0;
+}
+
+/// z = c x (c = 1 is the copy, c = -1 the negation: both exact, as the library's cases).
+void ShortScale(realtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const realtype* xd = NV_DATA_S(x);
+  realtype* zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
+}
+
+/// z = a x + b y, with the library's two cases that round differently: a = b gives a (x + y),
+/// a = -b gives a (x - y). (Its other cases, x + y, x - y, a x + y, ..., equal a x + b y exactly.)
+void ShortLinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const realtype* xd = NV_DATA_S(x);
+  const realtype* yd = NV_DATA_S(y);
+  realtype* zd = NV_DATA_S(z);
+  if (a == b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] + yd[j]);
+  } else if (a == -b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] - yd[j]);
+  } else {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * xd[j] + b * yd[j];
+  }
+}
+
+/// sum_j (x_j w_j)^2, in order.
+realtype ShortWSqrSum(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const realtype* xd = NV_DATA_S(x);
+  const realtype* wd = NV_DATA_S(w);
+  realtype sum = 0.0;
+  for (sunindextype j = 0; j < n; ++j) {
+    const realtype p = xd[j] * wd[j];
+    sum += p * p;
+  }
+  return sum;
+}
+
+/// sqrt(sum_j (x_j w_j)^2 / n) (SUNRsqrt: 0 for a sum <= 0).
+realtype ShortWrmsNorm(N_Vector x, N_Vector w) {
+  const realtype mean = ShortWSqrSum(x, w) / static_cast<realtype>(NV_LENGTH_S(x));
+  return mean <= 0.0 ? 0.0 : std::sqrt(mean);
+}
+
+void ShortAbs(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  for (sunindextype j = 0; j < n; ++j) NV_DATA_S(z)[j] = std::abs(NV_DATA_S(x)[j]);
+}
+
+void ShortInv(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  for (sunindextype j = 0; j < n; ++j) NV_DATA_S(z)[j] = 1.0 / NV_DATA_S(x)[j];
+}
+
+realtype ShortMin(N_Vector x) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const realtype* xd = NV_DATA_S(x);
+  realtype min = xd[0];
+  for (sunindextype j = 1; j < n; ++j) min = xd[j] < min ? xd[j] : min;
+  return min;
+}
+
+/// The kernels above in place of the serial library's; the solvers' vectors are clones of this one.
+void UseShortVectorKernels(N_Vector v) {
+  v->ops->nvlinearcombination = &ShortLinearCombination;
+  v->ops->nvscale = &ShortScale;
+  v->ops->nvlinearsum = &ShortLinearSum;
+  v->ops->nvwsqrsumlocal = &ShortWSqrSum;
+  v->ops->nvwrmsnorm = &ShortWrmsNorm;
+  v->ops->nvabs = &ShortAbs;
+  v->ops->nvinv = &ShortInv;
+  v->ops->nvmin = &ShortMin;
+  v->ops->nvminlocal = &ShortMin;
 }
 
 /// Consecutive retries, each from the last accepted step with a 4x smaller step, after a
@@ -56,15 +163,15 @@ constexpr int kMaxRhsRetries = 10;
 }  // namespace
 
 /// The C callbacks SUNDIALS calls; user_data is the wrapper.
-struct CvodeCallbacks {
+struct SundialsCallbacks {
   static int Rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
     auto* self = static_cast<OdeIntegrator*>(user_data);
-    return self->system_.Derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return self->system_.Derivatives(t, NV_DATA_S(y), NV_DATA_S(ydot));
   }
   static int Roots(realtype t, N_Vector y, realtype* g, void* user_data) {
     auto* self = static_cast<OdeIntegrator*>(user_data);
     ++self->root_evaluations_;
-    return self->system_.Witnesses(t, N_VGetArrayPointer(y), g);
+    return self->system_.Witnesses(t, NV_DATA_S(y), g);
   }
   // Keeps the solver's message for the exception instead of letting it print to stderr.
   static void Error(int, const char* module, const char* function, char* msg, void* user_data) {
@@ -73,16 +180,27 @@ struct CvodeCallbacks {
   }
 };
 
-OdeIntegrator::OdeIntegrator(OdeSystem& system, const IntegratorOptions& options)
-    : system_(system), options_(options) {
+OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> states,
+                             std::vector<WitnessDeclaration> witnesses, const IntegratorOptions& options)
+    : system_(system),
+      states_(std::move(states)),
+      witnesses_(std::move(witnesses)),
+      options_(options),
+      y_(states_.size(), 0.0),
+      y_good_(states_.size(), 0.0),
+      found_(witnesses_.size(), 0) {
+  const auto size = static_cast<sunindextype>(states_.size());
+  if (size < 1) throw NumericalError("integrator: the system declares no state");
   SUNContext context = nullptr;
   if (SUNContext_Create(nullptr, &context) != 0) throw NumericalError("SUNDIALS: SUNContext_Create failed");
   context_ = context;
-  N_Vector y = N_VNew_Serial(StateIndex::kSize, context);
-  N_Vector atol = N_VNew_Serial(StateIndex::kSize, context);
+  N_Vector y = N_VNew_Serial(size, context);
+  N_Vector atol = N_VNew_Serial(size, context);
+  N_Vector dense = N_VNew_Serial(size, context);
   vector_ = y;
   atol_ = atol;
-  if (!y || !atol) {
+  dense_ = dense;
+  if (!y || !atol || !dense) {
     Release();
     throw NumericalError("SUNDIALS: out of memory creating the integrator vectors");
   }
@@ -90,27 +208,36 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, const IntegratorOptions& options
   // one N_VLinearSum each): ~15% of the ERK replay on a 4-vector.
   N_VEnableFusedOps_Serial(y, SUNTRUE);
   N_VEnableFusedOps_Serial(atol, SUNTRUE);
-  y->ops->nvlinearcombination = &ShortLinearCombination;  // the solvers' own vectors are clones of y
-  std::fill_n(N_VGetArrayPointer(y), StateIndex::kSize, 0.0);
-  std::copy(options.absolute_tolerance.begin(), options.absolute_tolerance.end(), N_VGetArrayPointer(atol));
+  UseShortVectorKernels(y);  // the solvers' own vectors are clones of y
+  std::fill_n(N_VGetArrayPointer(y), size, 0.0);
+  for (std::size_t i = 0; i < states_.size(); ++i) N_VGetArrayPointer(atol)[i] = states_[i].absolute_tolerance;
+  std::vector<int> directions;
+  for (const auto& witness : witnesses_) directions.push_back(witness.direction);
+  const int root_count = static_cast<int>(witnesses_.size());
   try {
     if (options.method == IntegratorMethod::kArkodeErk) {
-      arkode_ = ERKStepCreate(&CvodeCallbacks::Rhs, 0.0, y, context);
+      arkode_ = ERKStepCreate(&SundialsCallbacks::Rhs, 0.0, y, context);
       if (!arkode_) throw NumericalError("ARKODE: out of memory creating the integrator");
-      Check(ERKStepSetErrHandlerFn(arkode_, &CvodeCallbacks::Error, this), "ERKStepSetErrHandlerFn");
+      Check(ERKStepSetErrHandlerFn(arkode_, &SundialsCallbacks::Error, this), "ERKStepSetErrHandlerFn");
       Check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
       Check(ERKStepSVtolerances(arkode_, options.relative_tolerance, atol), "ERKStepSVtolerances");
       // The default Hermite dense output (degree 5) for root location: a cubic would save one RHS
       // a step but puts the dropout ~1e-8 s off (Events.RegulatorDropoutAtItsExactTime: 1e-9 s).
       Check(ERKStepSetTableNum(arkode_, kErkTable), "ERKStepSetTableNum");
       Check(ERKStepSetMaxNumSteps(arkode_, options.max_steps), "ERKStepSetMaxNumSteps");
+      // The witnesses, once: the registration survives every reset.
+      if (root_count > 0) {
+        Check(ERKStepRootInit(arkode_, root_count, &SundialsCallbacks::Roots), "ERKStepRootInit");
+        Check(ERKStepSetRootDirection(arkode_, directions.data()), "ERKStepSetRootDirection");
+        Check(ERKStepSetNoInactiveRootWarn(arkode_), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
+      }
       return;
     }
     const bool adams = options.method == IntegratorMethod::kCvodeAdams;
     cvode_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, context);
     if (!cvode_) throw NumericalError("CVODE: out of memory creating the integrator");
-    Check(CVodeSetErrHandlerFn(cvode_, &CvodeCallbacks::Error, this), "CVodeSetErrHandlerFn");
-    Check(CVodeInit(cvode_, &CvodeCallbacks::Rhs, 0.0, y), "CVodeInit");
+    Check(CVodeSetErrHandlerFn(cvode_, &SundialsCallbacks::Error, this), "CVodeSetErrHandlerFn");
+    Check(CVodeInit(cvode_, &SundialsCallbacks::Rhs, 0.0, y), "CVodeInit");
     Check(CVodeSetUserData(cvode_, this), "CVodeSetUserData");
     Check(CVodeSVtolerances(cvode_, options.relative_tolerance, atol), "CVodeSVtolerances");
     Check(CVodeSetMaxOrd(cvode_, std::min(options.max_order, adams ? 12 : 5)), "CVodeSetMaxOrd");
@@ -124,12 +251,16 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, const IntegratorOptions& options
       Check(CVodeSetNonlinearSolver(cvode_, solver), "CVodeSetNonlinearSolver");
     } else {
       // BDF with Newton iteration and a dense difference-quotient Jacobian, for comparison only.
-      SUNMatrix matrix = SUNDenseMatrix(StateIndex::kSize, StateIndex::kSize, context);
+      SUNMatrix matrix = SUNDenseMatrix(size, size, context);
       matrix_ = matrix;
       SUNLinearSolver linear = SUNLinSol_Dense(y, matrix, context);
       linear_ = linear;
       if (!matrix || !linear) throw NumericalError("CVODE: dense linear solver creation failed");
       Check(CVodeSetLinearSolver(cvode_, linear, matrix), "CVodeSetLinearSolver");
+    }
+    if (root_count > 0) {
+      Check(CVodeRootInit(cvode_, root_count, &SundialsCallbacks::Roots), "CVodeRootInit");
+      Check(CVodeSetRootDirection(cvode_, directions.data()), "CVodeSetRootDirection");
     }
   } catch (...) {
     Release();
@@ -147,11 +278,12 @@ void OdeIntegrator::Release() {
   if (matrix_) SUNMatDestroy(static_cast<SUNMatrix>(matrix_));
   if (atol_) N_VDestroy(Vector(atol_));
   if (vector_) N_VDestroy(Vector(vector_));
+  if (dense_) N_VDestroy(Vector(dense_));
   if (context_) {
     SUNContext context = Context(context_);
     SUNContext_Free(&context);
   }
-  arkode_ = cvode_ = solver_ = linear_ = matrix_ = atol_ = vector_ = context_ = nullptr;
+  arkode_ = cvode_ = solver_ = linear_ = matrix_ = atol_ = vector_ = dense_ = context_ = nullptr;
 }
 
 void OdeIntegrator::Check(int flag, const char* function) const {
@@ -160,11 +292,12 @@ void OdeIntegrator::Check(int flag, const char* function) const {
   char* name = arkode ? ERKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);  // malloc'ed
   const std::string flag_name = name ? name : std::to_string(flag);
   std::free(name);
-  throw NumericalError(fmt::format(
-      "{} {} failed with {} at t = {:.17g} s, state m = {:.17g} kg, T = {:.17g} K, psi = {:.17g} rad, "
-      "omega = {:.17g} rad/s{}{}",
-      arkode ? "ARKODE" : "CVODE", function, flag_name, t_, y_[StateIndex::kGasMass], y_[StateIndex::kGasTemperature],
-      y_[StateIndex::kAngle], y_[StateIndex::kRate], last_error_.empty() ? "" : ": ", last_error_));
+  std::string state;
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    state += fmt::format("{}{} = {:.17g}", i == 0 ? "" : ", ", states_[i].name, y_[i]);
+  }
+  throw NumericalError(fmt::format("{} {} failed with {} at t = {:.17g} s, state {}{}{}", arkode ? "ARKODE" : "CVODE",
+                                   function, flag_name, t_, state, last_error_.empty() ? "" : ": ", last_error_));
 }
 
 namespace {
@@ -197,11 +330,11 @@ IntegratorCounters OdeIntegrator::counters() const {
   return total;
 }
 
-void OdeIntegrator::Reinit(double t0, const StateVector& y0, double first_step, double max_step) {
+void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_step, double max_step) {
   AccumulateCounters();
   ++done_.reinitialisations;
   t_ = t0;
-  y_ = y0;
+  std::copy(y0.begin(), y0.end(), y_.begin());
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(Vector(vector_)));
   last_error_.clear();
   if (arkode_) {
@@ -225,21 +358,11 @@ void OdeIntegrator::SetStopTime(double t_stop) {
   }
 }
 
-void OdeIntegrator::SetRoots(int count, const int* directions) {
-  int dirs[8] = {};
-  std::copy_n(directions, std::min(count, 8), dirs);
-  if (arkode_) {
-    Check(ERKStepRootInit(arkode_, count, count > 0 ? &CvodeCallbacks::Roots : nullptr), "ERKStepRootInit");
-    if (count > 0) {
-      Check(ERKStepSetRootDirection(arkode_, dirs), "ERKStepSetRootDirection");
-      Check(ERKStepSetNoInactiveRootWarn(arkode_), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
-    }
-  } else {
-    Check(CVodeRootInit(cvode_, count, count > 0 ? &CvodeCallbacks::Roots : nullptr), "CVodeRootInit");
-    if (count > 0) Check(CVodeSetRootDirection(cvode_, dirs), "CVodeSetRootDirection");
-  }
-  root_count_ = count;
-  base_ = SolverCounters(cvode_, arkode_);
+void OdeIntegrator::Interpolate(double t, std::span<double> y) {
+  N_Vector out = Vector(dense_);
+  Check(arkode_ ? ERKStepGetDky(arkode_, t, 0, out) : CVodeGetDky(cvode_, t, 0, out),
+        arkode_ ? "ERKStepGetDky" : "CVodeGetDky");
+  std::copy_n(NV_DATA_S(out), y.size(), y.begin());
 }
 
 StepOutcome OdeIntegrator::IntegrateTo(double tout) { return Advance(tout, false); }
@@ -248,12 +371,13 @@ StepOutcome OdeIntegrator::Step(double tout) { return Advance(tout, true); }
 StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
   N_Vector y = Vector(vector_);
   realtype t = t_;
-  int found[8] = {};
+  const auto size = y_.size();
   bool root = false, stop = false;
   if (arkode_) {
     // Step by step, so that the last accepted step is at hand when a trial stage is refused.
     double t_good = t_;
-    StateVector y_good = y_;
+    std::vector<double>& y_good = y_good_;
+    y_good = y_;
     int flag = ARK_SUCCESS;
     long steps = 0;
     for (int retries = 0;;) {
@@ -276,7 +400,7 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
       if (flag < 0) Check(flag, "ERKStepEvolve");  // y_, t_ still hold the last good state: it goes in the message
       retries = 0;
       t_good = t;
-      std::copy_n(N_VGetArrayPointer(y), StateIndex::kSize, y_good.begin());
+      std::copy_n(N_VGetArrayPointer(y), size, y_good.begin());
       t_ = t;
       y_ = y_good;
       if (one_step || flag != ARK_SUCCESS) break;
@@ -285,30 +409,30 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
           Check(ERKStepGetDky(arkode_, tout, 0, y), "ERKStepGetDky");
           t = tout;
           t_ = t;
-          std::copy_n(N_VGetArrayPointer(y), StateIndex::kSize, y_.begin());
+          std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
         }
         break;
       }
     }
     root = flag == ARK_ROOT_RETURN;
     stop = flag == ARK_TSTOP_RETURN || (!one_step && flag == ARK_SUCCESS);
-    if (root) Check(ERKStepGetRootInfo(arkode_, found), "ERKStepGetRootInfo");
+    if (root) Check(ERKStepGetRootInfo(arkode_, found_.data()), "ERKStepGetRootInfo");
   } else {
     const int flag = CVode(cvode_, tout, y, &t, one_step ? CV_ONE_STEP : CV_NORMAL);
     if (flag < 0) Check(flag, "CVode");
     root = flag == CV_ROOT_RETURN;
     stop = flag == CV_TSTOP_RETURN || (!one_step && flag == CV_SUCCESS);
-    if (root) Check(CVodeGetRootInfo(cvode_, found), "CVodeGetRootInfo");
+    if (root) Check(CVodeGetRootInfo(cvode_, found_.data()), "CVodeGetRootInfo");
   }
   t_ = t;
-  std::copy_n(N_VGetArrayPointer(y), StateIndex::kSize, y_.begin());
+  std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
   StepOutcome outcome;
   outcome.t = t;
   if (root) {
     outcome.kind = StepOutcome::Kind::kRoot;
-    for (int i = 0; i < root_count_; ++i) {
-      if (found[i] != 0) {
-        outcome.root = i;
+    for (std::size_t i = 0; i < found_.size(); ++i) {
+      if (found_[i] != 0) {
+        outcome.root = static_cast<int>(i);
         break;
       }
     }

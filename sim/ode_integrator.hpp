@@ -1,5 +1,7 @@
 #pragma once
 /// A thin RAII wrapper over CVODE and ARKODE (SUNDIALS 6.4): the only place that includes SUNDIALS.
+/// It integrates a state whose size and names the system declares at run time, with the event
+/// witnesses the system declares (each with the direction of the crossing that counts).
 ///
 /// Methods ([simulation] integrator):
 /// - "arkode-erk" (default): ARKODE ERKStep, an explicit embedded Runge-Kutta pair (see
@@ -17,37 +19,38 @@
 ///   start-up: given the phase length as first step it crosses a jet in one step, at an error far
 ///   below rtol; the attitude (linear/quadratic in t) is integrated exactly by any RK of order >= 2.
 /// - Tolerances: the scenario's relative tolerance (1e-12 by default) and a vector absolute
-///   tolerance, each state's natural scale times absolute_tolerance_scale (for omega, which starts
-///   every correction at 0, the peak rate alpha t_1), so that a gas mass of grams and an angle of
-///   milliradians are both held to the same relative accuracy.
-/// Measured on the default mission (1000 corrections, rtol 1e-12, ledger streamed;
-/// bench/mission_bench.cpp, CPU time on the 2-core build machine, medians of 5 repetitions; the
-/// machine was shared, runs under load were up to 1.4x slower, the ratios hold):
-///   arkode-erk   3.5 ms (4.3-4.9 loaded)  3.0 steps, 24 RHS, 6 witness evaluations a correction
-///   cvode-adams  24 ms                    26.6 steps, 45.7 RHS, 29.6 witness evaluations (~6.5x)
-///   cvode-bdf    67 ms                    61.5 steps, 77.2 RHS, 64.5 witness evaluations (~19x)
-/// (before this change: Adams alone, 23.5 ms), the closed-form recursion 26 us (ERK/closed ~130),
-/// all linear in the corrections (10^5: ERK 0.44 s, Adams 1.9 s). The ERK's remaining cost is
-/// SUNDIALS' per-step bookkeeping (error weights, norms, the dense output, the step controller)
-/// and the reset per phase, not the right-hand side. What it changes: the correction error of
-/// the default mission is 0 to the last digit printed (Adams 1.5e-12 deg); the relaxation rest
-/// (tau = 3600 s over 63072 s) takes ~97 steps (Adams ~127 there). Its limits: ERKStep 6.4 cannot
-/// retry a step whose stage the RHS refuses (m <= 0 past an exhaustion), so the wrapper does
-/// (from the last accepted step, 4x smaller, as CVODE would); BDF misses Events.SingleCorrection
-/// at rtol 1e-12 (1.6e-9 against 1e-9), Adams and ERK pass every test.
+///   tolerance that the system declares per state (the replay: each state's natural scale times
+///   absolute_tolerance_scale), so that a gas mass of grams and an angle of milliradians are both
+///   held to the same relative accuracy.
+/// Its limits: ERKStep 6.4 cannot retry a step whose stage the RHS refuses (m <= 0 past an
+/// exhaustion), so the wrapper does (from the last accepted step, 4x smaller, as CVODE would).
+/// The measured cost of each method: bench/mission_bench.cpp.
 
-#include <array>
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "sim/simulation_params.hpp"
-#include "sim/state.hpp"
 
 namespace coldgas::sim {
 
-/// The system the integrator advances: the right-hand side and the event witnesses of the
-/// current mode. Return 0 on success, > 0 for a recoverable failure (the step is retried
-/// smaller), < 0 to stop.
+/// One state variable as the system declares it.
+struct StateVariable {
+  std::string name;                 // in error messages: "m", "T", ...
+  double absolute_tolerance = 0.0;  // in its own unit
+};
+
+/// One event witness g(t, y) as the system declares it: the event is where g crosses zero in
+/// `direction` (-1 falling, +1 rising, 0 either way).
+struct WitnessDeclaration {
+  std::string name;
+  int direction = -1;
+};
+
+/// The system the integrator advances: the right-hand side and the values of every declared
+/// witness in the current mode (a witness the mode does not watch returns a constant). Return 0
+/// on success, > 0 for a recoverable failure (the step is retried smaller), < 0 to stop.
 class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
@@ -63,26 +66,24 @@ struct IntegratorCounters {
   std::int64_t reinitialisations = 0;
 };
 
-using StateVector = std::array<double, StateIndex::kSize>;
-
 struct IntegratorOptions {
   double relative_tolerance = 1e-12;
-  StateVector absolute_tolerance{};   // per component
   IntegratorMethod method = IntegratorMethod::kArkodeErk;
   int max_order = 12;                 // CVODE only; capped at 5 for BDF
   long max_steps = 100000;            // per IntegrateTo call
 };
 
-/// Why IntegrateTo returned.
+/// Why IntegrateTo / Step returned.
 struct StepOutcome {
   enum class Kind { kStopTime, kRoot, kStep } kind = Kind::kStopTime;
   double t = 0.0;      // the time reached
-  int root = -1;       // with kRoot: the witness that crossed (the first one, by index)
+  int root = -1;       // with kRoot: the witness that crossed (the first one, by declaration order)
 };
 
 class OdeIntegrator {
  public:
-  OdeIntegrator(OdeSystem& system, const IntegratorOptions& options);
+  OdeIntegrator(OdeSystem& system, std::vector<StateVariable> states, std::vector<WitnessDeclaration> witnesses,
+                const IntegratorOptions& options);
   ~OdeIntegrator();
   OdeIntegrator(const OdeIntegrator&) = delete;
   OdeIntegrator& operator=(const OdeIntegrator&) = delete;
@@ -90,22 +91,20 @@ class OdeIntegrator {
   /// Restarts at (t0, y0): used after every discontinuity of the right-hand side. CVODE restarts
   /// at order 1 with its own first step. ARKODE ERK takes `first_step` as its first step and
   /// `max_step` as its largest (0: its own estimate / no limit); CVODE ignores both.
-  void Reinit(double t0, const StateVector& y0, double first_step = 0.0, double max_step = 0.0);
+  void Reinit(double t0, std::span<const double> y0, double first_step = 0.0, double max_step = 0.0);
   /// The phase end: the integrator never steps past it and returns exactly there.
   void SetStopTime(double t_stop);
-  /// Registers `count` witnesses (0 disables root finding) with their directions (-1 falling,
-  /// +1 rising, 0 both). The witnesses are OdeSystem::Witnesses. The registration survives
-  /// Reinit: register once, and let a mode without events return a constant witness (SUNDIALS
-  /// reallocates its root memory whenever the count changes).
-  void SetRoots(int count, const int* directions);
 
   /// Integrates to the stop time (or tout); returns at the stop time or at the first root.
   StepOutcome IntegrateTo(double tout);
   /// One internal step towards tout (for per-step output): kStep, kStopTime or kRoot.
   StepOutcome Step(double tout);
+  /// The dense output at t, inside the last step taken: y(t) into y (the solver is not changed).
+  void Interpolate(double t, std::span<double> y);
 
-  const StateVector& state() const { return y_; }
+  std::span<const double> state() const { return y_; }
   double time() const { return t_; }
+  int size() const { return static_cast<int>(y_.size()); }
   IntegratorCounters counters() const;
 
  private:
@@ -115,24 +114,28 @@ class OdeIntegrator {
   void Release();
 
   OdeSystem& system_;
+  std::vector<StateVariable> states_;
+  std::vector<WitnessDeclaration> witnesses_;
   IntegratorOptions options_;
   void* context_ = nullptr;   // SUNContext
   void* vector_ = nullptr;    // N_Vector
   void* atol_ = nullptr;      // N_Vector
+  void* dense_ = nullptr;     // N_Vector for Interpolate
   void* solver_ = nullptr;    // SUNNonlinearSolver
   void* matrix_ = nullptr;    // SUNMatrix (BDF only)
   void* linear_ = nullptr;    // SUNLinearSolver (BDF only)
   void* cvode_ = nullptr;      // CVODE memory (Adams, BDF)
   void* arkode_ = nullptr;     // ARKODE ERKStep memory
-  StateVector y_{};
+  std::vector<double> y_;      // the state at t_
+  std::vector<double> y_good_; // ERK: the last accepted state (retries restart from it)
+  std::vector<int> found_;     // the solver's root flags, one per witness
   double t_ = 0.0;
-  int root_count_ = 0;
   IntegratorCounters done_{};  // counters of the finished (reinitialised) segments
   IntegratorCounters base_{};  // the solver's own counters at the last (re)initialisation
   std::int64_t root_evaluations_ = 0;  // witness calls, counted by the callback
   double t_stop_ = 0.0;        // the last SetStopTime (ERK retries restore it)
   std::string last_error_;     // SUNDIALS' own message for the last failure
-  friend struct CvodeCallbacks;
+  friend struct SundialsCallbacks;
 };
 
 }  // namespace coldgas::sim

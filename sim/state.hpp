@@ -1,21 +1,14 @@
 #pragma once
-/// The continuous state the replay integrates and the discrete mode it switches between.
-/// Only what the integrator integrates is state: the tank gas mass and temperature, the attitude
-/// angle and rate about the maneuver axis. Pressure, thrust and mass flow are derived from it
-/// (p = m R T / V) when asked, never integrated.
+/// The discrete mode the replay switches between: the phase of the correction and the feed.
+/// The continuous state is the system's (sim/mission.cpp declares it from its blocks: the tank
+/// gas mass and temperature, the attitude angle and rate about the maneuver axis); pressure,
+/// thrust and mass flow are derived from it when asked, never integrated.
 
 #include <cstdint>
 
-namespace coldgas::sim {
+#include "models/feed.hpp"
 
-/// Named indices into the state vector.
-struct StateIndex {
-  static constexpr int kGasMass = 0;         // m, tank gas mass [kg]
-  static constexpr int kGasTemperature = 1;  // T, tank gas temperature [K]
-  static constexpr int kAngle = 2;           // psi, attitude angle from the correction's start [rad]
-  static constexpr int kRate = 3;            // omega, attitude rate [rad/s]
-  static constexpr int kSize = 4;
-};
+namespace coldgas::sim {
 
 /// The phase of a correction (report sec. 2.1). The numeric codes are those of the HDF5
 /// `/timeseries/phase` dataset (docs/results-format.md): never renumber.
@@ -36,9 +29,8 @@ inline const char* PhaseName(Phase phase) {
   return "unknown";
 }
 
-/// How a jet is fed: through the regulator at p_0b, straight from the tank once the regulator
-/// has dropped out (p_tank < p_f), or not at all once the tank is exhausted.
-enum class Feed : std::int8_t { kRegulated = 0, kUnregulated = 1, kExhausted = 2 };
+/// How a jet is fed (models/feed.hpp).
+using Feed = coldgas::Feed;
 
 /// The discrete state: phase and feed.
 struct Mode {

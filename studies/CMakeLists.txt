@@ -2,9 +2,10 @@
 # Nothing here reads a file or prints.
 add_library(coldgas_studies
   sweep.cpp     # the sizing over a grid of one or two numeric keys, typed points
+  montecarlo.cpp  # the as-built system under dispersions, run by run from (seed, run)
   optimize.cpp  # the cheapest design of a box: coarse grid, NLopt COBYLA from its best points, shadow prices
 )
 add_library(coldgas::studies ALIAS coldgas_studies)
-target_include_directories(coldgas_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coldgas_studies PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
 # NLopt::nlopt_cxx: libnlopt-cxx-dev (nlopt.hpp), found by the top-level find_package(NLopt).
-target_link_libraries(coldgas_studies PUBLIC coldgas::models coldgas::scenario PRIVATE fmt::fmt NLopt::nlopt_cxx Threads::Threads)
+target_link_libraries(coldgas_studies PUBLIC coldgas::models coldgas::scenario coldgas::sim PRIVATE fmt::fmt NLopt::nlopt_cxx Threads::Threads)

@@ -11,10 +11,12 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
+#include <utility>
+
+#include "studies/parallel_map.hpp"
 
 namespace coldgas {
 namespace {
@@ -27,33 +29,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// objective about kInside times its shadow price, far below the 1e-9 relative tolerance.
 constexpr double kInside = 1e-12;
 
-/// Runs job(0) ... job(count - 1) on up to `threads` threads; each job writes only its own
-/// results. The first exception a job throws is rethrown once all threads have stopped.
-void ParallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
-  const std::size_t workers = std::min<std::size_t>(std::max(threads, 1), count);
-  if (workers <= 1) {
-    for (std::size_t i = 0; i < count; ++i) job(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < count && !stop; i = next++) {
-      try {
-        job(i);
-      } catch (...) {
-        const std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(work);
-  for (auto& thread : pool) thread.join();
-  if (error) std::rethrow_exception(error);
+/// f(0) ... f(count - 1) on `threads` threads, each result at its own index
+/// (studies/parallel_map.hpp): the same results for any thread count.
+template <typename F>
+auto ParallelFor(std::size_t count, int threads, F&& f) {
+  return studies::ParallelMap(count, studies::ParallelOptions{.threads = threads}, std::forward<F>(f));
 }
 
 /// The box's variables in [0, 1]: x = lower + u (upper - lower), both ends exact.
@@ -120,12 +100,11 @@ class Run {
     opt.set_lower_bounds(std::vector<double>(n, 0.0));
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
     opt.set_min_objective(&Run::ObjectiveCallback, this);
-    if (goal_ == Goal::kObjective) {
+    if (goal_ == Goal::kObjective && problem_.constraint_count > 0) {
       opt.add_inequality_mconstraint(&Run::ConstraintCallback, this,
                                      std::vector<double>(problem_.constraint_count, 0.0));
-    } else {
-      opt.set_stopval(-1e-6);  // clearly inside: the first phase is done
     }
+    if (goal_ == Goal::kFeasibility) opt.set_stopval(-1e-6);  // clearly inside: the first phase is done
     opt.set_initial_step(step_u);
     // Stops: f changing by less than `tolerance` of itself, or steps below 1e-10 of the box's
     // width, over which the objective moves far less than 1e-9 of itself (Converge restarts
@@ -266,14 +245,12 @@ std::vector<EvaluatedPoint> EvaluateGrid(const Problem& problem, const Box& box,
   const std::size_t n = box.names.size();
   std::size_t total = 1;
   for (std::size_t j = 0; j < n; ++j) total *= static_cast<std::size_t>(points);
-  std::vector<EvaluatedPoint> grid(total);
-  ParallelFor(total, threads, [&](std::size_t i) {
+  return ParallelFor(total, threads, [&](std::size_t i) {
     std::vector<double> u(n);
     const std::vector<int> digits = GridIndex(i, n, points);
     for (std::size_t j = 0; j < n; ++j) u[j] = static_cast<double>(digits[j]) / (points - 1);
-    grid[i] = problem.Evaluate(problem.scaling.ToX(u));
+    return problem.Evaluate(problem.scaling.ToX(u));
   });
-  return grid;
 }
 
 /// Whether grid points a and b are neighbours (each index within one of the other's).
@@ -404,15 +381,16 @@ OptimizeResult Optimize(const Box& box, const Evaluator& evaluate, const Optimiz
       });
   if (starts.empty()) {
     const std::vector<std::size_t> seeds = LeastViolated(result.grid, options.starts);
-    std::vector<Run> runs(seeds.size(), Run(problem, unshifted, Run::Goal::kFeasibility));
-    ParallelFor(seeds.size(), result.threads, [&](std::size_t s) {
-      runs[s].Start(result.grid[seeds[s]].x, 0.5 * grid_step_u, 1e-12, options.max_evaluations_per_run);
+    const std::vector<EvaluatedPoint> found = ParallelFor(seeds.size(), result.threads, [&](std::size_t s) {
+      Run run(problem, unshifted, Run::Goal::kFeasibility);
+      run.Start(result.grid[seeds[s]].x, 0.5 * grid_step_u, 1e-12, options.max_evaluations_per_run);
+      return run.least_violated();
     });
-    for (const Run& run : runs) {
-      if (WorstViolation(run.least_violated().evaluation) < WorstViolation(result.least_violated.evaluation)) {
-        result.least_violated = run.least_violated();
+    for (const EvaluatedPoint& point : found) {
+      if (WorstViolation(point.evaluation) < WorstViolation(result.least_violated.evaluation)) {
+        result.least_violated = point;
       }
-      if (WorstViolation(run.least_violated().evaluation) <= 0.0) starts.push_back(run.least_violated().x);
+      if (WorstViolation(point.evaluation) <= 0.0) starts.push_back(point.x);
     }
   }
   result.start_points = starts;
@@ -423,9 +401,8 @@ OptimizeResult Optimize(const Box& box, const Evaluator& evaluate, const Optimiz
   }
 
   // 3. COBYLA from every start, each run converged; the best wins (ties: the earlier start).
-  std::vector<Converged> runs(starts.size());
-  ParallelFor(starts.size(), result.threads, [&](std::size_t s) {
-    runs[s] = Converge(problem, starts[s], 0.5 * grid_step_u, unshifted, options);
+  const std::vector<Converged> runs = ParallelFor(starts.size(), result.threads, [&](std::size_t s) {
+    return Converge(problem, starts[s], 0.5 * grid_step_u, unshifted, options);
   });
   for (const Converged& run : runs) {
     if (run.found && (!result.feasible || run.best.evaluation.objective < result.optimum.evaluation.objective)) {
@@ -451,11 +428,10 @@ OptimizeResult Optimize(const Box& box, const Evaluator& evaluate, const Optimiz
   for (std::size_t i = 0; i < best.margins.size(); ++i) {
     if (std::abs(best.margins[i].value) <= options.active_tolerance) active_index.push_back(i);
   }
-  std::vector<Converged> shadow(2 * active_index.size());
-  ParallelFor(shadow.size(), result.threads, [&](std::size_t k) {
+  const std::vector<Converged> shadow = ParallelFor(2 * active_index.size(), result.threads, [&](std::size_t k) {
     std::vector<double> shift = unshifted;
     shift[active_index[k / 2]] = k % 2 == 0 ? h : -h;  // even: relaxed, odd: tightened
-    shadow[k] = Converge(problem, result.optimum.x, 0.01 * grid_step_u, shift, options);
+    return Converge(problem, result.optimum.x, 0.01 * grid_step_u, shift, options);
   });
   for (std::size_t a = 0; a < active_index.size(); ++a) {
     const Converged& relaxed = shadow[2 * a];

@@ -13,10 +13,11 @@
 ///     `starts`; when no grid point is feasible, a first phase minimises the worst violation
 ///     from the least-violated grid points and starts from the feasible point it finds;
 ///  3. NLopt COBYLA (a derivative-free method with linear models of the objective and every
-///     constraint) from each start, in variables normalised to [0, 1], then a polish of the best:
-///     COBYLA restarted from it with a smaller step until a restart improves the objective by
-///     less than `objective_relative_tolerance` of it. The optimum is the best evaluation that
-///     passes every constraint (margin >= 0 exactly), over every run;
+///     constraint) from each start, in variables normalised to [0, 1], each run polished: COBYLA
+///     restarted from its best with a ten times smaller step until a restart improves the
+///     objective by less than `objective_relative_tolerance` of it. The optimum is the best
+///     evaluation that passes every constraint (margin >= 0 exactly) over every run, the earlier
+///     start winning a tie;
 ///  4. shadow prices of the active constraints (|margin| <= active_tolerance): the problem
 ///     re-optimised from the optimum with that one constraint relaxed to margin >= -h and
 ///     tightened to margin >= +h, price = (f(tight) - f(relaxed)) / (2 h), the fall of the
@@ -64,7 +65,7 @@ struct OptimizeOptions {
   double active_tolerance = 1e-6;       // |margin| at or below: active
   double shadow_margin_step = 1e-4;     // h of the shadow-price differences, in margin units
   int max_evaluations_per_run = 3000;   // per COBYLA run
-  int threads = 1;                      // grid points and runs in parallel; 0: all cores
+  int threads = 1;                      // grid points and runs in parallel (studies/parallel_map.hpp); 0: all cores
 };
 
 /// One evaluated point.

@@ -1,7 +1,7 @@
 # GoogleTest suites, mirroring the folders they test. COLDGAS_SOURCE_DIR lets tests find what the
 # checkout holds: the scenarios and the verification data in tests/data/ (nothing outside it).
 
-# coldgas_test(NAME LIBRARY source...): a suite that links only the layer it tests.
+# coldgas_test(NAME "LIBRARY[;LIBRARY]" source...): a suite that links only the layer it tests.
 function(coldgas_test name library)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
@@ -12,8 +12,9 @@ function(coldgas_test name library)
 endfunction()
 include(GoogleTest)
 
-# models/ alone, and the Table 5.3 / 5.1 verification (which reads the report's scenario files).
-coldgas_test(test_models coldgas::io
+# models/ alone, and the Table 5.3 / 5.1 verification (which reads the report's scenario files
+# through the loader).
+coldgas_test(test_models coldgas::scenario
   models/gas_test.cpp
   models/nozzle_test.cpp
   models/feed_line_test.cpp
@@ -23,8 +24,9 @@ coldgas_test(test_models coldgas::io
   models/sizing_test.cpp
   models/table53_test.cpp
   models/helmholtz_test.cpp
+  models/replay_blocks_test.cpp
 )
-coldgas_test(test_sim coldgas::io
+coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
 )
 coldgas_test(test_io coldgas::io
@@ -33,6 +35,7 @@ coldgas_test(test_io coldgas::io
   tools/io/scenario_bounds_test.cpp
   tools/io/result_file_test.cpp
   tools/io/output_file_test.cpp
+  tools/io/toml_input_test.cpp
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
@@ -44,4 +47,6 @@ coldgas_test(test_cli coldgas::cli
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
 coldgas_test(test_studies coldgas::cli
   studies/optimize_test.cpp
+  studies/montecarlo_test.cpp      # the Monte Carlo engine and the as-built design
+  studies/montecarlo_cli_test.cpp  # coldgas montecarlo: files, threads, MPI processes, bad input
 )

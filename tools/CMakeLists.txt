@@ -12,19 +12,20 @@ add_library(coldgas_scenario
   io/toml_values.cpp     # --set values read as their key's type, TOML text of values
 )
 add_library(coldgas::scenario ALIAS coldgas_scenario)
-target_include_directories(coldgas_scenario PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coldgas_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
 target_link_libraries(coldgas_scenario PUBLIC coldgas::models tomlplusplus::tomlplusplus PRIVATE fmt::fmt)
 
 add_library(coldgas_io
   io/output_file.cpp    # output paths, temporaries renamed into place, their removal on signals
   io/hdf5_file.cpp      # the HDF5 writing the result and sweep files share
   io/sweep_file.cpp     # the sweep file, HDF5 or CSV (docs/results-format.md)
+  io/montecarlo_file.cpp # the Monte Carlo file: /runs/ and /summary/ (docs/results-format.md)
   io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
   io/sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
 )
 add_library(coldgas::io ALIAS coldgas_io)
-target_include_directories(coldgas_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
 target_link_libraries(coldgas_io PUBLIC coldgas::scenario coldgas::studies coldgas::sim
   nlohmann_json::nlohmann_json fmt::fmt hdf5::hdf5)
 target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
@@ -35,9 +36,15 @@ add_library(coldgas_cli
   cli/simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
   cli/sweep_command.cpp     # coldgas sweep
   cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
+  cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
+  cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)
+if(COLDGAS_MPI)
+  target_link_libraries(coldgas_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(coldgas_cli PUBLIC COLDGAS_HAVE_MPI)
+endif()
 
 add_executable(coldgas cli/main.cpp)
 target_link_libraries(coldgas PRIVATE coldgas::cli CLI11::CLI11)

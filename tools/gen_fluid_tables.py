@@ -40,7 +40,7 @@ FLUIDS = [
         "equation": "Tegeler et al. (1999) argon EOS", "minimum_name": "triple point",
         "citation": ["Ch. Tegeler, R. Span, W. Wagner, J. Phys. Chem. Ref. Data 28 (1999) 779-850,",
                      "doi:10.1063/1.556037."],
-        "reference_state": "CoolProp 'OTH' offset: ideal gas at 298.15 K, 101325 Pa has h0 = 6197 J/mol, s0 = 154.737 J/(mol K)",
+        "reference_state": "CoolProp 'OTH' offset: ideal gas at 298.15 K, 1 atm: h0 = 6197 J/mol, s0 = 154.737 J/(mol K)",
     },
 ]
 
@@ -69,6 +69,10 @@ def plain_array(name, values):
 
 def span(name, rows):
     return f"std::span({name})" if rows else "{}"
+
+
+def typed_span(ctype, name, rows):
+    return f"std::span({name})" if rows else f"std::span<const {ctype}>()"
 
 
 def ancillary(block, form):
@@ -178,8 +182,10 @@ def generate(spec):
 
     def curve(cname):
         (form, tr, yr), terms_name = curves[cname]
-        return (f"{{.form = AncillaryCurve::Form::{form}, .reducing_temperature_K = {tr}, "
-                f".reducing_value = {yr}, .terms = std::span({terms_name})}}")
+        return (f"{{\n        .form = AncillaryCurve::Form::{form},\n"
+                f"        .reducing_temperature_K = {tr},\n"
+                f"        .reducing_value = {yr},\n"
+                f"        .terms = std::span({terms_name}),\n    }}")
 
     crit, red, val = d["critical"], d["reducing"], d["validity"]
     out.append(f"\nconstexpr Fluid k{spec['function']}{{\n"
@@ -205,8 +211,8 @@ def generate(spec):
                f"        .offset_a1 = {num(offset['a1']) if offset else '0.0'},\n"
                f"        .offset_a2 = {num(offset['a2']) if offset else '0.0'},\n"
                "    },\n"
-               f"    .residual = {{.power = {span('kResidualPower', residual_power)}, "
-               f".gaussian = {span('kGaussian', gaussian)}}},\n"
+               f"    .residual = ResidualPart({typed_span('ResidualPowerTerm', 'kResidualPower', residual_power)}, "
+               f"{typed_span('GaussianTerm', 'kGaussian', gaussian)}),\n"
                f"    .saturation_pressure = {curve('kSaturationPressure')},\n"
                f"    .saturated_liquid_density = {curve('kLiquidDensity')},\n"
                f"    .saturated_vapour_density = {curve('kVapourDensity')},\n"

@@ -13,8 +13,11 @@ set -euo pipefail
 packages=(
   build-essential cmake g++ pkg-config
   libsundials-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  libspdlog-dev libfmt-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
+  libspdlog-dev libfmt-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev libboost-dev
   python3 python3-matplotlib python3-h5py python3-numpy
+  clang libclang-rt-14-dev  # the libFuzzer harnesses of fuzz/ (COLDGAS_FUZZ)
+  pybind11-dev python3-pybind11 python3-dev python3-pytest
+  libopenmpi-dev openmpi-bin  # coldgas montecarlo across processes (COLDGAS_MPI, mpirun)
 )
 
 missing=()

@@ -106,12 +106,27 @@ constexpr Fluid kArgon{
         .offset_a1 = -18.6104772308484,
         .offset_a2 = 4.94617011642842,
     },
-    .residual = {.power = std::span(kResidualPower), .gaussian = std::span(kGaussian)},
-    .saturation_pressure = {.form = AncillaryCurve::Form::kExponential, .reducing_temperature_K = 150.687, .reducing_value = 4863000.0, .terms = std::span(kSaturationPressureTerms)},
-    .saturated_liquid_density = {.form = AncillaryCurve::Form::kOnePlusSum, .reducing_temperature_K = 150.687, .reducing_value = 13407.429658556124, .terms = std::span(kLiquidDensityTerms)},
-    .saturated_vapour_density = {.form = AncillaryCurve::Form::kExponential, .reducing_temperature_K = 150.687, .reducing_value = 13407.429658556124, .terms = std::span(kVapourDensityTerms)},
+    .residual = ResidualPart(std::span(kResidualPower), std::span(kGaussian)),
+    .saturation_pressure = {
+        .form = AncillaryCurve::Form::kExponential,
+        .reducing_temperature_K = 150.687,
+        .reducing_value = 4863000.0,
+        .terms = std::span(kSaturationPressureTerms),
+    },
+    .saturated_liquid_density = {
+        .form = AncillaryCurve::Form::kOnePlusSum,
+        .reducing_temperature_K = 150.687,
+        .reducing_value = 13407.429658556124,
+        .terms = std::span(kLiquidDensityTerms),
+    },
+    .saturated_vapour_density = {
+        .form = AncillaryCurve::Form::kExponential,
+        .reducing_temperature_K = 150.687,
+        .reducing_value = 13407.429658556124,
+        .terms = std::span(kVapourDensityTerms),
+    },
     .transport = nullptr,
-    .reference_state = "CoolProp 'OTH' offset: ideal gas at 298.15 K, 101325 Pa has h0 = 6197 J/mol, s0 = 154.737 J/(mol K)",
+    .reference_state = "CoolProp 'OTH' offset: ideal gas at 298.15 K, 1 atm: h0 = 6197 J/mol, s0 = 154.737 J/(mol K)",
 };
 
 }  // namespace

@@ -70,7 +70,10 @@ TEST(FluidTables, GeneratedTablesMatchTheDataCopy) {
     const nlohmann::json& power = d["residual_part"]["power"];
     std::vector<double> n, dd, t, l;
     for (const ResidualPowerTerm& term : f.residual.power) {
-      n.push_back(term.n); dd.push_back(term.d); t.push_back(term.t); l.push_back(term.l);
+      n.push_back(term.n);
+      dd.push_back(term.d);
+      t.push_back(term.t);
+      l.push_back(term.l);
     }
     ExpectSameNumbers(power["n"].get<std::vector<double>>(), n, "power n");
     ExpectSameNumbers(power["d"].get<std::vector<double>>(), dd, "power d");
@@ -79,8 +82,11 @@ TEST(FluidTables, GeneratedTablesMatchTheDataCopy) {
     const nlohmann::json& gauss = d["residual_part"]["gaussian"];
     std::vector<double> gn, geta, gbeta, ggamma, geps;
     for (const GaussianTerm& term : f.residual.gaussian) {
-      gn.push_back(term.n); geta.push_back(term.eta); gbeta.push_back(term.beta);
-      ggamma.push_back(term.gamma); geps.push_back(term.epsilon);
+      gn.push_back(term.n);
+      geta.push_back(term.eta);
+      gbeta.push_back(term.beta);
+      ggamma.push_back(term.gamma);
+      geps.push_back(term.epsilon);
     }
     ExpectSameNumbers(gauss["n"].get<std::vector<double>>(), gn, "gaussian n");
     ExpectSameNumbers(gauss["eta"].get<std::vector<double>>(), geta, "gaussian eta");
@@ -105,6 +111,34 @@ TEST(FluidTables, GeneratedTablesMatchTheDataCopy) {
         for (size_t i = 0; i < f.ideal.power.size(); ++i) EXPECT_EQ(f.ideal.power[i].n, term["n"][i].get<double>());
       }
     }
+    const nlohmann::json& anc = d["ancillaries_for_initial_guesses"];
+    for (const auto& [key, curve] : {std::pair{"pS", &f.saturation_pressure},
+                                     {"rhoL", &f.saturated_liquid_density},
+                                     {"rhoV", &f.saturated_vapour_density}}) {
+      std::vector<double> an, at;
+      for (const AncillaryTerm& term : curve->terms) {
+        an.push_back(term.n);
+        at.push_back(term.t);
+      }
+      ExpectSameNumbers(anc[key]["n"].get<std::vector<double>>(), an, std::string(key) + " n");
+      ExpectSameNumbers(anc[key]["t"].get<std::vector<double>>(), at, std::string(key) + " t");
+      EXPECT_EQ(curve->reducing_value, anc[key]["reducing_value"].get<double>());
+    }
+    if (!d.contains("transport")) {
+      EXPECT_EQ(f.transport, nullptr);
+      continue;
+    }
+    ASSERT_NE(f.transport, nullptr);
+    const nlohmann::json& v = d["transport"]["viscosity"];
+    const nlohmann::json& k = d["transport"]["thermal_conductivity"];
+    std::vector<double> vn, kn, b(f.transport->collision_b.begin(), f.transport->collision_b.end());
+    for (const TransportTerm& term : f.transport->viscosity_residual) vn.push_back(term.n);
+    for (const TransportTerm& term : f.transport->conductivity_residual) kn.push_back(term.n);
+    ExpectSameNumbers(v["b"].get<std::vector<double>>(), b, "collision b");
+    ExpectSameNumbers(v["N_Pa_s"].get<std::vector<double>>(), vn, "viscosity N");
+    ExpectSameNumbers(k["N_W_per_m_K"].get<std::vector<double>>(), kn, "conductivity N");
+    EXPECT_EQ(f.transport->dilute_conductivity_A0_W_per_mK, k["A_W_per_m_K"][0].get<double>());
+    EXPECT_EQ(f.transport->xi0_m, k["critical_enhancement"]["xi0_m"].get<double>());
   }
 }
 
@@ -145,8 +179,10 @@ TEST(ReferenceEos, CoolPropStatesOfEachFluid) {
       EXPECT_NEAR(s.pressure_Pa / st["p_Pa"].get<double>(), 1.0, p_tolerance);
       if (name == "reducing" && f.name != "helium") continue;  // h, s not of this equation (file caveat)
       // h and s: 1e-12 relative, a few roundings of sums of order-one terms.
-      EXPECT_NEAR(s.enthalpy_J_per_kg * M(f), st["h_J_per_mol"].get<double>(), 1e-12 * std::fabs(st["h_J_per_mol"].get<double>()) + 1e-12);
-      EXPECT_NEAR(s.entropy_J_per_kgK * M(f), st["s_J_per_mol_K"].get<double>(), 1e-12 * std::fabs(st["s_J_per_mol_K"].get<double>()) + 1e-12);
+      EXPECT_NEAR(s.enthalpy_J_per_kg * M(f), st["h_J_per_mol"].get<double>(),
+                  1e-12 * std::fabs(st["h_J_per_mol"].get<double>()) + 1e-12);
+      EXPECT_NEAR(s.entropy_J_per_kgK * M(f), st["s_J_per_mol_K"].get<double>(),
+                  1e-12 * std::fabs(st["s_J_per_mol_K"].get<double>()) + 1e-12);
     }
   }
 }
@@ -198,7 +234,9 @@ TEST(ReferenceEos, Span2000SinglePhaseTable) {
       EXPECT_LE(half_units, 1.0) << key << ": ours " << MolarValue(n2, s, key) << ", printed " << row[key];
     }
   }
-  std::printf("Span (2000) p. 1410, 10 states x 7 properties: worst deviation %.3f half-units of the last printed digit\n", worst);
+  std::printf(
+      "Span (2000) p. 1410, 10 states x 7 properties: worst deviation %.3f half-units of the last printed digit\n",
+      worst);
 }
 
 // "rhoL_mol_per_dm3" -> {"rho_mol_per_dm3", 'L'}
@@ -271,9 +309,11 @@ TEST(ReferenceEos, LemmonJacobsen2004TableV) {
     EXPECT_LE(eta_units, 1.0) << "eta " << eta << " uPa s";
     EXPECT_LE(lambda_units, 1.0) << "lambda " << lambda << " mW/(m K)";
     worst = std::max({worst, eta_units, lambda_units});
-    std::printf("Lemmon & Jacobsen Table V %7.3f K %6.2f mol/dm3: eta %.6f uPa s (printed %s), lambda %.6f mW/(m K) (printed %s)\n",
-                t, row["rho_mol_per_dm3"].get<double>(), eta, row["eta_uPa_s"].dump().c_str(), lambda,
-                row["lambda_mW_per_m_K"].dump().c_str());
+    std::printf(
+        "Lemmon & Jacobsen Table V %7.3f K %6.2f mol/dm3: eta %.6f uPa s (printed %s), lambda %.6f mW/(m K) (printed "
+        "%s)\n",
+        t, row["rho_mol_per_dm3"].get<double>(), eta, row["eta_uPa_s"].dump().c_str(), lambda,
+        row["lambda_mW_per_m_K"].dump().c_str());
   }
   std::printf("Lemmon & Jacobsen (2004) Table V, 6 states x 2: worst %.3f half-units\n", worst);
 }
@@ -292,12 +332,15 @@ TEST(ReferenceEos, NoTransportDataForHeliumAndArgon) {
 // truncation ~4e6 h^4 ~ 1e-9, rounding ~1e-16/1e-4 of the term sizes (< 10) ~ 1e-11. Tolerance
 // 1e-7 (1 + |value|).
 
-struct ReducedPoint { double tau, delta; };
+struct ReducedPoint {
+  double tau, delta;
+};
 
 // d/d(ln x) of g at x by the five-point stencil, h = 1e-4.
 double LogDerivative(const std::function<double(double)>& g, double x) {
   const double h = 1e-4;
-  return (-g(x * std::exp(2 * h)) + 8 * g(x * std::exp(h)) - 8 * g(x * std::exp(-h)) + g(x * std::exp(-2 * h))) / (12 * h);
+  return (-g(x * std::exp(2 * h)) + 8 * g(x * std::exp(h)) - 8 * g(x * std::exp(-h)) + g(x * std::exp(-2 * h))) /
+         (12 * h);
 }
 
 void ExpectDerivativesMatch(const std::function<AlphaDerivatives(double, double)>& alpha, ReducedPoint at) {
@@ -344,11 +387,14 @@ TEST(Helmholtz, ResidualVanishesAtZeroDensity) {
 //   c_p = (dh/dT)_p = h_T - h_rho p_T / p_rho
 //   w^2 = (dp/drho)_s = p_rho + T p_T^2 / (rho^2 c_v)
 //   mu_JT = (dT/dp)_h = -h_rho / (h_T p_rho - h_rho p_T)
+//   and the partial derivatives themselves: p_rho, p_T, u_rho = (p - T p_T)/rho^2
 // Central differences with steps of 1e-5 relative; the second-order truncation is ~1e-10 and the
 // rounding ~1e-16/1e-5 of the values. Tolerance 1e-6 relative; mu_JT also 1e-6 of the sum of the
 // magnitudes of its two terms, as it passes through zero at the inversion curve.
 
-struct StatePoint { double density_kg_per_m3, temperature_K; };
+struct StatePoint {
+  double density_kg_per_m3, temperature_K;
+};
 
 TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
   const std::vector<std::pair<const Fluid*, std::vector<StatePoint>>> cases = {
@@ -359,7 +405,8 @@ TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
   const double h = 1e-5;
   for (const auto& [fluid, points] : cases) {
     for (const StatePoint pt : points) {
-      SCOPED_TRACE(testing::Message() << fluid->name << " " << pt.density_kg_per_m3 << " kg/m3 " << pt.temperature_K << " K");
+      SCOPED_TRACE(testing::Message() << fluid->name << " " << pt.density_kg_per_m3 << " kg/m3 " << pt.temperature_K
+                                      << " K");
       const double rho = pt.density_kg_per_m3, t = pt.temperature_K;
       const double dr = h * rho, dt = h * t;
       const FluidState s = StateFromDensityTemperature(*fluid, rho, t);
@@ -368,6 +415,13 @@ TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
       const double p_rho = (rp.pressure_Pa - rm.pressure_Pa) / (2 * dr);
       const double p_t = (tp.pressure_Pa - tm.pressure_Pa) / (2 * dt);
       const double u_t = (tp.internal_energy_J_per_kg - tm.internal_energy_J_per_kg) / (2 * dt);
+      const double u_rho = (rp.internal_energy_J_per_kg - rm.internal_energy_J_per_kg) / (2 * dr);
+      EXPECT_NEAR(s.dp_drho_at_constant_T_m2_per_s2, p_rho, 1e-6 * std::fabs(p_rho));
+      EXPECT_NEAR(s.dp_dT_at_constant_rho_Pa_per_K, p_t, 1e-6 * std::fabs(p_t));
+      // u_rho also by the identity; 1e-6 of its two terms, which nearly cancel in a dilute gas.
+      const double u_rho_scale = (std::fabs(s.pressure_Pa) + std::fabs(t * p_t)) / (rho * rho);
+      EXPECT_NEAR(s.du_drho_at_constant_T_J_m3_per_kg2, u_rho, 1e-6 * u_rho_scale);
+      EXPECT_NEAR(s.du_drho_at_constant_T_J_m3_per_kg2, (s.pressure_Pa - t * p_t) / (rho * rho), 1e-6 * u_rho_scale);
       const double h_rho = (rp.enthalpy_J_per_kg - rm.enthalpy_J_per_kg) / (2 * dr);
       const double h_t = (tp.enthalpy_J_per_kg - tm.enthalpy_J_per_kg) / (2 * dt);
       EXPECT_NEAR(s.cv_J_per_kgK, u_t, 1e-6 * s.cv_J_per_kgK);
@@ -380,7 +434,8 @@ TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
                   1e-6 * (std::fabs(h_rho) + std::fabs(h_t * p_rho / p_t)) / std::fabs(denominator));
       // And the two the others rest on: p = rho^2 (da/drho)_T is implied by Z; s = -(da/dT)_rho:
       // (ds/dT)_rho = c_v/T.
-      EXPECT_NEAR((tp.entropy_J_per_kgK - tm.entropy_J_per_kgK) / (2 * dt), s.cv_J_per_kgK / t, 1e-6 * s.cv_J_per_kgK / t);
+      EXPECT_NEAR((tp.entropy_J_per_kgK - tm.entropy_J_per_kgK) / (2 * dt), s.cv_J_per_kgK / t,
+                  1e-6 * s.cv_J_per_kgK / t);
     }
   }
 }
@@ -424,11 +479,10 @@ TEST(RealGas, IdealGasLimitAtLowDensity) {
       const double cp0 = IdealCp_J_per_molK(d, t);
       EXPECT_NEAR(s.compressibility, 1.0, 1e-5);
       EXPECT_NEAR(s.cp_J_per_kgK * M(f) / cp0, 1.0, 1e-5);
-      if (f.name != "nitrogen") {
-        EXPECT_NEAR(cp0, 2.5 * f.gas_constant_J_per_molK, 1e-12);
-      }
+      if (f.name != "nitrogen") { EXPECT_NEAR(cp0, 2.5 * f.gas_constant_J_per_molK, 1e-12); }
       EXPECT_NEAR(s.speed_of_sound_m_per_s,
-                  std::sqrt(cp0 / (cp0 - f.gas_constant_J_per_molK) * f.SpecificGasConstant_J_per_kgK() * t), 1e-5 * s.speed_of_sound_m_per_s);
+                  std::sqrt(cp0 / (cp0 - f.gas_constant_J_per_molK) * f.SpecificGasConstant_J_per_kgK() * t),
+                  1e-5 * s.speed_of_sound_m_per_s);
     }
   }
   // JANAF and the equation's c_p0 are separate fits of the spectroscopic values: 1e-4 relative.
@@ -470,15 +524,24 @@ TEST(RealGas, ReferenceStatesOfEnthalpyAndEntropy) {
 
 TEST(RealGas, InversionsRoundTripTo1e12) {
   const std::vector<std::pair<const Fluid*, std::vector<StatePoint>>> cases = {
-      {&Nitrogen(), {{0.01, 70.0}, {1.0, 100.0}, {20.0, 120.0}, {192.7, 273.0}, {282.8, 273.0}, {218.7, 293.0},
-                     {313.3, 126.3}, {600.0, 200.0}, {50.0, 999.0}}},
+      {&Nitrogen(),
+       {{0.01, 70.0},
+        {1.0, 100.0},
+        {20.0, 120.0},
+        {192.7, 273.0},
+        {282.8, 273.0},
+        {218.7, 293.0},
+        {313.3, 126.3},
+        {600.0, 200.0},
+        {50.0, 999.0}}},
       {&Helium(), {{0.1, 3.0}, {10.0, 5.0}, {33.0, 293.0}, {72.6, 5.2}, {150.0, 100.0}, {5.0, 1400.0}}},
       {&Argon(), {{0.5, 90.0}, {100.0, 140.0}, {535.6, 151.0}, {300.0, 293.0}, {1000.0, 600.0}}},
   };
   double worst_rho = 0.0, worst_t_u = 0.0, worst_t_s = 0.0;
   for (const auto& [fluid, points] : cases) {
     for (const StatePoint pt : points) {
-      SCOPED_TRACE(testing::Message() << fluid->name << " " << pt.density_kg_per_m3 << " kg/m3 " << pt.temperature_K << " K");
+      SCOPED_TRACE(testing::Message() << fluid->name << " " << pt.density_kg_per_m3 << " kg/m3 " << pt.temperature_K
+                                      << " K");
       const FluidState s = StateFromDensityTemperature(*fluid, pt.density_kg_per_m3, pt.temperature_K);
       ASSERT_FALSE(CheckDensityTemperature(*fluid, pt.density_kg_per_m3, pt.temperature_K).has_value());
       const double rho = DensityFromPressureTemperature(*fluid, s.pressure_Pa, pt.temperature_K);
@@ -488,7 +551,8 @@ TEST(RealGas, InversionsRoundTripTo1e12) {
       EXPECT_LE(rho_error, std::max(1e-12, 1e-14 * condition)) << "condition " << condition;
       EXPECT_NEAR(PressureFromDensityTemperature(*fluid, rho, pt.temperature_K) / s.pressure_Pa, 1.0, 1e-13);
       for (const double guess : {0.0, pt.temperature_K * 1.1, fluid->maximum_temperature_K}) {
-        const double t_u = TemperatureFromDensityEnergy(*fluid, pt.density_kg_per_m3, s.internal_energy_J_per_kg, guess);
+        const double t_u =
+            TemperatureFromDensityEnergy(*fluid, pt.density_kg_per_m3, s.internal_energy_J_per_kg, guess);
         const double t_s = TemperatureFromDensityEntropy(*fluid, pt.density_kg_per_m3, s.entropy_J_per_kgK, guess);
         EXPECT_LE(std::fabs(t_u / pt.temperature_K - 1.0), 1e-12) << "from u, guess " << guess;
         EXPECT_LE(std::fabs(t_s / pt.temperature_K - 1.0), 1e-12) << "from s, guess " << guess;
@@ -538,8 +602,9 @@ TEST(RealGas, InversionsConvergeOverTheWholeRange) {
           ++not_fluid;
           continue;
         }
-        const double far_guess = t > std::sqrt(f.minimum_temperature_K * f.maximum_temperature_K) ? f.minimum_temperature_K
-                                                                                                   : f.maximum_temperature_K;
+        const double far_guess = t > std::sqrt(f.minimum_temperature_K * f.maximum_temperature_K)
+                                     ? f.minimum_temperature_K
+                                     : f.maximum_temperature_K;
         EXPECT_NEAR(TemperatureFromDensityEnergy(f, rho, s.internal_energy_J_per_kg, far_guess) / t, 1.0, 1e-12);
         EXPECT_NEAR(TemperatureFromDensityEntropy(f, rho, s.entropy_J_per_kgK, far_guess) / t, 1.0, 1e-12);
         ++solved;
@@ -581,12 +646,14 @@ void ExpectViolation(const std::optional<ValidityViolation>& v, Validity kind, c
 TEST(RealGas, OutOfValidityStatesAreReported) {
   const Fluid& n2 = Nitrogen();
   ExpectViolation(CheckPressureTemperature(n2, 1e5, 60.0), Validity::kBelowMinimumTemperature, "nitrogen at 60 K");
-  ExpectViolation(CheckPressureTemperature(n2, 1e6, 100.0), Validity::kCondensed, "nitrogen at 100 K and 1e+06 Pa (10 bar)");
+  ExpectViolation(CheckPressureTemperature(n2, 1e6, 100.0), Validity::kCondensed,
+                  "nitrogen at 100 K and 1e+06 Pa (10 bar)");
   ExpectViolation(CheckPressureTemperature(n2, 2.5e9, 300.0), Validity::kAboveMaximumPressure, "nitrogen at 300 K");
   ExpectViolation(CheckPressureTemperature(n2, 1e5, 1100.0), Validity::kAboveMaximumTemperature, "1100 K");
   ExpectViolation(CheckPressureTemperature(n2, -1.0, 300.0), Validity::kNotPositive, "nitrogen");
   ExpectViolation(CheckDensityTemperature(n2, 100.0, 100.0), Validity::kTwoPhase, "nitrogen at 100 K and 100 kg/m3");
-  ExpectViolation(CheckDensityTemperature(n2, 1400.0, 300.0), Validity::kAboveMaximumPressure, "nitrogen at 300 K");  // 2.9 GPa
+  ExpectViolation(CheckDensityTemperature(n2, 1400.0, 300.0), Validity::kAboveMaximumPressure,
+                  "nitrogen at 300 K");  // 2.9 GPa
   ExpectViolation(CheckPressureTemperature(Helium(), 1e5, 2.0), Validity::kBelowMinimumTemperature, "lambda point");
   ExpectViolation(CheckPressureTemperature(Argon(), 5e6, 140.0), Validity::kCondensed, "argon at 140 K");
 
@@ -615,7 +682,8 @@ TEST(RealGas, InversionsThrowForInvalidStates) {
       EXPECT_NE(e.equation().find("Span"), std::string::npos) << e.equation();
     }
   };
-  expect_no_solution([&] { DensityFromPressureTemperature(n2, 10e5, 100.0); }, "nitrogen at 100 K and 1e+06 Pa (10 bar)");
+  expect_no_solution([&] { DensityFromPressureTemperature(n2, 10e5, 100.0); },
+                     "nitrogen at 100 K and 1e+06 Pa (10 bar)");
   expect_no_solution([&] { DensityFromPressureTemperature(n2, 1e5, 60.0); }, "triple point");
   expect_no_solution([&] { DensityFromPressureTemperature(n2, 3e9, 500.0); }, "above the validity limit");
   expect_no_solution([&] { DensityFromPressureTemperature(n2, 1e5, 100.0, DensityRoot::kLiquid); }, "no liquid state");

@@ -3,6 +3,7 @@
 // the exponential re-warming. Every design is the real sizing of a shipped scenario file.
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -236,6 +237,68 @@ TEST(Events, RegulatorDropoutAtItsExactTime) {
   EXPECT_GT(std::abs(AchievedDeg(failing) - 1.0) + std::abs(EndRateDegPerS(failing)), 1e-9);
 }
 
+// A regulator that cannot hold p_0b from the first jet on (p_f set above p_i, the line ratio with
+// it): the feed is decided from the state at the jet's start, unregulated from its first instant,
+// and that is a dropout event at local time 0, exactly (issue 8 item 3). The later jets stay
+// unregulated (equilibrium re-warming cannot lift p above p_f): no second event.
+TEST(Events, RegulatorDropoutAtAJetStartIsAnEvent) {
+  Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=3"});
+  SizingResult d = SizeDesign(s);
+  d.final_pressure_Pa = 1.5 * d.initial_pressure_Pa;
+  d.feed_line_stagnation_ratio = d.final_pressure_Pa / d.stagnation_pressure_Pa;
+  MemoryRecorder recorder;
+  const MissionResult result = ReplayMission(s, s.simulation, d, recorder);
+  ASSERT_EQ(recorder.events.size(), 1u);
+  const EventRecord& e = recorder.events.front();
+  EXPECT_EQ(e.kind, EventKind::kRegulatorDropout);
+  EXPECT_EQ(e.correction, 1);
+  EXPECT_EQ(e.phase, Phase::kFirstJet);
+  EXPECT_EQ(e.local_time_s, 0.0);
+  EXPECT_EQ(e.before.tank.pressure_Pa, recorder.rows[0].start.pressure_Pa);
+  EXPECT_EQ(e.before.thrust_N, d.thrust_N);  // as the regulator would have fed it
+  // Unregulated: p_0 = p_i / (p_f/p_0b) = p_0b / 1.5, and with p_a = 0 the thrust is linear in p_0.
+  EXPECT_NEAR(e.after.thrust_N / d.thrust_N, 1.0 / 1.5, 1e-12);
+  ASSERT_TRUE(result.regulator_dropout_time_s.has_value());
+  EXPECT_EQ(*result.regulator_dropout_time_s, 0.0);
+  EXPECT_FALSE(result.tank_exhausted_time_s.has_value());
+  EXPECT_EQ(result.events, 1);
+  EXPECT_EQ(result.corrections_supported, 0);
+  for (const auto& row : recorder.rows) EXPECT_FALSE(row.regulated) << "n = " << row.index;
+}
+
+// The case of issue 8 item 3: relaxation re-warming with this tau ends correction 1000's first jet
+// with p crossing p_f within kSimultaneousEventTime_s of its end (the jet ends as it was), so the
+// second jet starts below p_f: unregulated from its start, with the dropout recorded there. Two
+// ulps lower in tau the first jet ends just above p_f and the witness finds the crossing 1.5e-14 s
+// into the second jet; two ulps higher the first jet's root falls exactly on its end (which used to
+// stop the replay with ARK_ILL_INPUT: a restart with no interval left). All are the same event
+// within 1e-9 s (the dropout tests' tolerance).
+TEST(Events, RegulatorDropoutAtTheSecondJetsStartIsAnEvent) {
+  for (const double tau : {159127.49584425372, 159127.49584425366, 159127.4958442538}) {
+    char text[64];
+    const auto end = std::to_chars(text, text + sizeof text, tau).ptr;  // shortest round trip
+    const std::string key = "simulation.rewarming_time_constant_s=" + std::string(text, end);
+    SCOPED_TRACE(key);
+    const Replayed r = Replay("default.toml", {"simulation.rewarming=relaxation", key, "simulation.continue_until_depleted=true"});
+    const auto& d = r.design;
+    const int n_c = r.scenario.mission.corrections;
+    ASSERT_EQ(r.result.corrections_simulated, n_c);
+    EXPECT_EQ(r.result.corrections_supported, n_c - 1);
+    ASSERT_FALSE(r.recorder.rows.back().regulated);
+    ASSERT_EQ(r.recorder.events.size(), 1u);
+    const EventRecord& e = r.recorder.events.front();
+    EXPECT_EQ(e.kind, EventKind::kRegulatorDropout);
+    EXPECT_EQ(e.correction, n_c);
+    EXPECT_EQ(e.phase, Phase::kSecondJet);
+    const double jet_start = d.firing_time_s + d.coast_time_s;
+    EXPECT_GE(e.local_time_s, jet_start);
+    EXPECT_LT(e.local_time_s - jet_start, 1e-9);
+    EXPECT_NEAR(e.before.tank.pressure_Pa / d.final_pressure_Pa, 1.0, 1e-11);
+    ASSERT_TRUE(r.result.regulator_dropout_time_s.has_value());
+    EXPECT_EQ(*r.result.regulator_dropout_time_s, e.time_s);
+  }
+}
+
 // Zero coast: the profile is bang-bang, eq. 2.11 with t_d = 0 gives dpsi = alpha t_1^2.
 TEST(Events, ZeroCoastTime) {
   Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=20", "simulation.output=full"});
@@ -433,6 +496,127 @@ TEST(Integrator, EveryMethodReplaysTheClosedForms) {
       ASSERT_LT(std::abs(EndRateDegPerS(row)), 1e-9) << "n = " << row.index;
     }
   }
+}
+
+// Why the replay ended, in the result: the schedule done, the design failing past it ("until
+// depleted"), or the cap of max(scheduled, 100 N_c) corrections reached with the design still
+// holding (which used to end the run silently). The capped design: sized for N_c = 1, loaded with
+// 300 times its gas and a regulator that holds to 1e-15 p_i, so it outlives 100 corrections.
+TEST(Termination, TheResultSaysWhyTheReplayEnded) {
+  const Replayed scheduled = Replay("default.toml", {"simulation.corrections=5"});
+  EXPECT_EQ(scheduled.result.termination, Termination::kScheduleCompleted);
+  EXPECT_NE(scheduled.result.termination_message.find("5 corrections"), std::string::npos)
+      << scheduled.result.termination_message;
+
+  const Replayed failed = Replay("default.toml", {"simulation.continue_until_depleted=true"});
+  EXPECT_EQ(failed.result.termination, Termination::kDesignFailed);
+  EXPECT_NE(failed.result.termination_message.find("correction 1001"), std::string::npos)
+      << failed.result.termination_message;
+
+  Scenario s = LoadScenario(ScenarioPath("default.toml"), {"mission.corrections=1", "simulation.continue_until_depleted=true"});
+  SizingResult d = SizeDesign(s);
+  d.initial_gas_mass_kg *= 300.0;
+  d.final_pressure_Pa = 1e-15 * d.initial_pressure_Pa;
+  d.feed_line_stagnation_ratio = d.final_pressure_Pa / d.stagnation_pressure_Pa;
+  MemoryRecorder recorder;
+  const MissionResult capped = ReplayMission(s, s.simulation, d, recorder);
+  EXPECT_EQ(capped.termination, Termination::kCorrectionCap);
+  EXPECT_EQ(capped.corrections_simulated, 100);
+  EXPECT_EQ(capped.corrections_supported, 100);
+  EXPECT_NE(capped.termination_message.find("100 corrections"), std::string::npos) << capped.termination_message;
+}
+
+// ReplayOptions::initial_temperature_K: the gas starts at another temperature (an as-built tank),
+// T_i stays the re-warming target. p = m R T / V at the start, exactly as the replay computes it;
+// the second correction starts back at T_i (equilibrium re-warming).
+TEST(Options, InitialTemperatureIsTheGasAtTimeZero) {
+  const Scenario s = LoadScenario(ScenarioPath("default.toml"), {"simulation.corrections=2"});
+  const SizingResult d = SizeDesign(s);
+  MemoryRecorder recorder;
+  ReplayOptions options;
+  options.initial_temperature_K = 263.0;
+  ReplayMission(s, s.simulation, d, recorder, options);
+  ASSERT_EQ(recorder.rows.size(), 2u);
+  EXPECT_EQ(recorder.rows[0].start.temperature_K, 263.0);
+  EXPECT_EQ(recorder.rows[0].start.pressure_Pa,
+            d.initial_gas_mass_kg * s.gas.gas_constant_J_per_kgK * 263.0 / d.tank_volume_m3);
+  EXPECT_EQ(recorder.rows[1].start.temperature_K, s.satellite.temperature_K);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The output level changes what is recorded, never what is computed (issue 8 item 4): the full
+// output's samples come from the dense output between the very steps the corrections-only replay
+// takes, so the rows, the events and the verdict are the same to the last bit, with every
+// integrator. (Capping the step for the samples used to change the last digits, which flipped
+// the verdict of a design that ends exactly at p = p_f.)
+/// The first difference between two replays' rows, events and verdicts, or "" (bitwise equality).
+std::string FirstDifference(const Replayed& a, const Replayed& b) {
+  const auto same_tank = [](const TankState& x, const TankState& y) {
+    return x.pressure_Pa == y.pressure_Pa && x.temperature_K == y.temperature_K && x.gas_mass_kg == y.gas_mass_kg;
+  };
+  if (a.recorder.rows.size() != b.recorder.rows.size()) return "row count";
+  for (std::size_t i = 0; i < a.recorder.rows.size(); ++i) {
+    const auto& x = a.recorder.rows[i];
+    const auto& y = b.recorder.rows[i];
+    if (!same_tank(x.start, y.start) || !same_tank(x.end, y.end) || x.achieved_angle_rad != y.achieved_angle_rad ||
+        x.end_rate_rad_per_s != y.end_rate_rad_per_s || x.regulated != y.regulated) {
+      return "row " + std::to_string(x.index);
+    }
+  }
+  if (a.recorder.events.size() != b.recorder.events.size()) return "event count";
+  for (std::size_t i = 0; i < a.recorder.events.size(); ++i) {
+    const auto& x = a.recorder.events[i];
+    const auto& y = b.recorder.events[i];
+    if (x.kind != y.kind || x.correction != y.correction || x.local_time_s != y.local_time_s ||
+        !same_tank(x.before.tank, y.before.tank)) {
+      return "event " + std::to_string(i);
+    }
+  }
+  if (a.result.corrections_supported != b.result.corrections_supported) return "corrections supported";
+  if (a.result.counters.steps != b.result.counters.steps) return "steps";
+  return "";
+}
+
+TEST(Output, FullOutputTakesTheSameSteps) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"simulation.continue_until_depleted=true"},                           // a regulator dropout
+      {"satellite.ambient_pressure_Pa=50", "simulation.corrections=1400"},  // and the thrust cutoff
+      {"simulation.rewarming=relaxation", "simulation.rewarming_time_constant_s=30000", "simulation.corrections=50"},
+      {"simulation.integrator=cvode-adams", "simulation.continue_until_depleted=true"},
+      {"simulation.integrator=cvode-bdf", "simulation.corrections=30"},
+  };
+  for (const auto& overrides : cases) {
+    SCOPED_TRACE(overrides.front());
+    const Replayed corrections = Replay("default.toml", overrides);
+    std::vector<std::string> full = overrides;
+    full.push_back("simulation.output=full");
+    const Replayed sampled = Replay("default.toml", full);
+    EXPECT_TRUE(corrections.recorder.samples.empty());
+    EXPECT_FALSE(sampled.recorder.samples.empty());
+    EXPECT_EQ(FirstDifference(corrections, sampled), "");
+  }
+}
+
+// What the full output samples: every phase start and end, every step and every event, and a
+// phase's eighths from the dense output in between, in time order. The design-mode jet loses mass
+// linearly, m = m_0 - (N_b/2) mdot t: the interpolated samples follow it to 1e-12 relative (the
+// degree-5 Hermite interpolant is exact for a line; what is left is rounding and the step's error).
+TEST(Output, FullOutputSamplesEveryPhaseFromTheDenseOutput) {
+  const Replayed r = Replay("default.toml", {"simulation.corrections=3", "simulation.output=full"});
+  const auto& d = r.design;
+  const double jet_rate = 0.5 * r.scenario.thrusters.count * d.mass_flow_kg_per_s;
+  std::size_t first_jet_samples = 0;
+  for (std::size_t i = 0; i < r.recorder.samples.size(); ++i) {
+    const Sample& s = r.recorder.samples[i];
+    if (i > 0) {
+      ASSERT_GE(s.time_s, r.recorder.samples[i - 1].time_s) << i;
+    }
+    if (s.correction != 1 || s.phase != Phase::kFirstJet) continue;
+    ++first_jet_samples;
+    const double expected = d.initial_gas_mass_kg - jet_rate * s.time_s;
+    EXPECT_LT(Relative(s.tank.gas_mass_kg, expected), 1e-12) << "t = " << s.time_s;
+  }
+  EXPECT_EQ(first_jet_samples, 9u);  // start, 7 eighths, end (the ERK crosses the jet in one step)
 }
 
 }  // namespace

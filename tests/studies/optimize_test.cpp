@@ -224,6 +224,21 @@ TEST_F(DefaultOptimum, IsTheSameForOneAndTwoThreadsAndFromOtherGrids) {
   }
 }
 
+TEST_F(DefaultOptimum, IsTheSameDesignFoundInOtherCoordinates) {
+  // Table 5.1 case 7 gives p_0b and D_g: its default box (2-8 bar, 0.8-2.0 mm) holds the same
+  // designs in other coordinates, the same sizing otherwise, so the same optimum, to the two
+  // runs' 1e-9 relative each.
+  const ScenarioStudy study(COLDGAS_SOURCE_DIR "/scenarios/inpe3638/case07.toml", {}, {}, OptimizeObjective::kTotalCost);
+  ASSERT_EQ(study.free().size(), 2u);
+  EXPECT_EQ(study.free()[1].key, "design.throat_diameter_m");
+  const OptimizeResult other = OptimizeStudy(study, OptimizeOptions{.threads = 2});
+  ASSERT_TRUE(other.feasible);
+  EXPECT_NEAR(other.optimum.evaluation.objective, result_->optimum.evaluation.objective,
+              2e-9 * result_->optimum.evaluation.objective);
+  EXPECT_NEAR(other.optimum.x[0], result_->optimum.x[1], 1e-6 * result_->optimum.x[1]);  // p_0b
+  EXPECT_EQ(other.active, result_->active);
+}
+
 // ---------------------------------------------------------------------------------------------
 // One free key against a bracketing search
 
@@ -353,6 +368,21 @@ TEST(OptimizeCommand, AnInfeasibleBoxIsExitThreeAndABadBoundExitTwo) {
   EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free mission.corrections=500:1500 -q").status, 2);
   EXPECT_EQ(RunColdgas("optimize " + kScenario + " --free no.such_key=1:2 -q").status, 2);
   EXPECT_EQ(RunColdgas("optimize " + kScenario + " --objective speed -q").status, 2);
+}
+
+TEST(OptimizeCommand, HelpStatesTheDefaultBoxDefaultFreeKeysUses) {
+  const Output out = RunColdgas("optimize --help");
+  ASSERT_EQ(out.status, 0);
+  Scenario all_four;
+  all_four.design.thrust_N = 1.0;
+  all_four.design.stagnation_pressure_Pa = 3e5;
+  all_four.design.throat_diameter_m = 1.5e-3;
+  all_four.design.exit_diameter_m = 0.05;
+  for (const FreeKey& free : DefaultFreeKeys(all_four)) {
+    EXPECT_NE(out.text.find(fmt::format("{} {:g}:{:g}", free.key, free.low, free.high)), std::string::npos)
+        << free.key << " " << free.low << ":" << free.high;
+  }
+  EXPECT_EQ(DefaultFreeKeys(LoadScenario(kScenario)).size(), 2u);  // case 8 gives F_e and p_0b
 }
 
 TEST(OptimizeCommand, TheSweepPlotMarksTheOptimumOfTheSameKeysOnly) {

@@ -2,11 +2,16 @@
 /// (report INPE-3638). This file only parses the command line, sets up logging and turns the three
 /// kinds of error into messages and exit statuses (docs/results-format.md):
 ///   0 success (a design that fails a criterion is a success), 2 bad input (scenario, key, value,
-///   command line), 3 no solution of the model, 4 numerical failure, 1 anything else.
+///   command line, an -o path that cannot be written), 3 no solution of the model, 4 numerical
+///   failure, 1 anything else: a file or standard output that could not be written.
 
+#include <malloc.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <exception>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,7 +22,10 @@
 
 #include "models/errors.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/export_command.hpp"
+#include "tools/cli/montecarlo_command.hpp"
 #include "tools/cli/optimize_command.hpp"
+#include "tools/io/output_file.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace {
@@ -36,8 +44,9 @@ Examples:
   coldgas simulate scenarios/default.toml -o run.h5
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
 
-Exit status: 0 success (also when a design fails a criterion), 2 bad input, 3 no solution of the
-model for the given variables, 4 numerical failure.
+Exit status: 0 success (also when a design fails a criterion), 2 bad input (also an -o that is
+not a regular file, or in a missing or read-only directory), 3 no solution of the model for the
+given variables, 4 numerical failure, 1 a file or standard output that could not be written.
 Scenario keys, units and ranges: docs/scenario-format.md; result fields: docs/results-format.md.)";
 
 const char* const kSizeExamples = R"(
@@ -65,10 +74,18 @@ Examples:
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:9 --json --threads 2 --no-progress)";
 
+const char* const kMonteCarloExamples = R"(
+Examples:
+  coldgas montecarlo scenarios/montecarlo.toml --runs 10000 -o mc.h5
+  coldgas montecarlo scenarios/montecarlo.toml --runs 2000 --seed 7 --json --no-progress
+  coldgas montecarlo scenarios/montecarlo.toml --runs 1000 --set as_built.firing_time_error_s=0.01
+  mpirun -n 4 coldgas montecarlo scenarios/montecarlo.toml --runs 100000 --threads 2 -o mc.h5
+  tools/plot_montecarlo.py mc.h5 -o mc.png)";
+
 const char* const kOptimizeExamples = R"(
 Without --free, the free keys are the nozzle variables the scenario gives, over their default ranges:
-  design.thrust_N 0.4:2.0 N, design.stagnation_pressure_Pa 2e5:8e5 Pa,
-  design.throat_diameter_m 0.8e-3:2.0e-3 m, design.exit_diameter_m 0.01:0.1 m.
+  design.thrust_N 0.4:2 N, design.stagnation_pressure_Pa 200000:800000 Pa,
+  design.throat_diameter_m 0.0008:0.002 m, design.exit_diameter_m 0.01:0.1 m.
 Examples:
   coldgas optimize scenarios/default.toml
   coldgas optimize scenarios/default.toml --json > optimum.json
@@ -106,28 +123,26 @@ void SetUpLogging(int verbosity, bool quiet) {
   }
 }
 
-/// An -o path must name a file in an existing directory; otherwise it is bad input (exit 2),
-/// found before any work is done. A write that fails later (a full disk) is exit 1.
-void CheckOutputPath(const std::string& path) {
-  if (path.empty()) return;
-  const std::filesystem::path file(path);
-  if (std::filesystem::is_directory(file)) {
-    throw coldgas::ScenarioError(fmt::format("-o {}: is a directory; expected a file name", path));
-  }
-  const std::filesystem::path directory = file.has_parent_path() ? file.parent_path() : ".";
-  if (!std::filesystem::is_directory(directory)) {
-    throw coldgas::ScenarioError(fmt::format("-o {}: the directory '{}' does not exist", path, directory.string()));
-  }
-}
-
 void PrintError(const std::string& kind, const std::exception& error) {
   std::fflush(stdout);
   fmt::print(stderr, "coldgas: {}: {}\n", kind, error.what());
 }
 
-}  // namespace
+/// Everything written to standard output must have reached it: a report lost to a full disk or a
+/// closed pipe is a failure (exit 1), not a success. Flushes it and checks every write since the
+/// start (the stream's error flag is sticky).
+int FinishStandardOutput(int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && std::cout && !std::ferror(stdout)) return status;
+  fmt::print(stderr, "coldgas: error: cannot write standard output{}\n",
+             error != 0 ? fmt::format(": {}", std::strerror(error)) : "");
+  return status == 0 ? kExitOtherFailure : status;
+}
 
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   CLI::App app{"coldgas: sizing (report INPE-3638, ch. 2-4) and time-domain mission replay of "
                "cold-gas attitude-control systems for satellites.",
                "coldgas"};
@@ -145,6 +160,7 @@ int main(int argc, char** argv) {
   std::string output_path;
   coldgas::SweepArgs sweep_args;
   coldgas::OptimizeArgs optimize_args;
+  coldgas::MonteCarloArgs montecarlo_args;
   bool no_progress = false;
 
   CLI::App* size = app.add_subcommand("size", "Size the design of one scenario (report ch. 4) and report it");
@@ -208,6 +224,42 @@ int main(int argc, char** argv) {
   AddOverrideOption(*optimize, optimize_args.scenario.overrides);
   optimize->footer(kOptimizeExamples);
 
+  CLI::App* montecarlo = app.add_subcommand(
+      "montecarlo", "Replay the as-built system N times under the scenario's [[dispersion]] entries");
+  montecarlo->add_option("scenario", montecarlo_args.scenario.path, "The scenario file (TOML)")
+      ->type_name("FILE")
+      ->required();
+  montecarlo->add_option("--runs", montecarlo_args.runs, "How many runs")->type_name("N")->required();
+  montecarlo->add_option("--seed", montecarlo_args.seed, "The seed: run i's numbers come from (seed, i) alone")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber);
+  montecarlo->add_option("-o,--output", montecarlo_args.output_path, "Write the runs and the summary (HDF5, .h5)")
+      ->type_name("FILE");
+  montecarlo->add_option("--threads", montecarlo_args.threads, "Worker threads per process (0: all cores)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 4096));
+  montecarlo->add_flag("--no-progress", no_progress, "No progress bar on standard error");
+  AddJsonFlag(*montecarlo, montecarlo_args.scenario.json);
+  AddOverrideOption(*montecarlo, montecarlo_args.scenario.overrides);
+  montecarlo->footer(kMonteCarloExamples);
+
+  coldgas::ExportArgs export_args;
+  CLI::App* export_command = app.add_subcommand(
+      "export", "Write the design as a GMAT script fragment or a Basilisk thruster description (fitted polynomials)");
+  export_command->add_option("target", export_args.target, "The receiving tool")
+      ->type_name("gmat|basilisk")
+      ->required()
+      ->check(CLI::IsMember({"gmat", "basilisk"}));
+  export_command->add_option("scenario", export_args.scenario.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  export_command->add_option("-o,--output", export_args.output_path, "Write to FILE (.script for GMAT, .json for Basilisk) "
+                             "instead of standard output")->type_name("FILE");
+  AddOverrideOption(*export_command, export_args.scenario.overrides);
+  export_command->footer(R"(
+Examples:
+  coldgas export gmat scenarios/default.toml -o coldgas.script
+  coldgas export basilisk scenarios/default.toml -o thruster.json
+The file's header says which polynomial form it follows, the fit's range and its worst residual.)");
+
   app.footer(kExamples);
 
   try {
@@ -225,14 +277,26 @@ int main(int argc, char** argv) {
     if (size->parsed()) return coldgas::RunSize(scenario_args);
     if (select->parsed()) return coldgas::RunSelect(select_paths, scenario_args.overrides, scenario_args.json);
     if (simulate->parsed()) {
-      CheckOutputPath(output_path);
+      coldgas::CheckOutputPath(output_path);
       return coldgas::RunSimulate(scenario_args, output_path);
     }
     if (optimize->parsed()) return coldgas::RunOptimize(optimize_args);
-    CheckOutputPath(sweep_args.output_path);
+    if (export_command->parsed()) {
+      coldgas::CheckOutputPath(export_args.output_path);
+      return coldgas::RunExport(export_args);
+    }
+    if (montecarlo->parsed()) {
+      coldgas::CheckOutputPath(montecarlo_args.output_path);
+      montecarlo_args.progress = !no_progress;
+      return coldgas::RunMonteCarlo(montecarlo_args);
+    }
+    coldgas::CheckOutputPath(sweep_args.output_path);
     sweep_args.progress = !no_progress;
     return coldgas::RunSweep(sweep_args);
   } catch (const coldgas::ScenarioError& error) {
+    PrintError("error", error);
+    return kExitBadInput;
+  } catch (const coldgas::OutputPathError& error) {
     PrintError("error", error);
     return kExitBadInput;
   } catch (const coldgas::NoSolutionError& error) {
@@ -245,4 +309,17 @@ int main(int argc, char** argv) {
     PrintError("error", error);
     return kExitOtherFailure;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // HDF5 compresses each chunk of a result file with zlib's compress2(), which takes about 256 KB
+  // of working memory and frees it again; with glibc's default trim threshold (128 KB) every free
+  // gave that memory back to the kernel and the next chunk faulted it in anew: at 10^5
+  // corrections 21 000 page faults and 0.6 s of system time, 2/3 of the writing. Keep up to
+  // 64 MB of freed heap instead (bench/process_bench.sh).
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  coldgas::RemoveTemporariesOnSignals();  // SIGINT, SIGTERM, SIGHUP during a write leave no .tmp
+  return FinishStandardOutput(Run(argc, argv));
 }

@@ -5,28 +5,23 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iostream>
-#include <limits>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "models/errors.hpp"
+#include "tools/io/scenario_schema.hpp"
 #include "tools/io/sizing_report.hpp"
+#include "tools/io/suggestions.hpp"
 
 namespace coldgas {
 
-const char* const kOptimizeDefaultBox =
-    "design.thrust_N 0.4:2.0 N, design.stagnation_pressure_Pa 2e5:8e5 Pa, "
-    "design.throat_diameter_m 0.8e-3:2.0e-3 m, design.exit_diameter_m 0.01:0.1 m";
-
 namespace {
 
-/// The default box of each nozzle variable (kOptimizeDefaultBox says the same): Table 5.1's
+/// The default box of each nozzle variable (`optimize --help` in main.cpp says the same): Table 5.1's
 /// thrusts (0.5-2 N) and pressures (3-5 bar) widened, the throat range of the criteria, and exit
 /// diameters around the report's 46.61 mm.
 struct DefaultRange {
@@ -40,10 +35,6 @@ constexpr DefaultRange kDefaultRanges[] = {
     {"design.throat_diameter_m", 0.8e-3, 2.0e-3},
     {"design.exit_diameter_m", 0.01, 0.1},
 };
-
-/// The interior point at which every free key is tried once: a fraction no round grid hits,
-/// so a key that takes only whole numbers is refused up front.
-constexpr double kProbeFraction = 0.3819660112501051;  // 2 - golden ratio
 
 double ParseNumber(const std::string& text, const std::string& spec, const char* what) {
   double value = 0.0;
@@ -62,15 +53,32 @@ std::string FormatValue(double value) {
   return std::string(buffer, result.ptr);
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 std::string Spec(const FreeKey& free) { return fmt::format("{}={:g}:{:g}", free.key, free.low, free.high); }
+
+/// The schema's row of a free key (tools/io/scenario_schema.hpp): a key that varies
+/// continuously, both bounds in its range; otherwise a ScenarioError saying why not.
+const ScenarioKey& FreeScenarioKey(const FreeKey& free) {
+  const ScenarioKey* key = FindScenarioKey(free.key);
+  if (key == nullptr) {
+    std::vector<std::string> known;
+    for (const ScenarioKey& k : ScenarioKeys()) {
+      if (k.numeric()) known.emplace_back(k.key);
+    }
+    throw ScenarioError(fmt::format("--free {}: unknown key '{}'{}", Spec(free), free.key,
+                                    DidYouMean(free.key, known, false)));
+  }
+  if (!key->numeric() || key->type == KeyType::kInteger) {
+    throw ScenarioError(fmt::format("--free {}: key '{}' takes {}, and optimize varies its keys continuously: only "
+                                    "real-valued keys can be free", Spec(free), free.key, key->Expectation()));
+  }
+  for (const double bound : {free.low, free.high}) {
+    if (const auto refused = CheckKeyValue(*key, bound)) {
+      throw ScenarioError(fmt::format("--free {}: the bound {:g} is outside the range of {}: {}", Spec(free), bound,
+                                      free.key, *refused));
+    }
+  }
+  return *key;
+}
 
 /// The unit of a key, from its name's suffix ("_Pa", "_N", "_m", "_s", "_kg").
 std::string UnitOfKey(const std::string& key) {
@@ -288,8 +296,8 @@ double ObjectiveOf(OptimizeObjective objective, const SizingResult& design) {
 
 ScenarioStudy::ScenarioStudy(const std::string& path, std::vector<std::string> overrides,
                              std::vector<FreeKey> free, OptimizeObjective objective)
-    : path_(path), text_(ReadFile(path)), overrides_(std::move(overrides)), free_(std::move(free)),
-      objective_(objective), scenario_(ParseScenario(text_, path_, overrides_)) {
+    : overrides_(std::move(overrides)), free_(std::move(free)), objective_(objective),
+      scenario_(LoadScenario(path, overrides_)) {
   if (free_.empty()) free_ = DefaultFreeKeys(scenario_);
   if (free_.empty()) {
     throw ScenarioError(fmt::format("{}: the scenario gives no nozzle variable to free; give --free KEY=LO:HI", path));
@@ -297,33 +305,13 @@ ScenarioStudy::ScenarioStudy(const std::string& path, std::vector<std::string> o
   std::set<std::string> seen;
   for (const FreeKey& f : free_) {
     if (!seen.insert(f.key).second) throw ScenarioError(fmt::format("--free {}: the key is freed twice", f.key));
+    keys_.push_back(&FreeScenarioKey(f));
   }
-  // Every bound through the loader, the other keys mid-box: a bound outside a key's range is bad input.
+  // The keys' other rules (two or three nozzle variables, say) hold everywhere in the box or
+  // nowhere: checked once, mid-box.
   std::vector<double> middle;
   for (const FreeKey& f : free_) middle.push_back(0.5 * (f.low + f.high));
-  for (std::size_t j = 0; j < free_.size(); ++j) {
-    for (const double bound : {free_[j].low, free_[j].high}) {
-      std::vector<double> x = middle;
-      x[j] = bound;
-      try {
-        ScenarioAt(x);
-      } catch (const ScenarioError& error) {
-        throw ScenarioError(fmt::format("--free {}: the bound {:g} is refused: {}", Spec(free_[j]), bound, error.what()));
-      }
-    }
-  }
-  std::vector<double> probe;
-  for (const FreeKey& f : free_) probe.push_back(f.low + kProbeFraction * (f.high - f.low));
-  for (std::size_t j = 0; j < free_.size(); ++j) {
-    std::vector<double> x = middle;
-    x[j] = probe[j];
-    try {
-      ScenarioAt(x);
-    } catch (const ScenarioError& error) {
-      throw ScenarioError(fmt::format("--free {}: the value {} inside the box is refused, and optimize varies "
-                                      "its keys continuously: {}", Spec(free_[j]), FormatValue(probe[j]), error.what()));
-    }
-  }
+  ScenarioAt(middle);
 }
 
 Box ScenarioStudy::box() const {
@@ -343,7 +331,17 @@ std::vector<std::string> ScenarioStudy::OverridesAt(const std::vector<double>& x
 }
 
 Scenario ScenarioStudy::ScenarioAt(const std::vector<double>& x) const {
-  return ParseScenario(text_, path_, OverridesAt(x));
+  Scenario point = scenario_;  // as the sweep sets its points (studies/sweep.cpp): through the schema
+  for (std::size_t j = 0; j < free_.size(); ++j) {
+    if (const auto refused = CheckKeyValue(*keys_[j], x[j])) {
+      throw ScenarioError(fmt::format("{}: --free {}: {}", scenario_.path, free_[j].key, *refused));
+    }
+    keys_[j]->set(point, x[j] * keys_[j]->si_per_file_unit);
+  }
+  if (const auto broken = CheckScenarioRules(point)) {
+    throw ScenarioError(fmt::format("{}: --free: {}", scenario_.path, *broken));
+  }
+  return point;
 }
 
 Evaluation ScenarioStudy::Evaluate(const std::vector<double>& x) const {

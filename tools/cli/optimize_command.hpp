@@ -1,9 +1,9 @@
 #pragma once
 /// coldgas optimize: the cheapest design of a box of scenario keys that passes the five design
 /// criteria (studies/optimize.hpp does the optimising). This is the scenario side: the free keys
-/// and their bounds, the evaluator (each point loaded, validated and sized as
-/// `coldgas size --set KEY=value` would), the report and the JSON (docs/results-format.md,
-/// "optimize --json").
+/// and their bounds, the evaluator (each point set through the scenario schema, checked and
+/// sized as `coldgas size --set KEY=value` would), the report and the JSON
+/// (docs/results-format.md, "optimize --json").
 
 #include <string>
 #include <vector>
@@ -38,12 +38,15 @@ enum class OptimizeObjective { kTotalCost, kTotalMass };
 OptimizeObjective ParseObjective(const std::string& name);
 std::string ObjectiveName(OptimizeObjective objective);
 
-/// A scenario with some keys free: evaluates designs at values of those keys through the
-/// scenario loader, exactly as `coldgas size --set` would size them.
+/// A scenario with some keys free: evaluates designs at values of those keys, each set on the
+/// typed scenario through the schema (tools/io/scenario_schema.hpp) and checked as the loader
+/// checks a --set, as the sweep sets its points; so each is sized as `coldgas size --set` would.
+struct ScenarioKey;
 class ScenarioStudy {
  public:
-  /// Reads the scenario once and checks every bound through the loader (a bound outside a key's
-  /// range, or a key that takes only whole numbers or words, is a ScenarioError).
+  /// Loads the scenario once and checks every free key: unknown, not real-valued (a whole number
+  /// or a word), a bound outside its range, or a box where the keys' rules break (four nozzle
+  /// variables given, say) is a ScenarioError.
   ScenarioStudy(const std::string& path, std::vector<std::string> overrides, std::vector<FreeKey> free,
                 OptimizeObjective objective);
 
@@ -52,21 +55,22 @@ class ScenarioStudy {
   OptimizeObjective objective() const { return objective_; }
   Box box() const;
 
-  /// The scenario with the free keys at x (throws ScenarioError where the loader refuses it).
+  /// The scenario with the free keys at x, in the keys' file units (throws ScenarioError where
+  /// the schema refuses a value).
   Scenario ScenarioAt(const std::vector<double>& x) const;
 
   /// The sized design at x: objective and the five criteria's margins, or not solved where the
   /// loader or the model refuses it. Safe to call from several threads at once.
   Evaluation Evaluate(const std::vector<double>& x) const;
 
-  /// The overrides that put the free keys at x ("design.thrust_N=0.95", ...), after the user's.
+  /// The --set overrides that give the same scenario through the loader ("design.thrust_N=0.95",
+  /// each the shortest text of its double), after the user's: to reproduce a point with `size`.
   std::vector<std::string> OverridesAt(const std::vector<double>& x) const;
 
  private:
-  std::string path_;
-  std::string text_;
   std::vector<std::string> overrides_;
   std::vector<FreeKey> free_;
+  std::vector<const ScenarioKey*> keys_;  // the schema's row of each free key
   OptimizeObjective objective_;
   Scenario scenario_;
 };
@@ -114,8 +118,5 @@ struct OptimizeArgs {
 /// The command: optimise, then print the report or the JSON. No passing design in the box is a
 /// NoSolutionError naming the least violated point and criterion (exit 3).
 int RunOptimize(const OptimizeArgs& args);
-
-/// The help text of the default box (main.cpp shows it).
-extern const char* const kOptimizeDefaultBox;
 
 }  // namespace coldgas

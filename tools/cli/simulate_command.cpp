@@ -1,22 +1,28 @@
 // coldgas simulate: size the scenario, replay its mission in time, compare the end of life with
 // the closed forms (eq. 2.40-2.42), optionally write the HDF5 result file.
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <optional>
+#include <span>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "studies/montecarlo.hpp"
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
+#include "sim/records.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/simulate_json.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/sizing_report.hpp"
@@ -67,15 +73,43 @@ nlohmann::json OptionalNumber(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-nlohmann::json EventStateJson(const sim::EventState& s) {
-  constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
-  return {{"pressure_Pa", s.tank.pressure_Pa},
-          {"temperature_K", s.tank.temperature_K},
-          {"gas_mass_kg", s.tank.gas_mass_kg},
-          {"angle_deg", s.angle_rad * kDegreesPerRadian},
-          {"rate_deg_per_s", s.rate_rad_per_s * kDegreesPerRadian},
-          {"thrust_N", s.thrust_N},
-          {"mass_flow_kg_per_s", s.mass_flow_kg_per_s}};
+/// A field's value as JSON: integers (counts, codes) as integers, as the files store them.
+template <typename Record>
+nlohmann::json FieldJson(const sim::RecordField<Record>& field, const Record& record) {
+  const double value = field.value(record);
+  if (field.type == sim::ColumnType::kReal) return value;
+  return static_cast<std::int64_t>(value);
+}
+
+/// The value of the field `name` of a record, in the unit of its table (sim/records.hpp).
+template <typename Record>
+double FieldValue(std::span<const sim::RecordField<Record>> fields, std::string_view name, const Record& record) {
+  for (const auto& field : fields) {
+    if (field.name == name) return field.value(record);
+  }
+  throw std::logic_error(fmt::format("no record field '{}'", name));
+}
+
+/// One event as the simulate JSON lists it, from the event field table (sim::EventFields()): the
+/// kind and phase by name, every other field by its name, and the fields before_X and after_X as
+/// X in the objects "before" and "after".
+nlohmann::json EventJson(const sim::EventRecord& e) {
+  nlohmann::json json{{"before", nlohmann::json::object()}, {"after", nlohmann::json::object()}};
+  for (const auto& field : sim::EventFields()) {
+    const std::string_view name = field.name;
+    if (name == "kind") {
+      json["name"] = sim::EventName(e.kind);
+    } else if (name == "phase") {
+      json["phase"] = sim::PhaseName(e.phase);
+    } else if (name.starts_with("before_")) {
+      json["before"][std::string(name.substr(7))] = FieldJson(field, e);
+    } else if (name.starts_with("after_")) {
+      json["after"][std::string(name.substr(6))] = FieldJson(field, e);
+    } else {
+      json[std::string(name)] = FieldJson(field, e);
+    }
+  }
+  return json;
 }
 
 /// The end of life the closed forms give: eq. 2.37-2.39 at n = N_c (= 2.40-2.42).
@@ -95,20 +129,14 @@ EndOfLifeComparison CompareEndOfLife(const Scenario& scenario, const SizingResul
   return c;
 }
 
+}  // namespace
+
 nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design, const sim::MissionResult& result,
                             const std::vector<sim::EventRecord>& events, double wall_time_s, const std::string& output_path) {
   const EndOfLifeComparison eol = CompareEndOfLife(scenario, design, result);
   const auto& sim = result.end_of_life;
   nlohmann::json listed = nlohmann::json::array();
-  for (const auto& e : events) {
-    listed.push_back({{"name", sim::EventName(e.kind)},
-                      {"correction", e.correction},
-                      {"phase", sim::PhaseName(e.phase)},
-                      {"time_s", e.time_s},
-                      {"local_time_s", e.local_time_s},
-                      {"before", EventStateJson(e.before)},
-                      {"after", EventStateJson(e.after)}});
-  }
+  for (const auto& e : events) listed.push_back(EventJson(e));
   return {
       {"scenario", scenario.path},
       {"mass_flow", MassFlowName(scenario.simulation.mass_flow)},
@@ -156,6 +184,8 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
   };
 }
 
+namespace {
+
 std::string SimulateReport(const Scenario& scenario, const SizingResult& design, const sim::MissionResult& result,
                            const std::vector<sim::EventRecord>& events, double wall_time_s, const std::string& output_path) {
   std::string out;
@@ -196,10 +226,12 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   if (!events.empty()) {
     line("");
     line(fmt::format("EVENTS{}", events.size() == kListedEvents ? fmt::format(" (first {})", kListedEvents) : ""));
+    const auto fields = sim::EventFields();
     for (const auto& e : events) {
       line(fmt::format("  {:<18} correction {:>6} {:<10} t = {:.9g} s (local {:.9f} s): p {:.6g} -> thrust {:.6g} N -> {:.6g} N",
-                       sim::EventName(e.kind), e.correction, sim::PhaseName(e.phase), e.time_s, e.local_time_s,
-                       e.before.tank.pressure_Pa, e.before.thrust_N, e.after.thrust_N));
+                       sim::EventName(e.kind), e.correction, sim::PhaseName(e.phase), FieldValue(fields, "time_s", e),
+                       FieldValue(fields, "local_time_s", e), FieldValue(fields, "before_pressure_Pa", e),
+                       FieldValue(fields, "before_thrust_N", e), FieldValue(fields, "after_thrust_N", e)));
     }
   }
   const EndOfLifeComparison eol = CompareEndOfLife(scenario, design, result);
@@ -234,6 +266,12 @@ int RunSimulate(const ScenarioArgs& args, const std::string& output_path) {
   const Scenario scenario = LoadScenario(args.path, args.overrides);
   spdlog::info("sizing {} (Table 4.2 case {})", args.path, SolveCase(scenario.design));
   const SizingResult design = SizeDesign(scenario);
+  // A correction interval shorter than one correction is bad input, found before any work.
+  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
+    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
+                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
+                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
+  }
   std::unique_ptr<ResultFileWriter> file;
   if (!output_path.empty()) file = std::make_unique<ResultFileWriter>(output_path, scenario, design, SizingJson(scenario, design));
   SimulateRecorder recorder(file.get());
@@ -241,7 +279,8 @@ int RunSimulate(const ScenarioArgs& args, const std::string& output_path) {
                MassFlowName(scenario.simulation.mass_flow), RewarmingName(scenario.simulation.rewarming),
                scenario.simulation.continue_until_depleted ? ", then on until the design fails" : "");
   const auto start = std::chrono::steady_clock::now();
-  const sim::MissionResult result = sim::ReplayMission(scenario, scenario.simulation, design, recorder);
+  // The replay flies the as-built hardware ([as_built]; the design itself when left out).
+  const sim::MissionResult result = studies::ReplayAsBuilt(scenario, design, recorder);
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("{} corrections replayed in {:.3f} ms, {} supported, {} events", result.corrections_simulated,
                wall_time_s * 1e3, result.corrections_supported, result.events);

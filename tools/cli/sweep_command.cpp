@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <limits>
+#include <vector>
 #include <string>
 
 #include "studies/sweep.hpp"
@@ -58,6 +60,33 @@ std::size_t CountIf(const Sweep& sweep, bool SweepPoint::*flag) {
                                                 [&](const SweepPoint& p) { return p.*flag; }));
 }
 
+/// How one design criterion fares over the solved points of a sweep (issue 14: a sweep with no
+/// feasible point must say which criterion holds it back).
+struct CriterionSummary {
+  std::string name;
+  std::size_t passing = 0;  // solved points where it passes
+  std::size_t solved = 0;   // solved points that evaluated it
+  double best_margin = -std::numeric_limits<double>::infinity();
+  bool FailsEverywhere() const { return solved > 0 && passing == 0; }
+  bool PassesEverywhere() const { return solved > 0 && passing == solved; }
+};
+
+std::vector<CriterionSummary> SummariseCriteria(const Sweep& sweep) {
+  std::vector<CriterionSummary> summaries;
+  for (const SweepPoint& point : sweep.points) {
+    if (!point.solved) continue;
+    for (const Criterion& criterion : point.design.criteria) {
+      auto found = std::find_if(summaries.begin(), summaries.end(),
+                                [&](const CriterionSummary& s) { return s.name == criterion.name; });
+      if (found == summaries.end()) found = summaries.insert(summaries.end(), {criterion.name});
+      ++found->solved;
+      if (criterion.pass) ++found->passing;
+      found->best_margin = std::max(found->best_margin, criterion.margin);
+    }
+  }
+  return summaries;
+}
+
 std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path) {
   std::string text = fmt::format("sweep of {}\n", sweep.scenario.path);
   for (const auto& axis : sweep.axes) {
@@ -68,6 +97,12 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
   text += fmt::format("  {} points: {} solved, {} feasible, {} without a solution\n",
                       sweep.points.size(), solved, CountIf(sweep, &SweepPoint::feasible),
                       sweep.points.size() - solved);
+  const std::vector<CriterionSummary> criteria = SummariseCriteria(sweep);
+  if (!criteria.empty()) text += "criteria over the solved points (passing, best margin):\n";
+  for (const CriterionSummary& c : criteria) {
+    text += fmt::format("  {:<34} {:>7} of {:<7} {:+.1f} %{}\n", c.name, c.passing, c.solved, 100.0 * c.best_margin,
+                        c.FailsEverywhere() ? "  fails everywhere" : c.PassesEverywhere() ? "  passes everywhere" : "");
+  }
   if (const SweepPoint* best = CheapestFeasible(sweep)) {
     text += "cheapest feasible design:\n";
     for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
@@ -80,7 +115,13 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
                           UnitFromName(name));
     }
   } else {
-    text += "no feasible design in the grid\n";
+    std::string failing;
+    for (const CriterionSummary& c : criteria) {
+      if (c.FailsEverywhere()) failing += (failing.empty() ? "" : ", ") + c.name;
+    }
+    text += failing.empty() ? "no feasible design in the grid: no point passes every criterion at once\n"
+                            : fmt::format("no feasible design in the grid: {} fail{} at every solved point\n", failing,
+                                          failing.find(',') == std::string::npos ? "s" : "");
   }
   if (!output_path.empty()) text += fmt::format("written to {}\n", output_path);
   text +=
@@ -103,6 +144,15 @@ nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_pa
   summary["points"] = sweep.points.size();
   summary["solved"] = CountIf(sweep, &SweepPoint::solved);
   summary["feasible"] = CountIf(sweep, &SweepPoint::feasible);
+  summary["criteria"] = nlohmann::json::array();
+  for (const CriterionSummary& c : SummariseCriteria(sweep)) {
+    summary["criteria"].push_back({{"name", c.name},
+                                   {"passing_points", c.passing},
+                                   {"solved_points", c.solved},
+                                   {"best_margin", c.best_margin},
+                                   {"fails_everywhere", c.FailsEverywhere()},
+                                   {"passes_everywhere", c.PassesEverywhere()}});
+  }
   summary["cheapest_feasible"] = nullptr;
   if (const SweepPoint* best = CheapestFeasible(sweep)) {
     nlohmann::json values;

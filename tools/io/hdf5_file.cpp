@@ -1,20 +1,16 @@
-// The HDF5 writing shared by the result file and the sweep file (tools/hdf5_file.hpp).
+// The HDF5 writing shared by the result file and the sweep file (tools/io/hdf5_file.hpp).
 #include "tools/io/hdf5_file.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <ctime>
-#include <filesystem>
 #include <utility>
 
 #include <fmt/format.h>
 
 namespace coldgas {
-
-namespace fs = std::filesystem;
 
 Handle::Handle(Handle&& other) noexcept
     : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
@@ -32,6 +28,26 @@ bool Handle::Close() {
   const bool ok = id_ < 0 || close_(id_) >= 0;
   id_ = H5I_INVALID_HID;
   return ok;
+}
+
+Hdf5File::Hdf5File(const std::string& path, hid_t access)
+    : file_(Check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, access), "H5Fcreate", "create " + path),
+            H5Fclose) {}
+
+Handle Hdf5File::CreateDataset(hid_t location, const std::string& name, hid_t type, hid_t space, hid_t create,
+                               hid_t access) {
+  Handle dataset(Check(H5Dcreate2(location, name.c_str(), type, space, H5P_DEFAULT, create, access), "H5Dcreate2",
+                       "create dataset " + name),
+                 H5Dclose);
+  if (keeper_.get() < 0) {
+    keeper_ = Handle(Check(H5Dopen2(dataset.get(), ".", H5P_DEFAULT), "H5Dopen2", "open dataset " + name), H5Dclose);
+  }
+  return dataset;
+}
+
+bool Hdf5File::Close() {
+  const bool released = file_.Close();  // deferred while the keeper is open
+  return keeper_.Close() && released;   // the real close
 }
 
 QuietHdf5Errors::QuietHdf5Errors() {
@@ -114,29 +130,6 @@ void WriteRootAttributes(hid_t file, const std::string& scenario_text, int schem
   WriteStringAttribute(file, "scenario_text", scenario_text);
   WriteStringAttribute(file, "created_utc", NowUtc());
   WriteIntAttribute(file, "schema_version", schema_version);
-}
-
-TemporaryFile::TemporaryFile(const std::string& target) : target_(target) {
-  static std::atomic<int> counter{0};
-  const fs::path path(target);
-  path_ = (path.parent_path() / fmt::format(".{}.{}.{}.tmp", path.filename().string(), getpid(), ++counter)).string();
-}
-
-void TemporaryFile::Commit() {
-  std::error_code error;
-  fs::rename(path_, target_, error);
-  if (error) {
-    Remove();
-    throw FileWriteError(fmt::format("cannot rename '{}' to '{}': {}", path_, target_, error.message()));
-  }
-  done_ = true;
-}
-
-void TemporaryFile::Remove() {
-  if (done_) return;
-  std::error_code ignored;
-  fs::remove(path_, ignored);
-  done_ = true;
 }
 
 }  // namespace coldgas

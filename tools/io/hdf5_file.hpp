@@ -8,17 +8,12 @@
 #include <hdf5.h>
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace coldgas {
+#include "tools/io/output_file.hpp"
 
-/// A file could not be written: names the HDF5 call or the rename that failed.
-class FileWriteError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace coldgas {
 
 /// An HDF5 identifier closed by its destructor.
 class Handle {
@@ -37,6 +32,31 @@ class Handle {
  private:
   hid_t id_ = H5I_INVALID_HID;
   herr_t (*close_)(hid_t) = nullptr;
+};
+
+/// An HDF5 file being written, closed so that a failing disk cannot crash the process.
+/// HDF5 1.10 (Debian 12) frees a file whose last flush fails but keeps its identifier, and then
+/// dies at exit (SIGSEGV in H5F__close_cb) closing it again. So the file's identifier is released
+/// while a second identifier of its first dataset is still open, which defers the real close to
+/// that dataset's close; and a dataset's identifier is released whether or not its close
+/// succeeds. Create every dataset with CreateDataset, and Close() after every other object.
+class Hdf5File {
+ public:
+  /// Creates `path`, which must not exist (a temporary), with the file access properties `access`.
+  explicit Hdf5File(const std::string& path, hid_t access = H5P_DEFAULT);
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+  ~Hdf5File() { Close(); }
+  hid_t get() const { return file_.get(); }
+  /// H5Dcreate2 at `location`; the first dataset is also kept open to the end (see above).
+  Handle CreateDataset(hid_t location, const std::string& name, hid_t type, hid_t space,
+                       hid_t create = H5P_DEFAULT, hid_t access = H5P_DEFAULT);
+  /// Closes the file; false when HDF5 could not write all of it.
+  bool Close();
+
+ private:
+  Handle file_;
+  Handle keeper_;  // the first dataset, again: its close is the file's real close
 };
 
 /// Silences HDF5's own error-stack printing while it lives.
@@ -67,25 +87,5 @@ std::string NowUtc();
 
 /// The root attributes of both files: coldgas_version, scenario_text, created_utc, schema_version.
 void WriteRootAttributes(hid_t file, const std::string& scenario_text, int schema_version);
-
-/// A temporary name beside `target` (.NAME.PID.N.tmp) to write to; Commit() renames it onto the
-/// target, and the destructor removes it unless committed.
-class TemporaryFile {
- public:
-  explicit TemporaryFile(const std::string& target);
-  ~TemporaryFile() { Remove(); }
-  TemporaryFile(const TemporaryFile&) = delete;
-  TemporaryFile& operator=(const TemporaryFile&) = delete;
-  const std::string& path() const { return path_; }
-  /// Renames the temporary onto the target; if that fails, removes it and throws.
-  void Commit();
-  /// Removes the temporary now, unless committed.
-  void Remove();
-
- private:
-  std::string target_;
-  std::string path_;
-  bool done_ = false;
-};
 
 }  // namespace coldgas

@@ -26,23 +26,11 @@ constexpr hsize_t kCorrectionChunkRows = 4096;
 constexpr hsize_t kTimeseriesChunkRows = 16384;
 constexpr unsigned kDeflateLevel = 4;
 
-/// Runs `write`, reporting a failure of the shared HDF5 code as a ResultFileError.
-template <typename Write>
-void Reporting(Write write) {
-  try {
-    write();
-  } catch (const FileWriteError& error) {
-    throw ResultFileError(error.what());
-  }
-}
-
 template <typename T>
-void WriteScalar(hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
+void WriteScalar(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
                  const std::string& unit) {
   Handle space(Check(H5Screate(H5S_SCALAR), "H5Screate", "create a scalar space"), H5Sclose);
-  Handle dataset(Check(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                       "H5Dcreate2", "create dataset " + name),
-                 H5Dclose);
+  Handle dataset = file.CreateDataset(group, name, file_type, space.get());
   Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "H5Dwrite", "write dataset " + name);
   WriteStringAttribute(dataset.get(), "unit", unit);
 }
@@ -50,26 +38,14 @@ void WriteScalar(hid_t group, const std::string& name, hid_t file_type, hid_t me
 /// One extendible 1-D column, appended a chunk at a time.
 class Column {
  public:
-  Column(hid_t group, const std::string& name, hid_t file_type, bool integer, const std::string& unit, hsize_t chunk_rows,
-         bool compress)
+  /// `create` and `access`: the table's dataset creation (chunks, filters) and access properties.
+  Column(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, bool integer, const std::string& unit,
+         hsize_t chunk_rows, hid_t create, hid_t access)
       : name_(name), integer_(integer), chunk_rows_(chunk_rows) {
     const hsize_t initial = 0;
     const hsize_t maximum = H5S_UNLIMITED;
     Handle space(Check(H5Screate_simple(1, &initial, &maximum), "H5Screate_simple", "create a space"), H5Sclose);
-    Handle properties(Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose);
-    Check(H5Pset_chunk(properties.get(), 1, &chunk_rows), "H5Pset_chunk", "chunk " + name);
-    if (compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-      Check(H5Pset_shuffle(properties.get()), "H5Pset_shuffle", "shuffle " + name);
-      Check(H5Pset_deflate(properties.get(), kDeflateLevel), "H5Pset_deflate", "compress " + name);
-    }
-    // Every chunk is written once, whole: a chunk cache would only hold memory (1 MB a dataset).
-    Handle access(Check(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", "create properties"), H5Pclose);
-    Check(H5Pset_chunk_cache(access.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
-          "H5Pset_chunk_cache", "set the chunk cache of " + name);
-    dataset_ = Handle(Check(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, properties.get(),
-                                       access.get()),
-                            "H5Dcreate2", "create dataset " + name),
-                      H5Dclose);
+    dataset_ = file.CreateDataset(group, name, file_type, space.get(), create, access);
     WriteStringAttribute(dataset_.get(), "unit", unit);
     if (integer_) integers_.reserve(chunk_rows_); else reals_.reserve(chunk_rows_);
   }
@@ -84,22 +60,20 @@ class Column {
     if (integers_.size() >= chunk_rows_) Flush();
   }
 
-  /// Throws ResultFileError: it runs inside OnCorrection, OnEvent and OnSample too.
+  /// Throws FileWriteError: it runs inside OnCorrection, OnEvent and OnSample too.
   void Flush() {
     const hsize_t count = integer_ ? integers_.size() : reals_.size();
     if (count == 0) return;
     const hsize_t size = written_ + count;
-    Reporting([&] {
-      Check(H5Dset_extent(dataset_.get(), &size), "H5Dset_extent", "extend " + name_);
-      Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
-      Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written_, nullptr, &count, nullptr),
-            "H5Sselect_hyperslab", "select in " + name_);
-      Handle memory_space(Check(H5Screate_simple(1, &count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
-      const herr_t status =
-          integer_ ? H5Dwrite(dataset_.get(), H5T_NATIVE_INT64, memory_space.get(), file_space.get(), H5P_DEFAULT, integers_.data())
-                   : H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, reals_.data());
-      Check(status, "H5Dwrite", "write " + name_);
-    });
+    Check(H5Dset_extent(dataset_.get(), &size), "H5Dset_extent", "extend " + name_);
+    Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
+    Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written_, nullptr, &count, nullptr),
+          "H5Sselect_hyperslab", "select in " + name_);
+    Handle memory_space(Check(H5Screate_simple(1, &count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
+    const herr_t status =
+        integer_ ? H5Dwrite(dataset_.get(), H5T_NATIVE_INT64, memory_space.get(), file_space.get(), H5P_DEFAULT, integers_.data())
+                 : H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, reals_.data());
+    Check(status, "H5Dwrite", "write " + name_);
     written_ = size;
     integers_.clear();
     reals_.clear();
@@ -140,16 +114,25 @@ void Append(const std::vector<Column*>& columns, std::span<const sim::RecordFiel
 /// A group of equal-length columns.
 class Table {
  public:
-  Table(hid_t file, const std::string& group, hsize_t chunk_rows, bool compress)
-      : group_(MakeGroup(file, group)), chunk_rows_(chunk_rows), compress_(compress) {}
-  Column& Real(const std::string& name) {
-    return columns_.emplace_back(group_.get(), name, H5T_IEEE_F64LE, false, UnitFromName(name), chunk_rows_, compress_);
+  Table(Hdf5File& file, const std::string& group, hsize_t chunk_rows, bool compress)
+      : file_(file), group_(MakeGroup(file.get(), group)), chunk_rows_(chunk_rows) {
+    // One set of properties for all the table's columns.
+    Check(H5Pset_chunk(create_.get(), 1, &chunk_rows), "H5Pset_chunk", "chunk " + group);
+    if (compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+      Check(H5Pset_shuffle(create_.get()), "H5Pset_shuffle", "shuffle " + group);
+      Check(H5Pset_deflate(create_.get(), kDeflateLevel), "H5Pset_deflate", "compress " + group);
+    }
+    // Every chunk is written once, whole: a chunk cache would only hold memory (1 MB a dataset).
+    Check(H5Pset_chunk_cache(access_.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
+          "H5Pset_chunk_cache", "set the chunk cache of " + group);
   }
   Column& Real(const std::string& name, const std::string& unit) {
-    return columns_.emplace_back(group_.get(), name, H5T_IEEE_F64LE, false, unit, chunk_rows_, compress_);
+    return columns_.emplace_back(file_, group_.get(), name, H5T_IEEE_F64LE, false, unit, chunk_rows_, create_.get(),
+                                 access_.get());
   }
   Column& Integer(const std::string& name, hid_t file_type, const std::string& unit) {
-    return columns_.emplace_back(group_.get(), name, file_type, true, unit, chunk_rows_, compress_);
+    return columns_.emplace_back(file_, group_.get(), name, file_type, true, unit, chunk_rows_, create_.get(),
+                                 access_.get());
   }
   /// One column per field of a record, in the table's order (sim/records.hpp).
   template <typename Record>
@@ -176,9 +159,11 @@ class Table {
   }
 
  private:
+  Hdf5File& file_;
   Handle group_;
   hsize_t chunk_rows_;
-  bool compress_;
+  Handle create_{Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose};
+  Handle access_{Check(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", "create properties"), H5Pclose};
   std::deque<Column> columns_;  // a deque: the Column& handed out stay valid as it grows
 };
 
@@ -192,11 +177,11 @@ std::string CriterionUnit(const std::string& criterion) {
 /// /sizing/: one scalar dataset per number (and boolean, as 0/1) of the size JSON; nested objects
 /// become subgroups (stations/tank/pressure_Pa), each criterion a subgroup named by it; strings
 /// and lists of strings become attributes of their group.
-void WriteJsonGroup(hid_t group, const nlohmann::json& object, const std::string& unit_context) {
+void WriteJsonGroup(Hdf5File& file, hid_t group, const nlohmann::json& object, const std::string& unit_context) {
   for (const auto& [key, value] : object.items()) {
     if (value.is_object()) {
       Handle child = MakeGroup(group, key);
-      WriteJsonGroup(child.get(), value, unit_context);
+      WriteJsonGroup(file, child.get(), value, unit_context);
     } else if (value.is_array() && key == "criteria") {
       Handle criteria = MakeGroup(group, key);
       for (const auto& criterion : value) {
@@ -204,7 +189,7 @@ void WriteJsonGroup(hid_t group, const nlohmann::json& object, const std::string
         Handle child = MakeGroup(criteria.get(), name);
         nlohmann::json numbers = criterion;
         numbers.erase("name");
-        WriteJsonGroup(child.get(), numbers, CriterionUnit(name));
+        WriteJsonGroup(file, child.get(), numbers, CriterionUnit(name));
       }
     } else if (value.is_array()) {
       std::string joined;
@@ -216,15 +201,15 @@ void WriteJsonGroup(hid_t group, const nlohmann::json& object, const std::string
     } else if (value.is_string()) {
       WriteStringAttribute(group, key, value.get<std::string>());
     } else if (value.is_boolean()) {
-      WriteScalar<std::int8_t>(group, key, H5T_STD_I8LE, H5T_NATIVE_INT8, value.get<bool>() ? 1 : 0, "1");
+      WriteScalar<std::int8_t>(file, group, key, H5T_STD_I8LE, H5T_NATIVE_INT8, value.get<bool>() ? 1 : 0, "1");
     } else if (value.is_number_integer()) {
-      WriteScalar<std::int64_t>(group, key, H5T_STD_I64LE, H5T_NATIVE_INT64, value.get<std::int64_t>(), UnitFromName(key));
+      WriteScalar<std::int64_t>(file, group, key, H5T_STD_I64LE, H5T_NATIVE_INT64, value.get<std::int64_t>(), UnitFromName(key));
     } else if (value.is_number()) {
       const bool criterion_value = !unit_context.empty() && (key == "value" || key == "limit" || key == "lower_limit" || key == "upper_limit");
-      WriteScalar<double>(group, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value.get<double>(),
+      WriteScalar<double>(file, group, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value.get<double>(),
                           criterion_value ? unit_context : UnitFromName(key));
     } else if (value.is_null()) {
-      WriteScalar<double>(group, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, std::numeric_limits<double>::quiet_NaN(),
+      WriteScalar<double>(file, group, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, std::numeric_limits<double>::quiet_NaN(),
                           UnitFromName(key));
     }
   }
@@ -250,62 +235,62 @@ std::string UnitFromName(const std::string& name) {
 
 struct ResultFileWriter::Impl {
   explicit Impl(const std::string& path) : temporary(path) {}
-  TemporaryFile temporary;  // first, so it is removed after everything below is closed
-  Handle file;
+  // Destroyed from the last: the tables' objects are closed first, then the file (its real close
+  // last, see Hdf5File), then the temporary is removed unless committed.
+  TemporaryFile temporary;
+  std::unique_ptr<Hdf5File> file;
   std::unique_ptr<Table> corrections, closed_form, timeseries, events;
   // Closed-form inputs (eq. 2.35-2.39)
   double initial_mass_kg = 0, mass_per_correction_kg = 0, initial_pressure_Pa = 0, initial_temperature_K = 0, k = 0;
   // One column per field of each record, in the order of its field table.
   std::vector<Column*> correction_columns, closed_form_columns, sample_columns, event_columns;
 
-  void CloseAll() {
+  /// Closes every table, then the file; false when any close failed.
+  bool CloseAll() {
+    bool ok = true;
     for (auto* table : {corrections.get(), closed_form.get(), timeseries.get(), events.get()}) {
-      if (table) table->Close();
+      if (table) ok = table->Close() && ok;
     }
-    file.Close();
+    return (!file || file->Close()) && ok;
   }
 };
 
 ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scenario, const SizingResult& design,
                                    const nlohmann::json& sizing_json)
 {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become ResultFileError, not stderr noise
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become FileWriteError, not stderr noise
   if (std::filesystem::path(path).filename().empty()) {
-    throw ResultFileError(fmt::format("result file '{}': not a file name", path));
+    throw FileWriteError(fmt::format("result file '{}': not a file name", path));
   }
   impl_ = std::make_unique<Impl>(path);  // on a throw below, its destructor removes the temporary
   Impl& m = *impl_;
-  const std::string& temporary = m.temporary.path();
-  m.file = Handle(H5Fcreate(temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (m.file.get() < 0) throw ResultFileError(fmt::format("HDF5: cannot create '{}' (for '{}')", temporary, path));
+  m.file = std::make_unique<Hdf5File>(m.temporary.path());
   m.initial_mass_kg = design.initial_gas_mass_kg;
   m.mass_per_correction_kg = design.gas_per_correction_kg;
   m.initial_pressure_Pa = design.initial_pressure_Pa;
   m.initial_temperature_K = scenario.satellite.temperature_K;
   m.k = scenario.gas.heat_capacity_ratio;
-  Reporting([&] {
-    const hid_t file = m.file.get();
-    WriteRootAttributes(file, scenario.text, kResultSchemaVersion);
-    WriteStringAttribute(file, "scenario_path", scenario.path);
-    WriteStringAttribute(file, "title", scenario.title);
-    {
-      Handle sizing = MakeGroup(file, "sizing");
-      WriteJsonGroup(sizing.get(), sizing_json, "");
-    }
+  Hdf5File& file = *m.file;
+  WriteRootAttributes(file.get(), scenario.text, kResultSchemaVersion);
+  WriteStringAttribute(file.get(), "scenario_path", scenario.path);
+  WriteStringAttribute(file.get(), "title", scenario.title);
+  {
+    Handle sizing = MakeGroup(file.get(), "sizing");
+    WriteJsonGroup(file, sizing.get(), sizing_json, "");
+  }
 
-    m.corrections = std::make_unique<Table>(file, "corrections", kCorrectionChunkRows, true);
-    m.correction_columns = m.corrections->Columns(sim::CorrectionFields());
-    m.closed_form = std::make_unique<Table>(file, "closed_form", kCorrectionChunkRows, true);
-    m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
-    WriteStringAttribute(m.closed_form->group(), "equations",
-                         "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");
-    if (scenario.simulation.output == OutputLevel::kFull) {
-      m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
-      m.sample_columns = m.timeseries->Columns(sim::SampleFields());
-    }
-    m.events = std::make_unique<Table>(file, "events", 256, false);
-    m.event_columns = m.events->Columns(sim::EventFields());
-  });
+  m.corrections = std::make_unique<Table>(file, "corrections", kCorrectionChunkRows, true);
+  m.correction_columns = m.corrections->Columns(sim::CorrectionFields());
+  m.closed_form = std::make_unique<Table>(file, "closed_form", kCorrectionChunkRows, true);
+  m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
+  WriteStringAttribute(m.closed_form->group(), "equations",
+                       "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");
+  if (scenario.simulation.output == OutputLevel::kFull) {
+    m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
+    m.sample_columns = m.timeseries->Columns(sim::SampleFields());
+  }
+  m.events = std::make_unique<Table>(file, "events", 256, false);
+  m.event_columns = m.events->Columns(sim::EventFields());
 }
 
 ResultFileWriter::~ResultFileWriter() = default;  // Impl closes everything, then removes the temporary
@@ -332,18 +317,12 @@ void ResultFileWriter::OnSample(const sim::Sample& sample) {
 void ResultFileWriter::Commit(const nlohmann::json& summary) {
   Impl& m = *impl_;
   try {
-    Reporting([&] {
-      for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
-        if (table) table->Flush();
-      }
-      WriteStringAttribute(m.file.get(), "simulation_summary", summary.dump());
-      bool ok = true;
-      for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
-        if (table) ok = table->Close() && ok;
-      }
-      if (!m.file.Close() || !ok) throw ResultFileError(fmt::format("HDF5: cannot close '{}'", m.temporary.path()));
-      m.temporary.Commit();
-    });
+    for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
+      if (table) table->Flush();
+    }
+    WriteStringAttribute(m.file->get(), "simulation_summary", summary.dump());
+    if (!m.CloseAll()) throw FileWriteError(fmt::format("HDF5: cannot write '{}' (closing it failed)", m.temporary.path()));
+    m.temporary.Commit();
   } catch (...) {
     m.CloseAll();
     m.temporary.Remove();  // now, not when the writer goes

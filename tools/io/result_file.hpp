@@ -11,7 +11,6 @@
 /// the destructor removes the temporary.
 
 #include <memory>
-#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,21 +18,16 @@
 #include "tools/io/scenario.hpp"
 #include "models/sizing.hpp"
 #include "sim/recorder.hpp"
+#include "tools/io/output_file.hpp"
 
 namespace coldgas {
-
-/// The result file could not be written: names the file and the operation.
-class ResultFileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 inline constexpr int kResultSchemaVersion = 1;
 
 class ResultFileWriter final : public sim::MissionRecorder {
  public:
   /// Creates the temporary file and writes the root attributes and /sizing/ (from `sizing_json`,
-  /// the `coldgas size --json` object). Throws ResultFileError.
+  /// the `coldgas size --json` object). Throws FileWriteError.
   ResultFileWriter(const std::string& path, const Scenario& scenario, const SizingResult& design,
                    const nlohmann::json& sizing_json);
   ~ResultFileWriter() override;
@@ -45,7 +39,7 @@ class ResultFileWriter final : public sim::MissionRecorder {
   void OnSample(const sim::Sample& sample) override;
 
   /// Flushes every table, stores `summary` (the simulate JSON) as the root attribute
-  /// `simulation_summary`, closes the file and renames it into place. Throws ResultFileError
+  /// `simulation_summary`, closes the file and renames it into place. Throws FileWriteError
   /// (and then leaves no file).
   void Commit(const nlohmann::json& summary);
 

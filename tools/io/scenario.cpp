@@ -224,6 +224,10 @@ class Reader {
 
   const std::vector<TextEdit>& edits() const { return edits_; }
 
+  /// Makes a top-level key known (the [[dispersion]] array, read on its own).
+  void MarkKnown(std::string_view key) { known_[""].insert(std::string(key)); }
+  const std::string& path() const { return path_; }
+
   /// Whether the value of `dotted` came from --set.
   bool FromOverride(const std::string& dotted) const {
     const auto found = overrides_.find(dotted);
@@ -548,6 +552,111 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 
+/// The [[dispersion]] entries (docs/scenario-format.md): each names a numeric key of the schema
+/// once, with "normal" (sigma >= 0, mean: the scenario's value) or "uniform" (low <= high, both
+/// in the key's range). Errors name the file, the entry's line, the field and the value.
+void ReadDispersions(Reader& reader, const toml::table& root, Scenario& scenario) {
+  reader.MarkKnown("dispersion");
+  const toml::node* node = root.get("dispersion");
+  if (node == nullptr) return;
+  const toml::array* entries = node->as_array();
+  if (entries == nullptr || !entries->is_array_of_tables()) {
+    reader.Fail("dispersion", node, "expected an array of tables, [[dispersion]] with key = \"section.key\"");
+  }
+  const auto where = [&](const toml::node& at) {
+    return at.source().begin.line > 0 ? fmt::format("{}:{}", reader.path(), at.source().begin.line) : reader.path();
+  };
+  const auto fail = [&](const toml::node& at, std::string_view field, const std::string& expected) {
+    throw ScenarioError(fmt::format("{}: key 'dispersion.{}' = {}: expected {}", where(at), field, Show(at), expected));
+  };
+  std::vector<std::string> numeric_keys;
+  for (const ScenarioKey& key : ScenarioKeys()) {
+    if (key.numeric()) numeric_keys.emplace_back(key.key);
+  }
+  for (const toml::node& element : *entries) {
+    const toml::table& table = *element.as_table();
+    DispersionSpec spec;
+    spec.line = static_cast<int>(table.source().begin.line);
+    for (const auto& [name, value] : table) {
+      const std::string field(name.str());
+      if (field != "key" && field != "distribution" && field != "sigma" && field != "low" && field != "high") {
+        throw ScenarioError(fmt::format("{}: unknown key 'dispersion.{}' in [[dispersion]]: expected key, "
+                                        "distribution, sigma (normal) or low and high (uniform)",
+                                        where(value), field));
+      }
+    }
+    const toml::node* key_node = table.get("key");
+    if (key_node == nullptr) {
+      throw ScenarioError(fmt::format("{}: [[dispersion]] without 'key': expected key = \"section.key\", a numeric "
+                                      "key of the scenario",
+                                      where(table)));
+    }
+    if (!key_node->is_string()) fail(*key_node, "key", "a string naming a numeric key of the scenario");
+    spec.key = key_node->as_string()->get();
+    const ScenarioKey* key = FindScenarioKey(spec.key);
+    if (key == nullptr || !key->numeric()) {
+      fail(*key_node, "key",
+           fmt::format("a numeric key of the scenario{}{}",
+                       key != nullptr ? fmt::format(" ('{}' is not a number)", spec.key) : std::string(),
+                       key == nullptr ? DidYouMean(spec.key, numeric_keys, false) : std::string()));
+    }
+    for (const DispersionSpec& earlier : scenario.dispersions) {
+      if (earlier.key == spec.key) {
+        fail(*key_node, "key", fmt::format("each key once: '{}' is dispersed already at line {}", spec.key, earlier.line));
+      }
+    }
+    const toml::node* kind = table.get("distribution");
+    if (kind == nullptr || !kind->is_string() ||
+        (kind->as_string()->get() != "normal" && kind->as_string()->get() != "uniform")) {
+      if (kind == nullptr) {
+        throw ScenarioError(fmt::format("{}: [[dispersion]] of '{}' without 'distribution': expected \"normal\" "
+                                        "(with sigma) or \"uniform\" (with low and high)",
+                                        where(table), spec.key));
+      }
+      fail(*kind, "distribution", fmt::format("\"normal\" or \"uniform\" (for '{}')", spec.key));
+    }
+    spec.distribution = kind->as_string()->get() == "normal" ? Distribution::kNormal : Distribution::kUniform;
+    const auto number = [&](std::string_view field, bool wanted) -> double {
+      const toml::node* value = table.get(field);
+      if (!wanted) {
+        if (value != nullptr) {
+          fail(*value, field, fmt::format("nothing: a {} dispersion of '{}' takes {}", kind->as_string()->get(), spec.key,
+                                          spec.distribution == Distribution::kNormal ? "sigma" : "low and high"));
+        }
+        return 0.0;
+      }
+      if (value == nullptr) {
+        throw ScenarioError(fmt::format("{}: [[dispersion]] of '{}': missing 'dispersion.{}', expected a number in "
+                                        "the key's unit ({})",
+                                        where(table), spec.key, field, key->unit));
+      }
+      const std::optional<double> x = value->value<double>();
+      if (!(value->is_number() && x && std::isfinite(*x))) {
+        fail(*value, field, fmt::format("a finite number (for '{}')", spec.key));
+      }
+      return *x;
+    };
+    const bool normal = spec.distribution == Distribution::kNormal;
+    spec.sigma = number("sigma", normal);
+    spec.low = number("low", !normal);
+    spec.high = number("high", !normal);
+    if (normal && spec.sigma < 0.0) fail(*table.get("sigma"), "sigma", fmt::format("a number >= 0 (for '{}')", spec.key));
+    if (!normal) {
+      if (spec.low > spec.high) {
+        fail(*table.get("low"), "low", fmt::format("at most high = {} (for '{}')", ShowNumber(spec.high), spec.key));
+      }
+      for (const char* field : {"low", "high"}) {
+        const double x = std::string_view(field) == "low" ? spec.low : spec.high;
+        if (!key->bounds.Contains(x)) {
+          fail(*table.get(field), field, fmt::format("{} within the range of '{}' (a uniform draw must be allowed)",
+                                                     key->Expectation(), spec.key));
+        }
+      }
+    }
+    scenario.dispersions.push_back(spec);
+  }
+}
+
 /// The scenario of `text`, parsed as `root` (which receives the --set overrides).
 Scenario ReadScenario(const std::string& text, toml::table& root, const std::string& path,
                       const std::vector<std::string>& overrides) {
@@ -572,6 +681,9 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const Section limits(reader, "limits");
   ReadNumericKeys(limits, "limits", scenario, given);
   ReadSimulation(Section(reader, "simulation"), scenario, given);
+  const Section as_built(reader, "as_built");
+  ReadNumericKeys(as_built, "as_built", scenario, given);
+  ReadDispersions(reader, root, scenario);
 
   reader.Finish();
   CheckDesign(reader, design, scenario, given);

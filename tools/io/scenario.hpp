@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "models/as_built.hpp"
 #include "models/parameters.hpp"
 #include "sim/simulation_params.hpp"
 
@@ -21,6 +22,18 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// One [[dispersion]] entry (a Monte Carlo input, studies/montecarlo.hpp): a numeric key of the
+/// scenario and how it is drawn, in the key's unit in the file.
+enum class Distribution { kNormal, kUniform };
+struct DispersionSpec {
+  std::string key;  // "as_built.regulated_pressure_scale"
+  Distribution distribution = Distribution::kNormal;
+  double sigma = 0.0;  // normal: mean = the scenario's value
+  double low = 0.0;    // uniform in [low, high]
+  double high = 0.0;
+  int line = 0;        // of its [[dispersion]] header, for messages
+};
+
 /// One scenario file as read: the system it describes (models/parameters.hpp), how to replay it
 /// (sim/simulation_params.hpp), and where it came from. A Scenario is a SystemParams, so the
 /// sizing takes it as it is.
@@ -29,6 +42,8 @@ struct Scenario : SystemParams {
   std::string text;   // the TOML as read, after --set overrides
   std::string title;
   SimulationParams simulation;
+  AsBuiltParams as_built;                  // [as_built]: the replay's hardware (the sizing ignores it)
+  std::vector<DispersionSpec> dispersions; // [[dispersion]]: read by coldgas montecarlo only
 };
 
 /// Reads and validates a scenario file, then applies the overrides ("section.key=value") in order.

@@ -203,6 +203,18 @@ const ScenarioKey kKeys[] = {
      COLDGAS_NUMBER(simulation.absolute_tolerance_scale)},
     {"simulation.integrator", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"arkode-erk\"",
      "ARKODE explicit Runge-Kutta, CVODE Adams, or CVODE BDF", "arkode-erk, cvode-adams, cvode-bdf"},
+
+    // [as_built]: the hardware the replay flies; the sizing always sizes the nominal scenario
+    {"as_built.regulated_pressure_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.5, 2.0), "1",
+     "the regulator's actual set point over p_0b", {}, COLDGAS_NUMBER(as_built.regulated_pressure_scale)},
+    {"as_built.throat_diameter_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.5, 1.5), "1",
+     "actual over designed D_g (D_s as designed)", {}, COLDGAS_NUMBER(as_built.throat_diameter_scale)},
+    {"as_built.firing_time_error_s", K::kNumber, P::kDefault, "s", 1.0, Closed(-10.0, 10.0), "0",
+     "each jet lasts t_1 plus this (valve timing, open loop)", {}, COLDGAS_NUMBER(as_built.firing_time_error_s)},
+    {"as_built.initial_gas_mass_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.01, 2.0), "1",
+     "the gas actually loaded over m_i", {}, COLDGAS_NUMBER(as_built.initial_gas_mass_scale)},
+    {"as_built.initial_temperature_K", K::kNumber, P::kOptional, "K", 1.0, Closed(10.0, 1000.0), "T_i",
+     "the tank temperature at the start of the mission", {}, COLDGAS_OPTIONAL_NUMBER(as_built.initial_temperature_K)},
 };
 
 #undef COLDGAS_NUMBER
@@ -265,6 +277,16 @@ std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_val
     return fmt::format("key '{}' = {}: expected {}", key.key, file_value, key.Expectation());
   }
   return std::nullopt;
+}
+
+std::optional<std::string> ValidateScenario(const Scenario& scenario) {
+  for (const ScenarioKey& key : kKeys) {
+    if (!key.numeric()) continue;
+    const std::optional<double> value = key.get(scenario);
+    if (!value) continue;
+    if (auto refused = CheckKeyValue(key, *value / key.si_per_file_unit)) return refused;
+  }
+  return CheckScenarioRules(scenario);
 }
 
 std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {

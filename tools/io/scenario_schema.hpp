@@ -86,6 +86,12 @@ const ScenarioKey* FindScenarioKey(std::string_view dotted);
 /// out of range, not finite, or not an integer for an integer key.
 std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_value);
 
+/// Whether a typed scenario is one the loader would have accepted (as a Ceres options struct
+/// says whether it is valid): every numeric key's value in its range (CheckKeyValue) and the
+/// rules joining keys (CheckScenarioRules). The first problem, named with its key, or empty. A
+/// scenario changed in code (a sweep point, a Monte Carlo run) is checked with this.
+std::optional<std::string> ValidateScenario(const Scenario& scenario);
+
 /// The rules that join several keys (two or three nozzle variables; the throat limits in order),
 /// on a typed scenario: the first broken one, named with its keys, or empty. The loader checks
 /// the same rules with file lines; a sweep or a Monte Carlo checks each point with this.

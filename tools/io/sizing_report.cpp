@@ -13,6 +13,7 @@
 
 #include "models/errors.hpp"
 #include "tools/io/sizing_report.hpp"
+#include "tools/io/sizing_fields.hpp"
 
 namespace coldgas {
 
@@ -25,17 +26,57 @@ std::string EquationsName(EquationSet equations) {
   return equations == EquationSet::kReportProgram ? "report-program" : "report-text";
 }
 
-nlohmann::json StationJson(const Station& s) {
-  return {{"mach", s.mach},
-          {"velocity_m_per_s", s.velocity_m_per_s},
-          {"sound_speed_m_per_s", s.sound_speed_m_per_s},
-          {"diameter_m", s.diameter_m},
-          {"pressure_Pa", s.pressure_Pa},
-          {"temperature_K", s.temperature_K},
-          {"density_kg_per_m3", s.density_kg_per_m3},
-          {"stagnation_pressure_Pa", s.stagnation_pressure_Pa},
-          {"stagnation_temperature_K", s.stagnation_temperature_K},
-          {"stagnation_density_kg_per_m3", s.stagnation_density_kg_per_m3}};
+/// One quantity of a flow station (models/sizing.hpp Station), once for every writer: its name
+/// in the size JSON (SI, the unit in the name) and its row of the text report's station table
+/// (symbol, unit shown, the value in that unit, format).
+struct StationQuantity {
+  const char* name;
+  double Station::*member;
+  const char* symbol;
+  const char* text_unit;  // "" for a pure number
+  double (*in_text_unit)(double si);
+  const char* text_format;
+};
+
+double Same(double si) { return si; }
+
+constexpr StationQuantity kStationQuantities[] = {
+    {"mach", &Station::mach, "M", "", Same, "{:12.4f}"},
+    {"velocity_m_per_s", &Station::velocity_m_per_s, "v", "m/s", Same, "{:12.1f}"},
+    {"sound_speed_m_per_s", &Station::sound_speed_m_per_s, "c", "m/s", Same, "{:12.1f}"},
+    {"diameter_m", &Station::diameter_m, "D", "mm", [](double m) { return m * 1e3; }, "{:12.2f}"},
+    {"pressure_Pa", &Station::pressure_Pa, "p", "bar", [](double Pa) { return Pa / kBar; }, "{:12.4f}"},
+    {"temperature_K", &Station::temperature_K, "T", "K", Same, "{:12.2f}"},
+    {"density_kg_per_m3", &Station::density_kg_per_m3, "rho", "kg/m3", Same, "{:12.4f}"},
+    {"stagnation_pressure_Pa", &Station::stagnation_pressure_Pa, "p_0", "bar", [](double Pa) { return Pa / kBar; },
+     "{:12.4f}"},
+    {"stagnation_temperature_K", &Station::stagnation_temperature_K, "T_0", "K", Same, "{:12.1f}"},
+    {"stagnation_density_kg_per_m3", &Station::stagnation_density_kg_per_m3, "rho_0", "kg/m3", Same, "{:12.4f}"},
+};
+
+/// The stations from tank to nozzle exit: the JSON name, the report's letter, the result member.
+struct StationPlace {
+  const char* name;
+  const char* letter;
+  Station SizingResult::*member;
+};
+
+constexpr StationPlace kStationPlaces[] = {
+    {"tank", "R", &SizingResult::tank},
+    {"tank_outlet", "SR", &SizingResult::tank_outlet},
+    {"nozzle_inlet", "E", &SizingResult::nozzle_inlet},
+    {"throat", "G", &SizingResult::throat},
+    {"exit", "S", &SizingResult::exit},
+};
+
+nlohmann::json StationsJson(const SizingResult& r) {
+  nlohmann::json stations = nlohmann::json::object();
+  for (const StationPlace& place : kStationPlaces) {
+    nlohmann::json station = nlohmann::json::object();
+    for (const StationQuantity& q : kStationQuantities) station[q.name] = r.*place.member.*q.member;
+    stations[place.name] = station;
+  }
+  return stations;
 }
 
 /// What a careful user should be told about the physics behind the numbers (digest sec. 9).
@@ -74,10 +115,9 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
     criteria.push_back(item);
   }
   const ModelOptions& m = scenario.model;
-  return {
+  nlohmann::json json{
       {"scenario", scenario.path},
       {"title", scenario.title},
-      {"solve_case", r.solve_case},
       {"given", r.given},
       {"equations", EquationsName(m.equations)},
       {"model", {{"fanno_log_coefficient_half", m.fanno_log_coefficient_half},
@@ -85,48 +125,20 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
                  {"time_cost_doubled", m.time_cost_doubled},
                  {"tank_mass_first_order", m.tank_mass_first_order},
                  {"fanno_stagnation_exponent_printed", m.fanno_stagnation_exponent_printed}}},
-      {"design", {{"thrust_N", r.thrust_N},
-                  {"stagnation_pressure_Pa", r.stagnation_pressure_Pa},
-                  {"throat_diameter_m", r.throat_diameter_m},
-                  {"exit_diameter_m", r.exit_diameter_m},
-                  {"throat_area_m2", r.throat_area_m2},
-                  {"exit_area_m2", r.exit_area_m2},
-                  {"inlet_area_m2", r.inlet_area_m2},
-                  {"exit_mach", r.exit_mach},
-                  {"divergent_length_m", r.divergent_length_m},
-                  {"thrust_coefficient_factor", r.thrust_coefficient_factor},
-                  {"exit_mach_optimised", r.exit_mach_optimised},
-                  {"nozzle_inertia_kgm2", r.nozzle_inertia_kgm2},
-                  {"total_inertia_kgm2", r.total_inertia_kgm2}}},
-      {"stations", {{"tank", StationJson(r.tank)},
-                    {"tank_outlet", StationJson(r.tank_outlet)},
-                    {"nozzle_inlet", StationJson(r.nozzle_inlet)},
-                    {"throat", StationJson(r.throat)},
-                    {"exit", StationJson(r.exit)}}},
-      {"feed_line_stagnation_ratio", r.feed_line_stagnation_ratio},
-      {"mass_flow_kg_per_s", r.mass_flow_kg_per_s},
-      {"firing_time_s", r.firing_time_s},
-      {"coast_time_s", r.coast_time_s},
-      {"correction_time_s", r.correction_time_s},
+      {"design", {{"exit_mach_optimised", r.exit_mach_optimised}}},
+      {"stations", StationsJson(r)},
       {"firing_time_optimised", r.firing_time_optimised},
-      {"residual_fraction", r.residual_fraction},
       {"residual_fraction_optimised", r.residual_fraction_optimised},
-      {"gas_per_correction_kg", r.gas_per_correction_kg},
-      {"initial_gas_mass_kg", r.initial_gas_mass_kg},
-      {"residual_gas_mass_kg", r.residual_gas_mass_kg},
-      {"initial_pressure_Pa", r.initial_pressure_Pa},
-      {"final_pressure_Pa", r.final_pressure_Pa},
-      {"final_temperature_K", r.final_temperature_K},
-      {"tank_volume_m3", r.tank_volume_m3},
-      {"tank_diameter_m", r.tank_diameter_m},
-      {"tank_wall_thickness_m", r.tank_wall_thickness_m},
-      {"tank_mass_kg", r.tank_mass_kg},
-      {"total_mass_kg", r.total_mass_kg},
-      {"total_cost", r.total_cost},
       {"criteria", criteria},
       {"passes_all", r.passes_all()},
       {"warnings", ValidityWarnings(scenario, r)},
   };
+  // Every numeric field from the one list of them (tools/io/sizing_fields.hpp).
+  for (const SizingField& field : SizingFields()) {
+    (field.in_design_block ? json["design"] : json)[field.name] = field.value(r);
+  }
+  json["solve_case"] = r.solve_case;  // an integer, as the JSON has always given it
+  return json;
 }
 
 std::string SizingReport(const Scenario& s, const SizingResult& r) {
@@ -176,23 +188,17 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
   line(fmt::format("  C_T = {:.2f}", r.total_cost));
   line("");
   line("STATIONS AT END OF LIFE (R tank, SR tank outlet, E nozzle inlet, G throat, S exit)");
-  const Station* stations[] = {&r.tank, &r.tank_outlet, &r.nozzle_inlet, &r.throat, &r.exit};
-  const auto row = [&](const char* name, const char* format, auto value) {
-    std::string text = fmt::format("  {:<14}", name);
-    for (const Station* st : stations) text += fmt::format(fmt::runtime(format), value(*st));
+  std::string heading = fmt::format("  {:<14}", "");
+  for (const StationPlace& place : kStationPlaces) heading += fmt::format("{:>12}", place.letter);
+  line(heading);
+  for (const StationQuantity& q : kStationQuantities) {
+    const std::string label = *q.text_unit != '\0' ? fmt::format("{} [{}]", q.symbol, q.text_unit) : q.symbol;
+    std::string text = fmt::format("  {:<14}", label);
+    for (const StationPlace& place : kStationPlaces) {
+      text += fmt::format(fmt::runtime(q.text_format), q.in_text_unit(r.*place.member.*q.member));
+    }
     line(text);
-  };
-  line(fmt::format("  {:<14}{:>12}{:>12}{:>12}{:>12}{:>12}", "", "R", "SR", "E", "G", "S"));
-  row("M", "{:12.4f}", [](const Station& st) { return st.mach; });
-  row("v [m/s]", "{:12.1f}", [](const Station& st) { return st.velocity_m_per_s; });
-  row("c [m/s]", "{:12.1f}", [](const Station& st) { return st.sound_speed_m_per_s; });
-  row("D [mm]", "{:12.2f}", [](const Station& st) { return st.diameter_m * 1e3; });
-  row("p [bar]", "{:12.4f}", [](const Station& st) { return st.pressure_Pa / kBar; });
-  row("T [K]", "{:12.2f}", [](const Station& st) { return st.temperature_K; });
-  row("rho [kg/m3]", "{:12.4f}", [](const Station& st) { return st.density_kg_per_m3; });
-  row("p_0 [bar]", "{:12.4f}", [](const Station& st) { return st.stagnation_pressure_Pa / kBar; });
-  row("T_0 [K]", "{:12.1f}", [](const Station& st) { return st.stagnation_temperature_K; });
-  row("rho_0 [kg/m3]", "{:12.4f}", [](const Station& st) { return st.stagnation_density_kg_per_m3; });
+  }
   line("");
   line("DESIGN CRITERIA");
   for (const Criterion& c : r.criteria) {

@@ -154,3 +154,19 @@ TEST_F(CliTest, VersionExitsZero) {
 }
 
 }  // namespace
+
+
+// Issue 8, item 8: a correction interval shorter than one correction (the default's t_f is about
+// 0.9 s) was exit 3 after the sizing; it is bad input, exit 2, named, and no file is started.
+TEST_F(CliTest, CorrectionIntervalShorterThanOneCorrectionIsBadInput) {
+  const std::string result = (folder_ / "run.h5").string();
+  const RunResult run =
+      Coldgas("simulate '" + default_scenario_ + "' -o '" + result + "' --set simulation.correction_interval_s=0.5");
+  EXPECT_EQ(run.status, 2) << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "key 'simulation.correction_interval_s' = 0.5: expected at least one correction"))
+      << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "(eq. 2.12)")) << run.errors;
+  EXPECT_FALSE(std::filesystem::exists(result));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder_), std::filesystem::directory_iterator{}), 2)
+      << "only stdout.txt and stderr.txt: no temporary left";
+}

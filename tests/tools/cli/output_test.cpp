@@ -306,7 +306,7 @@ TEST_F(OutputTest, TerminatingSignalRemovesTheTemporary) {
   for (const int signal_number : {SIGTERM, SIGINT}) {
     // 10^5 corrections: long enough (seconds) to be caught while writing.
     const pid_t pid = Start({"simulate", scenario_, "-o", File("long.h5"), "-q", "--set", "mission.corrections=100000",
-                             "--set", "mission.duration_days=73000"});
+                             "--set", "mission.duration_days=36525"});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     const std::string temporary = fmt::format(".long.h5.{}.1.tmp", pid);
     while (!fs::exists(folder_ / temporary) && std::chrono::steady_clock::now() < deadline) {

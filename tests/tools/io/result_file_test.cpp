@@ -5,8 +5,15 @@
 
 #include <hdf5.h>
 
-#include <filesystem>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -208,7 +215,7 @@ TEST(ResultFile, UnwritableDirectoryLeavesNoFile) {
   const Scenario scenario = LoadScenario(ScenarioPath("default.toml"));
   const SizingResult design = SizeDesign(scenario);
   const fs::path path = dir / "missing" / "run.h5";
-  EXPECT_THROW(ResultFileWriter(path.string(), scenario, design, SizingJson(scenario, design)), ResultFileError);
+  EXPECT_THROW(ResultFileWriter(path.string(), scenario, design, SizingJson(scenario, design)), FileWriteError);
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(Listing(dir).empty());
   fs::remove_all(dir);
@@ -239,10 +246,51 @@ TEST(ResultFile, FailedCommitLeavesNoTemporary) {
   fs::create_directories(dir / "run.h5" / "occupied");
   ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
   sim::ReplayMission(scenario, scenario.simulation, design, writer);
-  EXPECT_THROW(writer.Commit({}), ResultFileError);
+  EXPECT_THROW(writer.Commit({}), FileWriteError);
   EXPECT_EQ(Listing(dir), std::vector<std::string>{"run.h5"});
   EXPECT_TRUE(fs::is_directory(dir / "run.h5"));
   fs::remove_all(dir);
+}
+
+// A disk that fills up part-way (RLIMIT_FSIZE, with SIGXFSZ ignored, makes write() fail with
+// EFBIG): the write throws FileWriteError, HDF5 is left with no open object, no temporary is
+// left, and the process goes on and exits cleanly. HDF5 1.10 used to keep the identifier of a file
+// whose last flush failed and die with SIGSEGV at exit (H5F__close_cb): run in a child process so
+// that exit is part of the test. Both ways a file fails: a chunk write during the replay (the
+// limit below the time series), and the close (the limit above the data, below the file).
+TEST(ResultFile, DiskFullPartWayLeavesNothingAndExitsCleanly) {
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"), {"simulation.output=full"});
+  const SizingResult design = SizeDesign(scenario);
+  for (const long limit_bytes : {20L * 1024, 100L * 1024, 400L * 1024}) {  // the file is ~470 KB
+    const fs::path dir = FreshDirectory("disk_full_" + std::to_string(limit_bytes));
+    std::ofstream(dir / "run.h5") << "old";
+    const pid_t child = fork();
+    if (child == 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{static_cast<rlim_t>(limit_bytes), static_cast<rlim_t>(limit_bytes)};
+      setrlimit(RLIMIT_FSIZE, &limit);
+      int code = 10;  // no exception
+      try {
+        ResultFileWriter writer((dir / "run.h5").string(), scenario, design, SizingJson(scenario, design));
+        sim::ReplayMission(scenario, scenario.simulation, design, writer);
+        writer.Commit({});
+      } catch (const FileWriteError&) {
+        code = 0;
+      } catch (...) {
+        code = 11;
+      }
+      if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) code = 12;
+      std::exit(code);  // runs HDF5's atexit clean-up, where it crashed
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status)) << "limit " << limit_bytes << ": signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "limit " << limit_bytes << " (10 no error, 11 another error, 12 objects open)";
+    EXPECT_EQ(Listing(dir), std::vector<std::string>{"run.h5"}) << limit_bytes;
+    std::ifstream old(dir / "run.h5");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(old), {}), "old");
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ struct DocumentedKey {
 std::map<std::string, DocumentedKey> DocumentedKeys() {
   std::ifstream file(SourcePath("docs/scenario-format.md"));
   std::map<std::string, DocumentedKey> keys;
-  const std::regex row(R"(^\| `([a-z_.]+)` \| ([^|]*) \| ([^|]*) \| ([^|]*) \| ([^|]*) \|)");
+  const std::regex row(R"(^\| `([A-Za-z0-9_.]+)` \|([^|]*)\|([^|]*)\|([^|]*)\|([^|]*)\|)");
   int line_number = 0;
   for (std::string line; std::getline(file, line);) {
     ++line_number;
@@ -104,7 +104,7 @@ TEST(ScenarioSchema, TheDocumentListsEveryKeyAsTheSchemaHasIt) {
 double InsideValue(const ScenarioKey& key, const Scenario& scenario) {
   const std::optional<double> current = key.get(scenario);
   double value = current ? *current / key.si_per_file_unit * 1.25 : 0.5 * (key.bounds.low + key.bounds.high);
-  if (key.type == KeyType::kInteger) value = std::round(value) + 2.0;
+  if (key.type == KeyType::kInteger) value = current ? *current + 2.0 : std::round(value);  // thrusters.count stays even
   if (!key.bounds.Contains(value)) value = key.bounds.low;
   return value;
 }
@@ -129,6 +129,16 @@ TEST(ScenarioSchema, TypedSetEqualsSetOnTheCommandLine) {
     ASSERT_TRUE(key.get(typed).has_value()) << text;
     EXPECT_EQ(*key.get(typed), value * key.si_per_file_unit) << text;
   }
+}
+
+TEST(ScenarioSchema, ValidateScenarioAcceptsWhatTheLoaderReadsAndNamesWhatItWouldRefuse) {
+  Scenario scenario = LoadScenario(SourcePath("scenarios/default.toml"));
+  EXPECT_EQ(ValidateScenario(scenario), std::nullopt);
+  scenario.satellite.inertia_kgm2 = 5e-324;  // issue 8, item 6: a NaN in a success once
+  EXPECT_EQ(ValidateScenario(scenario), "key 'satellite.inertia_kgm2' = 5e-324: expected a number in [0.0001, 1e+07]");
+  scenario = LoadScenario(SourcePath("scenarios/default.toml"));
+  scenario.thrusters.count = 3;
+  EXPECT_NE(ValidateScenario(scenario).value_or("").find("'thrusters.count' = 3: expected an even integer"), std::string::npos);
 }
 
 TEST(ScenarioSchema, CheckKeyValueNamesKeyValueAndRange) {

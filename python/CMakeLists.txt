@@ -1,0 +1,32 @@
+# The Python module coldgas (issue 13 item 1), built into build/python/ so that
+# `PYTHONPATH=build/python /usr/bin/python3 -c "import coldgas"` works after any full build.
+# pybind11 and Python are found by the top-level CMakeLists.txt (Debian's pybind11-dev, /usr/bin/python3).
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "COLDGAS_PYTHON is on but pybind11 was not found: install pybind11-dev and python3-dev "
+                      "(tools/setup.sh), or configure with -DCOLDGAS_PYTHON=OFF")
+endif()
+
+# The static libraries go into a shared module, so they are compiled position-independent.
+set_target_properties(coldgas_models coldgas_sim coldgas_scenario coldgas_studies coldgas_io coldgas_cli
+  PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+pybind11_add_module(coldgas_python MODULE coldgas_module.cpp)
+set_target_properties(coldgas_python PROPERTIES OUTPUT_NAME coldgas
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# coldgas::cli for SimulateJson and SweepSummaryJson, the JSON objects of the command line.
+target_link_libraries(coldgas_python PRIVATE coldgas::cli)
+# Built whenever the executable is (tools/run_default.sh builds --target coldgas), so that
+# `PYTHONPATH=build/python` works after README command 1.
+add_dependencies(coldgas coldgas_python)
+
+if(BUILD_TESTING)
+  # pytest with the Python the module was built for; the tests compare with the coldgas executable.
+  add_test(NAME python_module
+    COMMAND ${CMAKE_COMMAND} -E env
+      PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
+      COLDGAS_BINARY=$<TARGET_FILE:coldgas>
+      COLDGAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      MPLBACKEND=Agg
+      ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 900)
+endif()

@@ -1,0 +1,325 @@
+// The Python module `coldgas` (issue 13 item 1): the command line's size, simulate and sweep as
+// functions returning the same JSON objects as dicts, with the replay's tables as numpy arrays
+// named as the HDF5 datasets (docs/results-format.md). Scenarios are read by the same loader, so
+// bad input raises coldgas.ScenarioError with the command line's message.
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "models/errors.hpp"
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "sim/records.hpp"
+#include "sim/recorder.hpp"
+#include "studies/sweep.hpp"
+#include "tools/cli/export_command.hpp"
+#include "tools/cli/simulate_json.hpp"
+#include "tools/cli/sweep_summary.hpp"
+#include "tools/io/output_file.hpp"
+#include "tools/io/result_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/sizing_fields.hpp"
+#include "tools/io/sizing_report.hpp"
+
+namespace py = pybind11;
+
+namespace coldgas {
+namespace {
+
+/// The tag of coldgas.Error, the base of the three error types below.
+struct PythonError {};
+
+/// The name a scenario given as TOML text carries in messages and in Scenario::path.
+constexpr const char* kTextScenarioName = "<string>";
+
+/// A JSON value as the Python value json.loads would give.
+py::object ToPython(const nlohmann::json& json) {
+  switch (json.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(json.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(json.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(json.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: {
+      const double value = json.get<double>();
+      return std::isfinite(value) ? py::object(py::float_(value)) : py::none();  // dump() writes null
+    }
+    case nlohmann::json::value_t::string: return py::str(json.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list list;
+      for (const auto& item : json) list.append(ToPython(item));
+      return list;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict dict;
+      for (const auto& [key, value] : json.items()) dict[py::str(key)] = ToPython(value);
+      return dict;
+    }
+    default: return py::none();  // binary, discarded: never in coldgas's JSON
+  }
+}
+
+/// set={"design.thrust_N": 1.2, ...} as the --set KEY=VALUE strings, in the dict's order. Floats
+/// as Python's repr (shortest round trip, valid TOML), booleans as true / false, strings as given.
+std::vector<std::string> Overrides(const py::object& set) {
+  std::vector<std::string> overrides;
+  if (set.is_none()) return overrides;
+  if (!py::isinstance<py::dict>(set)) throw py::type_error("set= takes a dict of scenario keys to values");
+  for (const auto& [key, value] : set.cast<py::dict>()) {
+    std::string text;
+    if (py::isinstance<py::bool_>(value)) {
+      text = value.cast<bool>() ? "true" : "false";
+    } else if (py::isinstance<py::str>(value)) {
+      text = value.cast<std::string>();
+    } else if (py::isinstance<py::float_>(value)) {
+      text = py::repr(value).cast<std::string>();
+    } else if (py::hasattr(value, "__index__")) {  // int, numpy integers
+      text = py::str(py::int_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
+    } else if (py::hasattr(value, "__float__")) {  // numpy floats that are not Python floats
+      text = py::repr(py::float_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
+    } else {
+      throw py::type_error(fmt::format("set=: the value of '{}' must be a number, a boolean or a string",
+                                       py::str(key).cast<std::string>()));
+    }
+    overrides.push_back(py::str(key).cast<std::string>() + "=" + text);
+  }
+  return overrides;
+}
+
+/// A path (str or os.PathLike) is loaded from its file; a str that is not a file and holds a
+/// line break or a '=' is TOML text.
+Scenario ReadScenario(const py::object& scenario, const std::vector<std::string>& overrides) {
+  if (!py::isinstance<py::str>(scenario)) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario)).cast<std::string>();
+    return LoadScenario(path, overrides);
+  }
+  const std::string text = scenario.cast<std::string>();
+  const bool toml = text.find('\n') != std::string::npos || text.find('=') != std::string::npos;
+  std::error_code error;
+  if (toml && !std::filesystem::is_regular_file(text, error)) return ParseScenario(text, kTextScenarioName, overrides);
+  return LoadScenario(text, overrides);
+}
+
+template <typename Record>
+py::dict Table(std::span<const sim::RecordField<Record>> fields, const std::vector<Record>& rows) {
+  py::dict table;
+  for (const auto& field : fields) {
+    const auto column = [&]<typename T>(T) {
+      py::array_t<T> array(static_cast<py::ssize_t>(rows.size()));
+      auto out = array.template mutable_unchecked<1>();
+      for (std::size_t i = 0; i < rows.size(); ++i) out(static_cast<py::ssize_t>(i)) = static_cast<T>(field.value(rows[i]));
+      return array;
+    };
+    switch (field.type) {
+      case sim::ColumnType::kReal: table[field.name] = column(double{}); break;
+      case sim::ColumnType::kInt8: table[field.name] = column(std::int8_t{}); break;
+      case sim::ColumnType::kInt32: table[field.name] = column(std::int32_t{}); break;
+      case sim::ColumnType::kInt64: table[field.name] = column(std::int64_t{}); break;
+    }
+  }
+  return table;
+}
+
+/// Keeps every row in memory for the arrays and passes it on to the result file, if any.
+class CollectingRecorder final : public sim::MissionRecorder {
+ public:
+  explicit CollectingRecorder(sim::MissionRecorder* file) : file_(file) {}
+  void OnCorrection(const sim::CorrectionRecord& row) override {
+    corrections.push_back(row);
+    if (file_) file_->OnCorrection(row);
+  }
+  void OnEvent(const sim::EventRecord& event) override {
+    events.push_back(event);
+    if (file_) file_->OnEvent(event);
+  }
+  void OnSample(const sim::Sample& sample) override {
+    samples.push_back(sample);
+    if (file_) file_->OnSample(sample);
+  }
+  std::vector<sim::CorrectionRecord> corrections;
+  std::vector<sim::EventRecord> events;
+  std::vector<sim::Sample> samples;
+
+ private:
+  sim::MissionRecorder* file_;
+};
+
+py::dict Size(const py::object& scenario_arg, const py::object& set) {
+  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
+  const SizingResult design = SizeDesign(scenario);
+  return ToPython(SizingJson(scenario, design));
+}
+
+py::dict Simulate(const py::object& scenario_arg, const py::object& set, const std::string& output,
+                  const py::object& path_arg) {
+  std::vector<std::string> overrides = Overrides(set);
+  overrides.push_back("simulation.output=" + output);  // checked as --set simulation.output=... is
+  const Scenario scenario = ReadScenario(scenario_arg, overrides);
+  const std::string output_path =
+      path_arg.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(path_arg)).cast<std::string>();
+  CheckOutputPath(output_path);
+  const SizingResult design = SizeDesign(scenario);
+  // As RunSimulate (tools/cli/simulate_command.cpp): an interval shorter than one correction is bad input.
+  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
+    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
+                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
+                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
+  }
+  std::unique_ptr<ResultFileWriter> file;
+  if (!output_path.empty()) file = std::make_unique<ResultFileWriter>(output_path, scenario, design, SizingJson(scenario, design));
+  CollectingRecorder recorder(file.get());
+  std::optional<sim::MissionResult> result;
+  double wall_time_s = 0.0;
+  {
+    py::gil_scoped_release release;  // the replay touches no Python object
+    const auto start = std::chrono::steady_clock::now();
+    result = sim::ReplayMission(scenario, scenario.simulation, design, recorder);
+    wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  nlohmann::json summary = SimulateJson(scenario, design, *result, recorder.events, wall_time_s, output_path);
+  // The command line lists the first events_listed_max events; the arrays below hold them all.
+  const auto listed = summary["events_listed_max"].get<std::size_t>();
+  auto& events = summary["events"];
+  if (events.size() > listed) events.erase(events.begin() + static_cast<std::ptrdiff_t>(listed), events.end());
+  if (file) file->Commit(summary);
+
+  py::dict dict = ToPython(summary);
+  std::vector<sim::ClosedFormRecord> closed_form;
+  closed_form.reserve(recorder.corrections.size());
+  for (const auto& row : recorder.corrections) {
+    closed_form.push_back(sim::ClosedFormRow(row.index, design.initial_gas_mass_kg, design.gas_per_correction_kg,
+                                             design.initial_pressure_Pa, scenario.satellite.temperature_K,
+                                             scenario.gas.heat_capacity_ratio));
+  }
+  dict["corrections"] = Table(sim::CorrectionFields(), recorder.corrections);
+  dict["closed_form"] = Table(sim::ClosedFormFields(), closed_form);
+  dict["event_table"] = Table(sim::EventFields(), recorder.events);
+  if (scenario.simulation.output == OutputLevel::kFull) dict["timeseries"] = Table(sim::SampleFields(), recorder.samples);
+  return dict;
+}
+
+py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_arg, const py::object& set, int threads) {
+  std::vector<std::string> vary;
+  if (py::isinstance<py::str>(vary_arg)) {
+    vary.push_back(vary_arg.cast<std::string>());
+  } else {
+    for (const auto& item : vary_arg) vary.push_back(py::str(item).cast<std::string>());
+  }
+  if (vary.empty() || vary.size() > 2) throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
+  std::vector<SweepAxis> axes;
+  for (const auto& spec : vary) axes.push_back(ParseSweepAxis(spec));
+  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
+  std::optional<Sweep> sweep;
+  {
+    py::gil_scoped_release release;  // the points run on worker threads, no Python object touched
+    sweep = SweepDesigns(scenario, axes, SweepOptions{threads, {}});
+  }
+  py::dict dict = ToPython(SweepSummaryJson(*sweep, ""));
+  // The grid as the sweep file's columns: the axes' values, solved, feasible, the sizing fields
+  // (NaN where a point has no solution).
+  const auto n = static_cast<py::ssize_t>(sweep->points.size());
+  py::dict grid;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    py::array_t<double> values(n);
+    for (py::ssize_t i = 0; i < n; ++i) values.mutable_at(i) = sweep->points[static_cast<std::size_t>(i)].values[a];
+    grid[py::str(axes[a].name)] = values;
+  }
+  py::array_t<bool> solved(n), feasible(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    solved.mutable_at(i) = sweep->points[static_cast<std::size_t>(i)].solved;
+    feasible.mutable_at(i) = sweep->points[static_cast<std::size_t>(i)].feasible;
+  }
+  grid["solved"] = solved;
+  grid["feasible"] = feasible;
+  for (const SizingField& field : SizingFields()) {
+    py::array_t<double> values(n);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const SweepPoint& point = sweep->points[static_cast<std::size_t>(i)];
+      values.mutable_at(i) = point.solved ? field.value(point.design) : std::nan("");
+    }
+    if (!grid.contains(field.name)) grid[field.name] = values;
+  }
+  dict["grid"] = grid;
+  return dict;
+}
+
+/// Thrust, mass flow and Isp of one nozzle at the tank states (p, T), as the replay feeds it.
+py::dict JetFlow(const py::object& scenario_arg, const py::array_t<double>& pressure_Pa,
+                 const py::array_t<double>& temperature_K, const py::object& set) {
+  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
+  const SizingResult design = SizeDesign(scenario);
+  auto p = pressure_Pa.unchecked<1>();
+  auto t = temperature_K.unchecked<1>();
+  if (p.shape(0) != t.shape(0)) throw py::value_error("jet_flow: the pressures and temperatures differ in length");
+  py::array_t<double> thrust(p.shape(0)), mass_flow(p.shape(0)), isp(p.shape(0));
+  for (py::ssize_t i = 0; i < p.shape(0); ++i) {
+    const JetPerformance jet = JetPerformanceAt(scenario, design, p(i), t(i));
+    thrust.mutable_at(i) = jet.thrust_N;
+    mass_flow.mutable_at(i) = jet.mass_flow_kg_per_s;
+    isp.mutable_at(i) = jet.isp_s;
+  }
+  py::dict dict;
+  dict["thrust_N"] = thrust;
+  dict["mass_flow_kg_per_s"] = mass_flow;
+  dict["isp_s"] = isp;
+  return dict;
+}
+
+}  // namespace
+}  // namespace coldgas
+
+PYBIND11_MODULE(coldgas, m) {
+  using namespace coldgas;
+  m.doc() = "coldgas: sizing (report INPE-3638) and time-domain replay of cold-gas attitude-control systems";
+  m.attr("__version__") = COLDGAS_VERSION;
+
+  static py::exception<PythonError> base(m, "Error");
+  static py::exception<ScenarioError> scenario_error(m, "ScenarioError", base.ptr());
+  static py::exception<NoSolutionError> no_solution_error(m, "NoSolutionError", base.ptr());
+  static py::exception<NumericalError> numerical_error(m, "NumericalError", base.ptr());
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const ScenarioError& e) {
+      scenario_error(e.what());
+    } catch (const OutputPathError& e) {  // bad input too: exit status 2 on the command line
+      scenario_error(e.what());
+    } catch (const NoSolutionError& e) {
+      no_solution_error(e.what());
+    } catch (const NumericalError& e) {
+      numerical_error(e.what());
+    } catch (const FileWriteError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  m.def("size", &Size, py::arg("scenario"), py::arg("set") = py::none(),
+        "Size a scenario (a path, or TOML text) as `coldgas size --json` does; set= a dict of\n"
+        "--set overrides, {'design.thrust_N': 1.2}. Returns the size JSON object as a dict.");
+  m.def("simulate", &Simulate, py::arg("scenario"), py::arg("set") = py::none(), py::arg("output") = "corrections",
+        py::arg("path") = py::none(),
+        "Size and replay a scenario as `coldgas simulate --json` does. Returns the simulate JSON\n"
+        "object as a dict, plus 'corrections', 'closed_form' and 'event_table' (and 'timeseries'\n"
+        "with output='full'): dicts of numpy arrays named as the HDF5 datasets. Writes the HDF5\n"
+        "result file only when path= is given. The GIL is released during the replay.");
+  m.def("jet_flow", &JetFlow, py::arg("scenario"), py::arg("tank_pressure_Pa"), py::arg("tank_temperature_K"),
+        py::arg("set") = py::none(),
+        "Thrust [N], mass flow [kg/s] and Isp [s] of one nozzle of the sized design at each tank state\n"
+        "(pressure, temperature), fed as the replay feeds it: regulated at or above p_f, from the tank below.");
+  m.def("sweep", &SweepScenario, py::arg("scenario"), py::arg("vary"), py::arg("set") = py::none(),
+        py::arg("threads") = 0,
+        "Size a grid of designs as `coldgas sweep --json` does; vary= 'KEY=LO:HI:N' or a list of\n"
+        "one or two. Returns the sweep JSON object as a dict, plus 'grid': numpy arrays of the\n"
+        "axes' values, solved, feasible and every sizing field (NaN where unsolved), row-major.\n"
+        "The GIL is released during the sweep.");
+}

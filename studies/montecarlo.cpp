@@ -1,0 +1,247 @@
+// Monte Carlo of the as-built system (studies/montecarlo.hpp).
+#include "studies/montecarlo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "models/as_built.hpp"
+#include "models/errors.hpp"
+#include "studies/parallel_map.hpp"
+#include "tools/io/scenario_schema.hpp"
+
+namespace coldgas::studies {
+
+namespace {
+
+/// SplitMix64's finaliser (Steele, Lea, Flood 2014): a bijection of 64-bit words that mixes
+/// every input bit into every output bit.
+constexpr std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Records the first regulator dropout; keeps nothing else.
+class OutcomeRecorder final : public sim::MissionRecorder {
+ public:
+  void OnCorrection(const sim::CorrectionRecord&) override {}
+  void OnEvent(const sim::EventRecord& event) override {
+    if (event.kind == sim::EventKind::kRegulatorDropout && dropout_correction < 0) dropout_correction = event.correction;
+  }
+  int dropout_correction = -1;
+};
+
+/// The replay's start temperature, where sim::ReplayOptions has it (helper H5's addition);
+/// without it a given as_built.initial_temperature_K is refused rather than ignored.
+template <typename Options>
+void SetStartTemperature(Options& options, const Scenario& scenario) {
+  if (!scenario.as_built.initial_temperature_K) return;
+  if constexpr (requires { options.initial_temperature_K = scenario.as_built.initial_temperature_K; }) {
+    options.initial_temperature_K = scenario.as_built.initial_temperature_K;
+  } else {
+    throw ScenarioError(fmt::format("{}: key 'as_built.initial_temperature_K': this build's replay cannot start "
+                                    "from a temperature other than T_i (satellite.temperature_K)",
+                                    scenario.path));
+  }
+}
+
+}  // namespace
+
+double CounterUniform(std::uint64_t seed, std::uint64_t run, std::uint64_t stream, std::uint64_t draw) {
+  const std::uint64_t h = Mix(Mix(Mix(Mix(seed) ^ run) ^ stream) ^ draw);
+  return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1), never 0 or 1
+}
+
+double CounterNormal(std::uint64_t seed, std::uint64_t run, std::uint64_t stream, std::uint64_t draw) {
+  const double u1 = CounterUniform(seed, run, stream, 2 * draw);
+  const double u2 = CounterUniform(seed, run, stream, 2 * draw + 1);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);  // Box-Muller
+}
+
+double DispersionMean(const Scenario& scenario, const DispersionSpec& spec) {
+  const ScenarioKey& key = *FindScenarioKey(spec.key);
+  std::optional<double> value = key.get(scenario);
+  if (!value && spec.key == "as_built.initial_temperature_K") value = scenario.satellite.temperature_K;
+  if (!value) {
+    throw ScenarioError(fmt::format("{}:{}: [[dispersion]] of '{}': a normal dispersion is about the scenario's "
+                                    "value, and the scenario gives none: give the key, or a uniform dispersion",
+                                    scenario.path, spec.line, spec.key));
+  }
+  return *value / key.si_per_file_unit;
+}
+
+Scenario ScenarioWith(const Scenario& scenario, const std::vector<double>& values) {
+  Scenario s = scenario;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const ScenarioKey& key = *FindScenarioKey(scenario.dispersions[i].key);
+    key.set(s, values[i] * key.si_per_file_unit);
+  }
+  return s;
+}
+
+RunInputs DrawRun(const Scenario& scenario, std::uint64_t seed, std::uint64_t run) {
+  RunInputs inputs;
+  const std::size_t n = scenario.dispersions.size();
+  inputs.values.resize(n);
+  std::vector<int> attempt(n, 0);
+  const auto draw = [&](std::size_t i) {
+    const DispersionSpec& spec = scenario.dispersions[i];
+    const ScenarioKey& key = *FindScenarioKey(spec.key);
+    for (;; ++attempt[i]) {
+      if (attempt[i] >= kMaxDraws) {
+        throw ScenarioError(fmt::format("{}:{}: [[dispersion]] of '{}': {} draws of run {} all outside {}: the "
+                                        "dispersion does not fit the key's range",
+                                        scenario.path, spec.line, spec.key, kMaxDraws, run, key.Expectation()));
+      }
+      const auto a = static_cast<std::uint64_t>(attempt[i]);
+      double x = spec.distribution == Distribution::kNormal
+                     ? DispersionMean(scenario, spec) + spec.sigma * CounterNormal(seed, run, i, a)
+                     : std::lerp(spec.low, spec.high, CounterUniform(seed, run, i, a));
+      if (key.type == KeyType::kInteger) x = std::round(x);
+      if (!CheckKeyValue(key, x)) {
+        inputs.values[i] = x;
+        return;
+      }
+      ++inputs.redraws;
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) draw(i);
+  // A rule joining keys (an even thruster count, the throat limits in order) broken: draw the
+  // whole run again from the next attempts.
+  for (int round = 0; CheckScenarioRules(ScenarioWith(scenario, inputs.values)); ++round) {
+    if (round >= kMaxDraws) {
+      throw ScenarioError(fmt::format("{}: run {}: {} draws all break: {}", scenario.path, run, kMaxDraws,
+                                      *CheckScenarioRules(ScenarioWith(scenario, inputs.values))));
+    }
+    ++inputs.redraws;
+    for (std::size_t i = 0; i < n; ++i) {
+      ++attempt[i];
+      draw(i);
+    }
+  }
+  return inputs;
+}
+
+const char* TerminationName(Termination termination) {
+  switch (termination) {
+    case Termination::kScheduleCompleted: return "schedule_completed";
+    case Termination::kTankExhausted: return "tank_exhausted";
+    case Termination::kRefused: return "refused";
+  }
+  return "";
+}
+
+sim::MissionResult ReplayAsBuilt(const Scenario& scenario, const SizingResult& nominal_design,
+                                 sim::MissionRecorder& recorder) {
+  sim::ReplayOptions options;
+  SetStartTemperature(options, scenario);
+  if (scenario.as_built.as_designed()) return sim::ReplayMission(scenario, scenario.simulation, nominal_design, recorder, options);
+  const SizingResult built = AsBuiltDesign(nominal_design, scenario, scenario.as_built);
+  return sim::ReplayMission(scenario, scenario.simulation, built, recorder, options);
+}
+
+RunOutcome RunOne(const Scenario& scenario, const SizingResult& nominal_design, std::uint64_t seed, std::uint64_t run) {
+  RunOutcome outcome;
+  RunInputs inputs = DrawRun(scenario, seed, run);
+  outcome.values = std::move(inputs.values);
+  outcome.redraws = inputs.redraws;
+  const Scenario s = ScenarioWith(scenario, outcome.values);
+  OutcomeRecorder recorder;
+  try {
+    const sim::MissionResult result = ReplayAsBuilt(s, nominal_design, recorder);
+    outcome.corrections_supported = result.corrections_supported;
+    outcome.residual_gas_kg = result.end_of_life.gas_mass_kg;
+    outcome.end_pressure_Pa = result.end_of_life.pressure_Pa;
+    outcome.max_correction_error_deg = result.max_correction_error_deg;
+    outcome.dropout_correction = recorder.dropout_correction;
+    outcome.termination = result.tank_exhausted_time_s ? Termination::kTankExhausted : Termination::kScheduleCompleted;
+  } catch (const NoSolutionError& error) {
+    outcome = {outcome.values, outcome.redraws, 0, NAN, NAN, NAN, -1, Termination::kRefused, error.what()};
+  } catch (const NumericalError& error) {
+    outcome = {outcome.values, outcome.redraws, 0, NAN, NAN, NAN, -1, Termination::kRefused, error.what()};
+  }
+  return outcome;
+}
+
+std::vector<RunOutcome> RunRange(const Scenario& scenario, const SizingResult& nominal_design,
+                                 const MonteCarloOptions& options, std::size_t first, std::size_t count) {
+  ParallelOptions parallel;
+  parallel.threads = options.threads;
+  parallel.progress = options.progress;
+  return ParallelMap(count, parallel, [&](std::size_t i) { return RunOne(scenario, nominal_design, options.seed, first + i); });
+}
+
+Proportion WilsonInterval(std::size_t successes, std::size_t trials) {
+  if (trials == 0) return {NAN, 0.0, 1.0};
+  constexpr double z = 1.959963984540054;  // the 97.5 % quantile of the standard normal
+  const double n = static_cast<double>(trials);
+  const double p = static_cast<double>(successes) / n;
+  const double denominator = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / denominator;
+  const double half = z / denominator * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n));
+  return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+OutputSummary Summarize(std::string name, std::vector<double> values) {
+  OutputSummary summary;
+  summary.name = std::move(name);
+  std::erase_if(values, [](double x) { return std::isnan(x); });
+  summary.count = values.size();
+  if (values.empty()) {
+    summary.mean = summary.std = summary.p01 = summary.p05 = summary.p50 = summary.p95 = summary.p99 = NAN;
+    return summary;
+  }
+  const double n = static_cast<double>(values.size());
+  double sum = 0.0;
+  for (double x : values) sum += x;
+  summary.mean = sum / n;
+  double squares = 0.0;
+  for (double x : values) squares += (x - summary.mean) * (x - summary.mean);
+  summary.std = values.size() > 1 ? std::sqrt(squares / (n - 1.0)) : 0.0;
+  std::sort(values.begin(), values.end());
+  const auto quantile = [&](double q) {  // type 7: x[(n-1) q], interpolated
+    const double h = (n - 1.0) * q;
+    const auto lo = static_cast<std::size_t>(std::floor(h));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (h - std::floor(h)) * (values[hi] - values[lo]);
+  };
+  summary.p01 = quantile(0.01);
+  summary.p05 = quantile(0.05);
+  summary.p50 = quantile(0.50);
+  summary.p95 = quantile(0.95);
+  summary.p99 = quantile(0.99);
+  return summary;
+}
+
+int RequiredCorrections(const Scenario& scenario) {
+  return std::min(scenario.mission.corrections, sim::ScheduledCorrections(scenario, scenario.simulation));
+}
+
+MonteCarloSummary SummarizeRuns(const Scenario& scenario, const std::vector<RunOutcome>& runs) {
+  MonteCarloSummary summary;
+  summary.required_corrections = RequiredCorrections(scenario);
+  std::vector<double> supported, residual, pressure, error;
+  for (const RunOutcome& run : runs) {
+    if (run.corrections_supported >= summary.required_corrections) ++summary.supported_runs;
+    if (run.termination == Termination::kRefused) ++summary.refused_runs;
+    summary.redraws += static_cast<std::size_t>(run.redraws);
+    supported.push_back(run.corrections_supported);
+    residual.push_back(run.residual_gas_kg);
+    pressure.push_back(run.end_pressure_Pa);
+    error.push_back(run.max_correction_error_deg);
+  }
+  summary.probability_supported = WilsonInterval(summary.supported_runs, runs.size());
+  summary.outputs.push_back(Summarize("corrections_supported", std::move(supported)));
+  summary.outputs.push_back(Summarize("residual_gas_kg", std::move(residual)));
+  summary.outputs.push_back(Summarize("end_pressure_Pa", std::move(pressure)));
+  summary.outputs.push_back(Summarize("max_correction_error_deg", std::move(error)));
+  return summary;
+}
+
+}  // namespace coldgas::studies

@@ -1,0 +1,113 @@
+#pragma once
+/// Monte Carlo of the as-built system (`coldgas montecarlo`). The sizing sizes the nominal
+/// scenario once; every run draws the [[dispersion]] keys, sets them on a copy of the scenario
+/// through the schema (as --set would), builds the as-built design (models/as_built.hpp) and
+/// replays the mission. A run's numbers come from (seed, run index) alone: a counter-based
+/// generator hashes (seed, run, dispersion, draw) to each uniform number, so the results do not
+/// depend on the thread count, the order the runs finish in, or how runs are split over processes.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::studies {
+
+/// A uniform number in (0, 1) from the counter (seed, run, stream, draw): SplitMix64's finaliser
+/// chained over the four words, the top 53 bits centred in their interval.
+double CounterUniform(std::uint64_t seed, std::uint64_t run, std::uint64_t stream, std::uint64_t draw);
+/// A standard normal from the counter: Box-Muller on the uniforms (draw 2i, 2i+1), cosine branch.
+double CounterNormal(std::uint64_t seed, std::uint64_t run, std::uint64_t stream, std::uint64_t draw);
+
+/// A normal draw outside its key's range is drawn again, at most this many times in all.
+inline constexpr int kMaxDraws = 1000;
+
+/// The mean of a normal dispersion: the scenario's value of the key in its file unit (an
+/// as_built.initial_temperature_K left out is T_i); throws ScenarioError when the scenario has none.
+double DispersionMean(const Scenario& scenario, const DispersionSpec& spec);
+
+/// The values of run `run` (one per dispersion, in the key's file unit) and how many draws were
+/// refused and drawn again (out of the key's range, or breaking a rule joining keys).
+struct RunInputs {
+  std::vector<double> values;
+  int redraws = 0;
+};
+RunInputs DrawRun(const Scenario& scenario, std::uint64_t seed, std::uint64_t run);
+
+/// `scenario` with the dispersed keys set to `values`, as --set KEY=value would set them.
+Scenario ScenarioWith(const Scenario& scenario, const std::vector<double>& values);
+
+/// How a run ended. The codes are never renumbered.
+enum class Termination : std::int8_t {
+  kScheduleCompleted = 0,  // every scheduled correction was replayed
+  kTankExhausted = 1,      // the tank ran out
+  kRefused = 2,            // the as-built hardware cannot work, or the replay failed: outputs NaN
+};
+const char* TerminationName(Termination termination);
+
+/// The replay of the as-built system: `nominal_design` (the sizing of the nominal scenario) with
+/// the scenario's [as_built] hardware, replayed with the scenario's physics. `coldgas simulate`
+/// and every Monte Carlo run go through here.
+sim::MissionResult ReplayAsBuilt(const Scenario& scenario, const SizingResult& nominal_design,
+                                 sim::MissionRecorder& recorder);
+
+/// One run's outcome.
+struct RunOutcome {
+  std::vector<double> values;              // the dispersed keys, file units
+  int redraws = 0;
+  int corrections_supported = 0;
+  double residual_gas_kg = 0.0;            // at the end of correction N_c, or of the last one
+  double end_pressure_Pa = 0.0;            // the tank then
+  double max_correction_error_deg = 0.0;
+  int dropout_correction = -1;             // the correction of the first regulator dropout; -1: none
+  Termination termination = Termination::kScheduleCompleted;
+  std::string error;                       // kRefused: why
+};
+
+/// Run `run` of the Monte Carlo of `scenario` sized as `nominal_design`.
+RunOutcome RunOne(const Scenario& scenario, const SizingResult& nominal_design, std::uint64_t seed, std::uint64_t run);
+
+struct MonteCarloOptions {
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  std::function<void(std::size_t done, std::size_t total)> progress = {};
+};
+
+/// Runs [first, first + count) in parallel (studies/parallel_map.hpp), in run order.
+std::vector<RunOutcome> RunRange(const Scenario& scenario, const SizingResult& nominal_design,
+                                 const MonteCarloOptions& options, std::size_t first, std::size_t count);
+
+/// The statistics of one output over the runs (NaN of refused runs left out).
+struct OutputSummary {
+  std::string name;
+  double mean = 0.0, std = 0.0;  // std: sample standard deviation (n - 1)
+  double p01 = 0.0, p05 = 0.0, p50 = 0.0, p95 = 0.0, p99 = 0.0;  // linear interpolation (type 7)
+  std::size_t count = 0;         // runs with a value
+};
+
+/// The Wilson score interval of a proportion k/n at 95 % (z = 1.959963984540054).
+struct Proportion {
+  double estimate = 0.0, low = 0.0, high = 0.0;
+};
+Proportion WilsonInterval(std::size_t successes, std::size_t trials);
+
+struct MonteCarloSummary {
+  int required_corrections = 0;        // N_c, or fewer when simulation.corrections schedules fewer
+  std::size_t supported_runs = 0;      // runs with corrections_supported >= required_corrections
+  std::size_t refused_runs = 0;
+  std::size_t redraws = 0;             // in all runs
+  Proportion probability_supported;
+  std::vector<OutputSummary> outputs;  // corrections_supported, residual_gas_kg, end_pressure_Pa, max_correction_error_deg
+};
+
+/// The corrections a run must support: N_c, or the corrections scheduled when fewer.
+int RequiredCorrections(const Scenario& scenario);
+OutputSummary Summarize(std::string name, std::vector<double> values);
+MonteCarloSummary SummarizeRuns(const Scenario& scenario, const std::vector<RunOutcome>& runs);
+
+}  // namespace coldgas::studies

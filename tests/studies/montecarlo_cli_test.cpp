@@ -1,0 +1,177 @@
+// coldgas montecarlo on the command line: the file's /runs/ bit for bit for 1 and 2 threads and
+// for 1 and 2 MPI processes, the JSON summary, and every bad command-line input (exit 2 naming it).
+// Few runs of 20 corrections each (simulation.corrections = 20): determinism does not need the
+// whole schedule, and the sanitizer build runs these too.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kScenario = COLDGAS_SOURCE_DIR "/scenarios/montecarlo.toml";
+const std::string kColdgas = COLDGAS_BINARY;
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+Result Shell(const std::string& arguments) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string out = (dir / fmt::format("coldgas_mc_{}.out", getpid())).string();
+  const std::string err = (dir / fmt::format("coldgas_mc_{}.err", getpid())).string();
+  const int raw = std::system(fmt::format("{} >'{}' 2>'{}'", arguments, out, err).c_str());
+  Result result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const auto slurp = [](const std::string& path) {
+    std::string text;
+    if (FILE* f = std::fopen(path.c_str(), "rb")) {
+      char buffer[4096];
+      for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+      std::fclose(f);
+    }
+    return text;
+  };
+  result.out = slurp(out);
+  result.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return result;
+}
+
+std::string Coldgas(const std::string& arguments) {
+  return fmt::format("'{}' montecarlo '{}' --no-progress --set simulation.corrections=20 {}", kColdgas, kScenario,
+                     arguments);
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / fmt::format("coldgas_mc_{}_{}", getpid(), name)).string();
+}
+
+/// Every dataset of /runs/ as its raw bytes in its file type.
+std::vector<std::pair<std::string, std::vector<unsigned char>>> RunsOf(const std::string& path) {
+  std::vector<std::pair<std::string, std::vector<unsigned char>>> datasets;
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) return datasets;
+  const hid_t group = H5Gopen2(file, "runs", H5P_DEFAULT);
+  hsize_t count = 0;
+  H5Gget_num_objs(group, &count);
+  for (hsize_t i = 0; i < count; ++i) {
+    char name[256];
+    H5Gget_objname_by_idx(group, i, name, sizeof name);
+    const hid_t dataset = H5Dopen2(group, name, H5P_DEFAULT);
+    const hid_t type = H5Dget_type(dataset);
+    const hid_t space = H5Dget_space(dataset);
+    std::vector<unsigned char> bytes(H5Tget_size(type) * static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    datasets.emplace_back(name, std::move(bytes));
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Dclose(dataset);
+  }
+  H5Gclose(group);
+  H5Fclose(file);
+  return datasets;
+}
+
+TEST(MonteCarloCommand, OneAndTwoThreadsWriteTheSameRuns) {
+  const std::string one = TempPath("t1.h5"), two = TempPath("t2.h5");
+  ASSERT_EQ(Shell(Coldgas("--runs 12 --seed 9 --threads 1 -o '" + one + "'")).status, 0);
+  const Result r = Shell(Coldgas("--runs 12 --seed 9 --threads 2 -o '" + two + "'"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = RunsOf(one), b = RunsOf(two);
+  ASSERT_EQ(a.size(), 12u);  // run, 5 dispersed keys, 6 outcomes
+  EXPECT_EQ(a, b);
+  EXPECT_NE(r.out.find("probability that the as-built system supports 20 corrections"), std::string::npos) << r.out;
+  std::filesystem::remove(one);
+  std::filesystem::remove(two);
+}
+
+TEST(MonteCarloCommand, JsonSummary) {
+  const Result r = Shell(Coldgas("--runs 6 --seed 3 --threads 2 --json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["runs"], 6);
+  EXPECT_EQ(json["seed"], 3);
+  EXPECT_EQ(json["dispersions"].size(), 5u);
+  const double p = json["probability_supported"]["estimate"];
+  EXPECT_GE(p, json["probability_supported"]["low"].get<double>());
+  EXPECT_LE(p, json["probability_supported"]["high"].get<double>());
+  for (const char* name : {"corrections_supported", "residual_gas_kg", "end_pressure_Pa", "max_correction_error_deg"}) {
+    EXPECT_TRUE(json["outputs"].contains(name)) << name;
+  }
+}
+
+TEST(MonteCarloCommand, OneAndTwoMpiProcessesWriteTheSameRuns) {
+#ifndef COLDGAS_HAVE_MPI
+  GTEST_SKIP() << "built without MPI (COLDGAS_MPI off or libopenmpi-dev missing)";
+#else
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not on PATH";
+  const std::string one = TempPath("p1.h5"), two = TempPath("p2.h5");
+  ASSERT_EQ(Shell(Coldgas("--runs 9 --seed 4 --threads 1 -o '" + one + "'")).status, 0);
+  const Result r = Shell("mpirun --allow-run-as-root --oversubscribe -n 2 " + Coldgas("--runs 9 --seed 4 --threads 1 -o '" + two + "'"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("on 2 processes"), std::string::npos) << r.out;
+  const auto a = RunsOf(one), b = RunsOf(two);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  std::filesystem::remove(one);
+  std::filesystem::remove(two);
+#endif
+}
+
+TEST(MonteCarloPlot, HistogramsOfAMonteCarloFile) {
+  // The system python (h5py, matplotlib with Agg) plots the file; the PNG is a real PNG.
+  const std::string file = TempPath("plot.h5"), png = TempPath("plot.png");
+  ASSERT_EQ(Shell(Coldgas("--runs 6 -o '" + file + "'")).status, 0);
+  const std::string script = COLDGAS_SOURCE_DIR "/tools/plot_montecarlo.py";
+  const Result plotted = Shell(fmt::format("/usr/bin/python3 '{}' '{}' -o '{}'", script, file, png));
+  ASSERT_EQ(plotted.status, 0) << plotted.err;
+  char magic[8] = {};
+  if (FILE* f = std::fopen(png.c_str(), "rb")) {
+    EXPECT_EQ(std::fread(magic, 1, sizeof magic, f), sizeof magic);
+    std::fclose(f);
+  }
+  EXPECT_EQ(std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8), 0);
+  const Result missing = Shell(fmt::format("/usr/bin/python3 '{}' '{}'", script, TempPath("none.h5")));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
+  std::filesystem::remove(file);
+  std::filesystem::remove(png);
+}
+
+struct BadArguments {
+  const char* arguments;
+  const char* named;
+};
+class BadMonteCarloArguments : public ::testing::TestWithParam<BadArguments> {};
+
+TEST_P(BadMonteCarloArguments, ExitTwoNamingIt) {
+  const Result r = Shell(Coldgas(GetParam().arguments));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().named), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Each, BadMonteCarloArguments,
+                         ::testing::Values(BadArguments{"--runs 0", "--runs"}, BadArguments{"", "--runs"},
+                                           BadArguments{"--runs x", "--runs"},
+                                           BadArguments{"--runs 2 --seed -1", "--seed"},
+                                           BadArguments{"--runs 2 --threads -1", "--threads"},
+                                           BadArguments{"--runs 2 --set as_built.throat_diameter_scale=3",
+                                                        "as_built.throat_diameter_scale"},
+                                           BadArguments{"--runs 2 --set as_built.nope=1", "as_built.nope"},
+                                           BadArguments{"--runs 2 -o /nonexistent/dir/mc.h5", "/nonexistent/dir"}));
+
+}  // namespace

@@ -1,0 +1,333 @@
+// coldgas montecarlo: the as-built system under dispersions (tools/cli/montecarlo_command.hpp).
+#include "tools/cli/montecarlo_command.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <vector>
+
+#ifdef COLDGAS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "models/sizing.hpp"
+#include "studies/parallel_map.hpp"
+#include "tools/io/montecarlo_file.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
+
+namespace coldgas {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// A progress bar on stderr, drawn once the runs have taken a second, and closed at the end.
+std::function<void(std::size_t, std::size_t)> ProgressBar(int processes) {
+  const auto start = Clock::now();
+  return [start, processes, drawn = false](std::size_t done, std::size_t total) mutable {
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (elapsed_s > 1.0 || (drawn && done == total)) {
+      constexpr int kWidth = 40;
+      const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
+      std::cerr << fmt::format("\rmontecarlo [{}{}] {}/{} runs{}, {:.1f} s", std::string(filled, '#'),
+                               std::string(kWidth - filled, '.'), done, total,
+                               processes > 1 ? " of rank 0" : "", elapsed_s)
+                << std::flush;
+      drawn = true;
+    }
+    if (drawn && done == total) std::cerr << '\n';
+  };
+}
+
+/// The processes of an MPI launch: rank and size, 0 and 1 without one.
+struct Processes {
+  int rank = 0;
+  int size = 1;
+};
+
+/// Whether a launcher (mpirun, srun) started this process: its environment says so.
+bool LaunchedUnderMpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+#ifdef COLDGAS_HAVE_MPI
+/// MPI for the life of one command: initialised only under a launcher, finalised at the end.
+class MpiSession {
+ public:
+  MpiSession() {
+    if (!LaunchedUnderMpi()) return;
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      MPI_Init(nullptr, nullptr);
+      owned_ = true;
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &processes_.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &processes_.size);
+  }
+  ~MpiSession() {
+    if (owned_) MPI_Finalize();
+  }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  const Processes& processes() const { return processes_; }
+
+ private:
+  Processes processes_;
+  bool owned_ = false;
+};
+#else
+class MpiSession {
+ public:
+  const Processes& processes() const { return processes_; }
+
+ private:
+  Processes processes_;
+};
+#endif
+
+/// The first run of `rank`'s block: runs split as evenly as they go, in rank order.
+std::size_t BlockStart(std::size_t runs, int rank, int size) {
+  return runs / static_cast<std::size_t>(size) * static_cast<std::size_t>(rank) +
+         std::min<std::size_t>(static_cast<std::size_t>(rank), runs % static_cast<std::size_t>(size));
+}
+
+#ifdef COLDGAS_HAVE_MPI
+/// A run as doubles, sent raw: every field is a double or an int a double holds exactly.
+constexpr std::size_t kFixedFields = 7;
+
+void Pack(const studies::RunOutcome& run, std::vector<double>& out) {
+  out.insert(out.end(), run.values.begin(), run.values.end());
+  out.push_back(run.redraws);
+  out.push_back(run.corrections_supported);
+  out.push_back(run.residual_gas_kg);
+  out.push_back(run.end_pressure_Pa);
+  out.push_back(run.max_correction_error_deg);
+  out.push_back(run.dropout_correction);
+  out.push_back(static_cast<double>(run.termination));
+}
+
+studies::RunOutcome Unpack(const double* in, std::size_t values) {
+  studies::RunOutcome run;
+  run.values.assign(in, in + values);
+  in += values;
+  run.redraws = static_cast<int>(in[0]);
+  run.corrections_supported = static_cast<int>(in[1]);
+  run.residual_gas_kg = in[2];
+  run.end_pressure_Pa = in[3];
+  run.max_correction_error_deg = in[4];
+  run.dropout_correction = static_cast<int>(in[5]);
+  run.termination = static_cast<studies::Termination>(static_cast<int>(in[6]));
+  return run;
+}
+
+/// Rank 0 receives every rank's block, in rank order (so in run order); the others get nothing.
+std::vector<studies::RunOutcome> Gather(const std::vector<studies::RunOutcome>& mine, std::size_t values,
+                                        std::size_t runs, const Processes& processes) {
+  const std::size_t width = values + kFixedFields;
+  std::vector<double> send;
+  send.reserve(mine.size() * width);
+  for (const auto& run : mine) Pack(run, send);
+  std::vector<int> counts, displacements;
+  for (int r = 0; r < processes.size; ++r) {
+    const std::size_t first = BlockStart(runs, r, processes.size), last = BlockStart(runs, r + 1, processes.size);
+    counts.push_back(static_cast<int>((last - first) * width));
+    displacements.push_back(static_cast<int>(first * width));
+  }
+  std::vector<double> received(processes.rank == 0 ? runs * width : 0);
+  MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(), counts.data(),
+              displacements.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::vector<studies::RunOutcome> all;
+  if (processes.rank != 0) return all;
+  all.reserve(runs);
+  for (std::size_t i = 0; i < runs; ++i) all.push_back(Unpack(received.data() + i * width, values));
+  return all;
+}
+#endif
+
+std::string Report(const Scenario& scenario, const studies::MonteCarloSummary& summary,
+                   const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
+                   const std::string& output_path, double wall_time_s, int processes, int threads) {
+  std::string text = fmt::format("Monte Carlo of the as-built {} ({})\n", scenario.title, scenario.path);
+  text += fmt::format("  {} runs, seed {}; the sizing is the nominal design, each run replays the as-built system\n",
+                      runs, seed);
+  text += "dispersions:\n";
+  if (scenario.dispersions.empty()) text += "  none: every run is the nominal system\n";
+  for (const DispersionSpec& spec : scenario.dispersions) {
+    const ScenarioKey& key = *FindScenarioKey(spec.key);
+    if (spec.distribution == Distribution::kNormal) {
+      text += fmt::format("  {:<40} normal   mean {:.6g}, sigma {:.6g} [{}]\n", spec.key,
+                          studies::DispersionMean(scenario, spec), spec.sigma, key.unit);
+    } else {
+      text += fmt::format("  {:<40} uniform  {:.6g} to {:.6g} [{}]\n", spec.key, spec.low, spec.high, key.unit);
+    }
+  }
+  if (summary.redraws > 0) {
+    text += fmt::format("  {} draws fell outside their key's range (or broke a rule joining keys) and were drawn again\n",
+                        summary.redraws);
+  }
+  text += "outcomes:\n";
+  text += fmt::format("  {:<26} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "", "nominal", "mean", "std",
+                      "p01", "p05", "p50", "p95");
+  const double nominal_values[] = {double(nominal.corrections_supported), nominal.residual_gas_kg,
+                                   nominal.end_pressure_Pa, nominal.max_correction_error_deg};
+  for (std::size_t i = 0; i < summary.outputs.size(); ++i) {
+    const studies::OutputSummary& o = summary.outputs[i];
+    text += fmt::format("  {:<26} {:>12.6g} {:>12.6g} {:>12.4g} {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g}\n", o.name,
+                        nominal_values[i], o.mean, o.std, o.p01, o.p05, o.p50, o.p95);
+  }
+  if (summary.refused_runs > 0) {
+    text += fmt::format("  {} runs refused (the as-built hardware cannot work, or the replay failed): left out of "
+                        "the statistics, counted as not supported\n",
+                        summary.refused_runs);
+  }
+  const studies::Proportion& p = summary.probability_supported;
+  text += fmt::format("probability that the as-built system supports {} corrections: {:.4f} ({} of {} runs), "
+                      "95 % interval [{:.4f}, {:.4f}] (Wilson)\n",
+                      summary.required_corrections, p.estimate, summary.supported_runs, runs, p.low, p.high);
+  if (!output_path.empty()) text += fmt::format("written to {}\n", output_path);
+  const double cores = static_cast<double>(processes) * threads;
+  text += fmt::format("{} runs in {:.2f} s on {} process{} x {} thread{} ({:.1f} runs/s, {:.1f} runs/s per core)\n",
+                      runs, wall_time_s, processes, processes == 1 ? "" : "es", threads, threads == 1 ? "" : "s",
+                      runs / std::max(wall_time_s, 1e-9), runs / std::max(wall_time_s, 1e-9) / cores);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json MonteCarloJson(const Scenario& scenario, const studies::MonteCarloSummary& summary,
+                              const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
+                              const std::string& output_path, double wall_time_s, int processes, int threads) {
+  nlohmann::json json;
+  json["scenario"] = scenario.path;
+  json["seed"] = seed;
+  json["runs"] = runs;
+  json["dispersions"] = nlohmann::json::array();
+  for (const DispersionSpec& spec : scenario.dispersions) {
+    nlohmann::json d{{"key", spec.key}};
+    if (spec.distribution == Distribution::kNormal) {
+      d["distribution"] = "normal";
+      d["mean"] = studies::DispersionMean(scenario, spec);
+      d["sigma"] = spec.sigma;
+    } else {
+      d["distribution"] = "uniform";
+      d["low"] = spec.low;
+      d["high"] = spec.high;
+    }
+    json["dispersions"].push_back(d);
+  }
+  json["redraws"] = summary.redraws;
+  json["refused_runs"] = summary.refused_runs;
+  json["required_corrections"] = summary.required_corrections;
+  json["supported_runs"] = summary.supported_runs;
+  json["probability_supported"] = {{"estimate", summary.probability_supported.estimate},
+                                   {"low", summary.probability_supported.low},
+                                   {"high", summary.probability_supported.high},
+                                   {"interval", "Wilson, 95 %"}};
+  const auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  json["nominal"] = {{"corrections_supported", nominal.corrections_supported},
+                     {"residual_gas_kg", number(nominal.residual_gas_kg)},
+                     {"end_pressure_Pa", number(nominal.end_pressure_Pa)},
+                     {"max_correction_error_deg", number(nominal.max_correction_error_deg)}};
+  json["outputs"] = nlohmann::json::object();
+  for (const studies::OutputSummary& o : summary.outputs) {
+    json["outputs"][o.name] = {{"mean", number(o.mean)}, {"std", number(o.std)}, {"p01", number(o.p01)},
+                               {"p05", number(o.p05)},   {"p50", number(o.p50)}, {"p95", number(o.p95)},
+                               {"p99", number(o.p99)},   {"count", o.count}};
+  }
+  json["output_file"] = output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(output_path);
+  json["wall_time_s"] = wall_time_s;
+  json["processes"] = processes;
+  json["threads"] = threads;
+  return json;
+}
+
+int RunMonteCarlo(const MonteCarloArgs& args) {
+  const MpiSession mpi;
+  const Processes& processes = mpi.processes();
+  if (args.runs < 1 || args.runs > kMaxMonteCarloRuns) {
+    throw ScenarioError(fmt::format("--runs {}: expected an integer in [1, {}]", args.runs, kMaxMonteCarloRuns));
+  }
+  const Scenario scenario = LoadScenario(args.scenario.path, args.scenario.overrides);
+  for (const DispersionSpec& spec : scenario.dispersions) {
+    if (spec.distribution == Distribution::kNormal) (void)studies::DispersionMean(scenario, spec);  // refused up front
+  }
+  const auto runs = static_cast<std::size_t>(args.runs);
+  if (processes.rank == 0) {
+    spdlog::info("sizing {} (Table 4.2 case {}), then {} runs of its as-built replay{}", args.scenario.path,
+                 SolveCase(scenario.design), runs,
+                 processes.size > 1 ? fmt::format(" on {} processes", processes.size) : "");
+  }
+  const SizingResult design = SizeDesign(scenario);
+  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
+    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
+                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
+                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
+  }
+  // The nominal run: the scenario as given, no dispersion drawn.
+  Scenario nominal_scenario = scenario;
+  nominal_scenario.dispersions.clear();
+  const studies::RunOutcome nominal = studies::RunOne(nominal_scenario, design, args.seed, 0);
+
+  studies::MonteCarloOptions options;
+  options.seed = args.seed;
+  options.threads = args.threads;
+  if (args.progress && processes.rank == 0 && isatty(STDERR_FILENO)) options.progress = ProgressBar(processes.size);
+  const std::size_t first = BlockStart(runs, processes.rank, processes.size);
+  const std::size_t count = BlockStart(runs, processes.rank + 1, processes.size) - first;
+  const int threads = studies::ThreadsFor(std::max<std::size_t>(count, 1), args.threads);
+  const auto start = Clock::now();
+  std::vector<studies::RunOutcome> outcomes;
+#ifdef COLDGAS_HAVE_MPI
+  if (processes.size > 1) {
+    // A rank whose block fails (a dispersion that cannot be drawn in its key's range) must not
+    // leave the others waiting in the gather: every rank learns whether any failed first. The
+    // failing rank reports its error; the others end with the same exit status, silently.
+    std::exception_ptr failure;
+    try {
+      outcomes = studies::RunRange(scenario, design, options, first, count);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    int failed = failure ? 1 : 0, any_failed = 0;
+    MPI_Allreduce(&failed, &any_failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (failure) std::rethrow_exception(failure);
+    if (any_failed) return 2;
+    outcomes = Gather(outcomes, scenario.dispersions.size(), runs, processes);
+  } else {
+    outcomes = studies::RunRange(scenario, design, options, first, count);
+  }
+#else
+  outcomes = studies::RunRange(scenario, design, options, first, count);
+#endif
+  const double wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  if (processes.rank != 0) return 0;
+
+  const studies::MonteCarloSummary summary = studies::SummarizeRuns(scenario, outcomes);
+  if (!args.output_path.empty()) {
+    WriteMonteCarloHdf5({&scenario, args.seed, &outcomes, &summary, &nominal}, args.output_path);
+    spdlog::info("wrote {}", args.output_path);
+  }
+  if (args.scenario.json) {
+    std::cout << MonteCarloJson(scenario, summary, nominal, args.seed, runs, args.output_path, wall_time_s,
+                                processes.size, threads)
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << Report(scenario, summary, nominal, args.seed, runs, args.output_path, wall_time_s, processes.size,
+                        threads);
+  }
+  return 0;
+}
+
+}  // namespace coldgas

@@ -1,0 +1,37 @@
+#pragma once
+/// coldgas montecarlo: the as-built system under the scenario's [[dispersion]] entries
+/// (studies/montecarlo.hpp), its report or JSON summary and its file (tools/io/montecarlo_file.hpp).
+/// Built with MPI (COLDGAS_HAVE_MPI) and launched by mpirun, the runs are split over the
+/// processes in contiguous blocks of run indices (threads within each); rank 0 gathers them raw
+/// (bit for bit), summarises and writes: the file is the one a single process writes.
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/montecarlo.hpp"
+#include "tools/cli/commands.hpp"
+
+namespace coldgas {
+
+struct MonteCarloArgs {
+  ScenarioArgs scenario;
+  long long runs = 0;        // --runs N, at least 1
+  std::uint64_t seed = 1;    // --seed S
+  std::string output_path;   // -o MC.h5; empty: none
+  int threads = 0;           // 0: all cores
+  bool progress = true;      // a progress bar where stderr is a terminal
+};
+
+/// The most runs one command takes: each outcome is about 100 bytes plus its values.
+inline constexpr long long kMaxMonteCarloRuns = 100'000'000;
+
+int RunMonteCarlo(const MonteCarloArgs& args);
+
+/// The JSON summary (--json; docs/results-format.md, "montecarlo --json").
+nlohmann::json MonteCarloJson(const Scenario& scenario, const studies::MonteCarloSummary& summary,
+                              const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
+                              const std::string& output_path, double wall_time_s, int processes, int threads);
+
+}  // namespace coldgas
