@@ -21,6 +21,17 @@
 //                                              29.3 k  (-23 %)
 //     the linear combination unrolled for the 4-element state
 //                                              26.6 k  (-30 % in all)
+//   CPU time, one run (machine loaded: wall time ~1.5-2x CPU), medians of 3, 10^5 corrections:
+//     odeint reference (BM_OdeintReference)    0.36 us a correction
+//     arkode-erk replay (BM_ReplayScaling)      3.02 us (8.4x odeint; before: 3.35 us, 9.3x)
+//     cvode-adams (BM_ReplayScalingAdams)      13.6 us  (24 steps, 38 RHS, 27 witness evaluations)
+//     cvode-bdf (BM_ReplayScalingBdf)          63 us    (58 steps, 71 RHS, 61 witness evaluations)
+//     replay + streamed HDF5 file (BM_ReplayToResultFile)  4.48 us
+//   The floor: ARKODE's own code (its self cost, vector kernels and callbacks excluded) is 15.7 k
+//   instructions a correction before and after (callgrind), 59 % of what is left; at the
+//   machine's ~11 G instructions/s that alone is ~1.4 us, above the goal of ~1 us (3x odeint)
+//   whatever the vector, the right-hand side and the replay cost. ERK stays the default: Adams
+//   is 4.5x and BDF 20x its cost.
 //   Of the 26.6 k, SUNDIALS' own bookkeeping (ERKStep's stage loop and solution assembly,
 //   arkEvolve, the initial setup after each of the 3 resets, the step controller, the root
 //   checks before and after each step, the Hermite interpolation at every stop time, which

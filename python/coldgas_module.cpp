@@ -29,6 +29,7 @@
 #include "tools/io/output_file.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
 #include "tools/io/sizing_fields.hpp"
 #include "tools/io/sizing_report.hpp"
 
@@ -169,12 +170,7 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const s
       path_arg.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(path_arg)).cast<std::string>();
   CheckOutputPath(output_path);
   const SizingResult design = SizeDesign(scenario);
-  // As RunSimulate (tools/cli/simulate_command.cpp): an interval shorter than one correction is bad input.
-  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
-    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
-                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
-                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
-  }
+  RequireCorrectionFitsInterval(scenario, design);  // bad input, found before any work
   std::unique_ptr<ResultFileWriter> file;
   if (!output_path.empty()) file = std::make_unique<ResultFileWriter>(output_path, scenario, design, SizingJson(scenario, design));
   CollectingRecorder recorder(file.get());

@@ -17,6 +17,11 @@
 ///                      p_0b = p_tank / (p_f/p_0b of the feed line);
 ///   tank exhausted     m - 1e-9 m_i falling, or the nozzle stagnation pressure falling to the
 ///                      pressure at which the thrust vanishes (0 when p_a = 0): the jet stops.
+/// A jet's feed is decided from the state at its start; a feed worse than the last jet's (p fell
+/// below p_f since, or within kSimultaneousEventTime_s of that jet's end) is an event at the start.
+/// The physics is composed from the blocks of models/ (equation_of_state, tank, feed, nozzle,
+/// attitude); the output level (output = "full") only adds samples from the dense output between
+/// the same steps, so what is computed never depends on what is recorded.
 
 #include <optional>
 #include <string>

@@ -13,7 +13,8 @@ A file written without a time series (simulation.output = "corrections") has no 
 panel: the script says so and fails, unless --no-timeseries asks for the left panel only.
 
 Exit status: 0 plotted, 2 bad input (no such file, not a coldgas result file, no /timeseries,
-no such correction).
+no such correction, an -o that is not a regular file or is in a missing or read-only directory),
+1 the image could not be written (tools/plot_common.py).
 
     tools/plot_pressure_decay.py RESULT.h5 [-o FILE.png|.pdf|.svg] [--correction N] [--log]
                                            [--no-timeseries]
@@ -22,7 +23,6 @@ no such correction).
 import argparse
 import pathlib
 import sys
-import tomllib
 
 import matplotlib
 
@@ -32,6 +32,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+from plot_common import (InputError, check_output, open_hdf5, run, save_figure,  # noqa: E402
+                         scenario_of, text_attribute, text_of)
 
 PA_PER_BAR = 1.0e5
 DPI = 100
@@ -45,37 +48,13 @@ PHASES = {  # /timeseries/phase: name and shade
 }
 
 
-class InputError(Exception):
-    """Bad input: the message says what is wrong with which file. Exit status 2."""
-
-
-def text_of(value):
-    return value.decode() if isinstance(value, bytes) else str(value)
-
-
-def text_attribute(node, name, default=""):
-    return text_of(node.attrs.get(name, default))
-
-
 def open_result(path):
-    if not pathlib.Path(path).is_file():
-        raise InputError(f"no such file: {path}")
-    try:
-        result = h5py.File(path, "r")
-    except OSError as error:
-        raise InputError(f"{path} is not an HDF5 file ({error})") from None
-    for group in ("corrections", "closed_form"):
-        if group not in result:
-            raise InputError(f"{path} is not a coldgas result file: it has no /{group} group")
-    return result
+    return open_hdf5(path, "result", ("corrections", "closed_form"))
 
 
 def scenario_title(result, path):
     """The scenario's `title`, from the TOML kept in the root attribute scenario_text."""
-    try:
-        return tomllib.loads(text_attribute(result, "scenario_text")).get("title") or str(path)
-    except tomllib.TOMLDecodeError:
-        return str(path)
+    return scenario_of(result).get("title") or str(path)
 
 
 def read(group, name):
@@ -276,30 +255,29 @@ def main(argv=None):
     if args.no_timeseries and args.correction is not None:
         parser.error("--correction draws one correction from /timeseries: drop --no-timeseries")
     output = args.output or str(pathlib.Path(args.result).with_suffix("")) + "_pressure.png"
+    return run("plot_pressure_decay", lambda: plot(args, output))
 
-    try:
-        with open_result(args.result) as result:
-            with_series = not args.no_timeseries
-            if with_series and "timeseries" not in result:
-                raise InputError(f"no /timeseries in {args.result}: run the simulation with "
-                                 "--set simulation.output=full (or plot with --no-timeseries)")
-            figure = plt.figure(figsize=FIGURE_SIZE_IN if with_series else FIGURE_SIZE_DECAY_IN,
-                                dpi=DPI, layout="constrained")
-            figure.suptitle(scenario_title(result, args.result), fontsize=13)
-            left, right = (figure.subfigures(1, 2, width_ratios=[1.0, 1.0]) if with_series
-                           else (figure, None))
-            decay_axes = left.subplots(2, 1, sharex=True, height_ratios=[3.0, 1.0])
-            plot_decay(result, *decay_axes, args.log)
-            if with_series:
-                count = result["corrections"]["start_time_s"].shape[0]
-                plot_correction(result, right.subplots(3, 1, sharex=True),
-                                count if args.correction is None else args.correction)
-            figure.savefig(output, dpi=DPI)
-    except InputError as error:
-        print(f"plot_pressure_decay: {error}", file=sys.stderr)
-        return 2
-    print(output)
-    return 0
+
+def plot(args, output):
+    with open_result(args.result) as result:
+        with_series = not args.no_timeseries
+        if with_series and "timeseries" not in result:
+            raise InputError(f"no /timeseries in {args.result}: run the simulation with "
+                             "--set simulation.output=full (or plot with --no-timeseries)")
+        check_output(output)
+        figure = plt.figure(figsize=FIGURE_SIZE_IN if with_series else FIGURE_SIZE_DECAY_IN,
+                            dpi=DPI, layout="constrained")
+        figure.suptitle(scenario_title(result, args.result), fontsize=13)
+        left, right = (figure.subfigures(1, 2, width_ratios=[1.0, 1.0]) if with_series
+                       else (figure, None))
+        decay_axes = left.subplots(2, 1, sharex=True, height_ratios=[3.0, 1.0])
+        plot_decay(result, *decay_axes, args.log)
+        if with_series:
+            count = result["corrections"]["start_time_s"].shape[0]
+            plot_correction(result, right.subplots(3, 1, sharex=True),
+                            count if args.correction is None else args.correction)
+        save_figure(figure, output, DPI)
+    return output
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@ Reads only the sweep file of `coldgas sweep -o SWEEP.h5` (docs/results-format.md
 With --optimum OPTIMUM.json (what `coldgas optimize --json` prints) the optimum is marked too, a
 red diamond where it sits on the feasible region's boundary, with its objective and active criteria.
 
-Exit status: 0 plotted, 2 bad input (no such file, not a sweep file, an optimum of other keys).
+Exit status: 0 plotted, 2 bad input (no such file, not a sweep file, an optimum of other keys,
+an -o that is not a regular file or is in a missing or read-only directory), 1 the image could
+not be written (tools/plot_common.py).
 
     tools/plot_sweep.py SWEEP.h5 [-o FILE.png|.pdf|.svg] [--optimum OPTIMUM.json]
 """
@@ -22,30 +24,23 @@ import argparse
 import json
 import pathlib
 import sys
-import tomllib
 
 import matplotlib
 
 matplotlib.use("Agg")
 matplotlib.rcParams.update({"hatch.color": "0.45", "hatch.linewidth": 0.6})
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+from plot_common import (InputError, check_output, open_hdf5, run, save_figure,  # noqa: E402
+                         scenario_of, text_of)
+
 DPI = 100
 FIGURE_SIZE_IN = (11.0, 8.0)  # 1100 x 800 px
 CRITERION_COLORS = ["tab:red", "tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:pink"]
 FEASIBLE_COLOR = "#b7e1b0"
-
-
-class InputError(Exception):
-    """Bad input: the message says what is wrong with which file. Exit status 2."""
-
-
-def text_of(value):
-    return value.decode() if isinstance(value, bytes) else str(value)
 
 
 def scenario_value(scenario, key):
@@ -60,24 +55,16 @@ class SweepFile:
     """The /points columns of a sweep file, with their units and the varied keys."""
 
     def __init__(self, path):
-        if not pathlib.Path(path).is_file():
-            raise InputError(f"no such file: {path}")
-        try:
-            with h5py.File(path, "r") as sweep:
-                if "points" not in sweep:
-                    raise InputError(f"{path} is not a coldgas sweep file: it has no /points group")
-                points = sweep["points"]
-                self.columns = {name: points[name][()] for name in points}
-                self.units = {name: text_of(points[name].attrs.get("unit", "")) for name in points}
-                self.keys = {name: text_of(points[name].attrs["key"])
-                             for name in points if "key" in points[name].attrs}
-                varied_keys = [text_of(key)
-                               for key in np.atleast_1d(sweep.attrs.get("varied_keys", []))]
-                grid_shape = np.atleast_1d(sweep.attrs.get("grid_shape", []))
-                self.grid_shape = tuple(int(count) for count in grid_shape)
-                scenario_text = text_of(sweep.attrs.get("scenario_text", ""))
-        except OSError as error:
-            raise InputError(f"{path} is not an HDF5 file ({error})") from None
+        with open_hdf5(path, "sweep", ("points",)) as sweep:
+            points = sweep["points"]
+            self.columns = {name: points[name][()] for name in points}
+            self.units = {name: text_of(points[name].attrs.get("unit", "")) for name in points}
+            self.keys = {name: text_of(points[name].attrs["key"])
+                         for name in points if "key" in points[name].attrs}
+            varied_keys = [text_of(key) for key in np.atleast_1d(sweep.attrs.get("varied_keys", []))]
+            grid_shape = np.atleast_1d(sweep.attrs.get("grid_shape", []))
+            self.grid_shape = tuple(int(count) for count in grid_shape)
+            scenario = scenario_of(sweep)
         # The varied keys in --vary order: the root attribute, else the datasets with a `key`.
         by_key = {key: name for name, key in self.keys.items()}
         self.varied = [by_key[key] for key in varied_keys if key in by_key] or list(self.keys)
@@ -89,10 +76,6 @@ class SweepFile:
         self.varied = [name for name in self.varied if name not in single] or self.varied[:1]
         self.criteria = [name.removeprefix("margin_")
                          for name in self.columns if name.startswith("margin_")]
-        try:
-            scenario = tomllib.loads(scenario_text)
-        except tomllib.TOMLDecodeError:
-            scenario = {}
         self.title = scenario.get("title") or str(path)
         self.given = [scenario_value(scenario, self.keys[name]) for name in self.varied]
 
@@ -312,26 +295,26 @@ def main(argv=None):
                         help="mark the optimum of `coldgas optimize --json` on the plot")
     args = parser.parse_args(argv)
     output = args.output or str(pathlib.Path(args.sweep).with_suffix(".png"))
-    try:
-        sweep = SweepFile(args.sweep)
-        for needed in ["solved", "feasible", "total_cost"]:
-            if needed not in sweep.columns:
-                raise InputError(f"{args.sweep} has no /points/{needed}")
-        figure = plt.figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
-        fixed = "".join(f", {text}" for text in sweep.fixed)
-        figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points{fixed}",
-                        fontsize=11)
-        optimum = read_optimum(args.optimum, sweep) if args.optimum else None
-        if len(sweep.varied) == 2:
-            plot_plane(sweep, figure.subplots(), optimum)
-        else:
-            plot_line(sweep, *figure.subplots(2, 1, sharex=True), optimum)
-        figure.savefig(output, dpi=DPI)
-    except InputError as error:
-        print(f"plot_sweep: {error}", file=sys.stderr)
-        return 2
-    print(output)
-    return 0
+    return run("plot_sweep", lambda: plot(args, output))
+
+
+def plot(args, output):
+    sweep = SweepFile(args.sweep)
+    for needed in ["solved", "feasible", "total_cost"]:
+        if needed not in sweep.columns:
+            raise InputError(f"{args.sweep} has no /points/{needed}")
+    optimum = read_optimum(args.optimum, sweep) if args.optimum else None
+    check_output(output)
+    figure = plt.figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
+    fixed = "".join(f", {text}" for text in sweep.fixed)
+    figure.suptitle(f"{sweep.title}\ndesign sweep: {sweep.number('solved').size} points{fixed}",
+                    fontsize=11)
+    if len(sweep.varied) == 2:
+        plot_plane(sweep, figure.subplots(), optimum)
+    else:
+        plot_line(sweep, *figure.subplots(2, 1, sharex=True), optimum)
+    save_figure(figure, output, DPI)
+    return output
 
 
 if __name__ == "__main__":

@@ -99,6 +99,48 @@ TEST(MonteCarloCommand, OneAndTwoThreadsWriteTheSameRuns) {
   std::filesystem::remove(two);
 }
 
+/// A float64 dataset of /runs/.
+std::vector<double> Column(const std::string& path, const std::string& name) {
+  std::vector<double> values;
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) return values;
+  const hid_t dataset = H5Dopen2(file, ("runs/" + name).c_str(), H5P_DEFAULT);
+  if (dataset >= 0) {
+    const hid_t space = H5Dget_space(dataset);
+    values.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    H5Sclose(space);
+    H5Dclose(dataset);
+  }
+  H5Fclose(file);
+  return values;
+}
+
+TEST(MonteCarloCommand, ARunEqualsSimulateWithItsValuesSet) {
+  // Run 2's drawn values, written as the shortest text that reads back as the same double, given
+  // to `coldgas simulate --set`: the same outcomes, bit for bit (JSON doubles round-trip).
+  const std::string file = TempPath("one.h5");
+  ASSERT_EQ(Shell(Coldgas("--runs 3 --seed 21 -o '" + file + "'")).status, 0);
+  std::string sets = " --set simulation.corrections=20";
+  for (const char* key : {"as_built.regulated_pressure_scale", "as_built.throat_diameter_scale",
+                          "as_built.firing_time_error_s", "as_built.initial_gas_mass_scale",
+                          "simulation.disturbance_torque_Nm"}) {
+    const std::vector<double> values = Column(file, key);
+    ASSERT_EQ(values.size(), 3u) << key;
+    sets += fmt::format(" --set {}={}", key, values[2]);
+  }
+  const Result simulate = Shell(fmt::format("'{}' simulate '{}' --json -q{}", kColdgas, kScenario, sets));
+  ASSERT_EQ(simulate.status, 0) << simulate.err;
+  const nlohmann::json json = nlohmann::json::parse(simulate.out);
+  EXPECT_EQ(json["corrections_supported"].get<double>(), Column(file, "corrections_supported")[2]);
+  const double gas = json["end_of_life"]["simulated"]["gas_mass_kg"], pressure = json["end_of_life"]["simulated"]["pressure_Pa"];
+  const double error = json["attitude"]["max_correction_error_deg"];
+  EXPECT_EQ(std::memcmp(&gas, &Column(file, "residual_gas_kg")[2], sizeof gas), 0) << gas;
+  EXPECT_EQ(std::memcmp(&pressure, &Column(file, "end_pressure_Pa")[2], sizeof pressure), 0) << pressure;
+  EXPECT_EQ(std::memcmp(&error, &Column(file, "max_correction_error_deg")[2], sizeof error), 0) << error;
+  std::filesystem::remove(file);
+}
+
 TEST(MonteCarloCommand, JsonSummary) {
   const Result r = Shell(Coldgas("--runs 6 --seed 3 --threads 2 --json"));
   ASSERT_EQ(r.status, 0) << r.err;
@@ -121,7 +163,12 @@ TEST(MonteCarloCommand, OneAndTwoMpiProcessesWriteTheSameRuns) {
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not on PATH";
   const std::string one = TempPath("p1.h5"), two = TempPath("p2.h5");
   ASSERT_EQ(Shell(Coldgas("--runs 9 --seed 4 --threads 1 -o '" + one + "'")).status, 0);
-  const Result r = Shell("mpirun --allow-run-as-root --oversubscribe -n 2 " + Coldgas("--runs 9 --seed 4 --threads 1 -o '" + two + "'"));
+  // As root (CI) OpenMPI wants --allow-run-as-root, and with 2 processes on a 2-core machine
+  // shared with other jobs, --oversubscribe. OpenMPI's own allocations are never freed at exit:
+  // in the sanitizer build LeakSanitizer would fail the processes for them, so leak detection is
+  // off for this command only (ASan and UBSan still check it).
+  const Result r = Shell("ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " +
+                         Coldgas("--runs 9 --seed 4 --threads 1 -o '" + two + "'"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("on 2 processes"), std::string::npos) << r.out;
   const auto a = RunsOf(one), b = RunsOf(two);

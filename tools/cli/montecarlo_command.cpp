@@ -269,11 +269,7 @@ int RunMonteCarlo(const MonteCarloArgs& args) {
                  processes.size > 1 ? fmt::format(" on {} processes", processes.size) : "");
   }
   const SizingResult design = SizeDesign(scenario);
-  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
-    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
-                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
-                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
-  }
+  RequireCorrectionFitsInterval(scenario, design);  // bad input, found before any run
   // The nominal run: the scenario as given, no dispersion drawn.
   Scenario nominal_scenario = scenario;
   nominal_scenario.dispersions.clear();

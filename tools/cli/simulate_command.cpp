@@ -25,6 +25,7 @@
 #include "tools/cli/simulate_json.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
 #include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
@@ -266,12 +267,7 @@ int RunSimulate(const ScenarioArgs& args, const std::string& output_path) {
   const Scenario scenario = LoadScenario(args.path, args.overrides);
   spdlog::info("sizing {} (Table 4.2 case {})", args.path, SolveCase(scenario.design));
   const SizingResult design = SizeDesign(scenario);
-  // A correction interval shorter than one correction is bad input, found before any work.
-  if (scenario.simulation.correction_interval_s && *scenario.simulation.correction_interval_s < design.correction_time_s) {
-    throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
-                                    "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
-                                    scenario.path, *scenario.simulation.correction_interval_s, design.correction_time_s));
-  }
+  RequireCorrectionFitsInterval(scenario, design);  // bad input, found before any work
   std::unique_ptr<ResultFileWriter> file;
   if (!output_path.empty()) file = std::make_unique<ResultFileWriter>(output_path, scenario, design, SizingJson(scenario, design));
   SimulateRecorder recorder(file.get());

@@ -40,21 +40,20 @@ const char* KindOf(fs::file_type type) {
 // reads no memory that can be freed under it and calls nothing but unlink() (async-signal-safe).
 
 constexpr int kSignalSlots = 16;
+constexpr std::size_t kSlotPathBytes = 4096;
 enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
-struct SignalSlot {
-  std::atomic<int> state{kFree};
-  char path[4096];
-};
-SignalSlot g_signal_slots[kSignalSlots];
+// Zero-initialised, so in .bss: no page is touched until a temporary is registered.
+std::atomic<int> g_slot_states[kSignalSlots];
+char g_slot_paths[kSignalSlots][kSlotPathBytes];
 static_assert(std::atomic<int>::is_always_lock_free);
 
 int RegisterTemporary(const std::string& path) {
-  if (path.size() >= sizeof SignalSlot::path) return -1;
+  if (path.size() >= kSlotPathBytes) return -1;
   for (int i = 0; i < kSignalSlots; ++i) {
     int expected = kFree;
-    if (g_signal_slots[i].state.compare_exchange_strong(expected, kFilling)) {
-      std::memcpy(g_signal_slots[i].path, path.c_str(), path.size() + 1);
-      g_signal_slots[i].state.store(kLive, std::memory_order_release);
+    if (g_slot_states[i].compare_exchange_strong(expected, kFilling)) {
+      std::memcpy(g_slot_paths[i], path.c_str(), path.size() + 1);
+      g_slot_states[i].store(kLive, std::memory_order_release);
       return i;
     }
   }
@@ -62,13 +61,13 @@ int RegisterTemporary(const std::string& path) {
 }
 
 void UnregisterTemporary(int slot) {
-  if (slot >= 0) g_signal_slots[slot].state.store(kFree, std::memory_order_release);
+  if (slot >= 0) g_slot_states[slot].store(kFree, std::memory_order_release);
 }
 
 extern "C" void RemoveTemporariesAndEnd(int signal_number) {
   const int saved_errno = errno;
-  for (auto& slot : g_signal_slots) {
-    if (slot.state.load(std::memory_order_acquire) == kLive) unlink(slot.path);
+  for (int i = 0; i < kSignalSlots; ++i) {
+    if (g_slot_states[i].load(std::memory_order_acquire) == kLive) unlink(g_slot_paths[i]);
   }
   errno = saved_errno;
   // End by the same signal (the shell reports 128 + N): default action, raised again; it is

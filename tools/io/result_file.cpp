@@ -3,6 +3,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -16,13 +17,14 @@
 #include <fmt/format.h>
 
 #include "models/tank.hpp"
+#include "sim/mission.hpp"
 #include "tools/io/hdf5_file.hpp"
 
 namespace coldgas {
 
 namespace {
 
-constexpr hsize_t kCorrectionChunkRows = 4096;
+constexpr hsize_t kCorrectionChunkRows = 4096;  // at most; see CorrectionChunkRows
 constexpr hsize_t kTimeseriesChunkRows = 16384;
 constexpr unsigned kDeflateLevel = 4;
 
@@ -33,6 +35,16 @@ void WriteScalar(Hdf5File& file, hid_t group, const std::string& name, hid_t fil
   Handle dataset = file.CreateDataset(group, name, file_type, space.get());
   Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "H5Dwrite", "write dataset " + name);
   WriteStringAttribute(dataset.get(), "unit", unit);
+}
+
+/// The chunk of the per-correction tables: the power of two at or above the scheduled
+/// corrections, from 256 to 4096 rows. HDF5 compresses whole chunks, the unwritten rows of the
+/// last one as fill: a 4096-row chunk for the default 1000 corrections was 3/4 fill, and
+/// compressing it 18 % of the whole process's instructions (bench/process_bench.sh).
+hsize_t CorrectionChunkRows(int scheduled_corrections) {
+  hsize_t rows = 256;
+  while (rows < kCorrectionChunkRows && rows < static_cast<hsize_t>(std::max(scheduled_corrections, 1))) rows *= 2;
+  return rows;
 }
 
 /// One extendible 1-D column, appended a chunk at a time.
@@ -279,9 +291,10 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
     WriteJsonGroup(file, sizing.get(), sizing_json, "");
   }
 
-  m.corrections = std::make_unique<Table>(file, "corrections", kCorrectionChunkRows, true);
+  const hsize_t chunk_rows = CorrectionChunkRows(sim::ScheduledCorrections(scenario, scenario.simulation));
+  m.corrections = std::make_unique<Table>(file, "corrections", chunk_rows, true);
   m.correction_columns = m.corrections->Columns(sim::CorrectionFields());
-  m.closed_form = std::make_unique<Table>(file, "closed_form", kCorrectionChunkRows, true);
+  m.closed_form = std::make_unique<Table>(file, "closed_form", chunk_rows, true);
   m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
   WriteStringAttribute(m.closed_form->group(), "equations",
                        "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");

@@ -289,6 +289,14 @@ std::optional<std::string> ValidateScenario(const Scenario& scenario) {
   return CheckScenarioRules(scenario);
 }
 
+void RequireCorrectionFitsInterval(const Scenario& scenario, const SizingResult& design) {
+  const std::optional<double>& interval_s = scenario.simulation.correction_interval_s;
+  if (!interval_s || *interval_s >= design.correction_time_s) return;
+  throw ScenarioError(fmt::format("{}: key 'simulation.correction_interval_s' = {}: expected at least one correction, "
+                                  "t_f = 2 t_1 + t_d = {} s (eq. 2.12)",
+                                  scenario.path, *interval_s, design.correction_time_s));
+}
+
 std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
   const DesignVariables& design = scenario.design;
   const int given = design.thrust_N.has_value() + design.stagnation_pressure_Pa.has_value() +

@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "models/sizing.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace coldgas {
@@ -91,6 +92,10 @@ std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_val
 /// rules joining keys (CheckScenarioRules). The first problem, named with its key, or empty. A
 /// scenario changed in code (a sweep point, a Monte Carlo run) is checked with this.
 std::optional<std::string> ValidateScenario(const Scenario& scenario);
+
+/// simulation.correction_interval_s against the sized design: shorter than one correction
+/// (t_f = 2 t_1 + t_d, eq. 2.12) is bad input, found before the replay starts. Throws ScenarioError.
+void RequireCorrectionFitsInterval(const Scenario& scenario, const SizingResult& design);
 
 /// The rules that join several keys (two or three nozzle variables; the throat limits in order),
 /// on a typed scenario: the first broken one, named with its keys, or empty. The loader checks

@@ -70,13 +70,15 @@ class OutputTest : public ::testing::Test {
     fs::remove_all(folder_, ignored);
   }
 
-  /// Starts `coldgas ARGS...` with its standard output and error in files; returns its pid.
-  pid_t Start(const std::vector<std::string>& args, const ChildSetup& setup = {}) const {
+  /// Starts `PROGRAM ARGS...` (coldgas unless told) with its standard output and error in
+  /// files; returns its pid.
+  pid_t Start(const std::vector<std::string>& args, const ChildSetup& setup = {},
+              const std::string& program = COLDGAS_BINARY) const {
     std::vector<std::string> argv;
     if (setup.as_nobody) {
-      argv = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", COLDGAS_BINARY};
+      argv = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", program};
     } else {
-      argv = {COLDGAS_BINARY};
+      argv = {program};
     }
     argv.insert(argv.end(), args.begin(), args.end());
     const std::string out = setup.stdout_path.empty() ? (folder_ / "stdout.txt").string() : setup.stdout_path;
@@ -117,6 +119,12 @@ class OutputTest : public ::testing::Test {
 
   RunResult Coldgas(const std::vector<std::string>& args, const ChildSetup& setup = {}) const {
     return Wait(Start(args, setup));
+  }
+
+  /// A plotting script (tools/NAME) with the system python, as a user runs it.
+  RunResult Plot(const std::string& script, std::vector<std::string> args, const ChildSetup& setup = {}) const {
+    args.insert(args.begin(), std::string(COLDGAS_SOURCE_DIR) + "/tools/" + script);
+    return Wait(Start(args, setup, "/usr/bin/python3"));
   }
 
   /// The names in the test's folder other than the child's stdout/stderr files.
@@ -333,6 +341,45 @@ TEST_F(OutputTest, StaleTemporariesOfDeadProcessesAreRemoved) {
   const RunResult run = Coldgas({"simulate", scenario_, "-o", File("run.h5"), "-q"});
   EXPECT_EQ(run.status, 0) << run.errors;
   EXPECT_EQ(Listing(folder_), (std::vector<std::string>{other, live, "run.h5"}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The plotting scripts write their images by the same rules (tools/plot_common.py).
+
+TEST_F(OutputTest, PlotImagesFollowTheSameRules) {
+  const std::string sweep = File("sweep.h5");
+  ASSERT_EQ(Coldgas({"sweep", scenario_, "--vary", "design.thrust_N=0.5:1:3", "--no-progress", "-q", "-o", sweep})
+                .status,
+            0);
+  // A FIFO: refused before drawing, left alone.
+  ASSERT_EQ(mkfifo(File("fifo.png").c_str(), 0600), 0);
+  RunResult run = Plot("plot_sweep.py", {sweep, "-o", File("fifo.png")});
+  EXPECT_EQ(run.status, 2) << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "not a regular file")) << run.errors;
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(File("fifo.png"))));
+  // A symlink: the file it names is replaced, the link stays.
+  std::ofstream(File("real.png")) << "old";
+  fs::create_symlink("real.png", folder_ / "link.png");
+  run = Plot("plot_sweep.py", {sweep, "-o", File("link.png")});
+  EXPECT_EQ(run.status, 0) << run.errors;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(File("link.png"))));
+  EXPECT_EQ(ReadAll(File("real.png")).substr(1, 3), "PNG");
+  // A write failing part-way (a 4 KB file-size limit; the image is ~60 KB): exit 1, the old
+  // image untouched, no temporary.
+  std::ofstream(File("out.png")) << "old";
+  ChildSetup small;
+  small.file_size_limit_bytes = 4 * 1024;
+  run = Plot("plot_sweep.py", {sweep, "-o", File("out.png")}, small);
+  EXPECT_EQ(run.status, 1) << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "cannot write")) << run.errors;
+  EXPECT_EQ(ReadAll(File("out.png")), "old");
+  EXPECT_EQ(Temporaries(folder_), std::vector<std::string>{});
+  // Standard output that cannot be written (the script prints the image's path).
+  ChildSetup full;
+  full.stdout_path = "/dev/full";
+  run = Plot("plot_sweep.py", {sweep, "-o", File("ok.png")}, full);
+  EXPECT_EQ(run.status, 1) << run.errors;
+  EXPECT_TRUE(Contains(run.errors, "cannot write standard output")) << run.errors;
 }
 
 }  // namespace
