@@ -22,7 +22,37 @@ std::optional<toml::table> ParseTomlValue(std::string_view text) {
 }
 
 /// A string given bare (`output=full`) or quoted as in TOML (`title="case 8"`, with escapes).
+/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points above
+/// U+10FFFF), as every TOML document must be: a --set string that is not would make
+/// Scenario::text a file no TOML reader accepts (found by fuzz/set_fuzzer.cpp).
+bool IsUtf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char lead = byte(i);
+    std::size_t length = 0;
+    char32_t code = 0;
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    }
+    if ((lead & 0xE0) == 0xC0) length = 2, code = lead & 0x1F;
+    else if ((lead & 0xF0) == 0xE0) length = 3, code = lead & 0x0F;
+    else if ((lead & 0xF8) == 0xF0) length = 4, code = lead & 0x07;
+    else return false;
+    if (i + length > text.size()) return false;
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return false;
+      code = (code << 6) | (byte(i + k) & 0x3F);
+    }
+    static constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    i += length;
+  }
+  return true;
+}
+
 std::optional<std::string> ParseString(std::string_view text) {
+  if (!IsUtf8(text)) return std::nullopt;
   if (text.empty() || (text.front() != '"' && text.front() != '\'')) return std::string(text);
   const auto parsed = ParseTomlValue(text);
   if (!parsed) return std::nullopt;

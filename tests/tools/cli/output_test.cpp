@@ -54,6 +54,10 @@ struct ChildSetup {
   std::string stdout_path;          // empty: a file in the test's folder
   long file_size_limit_bytes = -1;  // RLIMIT_FSIZE, with SIGXFSZ ignored (write() then fails with EFBIG)
   bool as_nobody = false;           // run with uid/gid 65534 (setpriv), for permission tests as root
+  // HDF5 1.10 leaks the internals of a file whose close failed (H5F__dest on a failed flush:
+  // unreachable, not ours to free); a sanitizer build's LeakSanitizer would report them at exit.
+  // This suppresses leak reports from libhdf5 alone, in this child alone.
+  std::string leak_suppressions;  // a suppressions file for LSAN_OPTIONS; empty: none
 };
 
 class OutputTest : public ::testing::Test {
@@ -90,6 +94,9 @@ class OutputTest : public ::testing::Test {
       if (out_fd < 0 || err_fd < 0) _exit(120);
       dup2(out_fd, STDOUT_FILENO);
       dup2(err_fd, STDERR_FILENO);
+      if (!setup.leak_suppressions.empty()) {
+        setenv("LSAN_OPTIONS", ("suppressions=" + setup.leak_suppressions + ":print_suppressions=0").c_str(), 1);
+      }
       signal(SIGINT, SIG_DFL);  // whatever the test runner ignores
       signal(SIGTERM, SIG_DFL);
       if (setup.file_size_limit_bytes >= 0) {
@@ -269,11 +276,13 @@ TEST_F(OutputTest, WriteFailingPartWayExitsOneAndLeavesTheTargetAlone) {
       {{"sweep", scenario_, "--vary", "design.thrust_N=0.4:2.0:9", "--no-progress", "-q", "-o", File("result.csv")},
        4 * 1024},
   };
+  std::ofstream(folder_ / "hdf5.supp") << "leak:libhdf5_serial.so\n";
   for (const Case& c : cases) {
     std::ofstream(target) << "old";
     std::ofstream(File("result.csv")) << "old";
     ChildSetup setup;
     setup.file_size_limit_bytes = c.limit_bytes;
+    setup.leak_suppressions = File("hdf5.supp");
     const RunResult run = Coldgas(c.args, setup);
     EXPECT_EQ(run.status, 1) << c.args[0] << " " << c.args.back() << ": " << run.errors;
     EXPECT_TRUE(Contains(run.errors, "cannot write")) << run.errors;

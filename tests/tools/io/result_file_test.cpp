@@ -254,9 +254,9 @@ TEST(ResultFile, FailedCommitLeavesNoTemporary) {
 
 // A disk that fills up part-way (RLIMIT_FSIZE, with SIGXFSZ ignored, makes write() fail with
 // EFBIG): the write throws FileWriteError, HDF5 is left with no open object, no temporary is
-// left, and the process goes on and exits cleanly. HDF5 1.10 used to keep the identifier of a file
-// whose last flush failed and die with SIGSEGV at exit (H5F__close_cb): run in a child process so
-// that exit is part of the test. Both ways a file fails: a chunk write during the replay (the
+// left, and the process goes on and shuts HDF5 down cleanly. HDF5 1.10 used to keep the
+// identifier of a file whose last flush failed and die with SIGSEGV in its clean-up at exit
+// (H5F__close_cb): run in a child process so that the clean-up is part of the test. Both ways a file fails: a chunk write during the replay (the
 // limit below the time series), and the close (the limit above the data, below the file).
 TEST(ResultFile, DiskFullPartWayLeavesNothingAndExitsCleanly) {
   const Scenario scenario = LoadScenario(ScenarioPath("default.toml"), {"simulation.output=full"});
@@ -280,7 +280,11 @@ TEST(ResultFile, DiskFullPartWayLeavesNothingAndExitsCleanly) {
         code = 11;
       }
       if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) code = 12;
-      std::exit(code);  // runs HDF5's atexit clean-up, where it crashed
+      // HDF5's clean-up at exit, where it crashed; then out without the exit handlers, so that a
+      // sanitizer build's LeakSanitizer does not report what HDF5 1.10 leaks of a file whose
+      // close failed (unreachable inside the library, not ours to free).
+      H5close();
+      _exit(code);
     }
     int status = 0;
     waitpid(child, &status, 0);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <vector>
 #include <set>
 #include <sstream>
 #include <string>
@@ -26,22 +26,35 @@ struct DocumentedKey {
   int line = 0;
 };
 
+std::string Trim(std::string text) {
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  while (!text.empty() && text.front() == ' ') text.erase(0, 1);
+  return text;
+}
+
+/// The cells of a Markdown table row "| a | b | c |": {"a", "b", "c"}.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 1;
+  for (std::size_t bar = line.find('|', start); bar != std::string::npos; bar = line.find('|', start)) {
+    cells.push_back(Trim(line.substr(start, bar - start)));
+    start = bar + 1;
+  }
+  return cells;
+}
+
 /// Every row `| `key` | type | unit | default | range | meaning |` of docs/scenario-format.md.
+/// (Plain string handling: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.)
 std::map<std::string, DocumentedKey> DocumentedKeys() {
   std::ifstream file(SourcePath("docs/scenario-format.md"));
   std::map<std::string, DocumentedKey> keys;
-  const std::regex row(R"(^\| `([A-Za-z0-9_.]+)` \|([^|]*)\|([^|]*)\|([^|]*)\|([^|]*)\|)");
   int line_number = 0;
   for (std::string line; std::getline(file, line);) {
     ++line_number;
-    std::smatch match;
-    if (!std::regex_search(line, match, row)) continue;
-    const auto trim = [](std::string text) {
-      while (!text.empty() && text.back() == ' ') text.pop_back();
-      while (!text.empty() && text.front() == ' ') text.erase(0, 1);
-      return text;
-    };
-    keys[match[1]] = {trim(match[2]), trim(match[3]), trim(match[4]), trim(match[5]), line_number};
+    if (!line.starts_with("| `")) continue;
+    const std::vector<std::string> cells = Cells(line);
+    if (cells.size() < 6 || cells[0].size() < 3 || cells[0].back() != '`') continue;
+    keys[cells[0].substr(1, cells[0].size() - 2)] = {cells[1], cells[2], cells[3], cells[4], line_number};
   }
   return keys;
 }
@@ -60,11 +73,14 @@ std::string TypeName(KeyType type) {
 
 /// "[1e-4, 1e7]" (with an optional ", even" or ", < other" after it) read back as Bounds.
 Bounds ParseRange(std::string range) {
-  if (range.starts_with("\"optimal\" or ")) range.erase(0, std::string("\"optimal\" or ").size());
-  const std::regex interval(R"(^([\[(])([-0-9.e+]+), ([-0-9.e+]+)([\])]))");
-  std::smatch match;
-  if (!std::regex_search(range, match, interval)) return {};
-  return {std::stod(match[2]), std::stod(match[3]), match[1] == "(", match[4] == ")"};
+  const std::string optimal = "\"optimal\" or ";
+  if (range.starts_with(optimal)) range.erase(0, optimal.size());
+  if (range.empty() || (range[0] != '[' && range[0] != '(')) return {};
+  const std::size_t comma = range.find(',');
+  const std::size_t close = range.find_first_of("])", comma);
+  if (comma == std::string::npos || close == std::string::npos) return {};
+  return {std::stod(range.substr(1, comma - 1)), std::stod(range.substr(comma + 1, close - comma - 1)), range[0] == '(',
+          range[close] == ')'};
 }
 
 TEST(ScenarioSchema, TheDocumentListsEveryKeyAsTheSchemaHasIt) {

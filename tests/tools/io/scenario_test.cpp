@@ -677,6 +677,15 @@ TEST(ScenarioFiles, LoadKeepsPathAndText) {
   EXPECT_EQ(scenario.text, text);
 }
 
+// Found by fuzz/set_fuzzer.cpp: a --set string that is not UTF-8 was accepted, and the
+// Scenario::text written into result files was then no longer TOML. It is bad input.
+TEST(ScenarioOverrides, StringThatIsNotUtf8IsRefused) {
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xad"}), "key 'gas.name' = ");
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xc0\x80"}), "expected a string");  // overlong NUL
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xed\xa0\x80"}), "expected a string");  // a surrogate
+  EXPECT_EQ(ParseScenario(kMinimal, kPath, {"gas.name=stickstoff \xc3\xa9"}).gas.name, "stickstoff \xc3\xa9");
+}
+
 // Issue 8: "--set design.thrust_N=1_000" is valid TOML for a number and was refused as "expected
 // a number". A --set value is read as TOML reads it, underscores between digits included.
 TEST(ScenarioOverrides, TomlUnderscoresInNumbers) {
