@@ -30,6 +30,9 @@
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
+#include "tools/cli/montecarlo_command.hpp"
+#include "studies/montecarlo.hpp"
+#include "studies/parallel_map.hpp"
 #include "tools/io/sizing_fields.hpp"
 #include "tools/io/sizing_report.hpp"
 
@@ -204,6 +207,61 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const s
   return dict;
 }
 
+/// `coldgas montecarlo --json` as a dict, plus "run_table": one numpy array per /runs/ dataset of the
+/// Monte Carlo file (the dispersed keys by their full names, and the outcomes).
+py::dict MonteCarlo(const py::object& scenario_arg, long long runs, std::uint64_t seed, const py::object& set,
+                    int threads) {
+  if (runs < 1 || runs > kMaxMonteCarloRuns) {
+    throw ScenarioError(fmt::format("runs={}: expected an integer in [1, {}]", runs, kMaxMonteCarloRuns));
+  }
+  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
+  for (const DispersionSpec& spec : scenario.dispersions) {
+    if (spec.distribution == Distribution::kNormal) (void)studies::DispersionMean(scenario, spec);  // refused up front
+  }
+  std::vector<studies::RunOutcome> outcomes;
+  studies::RunOutcome nominal;
+  std::optional<studies::MonteCarloSummary> summary;
+  double wall_time_s = 0.0;
+  int used_threads = 1;
+  {
+    py::gil_scoped_release release;  // the runs touch no Python object
+    const SizingResult design = SizeDesign(scenario);
+    RequireCorrectionFitsInterval(scenario, design);
+    Scenario nominal_scenario = scenario;
+    nominal_scenario.dispersions.clear();
+    nominal = studies::RunOne(nominal_scenario, design, seed, 0);
+    studies::MonteCarloOptions options;
+    options.seed = seed;
+    options.threads = threads;
+    used_threads = studies::ThreadsFor(static_cast<std::size_t>(runs), threads);
+    const auto start = std::chrono::steady_clock::now();
+    outcomes = studies::RunRange(scenario, design, options, 0, static_cast<std::size_t>(runs));
+    wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary = studies::SummarizeRuns(scenario, outcomes);
+  }
+  py::dict dict = ToPython(MonteCarloJson(scenario, *summary, nominal, seed, static_cast<std::size_t>(runs), "",
+                                          wall_time_s, 1, used_threads));
+  const auto n = static_cast<py::ssize_t>(outcomes.size());
+  const auto column = [&](auto value) {
+    py::array_t<double> array(n);
+    for (py::ssize_t i = 0; i < n; ++i) array.mutable_at(i) = value(outcomes[static_cast<std::size_t>(i)]);
+    return array;
+  };
+  py::dict table;
+  table["run"] = column([&](const studies::RunOutcome& o) { return double(&o - outcomes.data()); });
+  for (std::size_t d = 0; d < scenario.dispersions.size(); ++d) {
+    table[py::str(scenario.dispersions[d].key)] = column([d](const studies::RunOutcome& o) { return o.values[d]; });
+  }
+  table["corrections_supported"] = column([](const studies::RunOutcome& o) { return double(o.corrections_supported); });
+  table["residual_gas_kg"] = column([](const studies::RunOutcome& o) { return o.residual_gas_kg; });
+  table["end_pressure_Pa"] = column([](const studies::RunOutcome& o) { return o.end_pressure_Pa; });
+  table["max_correction_error_deg"] = column([](const studies::RunOutcome& o) { return o.max_correction_error_deg; });
+  table["dropout_correction"] = column([](const studies::RunOutcome& o) { return double(o.dropout_correction); });
+  table["termination"] = column([](const studies::RunOutcome& o) { return double(static_cast<int>(o.termination)); });
+  dict["run_table"] = table;
+  return dict;
+}
+
 py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_arg, const py::object& set, int threads) {
   std::vector<std::string> vary;
   if (py::isinstance<py::str>(vary_arg)) {
@@ -312,6 +370,11 @@ PYBIND11_MODULE(coldgas, m) {
         py::arg("set") = py::none(),
         "Thrust [N], mass flow [kg/s] and Isp [s] of one nozzle of the sized design at each tank state\n"
         "(pressure, temperature), fed as the replay feeds it: regulated at or above p_f, from the tank below.");
+  m.def("montecarlo", &MonteCarlo, py::arg("scenario"), py::arg("runs"), py::arg("seed") = 1,
+        py::arg("set") = py::none(), py::arg("threads") = 0,
+        "Monte Carlo of the as-built system as `coldgas montecarlo --json` does (the scenario's\n"
+        "[[dispersion]] entries). Returns the summary as a dict, plus 'run_table': numpy arrays named as\n"
+        "the /runs/ datasets of the Monte Carlo file. The GIL is released during the runs.");
   m.def("sweep", &SweepScenario, py::arg("scenario"), py::arg("vary"), py::arg("set") = py::none(),
         py::arg("threads") = 0,
         "Size a grid of designs as `coldgas sweep --json` does; vary= 'KEY=LO:HI:N' or a list of\n"

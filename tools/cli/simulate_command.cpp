@@ -145,6 +145,8 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
       {"correction_interval_s", result.correction_interval_s},
       {"corrections_simulated", result.corrections_simulated},
       {"corrections_supported", result.corrections_supported},
+      {"termination", static_cast<int>(result.termination)},
+      {"termination_message", result.termination_message},
       {"corrections_designed", scenario.mission.corrections},
       {"regulator_dropout_time_s", OptionalNumber(result.regulator_dropout_time_s)},
       {"tank_exhausted_time_s", OptionalNumber(result.tank_exhausted_time_s)},
@@ -204,6 +206,7 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line("");
   line("REPLAY");
   line(fmt::format("  corrections simulated          {}", result.corrections_simulated));
+  line(fmt::format("  ended                          {}", result.termination_message));
   line(fmt::format("  corrections supported          {} (regulator holding p_0b through both jets; designed N_c = {})",
                    result.corrections_supported, designed));
   line(result.regulator_dropout_time_s
