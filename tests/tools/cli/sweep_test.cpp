@@ -348,7 +348,8 @@ TEST(SweepFile, Hdf5HasTheContractsDatasetsAttributesAndUnits) {
                                        "throat_diameter_m",
                                        "exit_diameter_m",
                                        "mass_flow_kg_per_s"};
-  for (const auto& criterion : PointJson(sweep, 0).at("criteria")) {
+  const nlohmann::json first_point = PointJson(sweep, 0);  // kept: the loop reads into it
+  for (const auto& criterion : first_point.at("criteria")) {
     expected.push_back("pass_" + criterion.at("name").get<std::string>());
     expected.push_back("margin_" + criterion.at("name").get<std::string>());
   }
