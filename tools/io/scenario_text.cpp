@@ -71,8 +71,16 @@ std::string WriteOverrides(const std::string& text, const std::vector<TextEdit>&
 std::string ScenarioText(const std::string& text, const std::vector<std::string>& overrides,
                          const std::vector<TextEdit>& edits, const toml::table& root) {
   if (overrides.empty()) return text;
+  // The --set texts as given, in a TOML comment: a control character (a newline would end the
+  // comment) is written as \xNN, since TOML allows none but TAB there (found by the fuzzer).
   std::string header = "# coldgas: read with";
-  for (const std::string& override : overrides) header += " --set " + override;
+  for (const std::string& override : overrides) {
+    header += " --set ";
+    for (const char c : override) {
+      const auto byte = static_cast<unsigned char>(c);
+      header += (byte < 0x20 && byte != '\t') || byte == 0x7f ? fmt::format("\\x{:02X}", byte) : std::string(1, c);
+    }
+  }
   header += "\n";
   const std::string edited = WriteOverrides(text, edits);
   try {

@@ -686,6 +686,15 @@ TEST(ScenarioOverrides, StringThatIsNotUtf8IsRefused) {
   EXPECT_EQ(ParseScenario(kMinimal, kPath, {"gas.name=stickstoff \xc3\xa9"}).gas.name, "stickstoff \xc3\xa9");
 }
 
+// Found by fuzz/set_fuzzer.cpp: a control character in a --set text went verbatim into the
+// "# coldgas: read with --set ..." comment of Scenario::text, which TOML then refused. Escaped.
+TEST(ScenarioOverrides, ControlCharactersInSetTextKeepTheScenarioTextValidToml) {
+  const Scenario scenario = ParseScenario(kMinimal, kPath, {"title=a\x01" "b", "gas.name=n\x7f" "2"});
+  EXPECT_EQ(scenario.title, "a\x01" "b");  // the value itself is kept, escaped as TOML in the text
+  EXPECT_CONTAINS(scenario.text, "# coldgas: read with --set title=a\\x01b --set gas.name=n\\x7F2\n");
+  EXPECT_EQ(ParseScenario(scenario.text, kPath).title, "a\x01" "b");
+}
+
 // Issue 8: "--set design.thrust_N=1_000" is valid TOML for a number and was refused as "expected
 // a number". A --set value is read as TOML reads it, underscores between digits included.
 TEST(ScenarioOverrides, TomlUnderscoresInNumbers) {
