@@ -265,6 +265,12 @@ class Reader {
   };
 
   void AddOverride(const std::string& text) {
+    // Checked here, as given: a later --set of the same key must not hide it (the header comment
+    // of Scenario::text keeps every --set as given; found by fuzz/set_fuzzer.cpp).
+    if (!IsUtf8(text)) {
+      throw ScenarioError(fmt::format("{}: --set {}: not UTF-8 text (a scenario is UTF-8, as TOML is)",
+                                      path_, ShowBytes(text)));
+    }
     const std::size_t equals = text.find('=');
     const std::string dotted(Trim(std::string_view(text).substr(0, equals)));
     if (equals == std::string::npos || dotted.empty()) {

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "tools/io/toml_values.hpp"
+
 namespace coldgas {
 
 /// `text` with the edits made: each value replaces the old one where it stands, so the comments
@@ -73,13 +75,11 @@ std::string ScenarioText(const std::string& text, const std::vector<std::string>
   if (overrides.empty()) return text;
   // The --set texts as given, in a TOML comment: a control character (a newline would end the
   // comment) is written as \xNN, since TOML allows none but TAB there (found by the fuzzer).
+  // The loader has refused every --set that is not UTF-8 before.
   std::string header = "# coldgas: read with";
   for (const std::string& override : overrides) {
     header += " --set ";
-    for (const char c : override) {
-      const auto byte = static_cast<unsigned char>(c);
-      header += (byte < 0x20 && byte != '\t') || byte == 0x7f ? fmt::format("\\x{:02X}", byte) : std::string(1, c);
-    }
+    header += ShowBytes(override);
   }
   header += "\n";
   const std::string edited = WriteOverrides(text, edits);

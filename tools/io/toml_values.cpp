@@ -22,9 +22,17 @@ std::optional<toml::table> ParseTomlValue(std::string_view text) {
 }
 
 /// A string given bare (`output=full`) or quoted as in TOML (`title="case 8"`, with escapes).
-/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points above
-/// U+10FFFF), as every TOML document must be: a --set string that is not would make
-/// Scenario::text a file no TOML reader accepts (found by fuzz/set_fuzzer.cpp).
+std::optional<std::string> ParseString(std::string_view text) {
+  if (!IsUtf8(text)) return std::nullopt;
+  if (text.empty() || (text.front() != '"' && text.front() != '\'')) return std::string(text);
+  const auto parsed = ParseTomlValue(text);
+  if (!parsed) return std::nullopt;
+  if (const auto* value = (*parsed)["value"].as_string()) return value->get();
+  return std::nullopt;
+}
+
+}  // namespace
+
 bool IsUtf8(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
@@ -51,16 +59,16 @@ bool IsUtf8(std::string_view text) {
   return true;
 }
 
-std::optional<std::string> ParseString(std::string_view text) {
-  if (!IsUtf8(text)) return std::nullopt;
-  if (text.empty() || (text.front() != '"' && text.front() != '\'')) return std::string(text);
-  const auto parsed = ParseTomlValue(text);
-  if (!parsed) return std::nullopt;
-  if (const auto* value = (*parsed)["value"].as_string()) return value->get();
-  return std::nullopt;
+std::string ShowBytes(std::string_view text) {
+  const bool utf8 = IsUtf8(text);
+  std::string shown;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    const bool escape = (byte < 0x20 && byte != '\t') || byte == 0x7f || (!utf8 && byte >= 0x80);
+    shown += escape ? fmt::format("\\x{:02X}", byte) : std::string(1, c);
+  }
+  return shown;
 }
-
-}  // namespace
 
 std::string_view Trim(std::string_view text) {
   const auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };

@@ -14,6 +14,14 @@ namespace coldgas {
 
 std::string_view Trim(std::string_view text);
 
+/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points above
+/// U+10FFFF), as every TOML document must be: a --set text that is not would make
+/// Scenario::text a file no TOML reader accepts (found twice by fuzz/set_fuzzer.cpp).
+bool IsUtf8(std::string_view text);
+/// `text` safe to print and to put in a TOML comment: control characters (but TAB) as \xNN, and,
+/// when `text` is not UTF-8, every byte from 0x80 as \xNN too.
+std::string ShowBytes(std::string_view text);
+
 /// A number as C++ reads it, or TOML's form of one (with '_' between digits: 1_000); empty when
 /// it is neither.
 std::optional<double> ParseNumber(std::string_view text);

@@ -680,10 +680,20 @@ TEST(ScenarioFiles, LoadKeepsPathAndText) {
 // Found by fuzz/set_fuzzer.cpp: a --set string that is not UTF-8 was accepted, and the
 // Scenario::text written into result files was then no longer TOML. It is bad input.
 TEST(ScenarioOverrides, StringThatIsNotUtf8IsRefused) {
-  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xad"}), "key 'gas.name' = ");
-  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xc0\x80"}), "expected a string");  // overlong NUL
-  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xed\xa0\x80"}), "expected a string");  // a surrogate
+  // Named with its bytes escaped, so that the message itself is printable text.
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xad"}), "--set gas.name=\\xAD: not UTF-8 text");
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xc0\x80"}), "--set gas.name=\\xC0\\x80: not UTF-8");  // overlong NUL
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=\xed\xa0\x80"}), "not UTF-8");  // a surrogate
   EXPECT_EQ(ParseScenario(kMinimal, kPath, {"gas.name=stickstoff \xc3\xa9"}).gas.name, "stickstoff \xc3\xa9");
+}
+
+// Found by fuzz/set_fuzzer.cpp in CI: a --set that is not UTF-8 was only checked when its value
+// was used, so a later --set of the same key hid it, and it went as given into the header comment
+// of Scenario::text ("invalid utf-8 sequence" on reading it back). Every --set is checked as given.
+TEST(ScenarioOverrides, TextThatIsNotUtf8IsRefusedEvenWhenALaterSetWins) {
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"gas.name=n\xf7" "b", "gas.name=n2"}),
+                  "--set gas.name=n\\xF7b: not UTF-8 text");
+  EXPECT_CONTAINS(ErrorOf(kMinimal, {"no.such\xff=1", "title=a"}), "not UTF-8 text");  // in the key too
 }
 
 // Found by fuzz/set_fuzzer.cpp: a control character in a --set text went verbatim into the
