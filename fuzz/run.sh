@@ -1,15 +1,28 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer harness of fuzz/ for a while, side by side, and fails on any finding: a
-# crash, an uncaught exception, a leak, a sanitizer report, an input slower than 30 s.
-#   fuzz/run.sh BUILD_DIR [SECONDS]     (SECONDS: each harness, default 60)
+# Runs every libFuzzer harness of fuzz/ side by side, and fails on any finding: a crash, an
+# uncaught exception, a leak, a sanitizer report, an input slower than 30 s.
+#   fuzz/run.sh BUILD_DIR [SECONDS]       explore: random seeds, SECONDS each (default 60)
+#   fuzz/run.sh BUILD_DIR --reproducible  CI: seed 1 and a fixed number of executions each
+#                                          (below), so that a run gives the same inputs every time:
+#                                          a CI failure is caused by the commit and reproduces with
+#                                          the same command. Capped at 180 s each.
 # BUILD_DIR is a COLDGAS_FUZZ=ON build (fuzz/README.md). The corpora grow in BUILD_DIR/fuzz/corpus/,
 # seeded from the scenarios and fuzz/corpus/; a failing input is saved in BUILD_DIR/fuzz/artifacts/
 # and its report printed. One line per harness: executions, coverage (edges, features), corpus.
+# A reproducible run starts from the committed seeds alone (its BUILD_DIR corpus is emptied first).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS]}
-seconds=${2:-60}
+build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS | --reproducible]}
+mode=${2:-60}
 work="$build/fuzz"
+# executions of each harness in a reproducible run: about 45 s each on CI's 2 cores
+declare -A reproducible_runs=([scenario_fuzzer]=25000 [set_fuzzer]=5000 [vary_fuzzer]=25000)
+if [[ "$mode" == --reproducible ]]; then
+  seconds=180
+else
+  seconds=$mode
+  [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz: SECONDS must be a whole number, or --reproducible: $mode" >&2; exit 2; }
+fi
 
 # harness and its seed directories (read-only; new inputs go to the harness's own corpus)
 declare -A seeds=(
@@ -31,9 +44,14 @@ for name in "${harnesses[@]}"; do
     echo "fuzz: $binary is missing; build it with: cmake --build $build --target ${harnesses[*]}" >&2
     exit 2
   fi
+  bounds=(-max_total_time="$seconds")
+  if [[ "$mode" == --reproducible ]]; then
+    rm -rf "${work:?}/corpus/$name"
+    bounds+=(-seed=1 -runs="${reproducible_runs[$name]}")
+  fi
   mkdir -p "$work/corpus/$name" "$work/artifacts"
   # shellcheck disable=SC2086  # the seed list is words
-  "$binary" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$binary" "${bounds[@]}" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
     -dict="${dictionary[$name]}" -artifact_prefix="$work/artifacts/$name-" \
     "$work/corpus/$name" ${seeds[$name]} >"$work/$name.log" 2>&1 &
   pid[$name]=$!
@@ -49,19 +67,24 @@ for name in "${harnesses[@]}"; do
   cov=$(grep -oE 'cov: [0-9]+' <<<"$last" | grep -oE '[0-9]+' || echo '?')
   ft=$(grep -oE 'ft: [0-9]+' <<<"$last" | grep -oE '[0-9]+' || echo '?')
   corp=$(grep -oE 'corp: [0-9]+' <<<"$last" | grep -oE '[0-9]+' || echo '?')
+  took=$seconds  # libFuzzer's own "Done N runs in S second(s)" when it stopped at -runs
+  done_line=$(grep -oE '^Done [0-9]+ runs in [0-9]+ second' "$log" | grep -oE '[0-9]+ second' | grep -oE '[0-9]+' || true)
+  [[ -n "$done_line" ]] && took=$(( done_line > 0 ? done_line : 1 ))
   rate='?'
-  [[ "$runs" =~ ^[0-9]+$ ]] && rate=$(( runs / seconds ))
+  [[ "$runs" =~ ^[0-9]+$ ]] && rate=$(( runs / took ))
   verdict=OK
   if (( status != 0 )); then
     verdict="FAILED (exit $status)"
     failed=$(( failed + 1 ))
   fi
-  echo "fuzz $name: ${seconds} s, $runs executions ($rate/s), coverage $cov edges, $ft features, corpus $corp: $verdict"
+  echo "fuzz $name: ${took} s, $runs executions ($rate/s), coverage $cov edges, $ft features, corpus $corp: $verdict"
   if (( status != 0 )); then
     echo "---- $log (the end; the failing input is in $work/artifacts/)"
     grep -vE '^#[0-9]+' "$log" | tail -60
     echo "----"
   fi
 done
-echo "fuzz: ${#harnesses[@]} harnesses, $failed failed"
+seed_note=""
+[[ "$mode" == --reproducible ]] && seed_note=" (reproducible: seed 1, fixed executions)"
+echo "fuzz: ${#harnesses[@]} harnesses, $failed failed$seed_note"
 exit $(( failed > 0 ))

@@ -46,38 +46,32 @@ const ScenarioKey& NumericKey(const std::string& dotted, const std::string& spec
   return *key;
 }
 
-std::vector<SweepPoint> Grid(const std::vector<SweepAxis>& axes) {
+/// The values of grid point `i` (row-major: the last axis varies fastest).
+std::vector<double> PointValues(const std::vector<SweepAxis>& axes, std::size_t i) {
   const std::size_t inner = axes.size() == 2 ? static_cast<std::size_t>(axes[1].count) : 1;
-  std::vector<SweepPoint> points(static_cast<std::size_t>(axes[0].count) * inner);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].values.push_back(axes[0].Value(static_cast<int>(i / inner)));
-    if (axes.size() == 2) points[i].values.push_back(axes[1].Value(static_cast<int>(i % inner)));
-  }
-  return points;
+  std::vector<double> values{axes[0].Value(static_cast<int>(i / inner))};
+  if (axes.size() == 2) values.push_back(axes[1].Value(static_cast<int>(i % inner)));
+  return values;
 }
 
-/// Why a point failed, so a sweep whose every value is refused can be reported as bad input.
-enum class PointFailure { kNone, kRefused, kNoSolution };
-
-PointFailure SizePoint(const Scenario& base, const std::vector<SweepAxis>& axes, SweepPoint& point) {
+void SizePoint(const Scenario& base, const std::vector<SweepAxis>& axes, SweepPoint& point) {
   Scenario scenario;
   try {
     scenario = ScenarioAt(base, axes, point.values);
   } catch (const ScenarioError& error) {
     point.error = error.what();
-    return PointFailure::kRefused;
+    point.refused = true;
+    return;
   }
   try {
     point.design = SizeDesign(scenario);  // with its criteria evaluated
     point.feasible = point.design.passes_all();
     point.solved = true;
-    return PointFailure::kNone;
   } catch (const NoSolutionError& error) {
     point.error = error.what();
   } catch (const NumericalError& error) {
     point.error = error.what();
   }
-  return PointFailure::kNoSolution;
 }
 
 }  // namespace
@@ -145,7 +139,7 @@ Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes
   return point;
 }
 
-Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options) {
+std::size_t SweepPointCount(const std::vector<SweepAxis>& axes, const SweepOptions& options) {
   if (axes.empty() || axes.size() > 2) throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
   if (axes.size() == 2 && axes[0].name == axes[1].name) {
     throw ScenarioError(fmt::format("--vary {} and --vary {}: the two keys would share the dataset name {}",
@@ -159,21 +153,37 @@ Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes,
     throw ScenarioError(fmt::format("--vary {} x {}: {} points are more than a sweep may have ({}, about 3 GB)",
                                     axes.front().key, axes.back().key, total, kMaxSweepPoints));
   }
-  const auto start = Clock::now();
+  return total;
+}
+
+std::vector<SweepPoint> SweepBlock(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::size_t first,
+                                   std::size_t count, const SweepOptions& options) {
+  return studies::ParallelMap(count, {options.threads, options.progress}, [&](std::size_t i) {
+    SweepPoint point;
+    point.values = PointValues(axes, first + i);
+    SizePoint(scenario, axes, point);
+    return point;
+  });
+}
+
+Sweep AssembleSweep(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::vector<SweepPoint> points) {
+  if (std::all_of(points.begin(), points.end(), [](const SweepPoint& p) { return p.refused; })) {
+    std::string keys;
+    for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
+    throw ScenarioError(fmt::format("--vary {}: every value was refused, e.g.: {}", keys, points.front().error));
+  }
   Sweep sweep;
   sweep.scenario = scenario;
   sweep.axes = axes;
-  sweep.points = Grid(axes);
-  sweep.threads = studies::ThreadsFor(total, options.threads);
-  const std::vector<PointFailure> failures = studies::ParallelMap(
-      total, {options.threads, options.progress},
-      [&](std::size_t i) { return SizePoint(sweep.scenario, axes, sweep.points[i]); });
+  sweep.points = std::move(points);
+  return sweep;
+}
 
-  if (std::all_of(failures.begin(), failures.end(), [](PointFailure f) { return f == PointFailure::kRefused; })) {
-    std::string keys;
-    for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
-    throw ScenarioError(fmt::format("--vary {}: every value was refused, e.g.: {}", keys, sweep.points.front().error));
-  }
+Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options) {
+  const std::size_t total = SweepPointCount(axes, options);
+  const auto start = Clock::now();
+  Sweep sweep = AssembleSweep(scenario, axes, SweepBlock(scenario, axes, 0, total, options));
+  sweep.threads = studies::ThreadsFor(total, options.threads);
   sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return sweep;
 }

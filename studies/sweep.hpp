@@ -42,6 +42,7 @@ struct SweepPoint {
   std::vector<double> values;  // one per axis, in the key's file unit
   bool solved = false;
   bool feasible = false;  // solved and every design criterion passes
+  bool refused = false;   // the scenario refused the values (bad input), rather than the model
   std::string error;
   SizingResult design;
 };
@@ -50,7 +51,8 @@ struct Sweep {
   Scenario scenario;               // the scenario as given, with the user's --set overrides
   std::vector<SweepAxis> axes;     // one or two
   std::vector<SweepPoint> points;  // row-major: the last axis varies fastest
-  int threads = 1;                 // how many it ran on
+  int threads = 1;                 // how many it ran on (in each process, split over MPI)
+  int processes = 1;               // how many processes it was split over (coldgas sweep under mpirun)
   double wall_time_s = 0.0;
 };
 
@@ -67,6 +69,16 @@ Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes
 /// Sizes every grid point of `scenario`. Throws ScenarioError for bad axes (or when every point
 /// is refused as input); a point alone that fails is recorded, not thrown.
 Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options);
+
+// SweepDesigns in its three steps, for a sweep split over processes (tools/cli/sweep_command.cpp):
+/// The grid's point count, after checking the axes and options (throws ScenarioError).
+std::size_t SweepPointCount(const std::vector<SweepAxis>& axes, const SweepOptions& options);
+/// Points [first, first + count) of the grid, sized in parallel; each is what SweepDesigns gives
+/// for it, whatever block it is sized in.
+std::vector<SweepPoint> SweepBlock(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::size_t first,
+                                   std::size_t count, const SweepOptions& options);
+/// The sweep of every point, in grid order; ScenarioError when every point was refused.
+Sweep AssembleSweep(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::vector<SweepPoint> points);
 
 /// The cheapest feasible point (the first of equals), or nullptr.
 const SweepPoint* CheapestFeasible(const Sweep& sweep);

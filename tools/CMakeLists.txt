@@ -38,6 +38,8 @@ add_library(coldgas_cli
   cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
   cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
+  cli/processes.cpp         # the processes of an MPI launch: blocks, gathers (montecarlo, sweep)
+  cli/sweep_wire.cpp        # sweep points as bytes between processes (CBOR)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)

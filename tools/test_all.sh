@@ -6,7 +6,10 @@
 #                    the optimisation ASan is meant for, line tables for its reports, and much
 #                    quicker to compile than -O2 -g on CI's 2 cores.
 #   build-fuzz/      clang, libFuzzer with ASan and UBSan (fuzz/README.md): only the harnesses,
-#                    each run for COLDGAS_FUZZ_SECONDS (60) side by side; any finding fails.
+#                    run side by side, reproducibly (seed 1, a fixed number of executions each,
+#                    about 45 s), so that a failure here is the commit's and replays the same;
+#                    COLDGAS_FUZZ_SECONDS=N explores with random seeds for N s instead. Any
+#                    finding fails.
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,7 +33,7 @@ cmake -S . -B build-fuzz -DCOLDGAS_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DBUILD_TESTING=OFF -DCOLDGAS_BENCHMARKS=OFF \
   -DCOLDGAS_PYTHON=OFF
 cmake --build build-fuzz --target scenario_fuzzer set_fuzzer vary_fuzzer -j"$jobs"
-fuzz/run.sh build-fuzz "${COLDGAS_FUZZ_SECONDS:-60}" | tee build-fuzz/fuzz.log
+fuzz/run.sh build-fuzz "${COLDGAS_FUZZ_SECONDS:---reproducible}" | tee build-fuzz/fuzz.log
 
 echo "== Summary"
 echo "Release:   $(grep -E 'tests passed|tests failed' build/ctest.log)"

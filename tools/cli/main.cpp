@@ -72,7 +72,8 @@ const char* const kSweepExamples = R"(
 Examples:
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 -o sweep.csv
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
-  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:9 --json --threads 2 --no-progress)";
+  coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:9 --json --threads 2 --no-progress
+  mpirun -n 4 coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:1001 --vary design.stagnation_pressure_Pa=2e5:8e5:1001 -o sweep.h5)";
 
 const char* const kMonteCarloExamples = R"(
 Examples:

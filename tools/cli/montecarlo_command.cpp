@@ -7,18 +7,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <iostream>
 #include <vector>
 
-#ifdef COLDGAS_HAVE_MPI
-#include <mpi.h>
-#endif
-
 #include "models/sizing.hpp"
 #include "studies/parallel_map.hpp"
+#include "tools/cli/processes.hpp"
 #include "tools/io/montecarlo_file.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
@@ -46,63 +42,6 @@ std::function<void(std::size_t, std::size_t)> ProgressBar(int processes) {
   };
 }
 
-/// The processes of an MPI launch: rank and size, 0 and 1 without one.
-struct Processes {
-  int rank = 0;
-  int size = 1;
-};
-
-/// Whether a launcher (mpirun, srun) started this process: its environment says so.
-bool LaunchedUnderMpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
-    if (std::getenv(name) != nullptr) return true;
-  }
-  return false;
-}
-
-#ifdef COLDGAS_HAVE_MPI
-/// MPI for the life of one command: initialised only under a launcher, finalised at the end.
-class MpiSession {
- public:
-  MpiSession() {
-    if (!LaunchedUnderMpi()) return;
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      MPI_Init(nullptr, nullptr);
-      owned_ = true;
-    }
-    MPI_Comm_rank(MPI_COMM_WORLD, &processes_.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &processes_.size);
-  }
-  ~MpiSession() {
-    if (owned_) MPI_Finalize();
-  }
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-  const Processes& processes() const { return processes_; }
-
- private:
-  Processes processes_;
-  bool owned_ = false;
-};
-#else
-class MpiSession {
- public:
-  const Processes& processes() const { return processes_; }
-
- private:
-  Processes processes_;
-};
-#endif
-
-/// The first run of `rank`'s block: runs split as evenly as they go, in rank order.
-std::size_t BlockStart(std::size_t runs, int rank, int size) {
-  return runs / static_cast<std::size_t>(size) * static_cast<std::size_t>(rank) +
-         std::min<std::size_t>(static_cast<std::size_t>(rank), runs % static_cast<std::size_t>(size));
-}
-
-#ifdef COLDGAS_HAVE_MPI
 /// A run as doubles, sent raw: every field is a double or an int a double holds exactly.
 constexpr std::size_t kFixedFields = 7;
 
@@ -138,22 +77,17 @@ std::vector<studies::RunOutcome> Gather(const std::vector<studies::RunOutcome>& 
   std::vector<double> send;
   send.reserve(mine.size() * width);
   for (const auto& run : mine) Pack(run, send);
-  std::vector<int> counts, displacements;
+  std::vector<std::size_t> counts;
   for (int r = 0; r < processes.size; ++r) {
-    const std::size_t first = BlockStart(runs, r, processes.size), last = BlockStart(runs, r + 1, processes.size);
-    counts.push_back(static_cast<int>((last - first) * width));
-    displacements.push_back(static_cast<int>(first * width));
+    counts.push_back((BlockStart(runs, r + 1, processes.size) - BlockStart(runs, r, processes.size)) * width);
   }
-  std::vector<double> received(processes.rank == 0 ? runs * width : 0);
-  MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(), counts.data(),
-              displacements.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  const std::vector<double> received = GatherDoubles(send, counts, processes);
   std::vector<studies::RunOutcome> all;
   if (processes.rank != 0) return all;
   all.reserve(runs);
   for (std::size_t i = 0; i < runs; ++i) all.push_back(Unpack(received.data() + i * width, values));
   return all;
 }
-#endif
 
 std::string Report(const Scenario& scenario, const studies::MonteCarloSummary& summary,
                    const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
@@ -284,7 +218,6 @@ int RunMonteCarlo(const MonteCarloArgs& args) {
   const int threads = studies::ThreadsFor(std::max<std::size_t>(count, 1), args.threads);
   const auto start = Clock::now();
   std::vector<studies::RunOutcome> outcomes;
-#ifdef COLDGAS_HAVE_MPI
   if (processes.size > 1) {
     // A rank whose block fails (a dispersion that cannot be drawn in its key's range) must not
     // leave the others waiting in the gather: every rank learns whether any failed first. The
@@ -295,17 +228,13 @@ int RunMonteCarlo(const MonteCarloArgs& args) {
     } catch (...) {
       failure = std::current_exception();
     }
-    int failed = failure ? 1 : 0, any_failed = 0;
-    MPI_Allreduce(&failed, &any_failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    const bool any_failed = AnyProcessFailed(failure != nullptr, processes);
     if (failure) std::rethrow_exception(failure);
     if (any_failed) return 2;
     outcomes = Gather(outcomes, scenario.dispersions.size(), runs, processes);
   } else {
     outcomes = studies::RunRange(scenario, design, options, first, count);
   }
-#else
-  outcomes = studies::RunRange(scenario, design, options, first, count);
-#endif
   const double wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (processes.rank != 0) return 0;
 

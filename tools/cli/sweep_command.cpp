@@ -6,13 +6,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <vector>
 #include <string>
 
+#include "studies/parallel_map.hpp"
 #include "studies/sweep.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/processes.hpp"
+#include "tools/cli/sweep_wire.hpp"
 #include "tools/cli/sweep_summary.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
@@ -125,9 +130,10 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
   }
   if (!output_path.empty()) text += fmt::format("written to {}\n", output_path);
   text +=
-      fmt::format("{} points in {:.2f} s on {} thread{} ({:.0f} points/s)\n", sweep.points.size(),
-                  sweep.wall_time_s, sweep.threads, sweep.threads == 1 ? "" : "s",
-                  sweep.points.size() / std::max(sweep.wall_time_s, 1e-9));
+      fmt::format("{} points in {:.2f} s on {}{} thread{} ({:.0f} points/s)\n", sweep.points.size(),
+                  sweep.wall_time_s,
+                  sweep.processes > 1 ? fmt::format("{} processes x ", sweep.processes) : std::string(),
+                  sweep.threads, sweep.threads == 1 ? "" : "s", sweep.points.size() / std::max(sweep.wall_time_s, 1e-9));
   return text;
 }
 
@@ -163,12 +169,15 @@ nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_pa
                                     {"sizing", SizingJson(ScenarioAt(sweep.scenario, sweep.axes, best->values), best->design)}};
   }
   summary["threads"] = sweep.threads;
+  summary["processes"] = sweep.processes;
   summary["wall_time_s"] = sweep.wall_time_s;
   summary["output"] = output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(output_path);
   return summary;
 }
 
 int RunSweep(const SweepArgs& args) {
+  const MpiSession mpi;
+  const Processes& processes = mpi.processes();
   if (args.vary.empty() || args.vary.size() > 2) {
     throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
   }
@@ -183,8 +192,39 @@ int RunSweep(const SweepArgs& args) {
 
   const Scenario scenario = LoadScenario(args.scenario.path, args.scenario.overrides);
   SweepOptions options{args.threads, {}};
-  if (args.progress && isatty(STDERR_FILENO)) options.progress = ProgressBar();
-  const Sweep sweep = SweepDesigns(scenario, axes, options);
+  if (args.progress && processes.rank == 0 && isatty(STDERR_FILENO)) options.progress = ProgressBar();
+  const std::size_t total = SweepPointCount(axes, options);
+  // Under mpirun each process sizes its contiguous block of the grid; rank 0 gathers the points
+  // (sweep_wire.hpp, bit for bit), and summarises and writes as one process does.
+  const std::size_t first = BlockStart(total, processes.rank, processes.size);
+  const std::size_t count = BlockStart(total, processes.rank + 1, processes.size) - first;
+  const auto start = Clock::now();
+  std::vector<SweepPoint> points;
+  if (processes.size > 1) {
+    // As in montecarlo: a process that throws must not leave the others waiting in the gather.
+    std::exception_ptr failure;
+    try {
+      points = SweepBlock(scenario, axes, first, count, options);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    const bool any_failed = AnyProcessFailed(failure != nullptr, processes);
+    if (failure) std::rethrow_exception(failure);
+    if (any_failed) return 2;
+    const auto buffers = GatherBytes(SweepPointsToBytes(points), processes);
+    if (processes.rank != 0) return 0;
+    points.clear();
+    for (const auto& buffer : buffers) {
+      std::vector<SweepPoint> block = SweepPointsFromBytes(buffer);
+      points.insert(points.end(), std::make_move_iterator(block.begin()), std::make_move_iterator(block.end()));
+    }
+  } else {
+    points = SweepBlock(scenario, axes, first, count, options);
+  }
+  Sweep sweep = AssembleSweep(scenario, axes, std::move(points));
+  sweep.threads = studies::ThreadsFor(std::max<std::size_t>(count, 1), args.threads);
+  sweep.processes = processes.size;
+  sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   try {
     if (hdf5) WriteSweepHdf5(sweep, output);
     if (!hdf5 && !output.empty()) WriteSweepCsv(sweep, output);

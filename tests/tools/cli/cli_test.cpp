@@ -9,9 +9,13 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -37,13 +41,14 @@ class CliTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(folder_); }
 
-  /// Runs `coldgas ARGUMENTS` (a shell word list) and collects its exit status and output.
-  RunResult Coldgas(const std::string& arguments) const {
+  /// Runs `coldgas ARGUMENTS` (a shell word list), after `launcher` if given (mpirun ...), and
+  /// collects its exit status and output.
+  RunResult Coldgas(const std::string& arguments, const std::string& launcher = "") const {
     const std::filesystem::path out = folder_ / "stdout.txt";
     const std::filesystem::path err = folder_ / "stderr.txt";
     // fmt, not "..." + std::string: GCC 12 warns wrongly on that (-Wrestrict, GCC bug 105329).
     const std::string command =
-        fmt::format("'{}' {} >'{}' 2>'{}'", COLDGAS_BINARY, arguments, out.string(), err.string());
+        fmt::format("{} '{}' {} >'{}' 2>'{}'", launcher, COLDGAS_BINARY, arguments, out.string(), err.string());
     const int raw = std::system(command.c_str());
     RunResult run;
     run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -169,4 +174,77 @@ TEST_F(CliTest, CorrectionIntervalShorterThanOneCorrectionIsBadInput) {
   EXPECT_FALSE(std::filesystem::exists(result));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder_), std::filesystem::directory_iterator{}), 2)
       << "only stdout.txt and stderr.txt: no temporary left";
+}
+
+// Issue 11: `mpirun -n K coldgas sweep` splits the grid's points over the processes in blocks;
+// rank 0 gathers them (CBOR, tools/cli/sweep_wire.hpp) and writes the file one process writes:
+// the CSV byte for byte (its numbers are the shortest texts that read back bit for bit) and the
+// HDF5 file's every numeric /points/ dataset bit for bit, with the same JSON summary but for the
+// counts of processes and threads and the wall time. 2 x 33 points: blocks of 33 each, the rank
+// boundary between the grid's two rows; at 20 N the low pressures have no solution (a throat wider
+// than the feed line), so solved points, unsolved points and their messages all cross.
+TEST_F(CliTest, SweepOnOneAndTwoMpiProcessesWritesTheSameFile) {
+#ifndef COLDGAS_HAVE_MPI
+  GTEST_SKIP() << "built without MPI (COLDGAS_MPI off or libopenmpi-dev missing)";
+#else
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not on PATH";
+  // As root (CI) OpenMPI wants --allow-run-as-root, and on 2 cores shared with other jobs
+  // --oversubscribe; OpenMPI's own allocations are never freed at exit, so leak detection is off
+  // for this command (ASan and UBSan still check it), as in the montecarlo test.
+  const std::string mpirun =
+      "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2";
+  const std::string grid = fmt::format(
+      "sweep '{}' --vary design.thrust_N=0.8:20:2 --vary design.stagnation_pressure_Pa=1e5:8e5:33 "
+      "--threads 1 --no-progress --json",
+      default_scenario_);
+  for (const char* extension : {"csv", "h5"}) {
+    const std::string one = (folder_ / fmt::format("one.{}", extension)).string();
+    const std::string two = (folder_ / fmt::format("two.{}", extension)).string();
+    const RunResult single = Coldgas(grid + " -o '" + one + "'");
+    ASSERT_EQ(single.status, 0) << single.errors;
+    const RunResult split = Coldgas(grid + " -o '" + two + "'", mpirun);
+    ASSERT_EQ(split.status, 0) << split.errors;
+    nlohmann::json a = nlohmann::json::parse(single.output), b = nlohmann::json::parse(split.output);
+    EXPECT_EQ(a.at("processes"), 1);
+    EXPECT_EQ(b.at("processes"), 2);
+    EXPECT_GT(a.at("solved").get<int>(), 0);
+    EXPECT_LT(a.at("solved").get<int>(), 66) << "the grid should hold points without a solution too";
+    for (nlohmann::json* summary : {&a, &b}) {
+      for (const char* varying : {"processes", "threads", "wall_time_s", "output"}) summary->erase(varying);
+    }
+    EXPECT_EQ(a, b);
+    if (std::string(extension) == "csv") {
+      EXPECT_EQ(ReadAll(one), ReadAll(two));
+      continue;
+    }
+    const auto datasets = [](const std::string& path) {
+      std::vector<std::pair<std::string, std::vector<unsigned char>>> all;
+      const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      EXPECT_GE(file, 0) << path;
+      const hid_t group = H5Gopen2(file, "/points", H5P_DEFAULT);
+      H5G_info_t info{};
+      H5Gget_info(group, &info);
+      for (hsize_t i = 0; i < info.nlinks; ++i) {
+        char name[256] = {};
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+        const hid_t dataset = H5Dopen2(group, name, H5P_DEFAULT);
+        const hid_t type = H5Dget_type(dataset);
+        std::vector<unsigned char> bytes;
+        if (H5Tis_variable_str(type) <= 0) {  // the text column is compared in the CSV
+          bytes.resize(static_cast<std::size_t>(H5Dget_storage_size(dataset)));
+          H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+        }
+        all.emplace_back(name, std::move(bytes));
+        H5Tclose(type);
+        H5Dclose(dataset);
+      }
+      H5Gclose(group);
+      H5Fclose(file);
+      return all;
+    };
+    const auto from_one = datasets(one);
+    EXPECT_GT(from_one.size(), 40u);
+    EXPECT_EQ(from_one, datasets(two));
+  }
+#endif
 }
