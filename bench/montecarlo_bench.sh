@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# coldgas montecarlo as a whole process (issue 11): runs per second, per core, and the scaling from
+# 1 to 2 threads and from 1 to 2 MPI processes, on the default mission (1000 corrections a run)
+# with the dispersions of scenarios/montecarlo.toml; summary and /runs/ written (-o).
+#   bench/montecarlo_bench.sh [BUILD_DIR] [RUNS]       (default build/, 10000 runs)
+# Goal (issue 11): 10^4 runs within 20 s on the 2-core CI machine. Each configuration runs once
+# (a Monte Carlo of 10^4 runs is its own average); wall time from the command's own report, CPU
+# time (user + system of the process tree) from bash's `times`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+runs=${2:-10000}
+coldgas="$build/tools/coldgas"
+[[ -x "$coldgas" ]] || { echo "montecarlo_bench: no $coldgas; build it first" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# name | processes | threads
+configs=("1 process x 1 thread|1|1" "1 process x 2 threads|1|2")
+if command -v mpirun >/dev/null && "$coldgas" --help 2>&1 | grep -q montecarlo; then
+  configs+=("2 processes x 1 thread|2|1")
+fi
+
+printf '%-24s %10s %10s %12s %16s\n' configuration wall_s cpu_s runs_per_s runs_per_s_core
+declare -A wall
+for entry in "${configs[@]}"; do
+  IFS='|' read -r name processes threads <<<"$entry"
+  command=("$coldgas" montecarlo scenarios/montecarlo.toml --runs "$runs" --seed 1 --threads "$threads"
+           --no-progress --json -o "$work/mc.h5")
+  if (( processes > 1 )); then
+    command=(mpirun --allow-run-as-root --oversubscribe -n "$processes" "${command[@]}")
+  fi
+  before=$(awk '{print $14 + $15 + $16 + $17}' /proc/$$/stat)
+  "${command[@]}" >"$work/out.json" 2>"$work/err.txt" || { cat "$work/err.txt" >&2; exit 1; }
+  after=$(awk '{print $14 + $15 + $16 + $17}' /proc/$$/stat)
+  ticks=$(getconf CLK_TCK)
+  cpu=$(awk -v a="$before" -v b="$after" -v t="$ticks" 'BEGIN {printf "%.2f", (b - a) / t}')
+  w=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["wall_time_s"])' "$work/out.json")
+  wall[$name]=$w
+  cores=$(( processes * threads ))
+  awk -v n="$name" -v w="$w" -v c="$cpu" -v r="$runs" -v k="$cores" \
+    'BEGIN {printf "%-24s %10.2f %10s %12.0f %16.0f\n", n, w, c, r / w, r / w / k}'
+done
+base=${wall["1 process x 1 thread"]}
+for name in "1 process x 2 threads" "2 processes x 1 thread"; do
+  [[ -n "${wall[$name]:-}" ]] || continue
+  awk -v n="$name" -v b="$base" -v w="${wall[$name]}" 'BEGIN {printf "scaling, %s: %.2fx the runs/s of 1 x 1\n", n, b / w}'
+done
