@@ -1,5 +1,7 @@
 #include "models/tank.hpp"
 
+#include "models/roots.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -31,6 +33,14 @@ double LastJetMassRatio(double residual_fraction, int corrections) {
 double InitialPressure(double final_pressure_Pa, double residual_fraction, int corrections, double k) {
   // eq. 4.18
   return final_pressure_Pa / residual_fraction * std::pow(LastJetMassRatio(residual_fraction, corrections), 1.0 - k);
+}
+
+std::optional<double> ResidualFractionForInitialPressure(double final_pressure_Pa, double initial_pressure_Pa,
+                                                         int corrections, double k) {
+  if (!(initial_pressure_Pa > final_pressure_Pa)) return std::nullopt;
+  // p_i(x_m) runs from +inf at x_m -> 0 down to p_f at x_m = 1 (eq. 4.18).
+  const auto excess = [&](double x) { return InitialPressure(final_pressure_Pa, x, corrections, k) - initial_pressure_Pa; };
+  return FindRoot(excess, 1e-12, 1.0, "eq. 4.18 for x_m");
 }
 
 double FinalTemperature(double initial_temperature_K, double residual_fraction, int corrections, double k) {

@@ -4,6 +4,8 @@
 /// flows (p ~ m^k, T ~ m^(k-1) at fixed volume), unchanged through the coast, and re-warms at
 /// constant volume to T_i between corrections. Index n counts corrections from 1.
 
+#include <optional>
+
 #include "models/equation_of_state.hpp"
 #include "models/parameters.hpp"
 
@@ -24,6 +26,11 @@ TankClosedForm TankAfterCorrections(int n, double initial_mass_kg, double mass_p
 ///   p_i = p_f / x_m (N_c x_m / (N_c x_m + 1 - x_m))^(1-k).
 double InitialPressure(double final_pressure_Pa, double residual_fraction, int corrections, double k);
 
+/// The x_m for which eq. 4.18 gives `initial_pressure_Pa` (p_i falls as x_m grows), by a
+/// bracketed root on (0, 1); empty when p_i <= p_f, which no x_m reaches.
+std::optional<double> ResidualFractionForInitialPressure(double final_pressure_Pa, double initial_pressure_Pa,
+                                                         int corrections, double k);
+
 /// Temperature at the end of the last jet, eq. 4.19 (2.41 with 2.45):
 ///   T_f = T_i (N_c x_m / (N_c x_m + 1 - x_m))^(k-1).
 double FinalTemperature(double initial_temperature_K, double residual_fraction, int corrections, double k);
@@ -35,6 +42,13 @@ inline double InitialGasMass(double mass_per_correction_kg, double residual_frac
 
 /// s / (4 sigma_e): thickness per unit pressure and diameter of a thin sphere (eq. 3.31).
 double ShellThicknessCoefficient(const TankParams& tank);
+
+/// The least p_i at which a thin sphere keeps D_r/e_p <= `max_diameter_to_thickness`: its
+/// D_r/e_p = 4 sigma_e/(s p_i) (eq. 4.55) does not depend on its size, so the limit is in effect a
+/// minimum storage pressure, p_i >= 4 sigma_e/(s max_ratio).
+inline double MinimumPressureForDiameterToThickness(const TankParams& tank, double max_diameter_to_thickness) {
+  return 1.0 / (ShellThicknessCoefficient(tank) * max_diameter_to_thickness);
+}
 
 /// The spherical tank that holds m_i at p_i and T_i.
 struct TankShell {

@@ -36,6 +36,7 @@ coldgas_test(test_io coldgas::io
   tools/io/result_file_test.cpp
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
+  tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

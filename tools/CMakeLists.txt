@@ -9,6 +9,7 @@ add_library(coldgas_scenario
   io/scenario_schema.cpp # every key once: type, unit, default, range, meaning, typed access
   io/scenario_text.cpp   # Scenario::text with the --set values written in
   io/suggestions.cpp     # "did you mean"
+  io/input_hints.cpp     # warnings for likely unit slips (accepted values engineers rarely mean)
   io/toml_values.cpp     # --set values read as their key's type, TOML text of values
 )
 add_library(coldgas::scenario ALIAS coldgas_scenario)

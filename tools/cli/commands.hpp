@@ -15,8 +15,8 @@ struct ScenarioArgs {
 };
 
 int RunSize(const ScenarioArgs& args);                                     // tools/size_command.cpp
-int RunSelect(const std::vector<std::string>& paths,
-              const std::vector<std::string>& overrides, bool json);       // tools/size_command.cpp
+int RunSelect(const std::vector<std::string>& paths, const std::vector<std::string>& overrides, bool json,
+              const std::string& objective = "total_cost");                 // tools/size_command.cpp
 int RunSimulate(const ScenarioArgs& args, const std::string& output_path); // tools/simulate_command.cpp
 
 struct SweepArgs {
@@ -25,6 +25,7 @@ struct SweepArgs {
   std::string output_path;             // .h5 or .csv; empty: none
   int threads = 0;                     // 0: all cores
   bool progress = true;                // a progress bar where stderr is a terminal
+  std::string objective = "total_cost";  // --objective: what ranks the feasible points
 };
 int RunSweep(const SweepArgs& args);                                       // tools/sweep_command.cpp
 

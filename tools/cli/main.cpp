@@ -174,6 +174,9 @@ int Run(int argc, char** argv) {
       "select", "Size several scenarios and compare them: criteria passed, cost, the cheapest that passes");
   select->add_option("scenarios", select_paths, "The scenario files (TOML)")->type_name("FILE")->required();
   AddJsonFlag(*select, scenario_args.json);
+  std::string select_objective = "total_cost";
+  select->add_option("--objective", select_objective, "What ranks the designs that pass (default total_cost)")
+      ->type_name("total_cost|total_mass_kg");
   AddOverrideOption(*select, scenario_args.overrides);
   select->footer(kSelectExamples);
 
@@ -194,6 +197,8 @@ int Run(int argc, char** argv) {
       ->required()
       ->allow_extra_args(false);
   sweep->add_option("-o,--output", sweep_args.output_path, "Write the grid (.h5 or .csv)")->type_name("FILE");
+  sweep->add_option("--objective", sweep_args.objective, "What ranks the feasible points (default total_cost)")
+      ->type_name("total_cost|total_mass_kg");
   sweep->add_option("--threads", sweep_args.threads, "Worker threads (0: all cores)")
       ->type_name("N")
       ->check(CLI::Range(0, 4096));
@@ -276,7 +281,7 @@ The file's header says which polynomial form it follows, the fit's range and its
   SetUpLogging(verbosity, quiet);
   try {
     if (size->parsed()) return coldgas::RunSize(scenario_args);
-    if (select->parsed()) return coldgas::RunSelect(select_paths, scenario_args.overrides, scenario_args.json);
+    if (select->parsed()) return coldgas::RunSelect(select_paths, scenario_args.overrides, scenario_args.json, select_objective);
     if (simulate->parsed()) {
       coldgas::CheckOutputPath(output_path);
       return coldgas::RunSimulate(scenario_args, output_path);

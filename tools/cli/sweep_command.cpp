@@ -16,6 +16,7 @@
 #include "studies/parallel_map.hpp"
 #include "studies/sweep.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/optimize_command.hpp"
 #include "tools/cli/processes.hpp"
 #include "tools/cli/sweep_wire.hpp"
 #include "tools/cli/sweep_summary.hpp"
@@ -72,6 +73,7 @@ struct CriterionSummary {
   std::size_t passing = 0;  // solved points where it passes
   std::size_t solved = 0;   // solved points that evaluated it
   double best_margin = -std::numeric_limits<double>::infinity();
+  const SweepPoint* best_point = nullptr;  // where the margin is best (the first of equals)
   bool FailsEverywhere() const { return solved > 0 && passing == 0; }
   bool PassesEverywhere() const { return solved > 0 && passing == solved; }
 };
@@ -86,13 +88,40 @@ std::vector<CriterionSummary> SummariseCriteria(const Sweep& sweep) {
       if (found == summaries.end()) found = summaries.insert(summaries.end(), {criterion.name});
       ++found->solved;
       if (criterion.pass) ++found->passing;
-      found->best_margin = std::max(found->best_margin, criterion.margin);
+      if (criterion.margin > found->best_margin) {
+        found->best_margin = criterion.margin;
+        found->best_point = &point;
+      }
     }
   }
   return summaries;
 }
 
-std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path) {
+/// For a criterion that fails at every solved point: what drives it, said at the point where it
+/// comes nearest to passing (tools/io/sizing_report.hpp CriterionDriver).
+std::string DriverWhereNearest(const Sweep& sweep, const CriterionSummary& summary) {
+  if (!summary.FailsEverywhere() || summary.best_point == nullptr) return "";
+  const SweepPoint& point = *summary.best_point;
+  for (const Criterion& criterion : point.design.criteria) {
+    if (criterion.name == summary.name) {
+      return CriterionDriver(ScenarioAt(sweep.scenario, sweep.axes, point.values), point.design, criterion);
+    }
+  }
+  return "";
+}
+
+/// The feasible point that minimises the objective (the first of equals), or nullptr.
+const SweepPoint* BestFeasible(const Sweep& sweep, OptimizeObjective objective) {
+  const SweepPoint* best = nullptr;
+  for (const auto& point : sweep.points) {
+    if (point.feasible && (best == nullptr || ObjectiveOf(objective, point.design) < ObjectiveOf(objective, best->design))) {
+      best = &point;
+    }
+  }
+  return best;
+}
+
+std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path, OptimizeObjective objective) {
   std::string text = fmt::format("sweep of {}\n", sweep.scenario.path);
   for (const auto& axis : sweep.axes) {
     text += fmt::format("  {:<34} {:g} to {:g} [{}], {} values\n", axis.key, axis.low, axis.high,
@@ -107,9 +136,13 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
   for (const CriterionSummary& c : criteria) {
     text += fmt::format("  {:<34} {:>7} of {:<7} {:+.1f} %{}\n", c.name, c.passing, c.solved, 100.0 * c.best_margin,
                         c.FailsEverywhere() ? "  fails everywhere" : c.PassesEverywhere() ? "  passes everywhere" : "");
+    if (const std::string why = DriverWhereNearest(sweep, c); !why.empty()) {
+      text += fmt::format("    why, where it comes nearest: {}\n", why);
+    }
   }
-  if (const SweepPoint* best = CheapestFeasible(sweep)) {
-    text += "cheapest feasible design:\n";
+  if (const SweepPoint* best = BestFeasible(sweep, objective)) {
+    text += objective == OptimizeObjective::kTotalCost ? "cheapest feasible design:\n"
+                                                        : fmt::format("feasible design of least {}:\n", ObjectiveName(objective));
     for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
       text += fmt::format("  {:<34} {:.6g} {}\n", sweep.axes[a].key, best->values[a],
                           UnitFromName(sweep.axes[a].name));
@@ -139,7 +172,7 @@ std::string SweepSummaryText(const Sweep& sweep, const std::string& output_path)
 
 }  // namespace
 
-nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path) {
+nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path, OptimizeObjective objective) {
   nlohmann::json summary;
   summary["scenario"] = sweep.scenario.path;
   summary["varied"] = nlohmann::json::array();
@@ -158,6 +191,7 @@ nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_pa
                                    {"best_margin", c.best_margin},
                                    {"fails_everywhere", c.FailsEverywhere()},
                                    {"passes_everywhere", c.PassesEverywhere()}});
+    if (c.FailsEverywhere()) summary["criteria"].back()["driver"] = DriverWhereNearest(sweep, c);
   }
   summary["cheapest_feasible"] = nullptr;
   if (const SweepPoint* best = CheapestFeasible(sweep)) {
@@ -167,6 +201,16 @@ nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_pa
                                     {"values", values},
                                     {"total_cost", best->design.total_cost},
                                     {"sizing", SizingJson(ScenarioAt(sweep.scenario, sweep.axes, best->values), best->design)}};
+  }
+  summary["objective"] = ObjectiveName(objective);
+  summary["best_feasible"] = nullptr;
+  if (const SweepPoint* best = BestFeasible(sweep, objective)) {
+    nlohmann::json values;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) values[sweep.axes[a].key] = best->values[a];
+    summary["best_feasible"] = {{"index", best - sweep.points.data()},
+                                {"values", values},
+                                {"total_cost", best->design.total_cost},
+                                {"total_mass_kg", best->design.total_mass_kg}};
   }
   summary["threads"] = sweep.threads;
   summary["processes"] = sweep.processes;
@@ -187,6 +231,7 @@ int RunSweep(const SweepArgs& args) {
     throw ScenarioError(
         fmt::format("-o {}: the sweep file must end in .h5, .hdf5 or .csv", output));
   }
+  const OptimizeObjective objective = ParseObjective(args.objective);
   std::vector<SweepAxis> axes;
   for (const auto& spec : args.vary) axes.push_back(ParseSweepAxis(spec));
 
@@ -233,9 +278,9 @@ int RunSweep(const SweepArgs& args) {
     return 1;
   }
   if (args.scenario.json) {
-    std::cout << SweepSummaryJson(sweep, output).dump(2) << '\n';
+    std::cout << SweepSummaryJson(sweep, output, objective).dump(2) << '\n';
   } else {
-    std::cout << SweepSummaryText(sweep, output);
+    std::cout << SweepSummaryText(sweep, output, objective);
   }
   return 0;
 }

@@ -7,9 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/sweep.hpp"
+#include "tools/cli/optimize_command.hpp"
 
 namespace coldgas {
 
-nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path);
+/// `cheapest_feasible` is always by total_cost; `best_feasible` by `objective` (--objective).
+nlohmann::json SweepSummaryJson(const Sweep& sweep, const std::string& output_path,
+                                OptimizeObjective objective = OptimizeObjective::kTotalCost);
 
 }  // namespace coldgas

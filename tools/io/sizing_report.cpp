@@ -12,15 +12,18 @@
 #include <nlohmann/json.hpp>
 
 #include "models/errors.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "models/fluids/fluid.hpp"
+#include "models/real_gas.hpp"
+#include "models/tank.hpp"
+#include "tools/io/input_hints.hpp"
 #include "tools/io/sizing_fields.hpp"
+#include "tools/io/sizing_report.hpp"
 
 namespace coldgas {
 
 namespace {
 
-constexpr double kBar = 1e5;                       // Pa; the report's daN/cm^2
-constexpr double kNitrogenTriplePoint_K = 63.15;   // digest sec. 9
+constexpr double kBar = 1e5;  // Pa; the report's daN/cm^2
 
 std::string EquationsName(EquationSet equations) {
   return equations == EquationSet::kReportProgram ? "report-program" : "report-text";
@@ -79,20 +82,64 @@ nlohmann::json StationsJson(const SizingResult& r) {
   return stations;
 }
 
-/// What a careful user should be told about the physics behind the numbers (digest sec. 9).
-std::vector<std::string> ValidityWarnings(const Scenario& scenario, const SizingResult& r) {
-  std::vector<std::string> warnings;
-  if (scenario.gas.name == "nitrogen" && r.exit.temperature_K < kNitrogenTriplePoint_K) {
+/// The reference fluid of a gas name, if coldgas has one (models/fluids/fluid.hpp).
+const Fluid* ReferenceFluid(const std::string& gas_name) {
+  if (gas_name == "nitrogen") return &Nitrogen();
+  if (gas_name == "helium") return &Helium();
+  if (gas_name == "argon") return &Argon();
+  return nullptr;
+}
+
+std::string Percent(double fraction) { return fmt::format("{:.2f} %", fraction * 100.0); }
+
+}  // namespace
+
+std::vector<std::string> SizingWarnings(const Scenario& scenario, const SizingResult& r) {
+  std::vector<std::string> warnings = UnitSlipWarnings(scenario);
+  const Fluid* fluid = ReferenceFluid(scenario.gas.name);
+  const double t_i = scenario.satellite.temperature_K;
+  // The gas states of the sizing against the fluid's reference equation: the loaded tank (p_i,
+  // T_i) and the tank at end of life (p_f, T_f).
+  if (fluid != nullptr) {
+    const struct { const char* what; double p; double t; } states[] = {
+        {"the loaded tank (p_i, T_i)", r.initial_pressure_Pa, t_i},
+        {"the tank at end of life (p_f, T_f)", r.final_pressure_Pa, r.final_temperature_K},
+    };
+    for (const auto& state : states) {
+      if (const auto violation = CheckPressureTemperature(*fluid, state.p, state.t)) {
+        warnings.push_back(fmt::format("{} is not a gas state the model can hold: {}", state.what, violation->message));
+      }
+    }
+  }
+  if (scenario.gas.name == "nitrogen" && r.exit.temperature_K < Nitrogen().minimum_temperature_K) {
     warnings.push_back(fmt::format(
         "nozzle exit static temperature {:.1f} K is below the triple point of nitrogen ({:.2f} K): the ideal-gas "
         "expansion to M_s = {:.2f} is not physical (exit pressure {:.3g} Pa); the angular-acceleration optimum is "
         "flat, a shorter nozzle loses little thrust",
-        r.exit.temperature_K, kNitrogenTriplePoint_K, r.exit_mach, r.exit.pressure_Pa));
+        r.exit.temperature_K, Nitrogen().minimum_temperature_K, r.exit_mach, r.exit.pressure_Pa));
   }
-  if (r.initial_pressure_Pa > 100.0 * kBar) {
+  // The ideal gas of the sizing against the real one, at the loaded tank's state.
+  if (fluid != nullptr && !CheckPressureTemperature(*fluid, r.initial_pressure_Pa, t_i)) {
+    const double density = DensityFromPressureTemperature(*fluid, r.initial_pressure_Pa, t_i);
+    const double z = StateFromDensityTemperature(*fluid, density, t_i).compressibility;
+    if (std::abs(z - 1.0) > 0.01) {
+      warnings.push_back(fmt::format(
+          "the tank gas is treated as ideal at {:.0f} bar and {:.1f} K; real {} there has a compressibility "
+          "Z = {:.4f} ({}): the volume V holds {:.1f} % {} gas than the sizing assumes",
+          r.initial_pressure_Pa / kBar, t_i, fluid->name, z, fluid->equation, std::abs(1.0 / z - 1.0) * 100.0,
+          z < 1.0 ? "more" : "less"));
+    }
+  } else if (fluid == nullptr && r.initial_pressure_Pa > 100.0 * kBar) {
     warnings.push_back(fmt::format(
-        "the tank gas is treated as ideal at {:.0f} bar; real nitrogen near 273 K departs from it by a few percent "
-        "there (compressibility about 0.98-1.04 at 150-250 bar)", r.initial_pressure_Pa / kBar));
+        "the tank gas is treated as ideal at {:.0f} bar; coldgas has no reference equation for '{}' (nitrogen, "
+        "helium and argon it has) to say how far the real gas departs from it there",
+        r.initial_pressure_Pa / kBar, scenario.gas.name));
+  }
+  const double thickness_ratio = r.tank_wall_thickness_m / r.tank_diameter_m;
+  if (thickness_ratio > 0.05) {
+    warnings.push_back(fmt::format(
+        "the tank wall is thick: e_p/D_r = {:.3f} > 0.05, where the thin-shell formulas of the sizing (eq. 3.29, "
+        "3.31, 4.55) no longer hold", thickness_ratio));
   }
   if (r.coast_time_s < 0.1 * r.firing_time_s) {
     warnings.push_back(fmt::format(
@@ -102,12 +149,86 @@ std::vector<std::string> ValidityWarnings(const Scenario& scenario, const Sizing
   return warnings;
 }
 
-}  // namespace
+std::string CriterionDriver(const Scenario& s, const SizingResult& r, const Criterion& c) {
+  if (c.pass) return "";
+  const auto given = [&](const char* key) { return std::find(r.given.begin(), r.given.end(), key) != r.given.end(); };
+  const std::string x_m = fmt::format("x_m = {} {}", Percent(r.residual_fraction),
+                                      r.residual_fraction_optimised ? "(the cost optimum of eq. 4.17)"
+                                                                    : "(given, design.residual_fraction)");
+  if (c.name == "max_initial_pressure") {
+    const std::optional<double> needed = ResidualFractionForInitialPressure(
+        r.final_pressure_Pa, c.limit, s.mission.corrections, s.gas.heat_capacity_ratio);
+    return fmt::format(
+        "p_i is about p_f / x_m (eq. 4.18, with the last jet's expansion): p_f = {:.3f} bar is what the regulator "
+        "needs at end of life (p_0b = {:.3f} bar and the feed line's loss, eq. 4.9-4.11), {}; p_i <= {:.4g} bar "
+        "needs {} or a lower p_0b (design.stagnation_pressure_Pa)",
+        r.final_pressure_Pa / kBar, r.stagnation_pressure_Pa / kBar, x_m, c.limit / kBar,
+        needed ? fmt::format("x_m >= {} (design.residual_fraction)", Percent(*needed))
+               : std::string("a p_f below the limit: no x_m reaches it"));
+  }
+  if (c.name == "min_firing_time") {
+    const std::string source = r.firing_time_optimised ? "the cost optimum of eq. 4.46 (the gas a correction uses "
+                                                         "against its time, weighed by mission.cost C_m)"
+                               : given("firing_time_s") ? "given (design.firing_time_s)"
+                                                        : "set by the given coast (design.coast_time_s)";
+    return fmt::format(
+        "t_1 = {:.4f} s is {}; t_1 >= {:.4g} s (so the valves can be taken as instantaneous) comes with a lower "
+        "thrust (design.thrust_N: a weaker jet fires longer for the same angle), a higher C_m (mission.cost), or "
+        "design.firing_time_s = {:.4g} given (the correction then costs more gas)",
+        r.firing_time_s, source, c.limit, c.limit);
+  }
+  if (c.name == "max_tank_diameter") {
+    const double max_volume = std::numbers::pi * std::pow(c.limit, 3) / 6.0;
+    const double needed = r.initial_gas_mass_kg * s.gas.gas_constant_J_per_kgK * s.satellite.temperature_K / max_volume;
+    return fmt::format(
+        "D_r = (6 V / pi)^(1/3) with V = m_i R T_i / p_i (eq. 4.53-4.54): m_i = {:.4f} kg for {} corrections, at "
+        "p_i = {:.2f} bar; a sphere of {:.4g} mm holds that gas at p_i >= {:.2f} bar (a smaller x_m, "
+        "design.residual_fraction, or a higher p_0b, design.stagnation_pressure_Pa), or less gas does (fewer or "
+        "smaller corrections, a longer arm satellite.thruster_arm_m)",
+        r.initial_gas_mass_kg, s.mission.corrections, r.initial_pressure_Pa / kBar, c.limit * 1e3, needed / kBar);
+  }
+  if (c.name == "max_diameter_to_thickness") {
+    const double minimum_p_i = MinimumPressureForDiameterToThickness(s.tank, c.limit);
+    if (minimum_p_i > s.limits.max_initial_pressure_Pa) {
+      return fmt::format(
+          "a thin sphere has D_r/e_p = 4 sigma_e / (s p_i) (eq. 4.55) whatever its size, so the limit {:.4g} (by "
+          "default 0.2 E / sigma_ad, the report's thin-shell stability rule for its steel sphere) is in effect a "
+          "minimum storage pressure p_i >= 4 sigma_e / (s {:.4g}) = {:.2f} bar, above the maximum "
+          "limits.max_initial_pressure_Pa = {:.4g} bar: with this tank material no design meets both. Set "
+          "limits.max_diameter_to_thickness from the tank's own stability analysis, or choose a material of lower "
+          "sigma_e / E (tank.yield_strength_Pa, tank.youngs_modulus_Pa)",
+          c.limit, c.limit, minimum_p_i / kBar, s.limits.max_initial_pressure_Pa / kBar);
+    }
+    return fmt::format(
+        "a thin sphere has D_r/e_p = 4 sigma_e / (s p_i) (eq. 4.55) whatever its size, so the limit {:.4g} (by "
+        "default 0.2 E / sigma_ad, the thin shell's stability limit) is in effect a minimum storage pressure: "
+        "p_i >= 4 sigma_e / (s {:.4g}) = {:.2f} bar, and this design stores its gas at {:.2f} bar; raise p_i (a "
+        "smaller x_m, design.residual_fraction, or a higher p_0b, design.stagnation_pressure_Pa) or choose a "
+        "tank material of lower sigma_e / E (tank.yield_strength_Pa, tank.youngs_modulus_Pa)",
+        c.limit, c.limit, minimum_p_i / kBar, r.initial_pressure_Pa / kBar);
+  }
+  if (c.name == "throat_diameter") {
+    if (given("throat_diameter_m")) {
+      return fmt::format("D_g = {:.4f} mm is given (design.throat_diameter_m)", r.throat_diameter_m * 1e3);
+    }
+    const bool small = r.throat_diameter_m < c.lower_limit;
+    const double target = small ? c.lower_limit : c.upper_limit;
+    return fmt::format(
+        "D_g = {:.4f} mm follows from the thrust at the nozzle's pressure (eq. 4.2: A_g = F_e / (lambda C_F p_0b)), "
+        "so D_g grows as sqrt(F_e / p_0b): {:.4g} mm needs F_e / p_0b {:.3g} times this design's ({} thrust, "
+        "design.thrust_N, or a {} p_0b, design.stagnation_pressure_Pa)",
+        r.throat_diameter_m * 1e3, target * 1e3, std::pow(target / r.throat_diameter_m, 2),
+        small ? "a higher" : "a lower", small ? "lower" : "higher");
+  }
+  return "";
+}
+
 
 nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
   nlohmann::json criteria = nlohmann::json::array();
   for (const Criterion& c : r.criteria) {
     nlohmann::json item{{"name", c.name}, {"value", c.value}, {"limit", c.limit}, {"pass", c.pass}, {"margin", c.margin}};
+    item["driver"] = c.pass ? nlohmann::json(nullptr) : nlohmann::json(CriterionDriver(scenario, r, c));
     if (c.lower_limit != 0.0 || c.upper_limit != 0.0) {
       item["lower_limit"] = c.lower_limit;
       item["upper_limit"] = c.upper_limit;
@@ -131,7 +252,7 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
       {"residual_fraction_optimised", r.residual_fraction_optimised},
       {"criteria", criteria},
       {"passes_all", r.passes_all()},
-      {"warnings", ValidityWarnings(scenario, r)},
+      {"warnings", SizingWarnings(scenario, r)},
   };
   // Every numeric field from the one list of them (tools/io/sizing_fields.hpp).
   for (const SizingField& field : SizingFields()) {
@@ -211,9 +332,10 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
                                   : fmt::format("{}{:.4g} {}", c.name.starts_with("min") ? ">= " : "<= ", c.limit * scale, unit);
     line(fmt::format("  {:<27} {:>10.4f} {:<4} limit {:<18} {}  margin {:+.1f} %", c.name, c.value * scale, unit, limit,
                      c.pass ? "pass" : "FAIL", c.margin * 100.0));
+    if (!c.pass) line("    why: " + CriterionDriver(s, r, c));
   }
   line(r.passes_all() ? "  all five criteria pass" : "  the design fails at least one criterion");
-  for (const std::string& w : ValidityWarnings(s, r)) line("  note: " + w);
+  for (const std::string& w : SizingWarnings(s, r)) line("  note: " + w);
   return out;
 }
 

@@ -3,6 +3,7 @@
 /// docs/results-format.md, and the readable printout modelled on the report's.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,5 +17,15 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& design);
 
 /// The readable report: given data, global values, timings, the station table and the criteria.
 std::string SizingReport(const Scenario& scenario, const SizingResult& design);
+
+/// What a careful user should be told about the inputs and the physics behind the numbers: likely
+/// unit slips (tools/io/input_hints.hpp), the real gas against the ideal one, the gas states
+/// against the fluid's range, the thin-wall assumption. The JSON `warnings`, the report's notes;
+/// the command line also prints them on stderr.
+std::vector<std::string> SizingWarnings(const Scenario& scenario, const SizingResult& design);
+
+/// For a failing criterion: which inputs drive it, through which equations, and what would move
+/// it to pass ("" for a passing one). The JSON criterion's `driver`, the report's line under it.
+std::string CriterionDriver(const Scenario& scenario, const SizingResult& design, const Criterion& criterion);
 
 }  // namespace coldgas

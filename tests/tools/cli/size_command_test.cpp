@@ -95,7 +95,57 @@ TEST(SelectCommand, PicksCase8AmongTheTenReportDesigns) {
   }
   const CommandResult table = RunCommand(fmt::format("{} select{}", COLDGAS_BINARY, files));
   ASSERT_EQ(table.status, 0);
-  EXPECT_NE(table.out.find("case08.toml (C_T = 406.89)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("case08.toml (C_T = 406.89, m_T = 7.257 kg)"), std::string::npos) << table.out;
+  // Every failing design says why, criterion by criterion (issue 14).
+  EXPECT_NE(table.out.find("why case01 fails:"), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("why case08 fails:"), std::string::npos) << table.out;
+}
+
+// Issue 14: select ranks the passing designs by --objective; the JSON gives the masses, the rank
+// and each failing criterion's driver. Of the report's passing cases (2, 8, 10) case 8 is the
+// cheapest (Table 5.1); the lightest is whichever has the least m_T, checked against the masses
+// the same JSON gives.
+TEST(SelectCommand, RanksThePassingDesignsByTheObjective) {
+  std::string files;
+  for (int n = 1; n <= 10; ++n) files += fmt::format(" {}/scenarios/inpe3638/case{:02d}.toml", COLDGAS_SOURCE_DIR, n);
+  const CommandResult run = RunCommand(fmt::format("{} select{} --json --objective total_mass_kg", COLDGAS_BINARY, files));
+  ASSERT_EQ(run.status, 0) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j.at("objective"), "total_mass_kg");
+  EXPECT_NE(j.at("cheapest_passing").get<std::string>().find("case08.toml"), std::string::npos);
+  std::string lightest;
+  double least = 1e300;
+  int ranked = 0;
+  for (const auto& d : j.at("designs")) {
+    ASSERT_TRUE(d.contains("total_mass_kg"));
+    ASSERT_TRUE(d.contains("tank_mass_kg"));
+    if (!d.at("passes_all").get<bool>()) {
+      EXPECT_TRUE(d.at("rank").is_null());
+      EXPECT_FALSE(d.at("failed_criteria_drivers").empty()) << d.at("scenario");
+      continue;
+    }
+    ++ranked;
+    if (d.at("total_mass_kg").get<double>() < least) {
+      least = d.at("total_mass_kg");
+      lightest = d.at("scenario");
+    }
+    if (d.at("rank") == 1) {
+      EXPECT_EQ(d.at("scenario"), j.at("best_passing"));
+    }
+  }
+  EXPECT_EQ(ranked, 3);
+  EXPECT_EQ(j.at("best_passing"), lightest);
+  const CommandResult bad = RunCommand(fmt::format("{} select{} --objective mass", COLDGAS_BINARY, files));
+  EXPECT_EQ(bad.status, 2);
+}
+
+// Issue 14: warnings go to stderr too (a user reading only the report still sees them as notes).
+TEST(SizeCommand, WarningsGoToStandardErrorAsWell) {
+  // stderr only: into the pipe, stdout discarded (RunCommand discards the outer shell's stderr).
+  const CommandResult run = RunCommand(fmt::format(
+      "sh -c \"'{}' size '{}' --set satellite.temperature_K=20 2>&1 >/dev/null\"", COLDGAS_BINARY, kDefault));
+  EXPECT_EQ(run.status, 0);
+  EXPECT_NE(run.out.find("warning: satellite.temperature_K = 20 K: Celsius given?"), std::string::npos) << run.out;
 }
 
 TEST(SizeCommand, NoSolutionExitsWith3AndNamesTheEquation) {

@@ -9,7 +9,9 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -450,6 +452,53 @@ TEST(SweepCommand, JsonSummaryNamesTheCheapestFeasiblePoint) {
     EXPECT_EQ(best.at("total_cost"),
               SingleSizing({fmt::format("design.thrust_N={}", thrust)}).at("total_cost"));
   }
+}
+
+// Issue 14: the microsatellite a new user sized, over the user's own grid: no point is feasible,
+// and the summary names D_r/e_p as failing everywhere with what drives it (with titanium its
+// limit asks for p_i above the 200 bar MEOP); with the limit set from the tank's own analysis,
+// the grid has feasible points, and --objective total_mass_kg picks the lightest of them.
+TEST(SweepCommand, SummaryExplainsACriterionThatFailsEverywhereAndRanksByObjective) {
+  SweepArgs args;
+  args.scenario.path = COLDGAS_SOURCE_DIR "/scenarios/examples/microsat60.toml";
+  args.scenario.json = true;
+  args.vary = {"design.thrust_N=0.05:0.5:19", "design.stagnation_pressure_Pa=1e5:6e5:11"};
+  args.threads = 1;
+  args.progress = false;
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(RunSweep(args), 0);
+  const nlohmann::json none = nlohmann::json::parse(testing::internal::GetCapturedStdout());
+  EXPECT_EQ(none.at("feasible"), 0);
+  EXPECT_TRUE(none.at("best_feasible").is_null());
+  bool named = false;
+  for (const auto& c : none.at("criteria")) {
+    if (c.at("name") != "max_diameter_to_thickness") {
+      EXPECT_FALSE(c.contains("driver")) << c.at("name");
+      continue;
+    }
+    named = true;
+    EXPECT_TRUE(c.at("fails_everywhere").get<bool>());
+    EXPECT_TRUE(HasText(c.at("driver"), "no design meets both"));
+  }
+  EXPECT_TRUE(named);
+
+  args.scenario.overrides = {"limits.max_diameter_to_thickness=150"};
+  args.objective = "total_mass_kg";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(RunSweep(args), 0);
+  const nlohmann::json some = nlohmann::json::parse(testing::internal::GetCapturedStdout());
+  ASSERT_GT(some.at("feasible").get<int>(), 1);
+  EXPECT_EQ(some.at("objective"), "total_mass_kg");
+  const Sweep sweep = SweepDesigns(args.scenario.path, args.scenario.overrides,
+                                   {ParseSweepAxis(args.vary[0]), ParseSweepAxis(args.vary[1])}, {.threads = 1});
+  double least = std::numeric_limits<double>::infinity();
+  for (const SweepPoint& p : sweep.points) {
+    if (p.feasible) least = std::min(least, p.design.total_mass_kg);
+  }
+  EXPECT_EQ(some.at("best_feasible").at("total_mass_kg").get<double>(), least);
+  // cheapest_feasible stays the cheapest, whatever the objective (a name other tools read).
+  EXPECT_LE(some.at("cheapest_feasible").at("total_cost").get<double>(),
+            some.at("best_feasible").at("total_cost").get<double>());
 }
 
 }  // namespace
