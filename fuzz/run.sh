@@ -45,13 +45,18 @@ for name in "${harnesses[@]}"; do
     exit 2
   fi
   bounds=(-max_total_time="$seconds")
+  launcher=()
   if [[ "$mode" == --reproducible ]]; then
     rm -rf "${work:?}/corpus/$name"
-    bounds+=(-seed=1 -runs="${reproducible_runs[$name]}")
+    # -reload=0: no re-reading of the corpus on a timer. Address-space randomisation changes the
+    # values the comparison tracing feeds back (pointers), so it is switched off where the machine
+    # allows it (setarch -R); measured: with it two runs end on the same corpus, without it not.
+    bounds+=(-seed=1 -runs="${reproducible_runs[$name]}" -reload=0)
+    if setarch "$(uname -m)" -R true 2>/dev/null; then launcher=(setarch "$(uname -m)" -R); fi
   fi
   mkdir -p "$work/corpus/$name" "$work/artifacts"
   # shellcheck disable=SC2086  # the seed list is words
-  "$binary" "${bounds[@]}" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+  "${launcher[@]}" "$binary" "${bounds[@]}" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
     -dict="${dictionary[$name]}" -artifact_prefix="$work/artifacts/$name-" \
     "$work/corpus/$name" ${seeds[$name]} >"$work/$name.log" 2>&1 &
   pid[$name]=$!
@@ -85,6 +90,10 @@ for name in "${harnesses[@]}"; do
   fi
 done
 seed_note=""
-[[ "$mode" == --reproducible ]] && seed_note=" (reproducible: seed 1, fixed executions)"
+if [[ "$mode" == --reproducible ]]; then
+  seed_note=" (reproducible: seed 1, fixed executions"
+  if setarch "$(uname -m)" -R true 2>/dev/null; then seed_note+=", no address randomisation)"
+  else seed_note+="; this machine refuses setarch -R, so not bit for bit)"; fi
+fi
 echo "fuzz: ${#harnesses[@]} harnesses, $failed failed$seed_note"
 exit $(( failed > 0 ))
