@@ -49,6 +49,7 @@ struct MissionParams {
   double correction_angle_rad = 0.017453292519943295; // delta psi of every correction (1 deg)
   double duration_s = 730.0 * 86400.0;               // T_m (the file gives days)
   double cost = 13.0e6;                              // C_m, in the cost unit of CostParams
+  double gas_margin_fraction = 0.0;                  // extra load over N_c m_s / (1 - x_m), as flights carry
 };
 
 struct CostParams {
@@ -69,6 +70,8 @@ struct DesignVariables {
   std::optional<double> throat_diameter_m;       // D_g
   std::optional<double> exit_diameter_m;         // D_s
   std::optional<double> residual_fraction;       // x_m; empty: the cost optimum (eq. 4.17)
+  std::optional<double> initial_pressure_Pa;     // p_i given (a tank's MEOP) instead of x_m, which
+                                                 // then follows from eq. 4.18 (not with residual_fraction)
   FiringTimeChoice firing_time = FiringTimeChoice::kOptimal;
   double firing_time_s = 0.0;  // t_1 when kGivenFiringTime
   double coast_time_s = 0.0;   // t_d when kGivenCoastTime
@@ -103,6 +106,8 @@ struct LimitParams {
   std::optional<double> max_diameter_to_thickness;  // D_r/e_p <= 0.2 E / sigma_ad when empty
   double min_throat_diameter_m = 0.8e-3;     // 0.8 mm <= D_g
   double max_throat_diameter_m = 2.0e-3;     //           D_g <= 2.0 mm
+  std::optional<double> max_correction_time_s;  // t_f at most this (mission.max_correction_time_s): a
+                                                // sixth criterion, only when given
 };
 
 /// The cold-gas system and its mission as the report's sizing takes them: every physical input,

@@ -276,6 +276,9 @@ std::vector<Criterion> EvaluateCriteria(const SizingResult& r, const LimitParams
   throat.lower_limit = limits.min_throat_diameter_m;
   throat.upper_limit = limits.max_throat_diameter_m;
   criteria.push_back(throat);
+  if (limits.max_correction_time_s) {
+    criteria.push_back(Maximum("max_correction_time", r.correction_time_s, *limits.max_correction_time_s));
+  }
   return criteria;
 }
 
@@ -322,9 +325,24 @@ SizingResult SizeDesign(const SystemParams& s) {
 
   // Residual fraction (eq. 4.17 or given), then the end-of-life tank state (eq. 4.18-4.19)
   CostInputs cost = DesignCostInputs(s, r);  // mdot follows from eq. 4.45 below; eq. 4.17 needs none
-  r.residual_fraction_optimised = !s.design.residual_fraction.has_value();
-  r.residual_fraction = s.design.residual_fraction ? *s.design.residual_fraction : OptimalResidualFraction(cost);
-  r.initial_pressure_Pa = InitialPressure(p_f, r.residual_fraction, s.mission.corrections, k);  // eq. 4.18
+  if (s.design.initial_pressure_Pa) {
+    // p_i given (the tank's MEOP, beyond the report's Table 4.2, which takes x_m given or optimal):
+    // x_m is the root of eq. 4.18.
+    const std::optional<double> x_m =
+        ResidualFractionForInitialPressure(p_f, *s.design.initial_pressure_Pa, s.mission.corrections, k);
+    if (!x_m) {
+      throw NoSolutionError("eq. 4.18", fmt::format(
+          "the given p_i = {:.6g} Pa is not above p_f = {:.6g} Pa, what the regulator needs at end of life: no "
+          "residual fraction gives it", *s.design.initial_pressure_Pa, p_f));
+    }
+    r.residual_fraction = *x_m;
+    r.residual_fraction_from_initial_pressure = true;
+    r.initial_pressure_Pa = *s.design.initial_pressure_Pa;  // eq. 4.18 at that x_m gives it to 1e-12
+  } else {
+    r.residual_fraction_optimised = !s.design.residual_fraction.has_value();
+    r.residual_fraction = s.design.residual_fraction ? *s.design.residual_fraction : OptimalResidualFraction(cost);
+    r.initial_pressure_Pa = InitialPressure(p_f, r.residual_fraction, s.mission.corrections, k);  // eq. 4.18
+  }
   const double t_f = FinalTemperature(t_i, r.residual_fraction, s.mission.corrections, k);    // eq. 4.19
   r.final_temperature_K = t_f;
 
@@ -382,8 +400,20 @@ SizingResult SizeDesign(const SystemParams& s) {
   r.gas_per_correction_kg = nb * r.mass_flow_kg_per_s * r.firing_time_s;                                   // eq. 4.50
   r.initial_gas_mass_kg = InitialGasMass(r.gas_per_correction_kg, r.residual_fraction, s.mission.corrections);  // 4.51
   r.residual_gas_mass_kg = r.residual_fraction * r.initial_gas_mass_kg;                                    // eq. 4.52
-  const TankShell shell = SizeTankShell(s.tank, r.initial_gas_mass_kg, r.initial_pressure_Pa, t_i, R,
-                                        s.model.tank_mass_first_order);
+  TankShell shell = SizeTankShell(s.tank, r.initial_gas_mass_kg, r.initial_pressure_Pa, t_i, R,
+                                  s.model.tank_mass_first_order);
+  if (s.mission.gas_margin_fraction > 0.0) {
+    // A propellant margin (beyond the report): (1 + margin) times the load of eq. 4.51, in a tank
+    // sized for it at the same p_i (eq. 4.53-4.56); the gas left after N_c corrections grows by the
+    // margin's gas, and C_T by the margin's gas and its tank's extra shell (eq. 3.23's C_g1, C_r2).
+    const double margin_gas_kg = s.mission.gas_margin_fraction * r.initial_gas_mass_kg;
+    const TankShell larger = SizeTankShell(s.tank, r.initial_gas_mass_kg + margin_gas_kg, r.initial_pressure_Pa, t_i,
+                                           R, s.model.tank_mass_first_order);
+    r.total_cost += s.costs.gas_per_kg * margin_gas_kg + s.costs.tank_per_kg * (larger.shell_mass_kg - shell.shell_mass_kg);
+    r.initial_gas_mass_kg += margin_gas_kg;
+    r.residual_gas_mass_kg += margin_gas_kg;
+    shell = larger;
+  }
   r.tank_volume_m3 = shell.volume_m3;
   r.tank_diameter_m = shell.diameter_m;
   r.tank_wall_thickness_m = shell.wall_thickness_m;

@@ -82,9 +82,11 @@ struct SizingResult {
   double total_mass_kg = 0.0;              // m_T = m_i + m_r, eq. 4.56
   double total_cost = 0.0;                 // C_T, eq. 4.49
   bool residual_fraction_optimised = false;
+  bool residual_fraction_from_initial_pressure = false;  // x_m solved from the given p_i (eq. 4.18)
   bool firing_time_optimised = false;
 
-  std::vector<Criterion> criteria;         // the five criteria of chapter 4
+  std::vector<Criterion> criteria;         // the five criteria of chapter 4, and max_correction_time
+                                           // when limits.max_correction_time_s is given
   bool passes_all() const;
 };
 

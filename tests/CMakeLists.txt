@@ -15,6 +15,7 @@ include(GoogleTest)
 # models/ alone, and the Table 5.3 / 5.1 verification (which reads the report's scenario files
 # through the loader).
 coldgas_test(test_models coldgas::scenario
+  models/requirements_test.cpp  # p_i given, a correction-time requirement, a gas margin (issue 14)
   models/gas_test.cpp
   models/nozzle_test.cpp
   models/feed_line_test.cpp

@@ -21,7 +21,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SizingResult, solve_case, given, thrust_N, st
                                    correction_time_s, residual_fraction, gas_per_correction_kg, initial_gas_mass_kg,
                                    residual_gas_mass_kg, initial_pressure_Pa, final_pressure_Pa, final_temperature_K,
                                    tank_volume_m3, tank_diameter_m, tank_wall_thickness_m, tank_mass_kg,
-                                   total_mass_kg, total_cost, residual_fraction_optimised, firing_time_optimised,
+                                   total_mass_kg, total_cost, residual_fraction_optimised,
+                                   residual_fraction_from_initial_pressure, firing_time_optimised,
                                    criteria)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SweepPoint, values, solved, feasible, refused, error, design)
 

@@ -494,6 +494,29 @@ void CheckDesign(Reader& reader, const Section& design, Scenario& scenario, cons
                   "keys 'design.firing_time_s' and 'design.coast_time_s' are both given: give "
                   "firing_time_s (\"optimal\" or t_1 in s) or coast_time_s (t_d in s), not both");
   }
+  // p_i given fixes x_m (eq. 4.18): residual_fraction or initial_pressure_Pa, as above; a --set of
+  // one replaces the other of the file ("optimal" included).
+  bool fraction_given = given.Has("design.residual_fraction");
+  bool pressure_given = given.Has("design.initial_pressure_Pa");
+  if (fraction_given && pressure_given) {
+    const bool set_fraction = reader.FromOverride("design.residual_fraction");
+    const bool set_pressure = reader.FromOverride("design.initial_pressure_Pa");
+    if (set_pressure && !set_fraction) {
+      reader.Remove("design", "residual_fraction");
+      scenario.design.residual_fraction.reset();
+      fraction_given = false;
+    } else if (set_fraction && !set_pressure) {
+      reader.Remove("design", "initial_pressure_Pa");
+      scenario.design.initial_pressure_Pa.reset();
+      pressure_given = false;
+    }
+  }
+  if (fraction_given && pressure_given) {
+    reader.FailAt("design.initial_pressure_Pa", design.Node("initial_pressure_Pa"),
+                  "keys 'design.residual_fraction' and 'design.initial_pressure_Pa' are both given: give "
+                  "residual_fraction (\"optimal\" or x_m) or initial_pressure_Pa (p_i in Pa; x_m then follows "
+                  "from eq. 4.18), not both");
+  }
   DesignVariables& params = scenario.design;
   if (coast_given) {
     params.firing_time = FiringTimeChoice::kGivenCoastTime;

@@ -60,6 +60,19 @@ void SetCoastTime(Scenario& s, double v) {
   s.design.coast_time_s = v;
 }
 
+// The residual fraction and the initial pressure are one choice too (eq. 4.18 joins them): setting
+// one replaces the other.
+std::optional<double> GetResidualFraction(const Scenario& s) { return s.design.residual_fraction; }
+void SetResidualFraction(Scenario& s, double v) {
+  s.design.residual_fraction = v;
+  s.design.initial_pressure_Pa.reset();
+}
+std::optional<double> GetInitialPressure(const Scenario& s) { return s.design.initial_pressure_Pa; }
+void SetInitialPressure(Scenario& s, double v) {
+  s.design.initial_pressure_Pa = v;
+  s.design.residual_fraction.reset();
+}
+
 const ScenarioKey kKeys[] = {
     {"title", K::kString, P::kDefault, "", 1.0, NoBounds(), "the file name without .toml",
      "a name for the reports and result files"},
@@ -122,6 +135,12 @@ const ScenarioKey kKeys[] = {
      "T_m, the mission's duration", {}, COLDGAS_NUMBER(mission.duration_s)},
     {"mission.cost", K::kNumber, P::kRequired, "cost unit", 1.0, Closed(1e-3, 1e15), "",
      "C_m, the cost of the mission per unit of time lost (eq. 4.49)", {}, COLDGAS_NUMBER(mission.cost)},
+    {"mission.max_correction_time_s", K::kNumber, P::kOptional, "s", 1.0, Closed(1e-3, 1e7), "",
+     "a slew requirement: the criterion max_correction_time, t_f at most this", {},
+     COLDGAS_OPTIONAL_NUMBER(limits.max_correction_time_s)},
+    {"mission.gas_margin_fraction", K::kNumber, P::kDefault, "1", 1.0, Closed(0.0, 10.0), "0",
+     "a propellant margin: the load is (1 + this) N_c m_s / (1 - x_m)", {},
+     COLDGAS_NUMBER(mission.gas_margin_fraction)},
 
     // [costs]
     {"costs.gas_per_kg", K::kNumber, P::kRequired, "cost unit/kg", 1.0, Closed(0.0, 1e12), "",
@@ -141,7 +160,10 @@ const ScenarioKey kKeys[] = {
     {"design.exit_diameter_m", K::kNumber, P::kOptional, "m", 1.0, Closed(1e-6, 10.0), "",
      "D_s (a nozzle variable)", {}, COLDGAS_OPTIONAL_NUMBER(design.exit_diameter_m)},
     {"design.residual_fraction", K::kOptimalOrNumber, P::kDefault, "1", 1.0, Closed(1e-6, 0.999), "\"optimal\"",
-     "x_m, the gas left at the end of life; \"optimal\": eq. 4.17", {}, COLDGAS_OPTIONAL_NUMBER(design.residual_fraction)},
+     "x_m, the gas left at the end of life; \"optimal\": eq. 4.17", {}, GetResidualFraction, SetResidualFraction},
+    {"design.initial_pressure_Pa", K::kNumber, P::kOptional, "Pa", 1.0, Closed(1e3, 1e9), "",
+     "p_i, the fill pressure (a tank's MEOP), instead of residual_fraction: x_m from eq. 4.18", {},
+     GetInitialPressure, SetInitialPressure},
     {"design.firing_time_s", K::kOptimalOrNumber, P::kDefault, "s", 1.0, Closed(1e-4, 1e5), "\"optimal\"",
      "t_1, each jet; \"optimal\": eq. 4.46 (not with coast_time_s)", {}, GetFiringTime, SetFiringTime},
     {"design.coast_time_s", K::kNumber, P::kOptional, "s", 1.0, Closed(0.0, 1e7), "",

@@ -154,7 +154,9 @@ std::string CriterionDriver(const Scenario& s, const SizingResult& r, const Crit
   const auto given = [&](const char* key) { return std::find(r.given.begin(), r.given.end(), key) != r.given.end(); };
   const std::string x_m = fmt::format("x_m = {} {}", Percent(r.residual_fraction),
                                       r.residual_fraction_optimised ? "(the cost optimum of eq. 4.17)"
-                                                                    : "(given, design.residual_fraction)");
+                                      : r.residual_fraction_from_initial_pressure
+                                          ? "(from the given p_i, design.initial_pressure_Pa)"
+                                          : "(given, design.residual_fraction)");
   if (c.name == "max_initial_pressure") {
     const std::optional<double> needed = ResidualFractionForInitialPressure(
         r.final_pressure_Pa, c.limit, s.mission.corrections, s.gas.heat_capacity_ratio);
@@ -207,6 +209,13 @@ std::string CriterionDriver(const Scenario& s, const SizingResult& r, const Crit
         "tank material of lower sigma_e / E (tank.yield_strength_Pa, tank.youngs_modulus_Pa)",
         c.limit, c.limit, minimum_p_i / kBar, r.initial_pressure_Pa / kBar);
   }
+  if (c.name == "max_correction_time") {
+    return fmt::format(
+        "t_f = 2 t_1 + t_d = {:.4f} s (eq. 2.12: t_1 = {:.4f} s, t_d = {:.4f} s); a stronger jet (design.thrust_N) "
+        "turns faster, and a higher C_m (mission.cost) weighs the correction time more in the cost optimum "
+        "(eq. 4.46); or give design.firing_time_s",
+        r.correction_time_s, r.firing_time_s, r.coast_time_s);
+  }
   if (c.name == "throat_diameter") {
     if (given("throat_diameter_m")) {
       return fmt::format("D_g = {:.4f} mm is given (design.throat_diameter_m)", r.throat_diameter_m * 1e3);
@@ -250,6 +259,7 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
       {"stations", StationsJson(r)},
       {"firing_time_optimised", r.firing_time_optimised},
       {"residual_fraction_optimised", r.residual_fraction_optimised},
+      {"residual_fraction_from_initial_pressure", r.residual_fraction_from_initial_pressure},
       {"criteria", criteria},
       {"passes_all", r.passes_all()},
       {"warnings", SizingWarnings(scenario, r)},
@@ -299,8 +309,20 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
   line("");
   line("TANK AND GAS");
   line(fmt::format("  x_m = {:.3f} %{}   m_i = {:.4f} kg   m_f = {:.4f} kg   m_s = {:.4f} g per correction",
-                   r.residual_fraction * 100.0, r.residual_fraction_optimised ? " (optimal, eq. 4.17)" : "",
+                   r.residual_fraction * 100.0,
+                   r.residual_fraction_optimised                  ? " (optimal, eq. 4.17)"
+                   : r.residual_fraction_from_initial_pressure ? " (from the given p_i, eq. 4.18)"
+                                                                  : "",
                    r.initial_gas_mass_kg, r.residual_gas_mass_kg, r.gas_per_correction_kg * 1e3));
+  if (r.residual_fraction_optimised) {
+    line("  (eq. 4.17's x_m is the report's optimum with m_s and t_1 held fixed; C_T also depends on x_m through");
+    line("   T_f and t_1, so its full minimum lies a little elsewhere: docs/scenario-format.md, design.residual_fraction)");
+  }
+  if (s.mission.gas_margin_fraction > 0.0) {
+    line(fmt::format("  gas margin {}: m_i and m_f include {:.4f} kg over the N_c m_s / (1 - x_m) of eq. 4.51, in the tank",
+                     Percent(s.mission.gas_margin_fraction),
+                     r.initial_gas_mass_kg * s.mission.gas_margin_fraction / (1.0 + s.mission.gas_margin_fraction)));
+  }
   line(fmt::format("  p_i = {:.3f} bar   p_f = {:.4f} bar   T_f = {:.2f} K", r.initial_pressure_Pa / kBar,
                    r.final_pressure_Pa / kBar, r.final_temperature_K));
   line(fmt::format("  V = {:.3f} L   D_r = {:.2f} mm   e_p = {:.3f} mm   m_r = {:.3f} kg   m_T = {:.3f} kg",
@@ -324,7 +346,7 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
   line("DESIGN CRITERIA");
   for (const Criterion& c : r.criteria) {
     // Shown in the units the report states its limits in.
-    const bool pressure = c.name == "max_initial_pressure", time = c.name == "min_firing_time";
+    const bool pressure = c.name == "max_initial_pressure", time = c.name.ends_with("_time");
     const double scale = pressure ? 1.0 / kBar : (time || c.name == "max_diameter_to_thickness") ? 1.0 : 1e3;
     const char* unit = pressure ? "bar" : time ? "s" : c.name == "max_diameter_to_thickness" ? "" : "mm";
     const std::string limit = c.upper_limit != 0.0
@@ -334,7 +356,8 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
                      c.pass ? "pass" : "FAIL", c.margin * 100.0));
     if (!c.pass) line("    why: " + CriterionDriver(s, r, c));
   }
-  line(r.passes_all() ? "  all five criteria pass" : "  the design fails at least one criterion");
+  const char* count = r.criteria.size() == 6 ? "six" : "five";  // five, and max_correction_time when given
+  line(r.passes_all() ? fmt::format("  all {} criteria pass", count) : "  the design fails at least one criterion");
   for (const std::string& w : SizingWarnings(s, r)) line("  note: " + w);
   return out;
 }

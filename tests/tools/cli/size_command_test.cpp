@@ -2,6 +2,7 @@
 // real `coldgas size` / `coldgas select` binaries print the report's case-8 design and choice.
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -159,6 +160,24 @@ TEST(SizeCommand, NoSolutionExitsWith3AndNamesTheEquation) {
   const int status = pclose(pipe);
   EXPECT_EQ(WEXITSTATUS(status), 3) << out;
   EXPECT_NE(out.find("eq. 4"), std::string::npos) << out;
+}
+
+// Issue 14: with a propellant margin g the replay supports more than N_c corrections. At the same
+// density and temperature the margin's tank (V and m_i both (1 + g) times) is in the design's
+// state, so it reaches the design's end state after (1 + g) N_c corrections; each jet takes a
+// (1 + g) times smaller share of it, which leaves a little gas over, less than one more
+// correction: floor((1 + g) N_c) to floor((1 + g) N_c) + 1 supported.
+TEST(SimulateCommand, AGasMarginSupportsMoreCorrections) {
+  for (const double g : {0.0333, 0.105, 0.5}) {
+    const CommandResult run = RunCommand(fmt::format(
+        "{} simulate {} --json --set mission.gas_margin_fraction={} --set simulation.continue_until_depleted=true",
+        COLDGAS_BINARY, kDefault, g));
+    ASSERT_EQ(run.status, 0) << run.out;
+    const int supported = nlohmann::json::parse(run.out).at("corrections_supported");
+    const int expected = static_cast<int>(std::floor((1 + g) * 1000));
+    EXPECT_GE(supported, expected) << g;
+    EXPECT_LE(supported, expected + 1) << g;
+  }
 }
 
 }  // namespace
