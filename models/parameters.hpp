@@ -9,11 +9,22 @@
 
 namespace coldgas {
 
+/// The tank's equation of state in the replay (gas.model): the report's perfect gas, or the
+/// reference Helmholtz equation of the gas named (models/reference_gas.hpp). The sizing is the
+/// report's closed form either way.
+enum class GasModel { kIdeal, kReference };
+/// The regulator in the replay (feed_line.regulator): T_0 = T_tank (the report), or throttling at
+/// constant enthalpy, T_0 = T(p_0, h_tank) (Joule-Thomson).
+enum class RegulatorModel { kIsothermal, kIsenthalpic };
+/// How the replay's tank is filled (tank.fill): the sized m_i, or the sized p_i at T_i.
+enum class TankFill { kMass, kPressure };
+
 struct GasParams {
   std::string name = "nitrogen";
   double heat_capacity_ratio = 1.4;       // k = c_p / c_v
   double gas_constant_J_per_kgK = 296.76; // R
   double cp_J_per_kgK = 1038.66;          // c_p, reported only
+  GasModel model = GasModel::kIdeal;      // the replay's tank gas
 };
 
 struct SatelliteParams {
@@ -35,6 +46,7 @@ struct FeedLineParams {
   double diameter_m = 0.004;          // D_T, also the nozzle inlet diameter (eq. 4.16)
   double length_m = 2.0;              // L_T, equivalent length
   double friction_factor = 0.025;     // f (Darcy)
+  RegulatorModel regulator = RegulatorModel::kIsothermal;  // the replay's T_0
 };
 
 struct TankParams {
@@ -42,6 +54,7 @@ struct TankParams {
   double yield_strength_Pa = 5.2e8;    // sigma_e
   double youngs_modulus_Pa = 1.894e11; // E
   double safety_factor = 1.4;          // s; sigma_ad = sigma_e / s
+  TankFill fill = TankFill::kMass;     // the replay's initial load
 };
 
 struct MissionParams {

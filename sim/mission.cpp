@@ -20,6 +20,7 @@
 #include "models/errors.hpp"
 #include "models/feed.hpp"
 #include "models/nozzle.hpp"
+#include "models/reference_gas.hpp"
 #include "models/tank.hpp"
 
 namespace coldgas::sim {
@@ -61,17 +62,33 @@ struct Plant {
   // Re-warming
   bool relaxation = false;
   double rewarming_time_constant_s = 0.0;
+  // Regulator: T_0 = T_tank, or T(p_0, h_tank) (feed_line.regulator = "isenthalpic")
+  bool isenthalpic = false;
 };
+
+/// The gas loaded at t = 0 (tank.fill): the sized m_i, or the gas the equation of state puts in V
+/// at the sized p_i and the start temperature. A fill state outside the equation's validity is a
+/// NumericalError naming it.
+template <TankEquationOfState Gas>
+double LoadedMass(const Gas& gas, const SystemParams& params, const SizingResult& design, double start_temperature_K) {
+  if (params.tank.fill == TankFill::kMass) return design.initial_gas_mass_kg;
+  try {
+    return TankMassAtPressure(gas, design.initial_pressure_Pa, start_temperature_K, design.tank_volume_m3);
+  } catch (const NoSolutionError& error) {
+    throw NumericalError(fmt::format("tank.fill = \"pressure\": no gas state at the sized p_i = {} Pa and T = {} K: {}",
+                                     design.initial_pressure_Pa, start_temperature_K, error.what()));
+  }
+}
 
 template <TankEquationOfState Gas>
 Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const SimulationParams& simulation,
-                     const SizingResult& design) {
+                     const SizingResult& design, double start_temperature_K) {
   Plant<Gas> plant;
   plant.gas = gas;
   plant.tank_volume_m3 = design.tank_volume_m3;
   plant.initial_temperature_K = params.satellite.temperature_K;
-  plant.initial_gas_mass_kg = design.initial_gas_mass_kg;
-  plant.exhausted_mass_kg = kExhaustedMassFraction * design.initial_gas_mass_kg;
+  plant.initial_gas_mass_kg = LoadedMass(gas, params, design, start_temperature_K);
+  plant.exhausted_mass_kg = kExhaustedMassFraction * plant.initial_gas_mass_kg;
   plant.feed = {design.stagnation_pressure_Pa, design.final_pressure_Pa, design.feed_line_stagnation_ratio};
   plant.nozzles_per_jet = 0.5 * params.thrusters.count;
   plant.nozzle = MakeNozzleFlowLaw(design.throat_area_m2, design.exit_mach, params.satellite.ambient_pressure_Pa,
@@ -86,6 +103,7 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
   plant.disturbance_torque_Nm = simulation.disturbance_torque_Nm;
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
+  plant.isenthalpic = params.feed_line.regulator == RegulatorModel::kIsenthalpic;
   return plant;
 }
 
@@ -133,19 +151,35 @@ class MissionSystem final : public OdeSystem {
     return TankPressure(plant_.gas, y[x_.gas_mass], y[x_.gas_temperature], plant_.tank_volume_m3);
   }
 
-  /// Thrust and mass flow of one nozzle fed as `feed` from the tank state y.
-  NozzleFlow JetFlow(Feed feed, const double* y) const {
+  /// The nozzles' stagnation temperature T_0 at the inlet pressure p_0: the tank's (isothermal
+  /// regulator, the report), or T(p_0, h_tank) (isenthalpic; NaN outside validity). Only the
+  /// "stagnation" mass flow reads it (eq. 4.45 at T_0; the thrust at p_0 does not depend on it,
+  /// app. A), so the throttle is solved only then. `guess`: the last outlet state (warm start).
+  double StagnationTemperature(const double* y, double inlet_pressure_Pa, OutletGuess* guess) const {
     const double temperature_K = y[x_.gas_temperature];
+    if (!plant_.isenthalpic || !plant_.nozzle.choked_at_gas_temperature) return temperature_K;
+    return IsenthalpicOutletTemperature(plant_.gas, y[x_.gas_mass], temperature_K, plant_.tank_volume_m3,
+                                        inlet_pressure_Pa, guess);
+  }
+
+  /// Thrust and mass flow of one nozzle fed as `feed` from the tank state y.
+  NozzleFlow JetFlow(Feed feed, const double* y, OutletGuess* guess = nullptr) const {
     switch (feed) {
       case Feed::kExhausted:
         return {};
       case Feed::kRegulated:
-        return DesignPointFlow(plant_.nozzle, temperature_K);
-      case Feed::kUnregulated:
-        return OffDesignFlow(plant_.nozzle, NozzleInletPressure(plant_.feed, feed, Pressure(y)), temperature_K);
+        return DesignPointFlow(plant_.nozzle, StagnationTemperature(y, plant_.feed.regulated_pressure_Pa, guess));
+      case Feed::kUnregulated: {
+        const double inlet_pressure_Pa = NozzleInletPressure(plant_.feed, feed, Pressure(y));
+        return OffDesignFlow(plant_.nozzle, inlet_pressure_Pa, StagnationTemperature(y, inlet_pressure_Pa, guess));
+      }
     }
     return {};
   }
+
+  /// Why the last right-hand side was refused (a state outside the equation of state's validity), or "".
+  const std::string& invalid_state() const { return invalid_state_; }
+  void ClearInvalidState() { invalid_state_.clear(); }
 
   int Derivatives(double, const double* y, double* ydot) override {
     const double mass_kg = y[x_.gas_mass];
@@ -154,9 +188,10 @@ class MissionSystem final : public OdeSystem {
       case Phase::kFirstJet:
       case Phase::kSecondJet: {
         if (!(mass_kg > 0.0) || !(temperature_K > 0.0)) return 1;  // a trial step too far: retry smaller
-        const NozzleFlow flow = JetFlow(mode_.feed, y);
+        const NozzleFlow flow = JetFlow(mode_.feed, y, &outlet_guess_);
         const TankRates tank = TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K,
                                            plant_.nozzles_per_jet * flow.mass_flow_kg_per_s, 0.0);  // adiabatic jet
+        if (!std::isfinite(tank.temperature_K_per_s)) return Refuse(y);  // outside the equation of state
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
             JetTorque(sign, plant_.nozzles_per_jet, flow.thrust_N, plant_.arm_m, plant_.disturbance_torque_Nm);
@@ -187,6 +222,7 @@ class MissionSystem final : public OdeSystem {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
               TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K, 0.0, heating).temperature_K_per_s;
+          if (!std::isfinite(ydot[x_.gas_temperature])) return Refuse(y);
         }
         return 0;
       }
@@ -200,6 +236,26 @@ class MissionSystem final : public OdeSystem {
   }
 
  private:
+  /// A state outside the equation of state's validity: say which (for the error the integrator
+  /// will end with if no smaller step avoids it) and ask for a smaller step. Never throws.
+  int Refuse(const double* y) {
+    try {
+      const double mass_kg = y[x_.gas_mass], temperature_K = y[x_.gas_temperature];
+      std::optional<std::string> problem = TankStateProblem(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3);
+      const bool jet = mode_.phase == Phase::kFirstJet || mode_.phase == Phase::kSecondJet;
+      if (!problem && jet && plant_.isenthalpic && plant_.nozzle.choked_at_gas_temperature) {
+        const double inlet_pressure_Pa = mode_.feed == Feed::kRegulated
+                                             ? plant_.feed.regulated_pressure_Pa
+                                             : NozzleInletPressure(plant_.feed, mode_.feed, Pressure(y));
+        problem = OutletStateProblem(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3, inlet_pressure_Pa);
+      }
+      invalid_state_ = problem.value_or("a state outside the equation of state's validity");
+    } catch (...) {
+      invalid_state_ = "a state outside the equation of state's validity";
+    }
+    return 1;
+  }
+
   double Value(int witness, const double* y) const {
     switch (witness) {
       case kRegulatorDropout:
@@ -217,6 +273,8 @@ class MissionSystem final : public OdeSystem {
   StateLayout x_;
   Mode mode_;
   std::array<bool, kWitnessCount> watched_{false, false, false};
+  OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
+  std::string invalid_state_;  // why the last right-hand side was refused
 };
 
 /// Stops with the offending numbers when the sizing handed over something no replay can use.
@@ -273,7 +331,7 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
-        plant_(MakePlant(gas, params, simulation, design)),
+        plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(),
                     MakeIntegratorOptions(simulation, options)),
@@ -281,7 +339,12 @@ class Replay {
         interval_s_(CorrectionInterval(params, simulation)) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
-    y_[At(layout_.gas_temperature)] = options.initial_temperature_K.value_or(plant_.initial_temperature_K);
+    y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
+    if (auto problem = TankStateProblem(plant_.gas, y_[At(layout_.gas_mass)], y_[At(layout_.gas_temperature)],
+                                        plant_.tank_volume_m3)) {
+      throw NumericalError("the tank at t = 0: " + *problem);
+    }
+    result_.initial = Tank(y_);
     integrator_.Reinit(0.0, y_);
   }
 
@@ -289,6 +352,9 @@ class Replay {
 
  private:
   static std::size_t At(int index) { return static_cast<std::size_t>(index); }
+  static double StartTemperature(const SystemParams& params, const ReplayOptions& options) {
+    return options.initial_temperature_K.value_or(params.satellite.temperature_K);
+  }
 
   static IntegratorOptions MakeIntegratorOptions(const SimulationParams& simulation, const ReplayOptions& options) {
     IntegratorOptions integrator;
@@ -389,12 +455,15 @@ class Replay {
 
 template <TankEquationOfState Gas>
 bool Replay<Gas>::RunPhase(Phase phase, double t_begin, double t_end, std::vector<double>& y) {
+  system_.ClearInvalidState();
   try {
     return IntegratePhase(phase, t_begin, t_end, y);
   } catch (const NumericalError& error) {
-    // The integrator's message has the local time and the state; add where in the mission.
-    throw NumericalError(fmt::format("correction {} (starting at t = {} s), phase {} [{} s, {} s]: {}", correction_,
-                                     correction_start_s_, PhaseName(phase), t_begin, t_end, error.what()));
+    // The integrator's message has the local time and the state; add where in the mission, and
+    // the state the equation of state refused, if that is why.
+    const std::string refused = system_.invalid_state().empty() ? "" : "; refused by the equation of state: " + system_.invalid_state();
+    throw NumericalError(fmt::format("correction {} (starting at t = {} s), phase {} [{} s, {} s]: {}{}", correction_,
+                                     correction_start_s_, PhaseName(phase), t_begin, t_end, error.what(), refused));
   }
 }
 
@@ -594,7 +663,22 @@ int ScheduledCorrections(const SystemParams& params, const SimulationParams& sim
 MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
                             MissionRecorder& recorder, const ReplayOptions& options) {
   CheckDesign(params, design, CorrectionInterval(params, simulation));
-  // The tank's equation of state: the report's perfect gas.
+  // The tank's equation of state: the report's perfect gas, or the reference equation of the gas
+  // (gas.model = "reference"; ReplayOptions::reference_fluid overrides which).
+  if (options.reference_fluid != nullptr || params.gas.model == GasModel::kReference) {
+    const Fluid* fluid = options.reference_fluid;
+    if (fluid == nullptr) {
+      const std::optional<coldgas::Gas> known = GasFromName(params.gas.name);
+      if (!known) {
+        throw NoSolutionError("gas.model", fmt::format("no reference equation of state for the gas '{}' (nitrogen, "
+                                                       "helium or argon)",
+                                                       params.gas.name));
+      }
+      fluid = &FluidOf(*known);
+    }
+    Replay<ReferenceGas> replay(ReferenceGas{fluid}, params, simulation, design, recorder, options);
+    return replay.Run();
+  }
   const IdealGas gas{params.gas.gas_constant_J_per_kgK, params.gas.heat_capacity_ratio};
   Replay<IdealGas> replay(gas, params, simulation, design, recorder, options);
   return replay.Run();

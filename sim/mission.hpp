@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 
+#include "models/fluids/fluid.hpp"
 #include "models/parameters.hpp"
 #include "sim/simulation_params.hpp"
 #include "models/sizing.hpp"
@@ -49,6 +50,7 @@ struct MissionResult {
   int corrections_supported = 0;   // corrections from the first on, each regulated through both jets
   std::optional<double> regulator_dropout_time_s;  // global time of the first dropout
   std::optional<double> tank_exhausted_time_s;     // global time the tank first ran out
+  TankState initial;               // the tank at t = 0, as filled (tank.fill) under the equation of state
   int end_of_life_correction = 0;  // N_c (or the last simulated correction, if fewer)
   TankState end_of_life;           // at the end of the last jet of that correction
   double max_correction_error_deg = 0.0;  // max |achieved - delta psi| over the corrections
@@ -63,6 +65,9 @@ struct MissionResult {
 struct ReplayOptions {
   std::optional<IntegratorMethod> method{};  // overrides the scenario's simulation.integrator
   std::optional<double> initial_temperature_K{};  // the gas temperature at t = 0 (default T_i; T_i stays the re-warming target)
+  /// The tank's gas as this reference fluid's energy balance whatever gas.model says (tests: an
+  /// ideal gas written as a Helmholtz fluid against the IdealGas replay).
+  const Fluid* reference_fluid = nullptr;
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

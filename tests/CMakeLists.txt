@@ -25,9 +25,11 @@ coldgas_test(test_models coldgas::scenario
   models/table53_test.cpp
   models/helmholtz_test.cpp
   models/replay_blocks_test.cpp
+  models/reference_gas_test.cpp   # the reference gas in the replay: first law, isenthalpic regulator
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
+  sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -36,6 +38,7 @@ coldgas_test(test_io coldgas::io
   tools/io/result_file_test.cpp
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
+  tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

@@ -64,6 +64,11 @@ class SimulateRecorder final : public sim::MissionRecorder {
 };
 
 const char* MassFlowName(MassFlowModel model) { return model == MassFlowModel::kDesign ? "design" : "stagnation"; }
+const char* GasModelName(GasModel model) { return model == GasModel::kIdeal ? "ideal" : "reference"; }
+const char* RegulatorName(RegulatorModel model) {
+  return model == RegulatorModel::kIsothermal ? "isothermal" : "isenthalpic";
+}
+const char* FillName(TankFill fill) { return fill == TankFill::kMass ? "mass" : "pressure"; }
 const char* RewarmingName(RewarmingModel model) {
   return model == RewarmingModel::kEquilibrium ? "equilibrium" : "relaxation";
 }
@@ -142,6 +147,13 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
       {"scenario", scenario.path},
       {"mass_flow", MassFlowName(scenario.simulation.mass_flow)},
       {"rewarming", RewarmingName(scenario.simulation.rewarming)},
+      {"gas_model", GasModelName(scenario.gas.model)},
+      {"regulator", RegulatorName(scenario.feed_line.regulator)},
+      {"tank_fill", FillName(scenario.tank.fill)},
+      {"initial",
+       {{"pressure_Pa", result.initial.pressure_Pa},
+        {"temperature_K", result.initial.temperature_K},
+        {"gas_mass_kg", result.initial.gas_mass_kg}}},
       {"correction_interval_s", result.correction_interval_s},
       {"corrections_simulated", result.corrections_simulated},
       {"corrections_supported", result.corrections_supported},
@@ -203,6 +215,11 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line(fmt::format("  t_1 = {:.4f} s, t_d = {:.4f} s, p_i = {:.4f} bar, p_f = {:.4f} bar, m_i = {:.5f} kg",
                    design.firing_time_s, design.coast_time_s, design.initial_pressure_Pa / 1e5,
                    design.final_pressure_Pa / 1e5, design.initial_gas_mass_kg));
+  line(fmt::format("  tank at t = 0: p = {:.4f} bar, m = {:.5f} kg, T = {:.2f} K (gas model \"{}\" {}, fill \"{}\", "
+                   "regulator \"{}\")",
+                   result.initial.pressure_Pa / 1e5, result.initial.gas_mass_kg, result.initial.temperature_K,
+                   GasModelName(scenario.gas.model), scenario.gas.name, FillName(scenario.tank.fill),
+                   RegulatorName(scenario.feed_line.regulator)));
   line("");
   line("REPLAY");
   line(fmt::format("  corrections simulated          {}", result.corrections_simulated));

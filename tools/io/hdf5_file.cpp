@@ -111,6 +111,10 @@ void WriteIntAttribute(hid_t object, const std::string& name, std::int64_t value
   WriteAttribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, ScalarSpace().get(), &value);
 }
 
+void WriteRealAttribute(hid_t object, const std::string& name, double value) {
+  WriteAttribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ScalarSpace().get(), &value);
+}
+
 void WriteIntsAttribute(hid_t object, const std::string& name, const std::vector<int>& values) {
   const Handle space = values.size() == 1 ? ScalarSpace() : ListSpace(values.size());
   WriteAttribute(object, name, H5T_STD_I32LE, H5T_NATIVE_INT, space.get(), values.data());

@@ -79,6 +79,7 @@ Handle MakeGroup(hid_t parent, const std::string& name);
 void WriteStringAttribute(hid_t object, const std::string& name, const std::string& value);
 void WriteStringsAttribute(hid_t object, const std::string& name, const std::vector<std::string>& values);
 void WriteIntAttribute(hid_t object, const std::string& name, std::int64_t value);  // 64-bit scalar
+void WriteRealAttribute(hid_t object, const std::string& name, double value);  // 64-bit IEEE scalar
 /// 32-bit; a single value as a scalar.
 void WriteIntsAttribute(hid_t object, const std::string& name, const std::vector<int>& values);
 

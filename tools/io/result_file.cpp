@@ -334,6 +334,16 @@ void ResultFileWriter::Commit(const nlohmann::json& summary) {
       if (table) table->Flush();
     }
     WriteStringAttribute(m.file->get(), "simulation_summary", summary.dump());
+    // The tank as the replay filled it (tank.fill, gas.model; docs/results-format.md).
+    if (summary.contains("initial") && summary["initial"].is_object()) {
+      const nlohmann::json& initial = summary["initial"];
+      WriteRealAttribute(m.file->get(), "initial_pressure_Pa", initial.value("pressure_Pa", std::nan("")));
+      WriteRealAttribute(m.file->get(), "initial_temperature_K", initial.value("temperature_K", std::nan("")));
+      WriteRealAttribute(m.file->get(), "initial_gas_mass_kg", initial.value("gas_mass_kg", std::nan("")));
+      for (const char* key : {"gas_model", "regulator", "tank_fill"}) {
+        if (summary.contains(key)) WriteStringAttribute(m.file->get(), key, summary[key].get<std::string>());
+      }
+    }
     if (!m.CloseAll()) throw FileWriteError(fmt::format("HDF5: cannot write '{}' (closing it failed)", m.temporary.path()));
     m.temporary.Commit();
   } catch (...) {

@@ -34,6 +34,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "models/fluids/fluid.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/io/scenario_text.hpp"
 #include "tools/io/suggestions.hpp"
@@ -444,11 +445,34 @@ void ReadNumericKeys(const Section& section, std::string_view name, Scenario& sc
 
 void ReadGas(const Section& gas, Scenario& scenario, GivenKeys& given) {
   scenario.gas.name = gas.OptionalString("name").value_or(scenario.gas.name);
+  scenario.gas.model =
+      gas.Choice("model", {{"ideal", GasModel::kIdeal}, {"reference", GasModel::kReference}}, scenario.gas.model);
   ReadNumericKeys(gas, "gas", scenario, given);
   // A perfect gas: c_p = k R / (k - 1) unless given (1038.66 J/(kg K) for the report's nitrogen).
   if (!given.Has("gas.cp_J_per_kgK")) {
     const double k = scenario.gas.heat_capacity_ratio;
     scenario.gas.cp_J_per_kgK = k * scenario.gas.gas_constant_J_per_kgK / (k - 1.0);
+  }
+}
+
+/// gas.model = "reference" needs a gas the reference equations know (gas.name nitrogen, helium or
+/// argon; also N2, He, Ar), and a gas constant R within 1 % of that fluid's (the nozzles and the
+/// sizing use R: a helium equation with nitrogen's R would be two gases at once).
+void CheckReferenceGas(Reader& reader, const Section& gas, const Scenario& scenario) {
+  if (scenario.gas.model != GasModel::kReference) return;
+  const std::optional<Gas> known = GasFromName(scenario.gas.name);
+  if (!known) {
+    reader.FailAt("gas.model", gas.Node("model"),
+                  fmt::format("key 'gas.model' = \"reference\" needs a gas with a reference equation of state: "
+                              "'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" or \"argon\"",
+                              scenario.gas.name));
+  }
+  const Fluid& fluid = FluidOf(*known);
+  const double r = fluid.SpecificGasConstant_J_per_kgK();
+  if (std::fabs(scenario.gas.gas_constant_J_per_kgK - r) > 0.01 * r) {
+    reader.Fail("gas.gas_constant_J_per_kgK", gas.Node("gas_constant_J_per_kgK"),
+                fmt::format("expected a number within 1 % of {}'s R = {:.6g} J/(kg K) (gas.model = \"reference\")",
+                            fluid.name, r));
   }
 }
 
@@ -675,11 +699,21 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const std::string stem = std::filesystem::path(path).stem().string();
   scenario.title = top.OptionalString("title").value_or(stem.empty() ? "untitled" : stem);
 
-  ReadGas(Section(reader, "gas"), scenario, given);
+  const Section gas(reader, "gas");
+  ReadGas(gas, scenario, given);
   for (const char* name : {"satellite", "thrusters", "feed_line", "tank", "mission", "costs"}) {
     const Section section(reader, name);
     ReadNumericKeys(section, name, scenario, given);
     if (std::string_view(name) == "thrusters") CheckThrusters(reader, section, scenario);
+    if (std::string_view(name) == "feed_line") {
+      scenario.feed_line.regulator = section.Choice(
+          "regulator", {{"isothermal", RegulatorModel::kIsothermal}, {"isenthalpic", RegulatorModel::kIsenthalpic}},
+          scenario.feed_line.regulator);
+    }
+    if (std::string_view(name) == "tank") {
+      scenario.tank.fill =
+          section.Choice("fill", {{"mass", TankFill::kMass}, {"pressure", TankFill::kPressure}}, scenario.tank.fill);
+    }
   }
   const Section design(reader, "design");
   ReadNumericKeys(design, "design", scenario, given);
@@ -692,6 +726,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   ReadDispersions(reader, root, scenario);
 
   reader.Finish();
+  CheckReferenceGas(reader, gas, scenario);
   CheckDesign(reader, design, scenario, given);
   CheckLimits(reader, limits, scenario.limits);
   scenario.text = ScenarioText(text, overrides, reader.edits(), root);

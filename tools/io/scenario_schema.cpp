@@ -72,6 +72,8 @@ const ScenarioKey kKeys[] = {
      "R, the specific gas constant", {}, COLDGAS_NUMBER(gas.gas_constant_J_per_kgK)},
     {"gas.cp_J_per_kgK", K::kNumber, P::kDefault, "J/(kg K)", 1.0, Closed(10.0, 1.0e5), "k R / (k - 1)",
      "c_p, reported only", {}, COLDGAS_NUMBER(gas.cp_J_per_kgK)},
+    {"gas.model", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"ideal\"",
+     "the replay's tank gas: the perfect gas, or the reference equation of gas.name", "ideal, reference"},
 
     // [satellite]
     {"satellite.inertia_kgm2", K::kNumber, P::kRequired, "kg m^2", 1.0, Closed(1e-4, 1e7), "",
@@ -102,6 +104,8 @@ const ScenarioKey kKeys[] = {
      "L_T, the equivalent length of one nozzle's line", {}, COLDGAS_NUMBER(feed_line.length_m)},
     {"feed_line.friction_factor", K::kNumber, P::kRequired, "1", 1.0, Closed(0.0, 0.1), "",
      "f, Darcy friction factor", {}, COLDGAS_NUMBER(feed_line.friction_factor)},
+    {"feed_line.regulator", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"isothermal\"",
+     "the replay's T_0: the tank's, or T(p_0, h_tank) (throttling at constant enthalpy)", "isothermal, isenthalpic"},
 
     // [tank]
     {"tank.density_kg_per_m3", K::kNumber, P::kRequired, "kg/m^3", 1.0, Closed(100.0, 25000.0), "",
@@ -112,6 +116,8 @@ const ScenarioKey kKeys[] = {
      "E of the shell", {}, COLDGAS_NUMBER(tank.youngs_modulus_Pa)},
     {"tank.safety_factor", K::kNumber, P::kRequired, "1", 1.0, Closed(1.0, 10.0), "",
      "s: the allowed stress is sigma_e / s", {}, COLDGAS_NUMBER(tank.safety_factor)},
+    {"tank.fill", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"mass\"",
+     "the replay's load: the sized m_i in V, or V filled to the sized p_i at T_i", "mass, pressure"},
 
     // [mission]
     {"mission.corrections", K::kInteger, P::kRequired, "1", 1.0, Closed(1.0, 1.0e6), "",

@@ -297,5 +297,44 @@ TEST(ResultFile, DiskFullPartWayLeavesNothingAndExitsCleanly) {
   }
 }
 
+// The tank as the replay filled it (gas.model = "reference", tank.fill = "pressure"): the
+// summary's `initial` object and the three choices become root attributes (docs/results-format.md),
+// bit for bit the replay's numbers.
+TEST(ResultFile, InitialTankIsRecordedAsRootAttributes) {
+  const fs::path dir = FreshDirectory("initial_tank");
+  const fs::path path = dir / "run.h5";
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"),
+                                         {"gas.model=reference", "tank.fill=pressure", "simulation.corrections=3"});
+  const SizingResult design = SizeDesign(scenario);
+  ResultFileWriter writer(path.string(), scenario, design, SizingJson(scenario, design));
+  const sim::MissionResult result = sim::ReplayMission(scenario, scenario.simulation, design, writer);
+  writer.Commit({{"gas_model", "reference"},
+                 {"regulator", "isothermal"},
+                 {"tank_fill", "pressure"},
+                 {"initial",
+                  {{"pressure_Pa", result.initial.pressure_Pa},
+                   {"temperature_K", result.initial.temperature_K},
+                   {"gas_mass_kg", result.initial.gas_mass_kg}}}});
+  const hid_t file = H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const auto real = [&](const char* name) {
+    double value = -1.0;
+    const hid_t attribute = H5Aopen(file, name, H5P_DEFAULT);
+    if (attribute < 0) return value;
+    H5Aread(attribute, H5T_NATIVE_DOUBLE, &value);
+    H5Aclose(attribute);
+    return value;
+  };
+  EXPECT_EQ(real("initial_pressure_Pa"), result.initial.pressure_Pa);
+  EXPECT_EQ(real("initial_temperature_K"), result.initial.temperature_K);
+  EXPECT_EQ(real("initial_gas_mass_kg"), result.initial.gas_mass_kg);
+  EXPECT_NEAR(result.initial.pressure_Pa / design.initial_pressure_Pa, 1.0, 1e-10);  // filled to p_i
+  EXPECT_EQ(ReadStringAttribute(file, "gas_model"), "reference");
+  EXPECT_EQ(ReadStringAttribute(file, "tank_fill"), "pressure");
+  EXPECT_EQ(ReadStringAttribute(file, "regulator"), "isothermal");
+  H5Fclose(file);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace coldgas

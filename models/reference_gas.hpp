@@ -1,0 +1,90 @@
+#pragma once
+/// The reference real gas in the replay (issue 9, sec. 2): the tank's equation of state
+/// (models/equation_of_state.hpp) and the regulator's throttling, from the Helmholtz equations of
+/// models/real_gas.hpp.
+///
+/// Tank (state m, T in the rigid volume V, rho = m/V), the first law as equation_of_state.hpp
+/// writes it:
+///   p = p(rho, T)
+///   m c_v dT/dt = (h - u - rho (du/drho)_T) dm/dt + Q_wall,   h - u = p/rho,
+/// with c_v, (du/drho)_T and p from one evaluation at (rho, T). Adiabatic (Q_wall = 0) this is
+/// the isentropic expansion of the gas left in the tank: ds/dt = 0 (tests/models/reference_gas_test.cpp).
+///
+/// Regulator ("isenthalpic"): the gas is throttled from the tank to the nozzle inlet at constant
+/// enthalpy (and the Fanno line is adiabatic too), so the nozzles' stagnation temperature is
+/// T_0 = T(p_0, h_tank): the Joule-Thomson cooling, T_0 - T = integral of mu_JT dp along the isenthalp.
+///
+/// Validity: a tank state or an outlet state outside the equation's range (below the triple point,
+/// inside the two-phase dome, above the pressure or temperature limit) gives NaN from the rate and
+/// outlet functions (they run inside the integrator's right-hand side, which must not throw), and
+/// the *Problem functions say what is wrong with it, naming the state. The replay turns that into
+/// a NumericalError (exit status 4): never a silent number.
+
+#include <optional>
+#include <string>
+
+#include "models/equation_of_state.hpp"
+#include "models/real_gas.hpp"
+
+namespace coldgas {
+
+/// A reference fluid (nitrogen, helium, argon) as the tank's gas.
+struct ReferenceGas {
+  const Fluid* fluid = nullptr;
+};
+
+/// p(rho, T) of the Helmholtz equation, rho = m/V (no checks: any m, T > 0 gives a number).
+double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3);
+
+/// dT/dt = [(p/rho - rho (du/drho)_T) dm/dt]/(m c_v) + q; NaN when (rho, T) is outside validity.
+double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
+                           double mass_rate_kg_per_s, double wall_heating_K_per_s);
+
+/// The tank's mass at p and T in V: V rho(p, T) (the gas root). Throws NoSolutionError naming
+/// the state when (p, T) is not a valid gas state.
+double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double temperature_K, double volume_m3);
+
+/// What is wrong with the tank state (m, T) in V, naming it, or nothing.
+std::optional<std::string> TankStateProblem(const ReferenceGas& gas, double mass_kg, double temperature_K,
+                                            double volume_m3);
+
+/// The state at (p, h): 2-D Newton on p(rho, T) = p, h(rho, T) = h from the guess (T, rho) (an
+/// ideal-gas density p/(R T) when rho_guess <= 0), each step one evaluation, until both steps
+/// are below 1e-9 relative (Newton's error after such a step is ~1e-18). Nothing when it does not
+/// converge in 50 steps or the state found is not a valid single-phase state (CheckDensityTemperature).
+std::optional<FluidState> StateFromPressureEnthalpy(const Fluid& fluid, double pressure_Pa, double enthalpy_J_per_kg,
+                                                    double temperature_guess_K, double density_guess_kg_per_m3 = 0.0);
+
+/// T(p, h), the same solve; throws NoSolutionError naming the state when there is no valid gas
+/// state at (p, h).
+double TemperatureFromPressureEnthalpy(const Fluid& fluid, double pressure_Pa, double enthalpy_J_per_kg,
+                                       double temperature_guess_K);
+
+/// The outlet of an isenthalpic throttle from the tank state (m, T) in V to p_out: the state at
+/// (p_out, h_tank). `guess` (T and rho of the last outlet state, or 0) saves Newton steps.
+struct OutletGuess {
+  double temperature_K = 0.0;
+  double density_kg_per_m3 = 0.0;
+};
+/// T_0 = T(p_out, h(m/V, T)); NaN when the tank or the outlet state is outside validity.
+double IsenthalpicOutletTemperature(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
+                                    double outlet_pressure_Pa, OutletGuess* guess = nullptr);
+/// What is wrong with that throttling (the tank state, or no valid outlet state), or nothing.
+std::optional<std::string> OutletStateProblem(const ReferenceGas& gas, double mass_kg, double temperature_K,
+                                              double volume_m3, double outlet_pressure_Pa);
+
+/// The same overloads for the report's perfect gas, so the replay takes either: h = c_p T, so
+/// isenthalpic is isothermal (T_0 = T); the mass at p is p V/(R T); every state is valid.
+inline double TankMassAtPressure(const IdealGas& gas, double pressure_Pa, double temperature_K, double volume_m3) {
+  return pressure_Pa * volume_m3 / (gas.gas_constant_J_per_kgK * temperature_K);  // eq. 4.53 read for m
+}
+inline std::optional<std::string> TankStateProblem(const IdealGas&, double, double, double) { return std::nullopt; }
+inline double IsenthalpicOutletTemperature(const IdealGas&, double, double temperature_K, double, double,
+                                           OutletGuess* = nullptr) {
+  return temperature_K;
+}
+inline std::optional<std::string> OutletStateProblem(const IdealGas&, double, double, double, double) {
+  return std::nullopt;
+}
+
+}  // namespace coldgas

@@ -1,0 +1,198 @@
+// The mission replay with the energy balance of a Helmholtz fluid (issue 9, sec. 2): with the
+// perfect gas written as such a fluid it is today's replay; with nitrogen the jets are
+// isentropic; tank.fill = "pressure" starts at the sized p_i; states outside the equation's
+// validity stop the replay with a NumericalError naming them.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "models/errors.hpp"
+#include "models/real_gas.hpp"
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tests/models/ideal_gas_fluid.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+class MemoryRecorder final : public MissionRecorder {
+ public:
+  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
+  void OnEvent(const EventRecord& event) override { events.push_back(event); }
+  void OnSample(const Sample& sample) override { samples.push_back(sample); }
+  std::vector<CorrectionRecord> rows;
+  std::vector<EventRecord> events;
+  std::vector<Sample> samples;
+};
+
+struct Replayed {
+  Scenario scenario;
+  SizingResult design;
+  MemoryRecorder recorder;
+  MissionResult result;
+};
+
+Replayed Replay(const std::string& name, const std::vector<std::string>& overrides = {},
+                const ReplayOptions& options = {}) {
+  Replayed r;
+  r.scenario = LoadScenario(ScenarioPath(name), overrides);
+  r.design = SizeDesign(r.scenario);
+  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder, options);
+  return r;
+}
+
+double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
+
+const std::vector<std::string> kReportCases = {
+    "inpe3638/case01.toml", "inpe3638/case02.toml", "inpe3638/case03.toml", "inpe3638/case04.toml",
+    "inpe3638/case05.toml", "inpe3638/case06.toml", "inpe3638/case07.toml", "inpe3638/case08.toml",
+    "inpe3638/case09.toml", "inpe3638/case10.toml"};
+
+/// The largest relative difference of the tank states of two replays, row by row.
+double WorstTankDifference(const Replayed& a, const Replayed& b) {
+  EXPECT_EQ(a.recorder.rows.size(), b.recorder.rows.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(a.recorder.rows.size(), b.recorder.rows.size()); ++i) {
+    const CorrectionRecord& x = a.recorder.rows[i];
+    const CorrectionRecord& y = b.recorder.rows[i];
+    for (const auto& [u, v] : {std::pair{x.start, y.start}, std::pair{x.end, y.end}}) {
+      worst = std::max({worst, Relative(u.pressure_Pa, v.pressure_Pa), Relative(u.temperature_K, v.temperature_K),
+                        Relative(u.gas_mass_kg, v.gas_mass_kg)});
+    }
+    worst = std::max(worst, Relative(x.achieved_angle_rad, y.achieved_angle_rad));
+  }
+  return worst;
+}
+
+// The first law of models/reference_gas.hpp with the perfect gas written as a Helmholtz fluid
+// (tests/models/ideal_gas_fluid.hpp: p = rho R T, u = c_v T) reproduces today's replay (IdealGas,
+// the closed-form rate (k-1) T (dm/dt)/m) on the ten report cases, row by row, to 1e-12
+// relative: the two right-hand sides agree to rounding (~1e-16), and the integrator at
+// rtol 1e-12 takes the same steps. Also with the stagnation mass flow and the isenthalpic
+// regulator, whose 2-D Newton solve of T(p_0, h) must return T_tank for a perfect gas.
+// Measured worst: printed below.
+TEST(EnergyBalanceReplay, PerfectGasFluidReproducesTodaysReplayOnTheReportCases) {
+  for (const auto& name : kReportCases) {
+    SCOPED_TRACE(name);
+    for (const bool stagnation : {false, true}) {
+      SCOPED_TRACE(stagnation ? "stagnation mass flow, isenthalpic regulator" : "design mass flow");
+      std::vector<std::string> overrides;
+      if (stagnation) overrides = {"simulation.mass_flow=stagnation", "feed_line.regulator=isenthalpic"};
+      const Replayed today = Replay(name, stagnation ? std::vector<std::string>{"simulation.mass_flow=stagnation"}
+                                                     : std::vector<std::string>{});
+      const Scenario scenario = LoadScenario(ScenarioPath(name));
+      const Fluid fluid = testing::IdealGasFluid(scenario.gas.gas_constant_J_per_kgK, scenario.gas.heat_capacity_ratio);
+      ReplayOptions options;
+      options.reference_fluid = &fluid;
+      const Replayed balance = Replay(name, overrides, options);
+      const double worst = WorstTankDifference(balance, today);
+      EXPECT_LT(worst, 1e-12);
+      RecordProperty(name + (stagnation ? " stagnation" : " design"), fmt::format("{:.3e}", worst));
+      EXPECT_EQ(balance.result.corrections_supported, today.result.corrections_supported);
+      EXPECT_EQ(balance.result.events, today.result.events);
+      EXPECT_LT(Relative(balance.result.initial.pressure_Pa, today.result.initial.pressure_Pa), 1e-14);
+    }
+  }
+}
+
+// During a jet the adiabatic tank expands isentropically: s(m/V, T) of nitrogen at every sample of
+// every jet of the default mission (output "full") equals s at the correction's start. The scale:
+// the change an isothermal expansion over the same correction would give, R ln(m_start/m_end)
+// (~0.3 J/(kg K)). Tolerance 1e-6 of it: the integrator holds m and T to ~1e-12 relative,
+// ~1e-9 J/(kg K) of s. The energy balance without its rho (du/drho)_T term misses by ~0.3 of
+// the scale (models/reference_gas_test.cpp).
+TEST(EnergyBalanceReplay, ReferenceNitrogenJetsAreIsentropic) {
+  const Replayed r = Replay("default.toml", {"gas.model=reference", "simulation.output=full", "simulation.corrections=50"});
+  const Fluid& n2 = Nitrogen();
+  const double volume = r.design.tank_volume_m3;
+  int checked = 0;
+  double worst = 0.0;
+  for (const CorrectionRecord& row : r.recorder.rows) {
+    const double s0 = StateFromDensityTemperature(n2, row.start.gas_mass_kg / volume, row.start.temperature_K).entropy_J_per_kgK;
+    const double scale = n2.SpecificGasConstant_J_per_kgK() * std::log(row.start.gas_mass_kg / row.end.gas_mass_kg);
+    for (const Sample& sample : r.recorder.samples) {
+      if (sample.correction != row.index || sample.phase == Phase::kRest) continue;
+      const double s = StateFromDensityTemperature(n2, sample.tank.gas_mass_kg / volume, sample.tank.temperature_K).entropy_J_per_kgK;
+      worst = std::max(worst, std::fabs(s - s0) / scale);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50 * 10);
+  EXPECT_LT(worst, 1e-6);
+  RecordProperty("worst_entropy_drift_over_isothermal_change", fmt::format("{:.3e}", worst));
+}
+
+// tank.fill = "pressure": the replay starts at the sized p_i, the mass from the equation of state,
+// to 1e-10 relative (the density inversion stops at steps of 1e-12). fill = "mass": the sized m_i
+// exactly, at the pressure nitrogen then has (Z = 1.007 at 159 bar, 273 K for the default).
+TEST(TankFill, PressureFillStartsAtTheSizedPressure) {
+  for (const auto& name : kReportCases) {
+    SCOPED_TRACE(name);
+    const Replayed by_pressure =
+        Replay(name, {"gas.model=reference", "tank.fill=pressure", "simulation.corrections=2"});
+    EXPECT_LT(Relative(by_pressure.result.initial.pressure_Pa, by_pressure.design.initial_pressure_Pa), 1e-10);
+    EXPECT_LT(Relative(by_pressure.recorder.rows.front().start.pressure_Pa, by_pressure.design.initial_pressure_Pa), 1e-10);
+    EXPECT_NE(by_pressure.result.initial.gas_mass_kg, by_pressure.design.initial_gas_mass_kg);
+    const Replayed by_mass = Replay(name, {"gas.model=reference", "simulation.corrections=2"});
+    EXPECT_EQ(by_mass.result.initial.gas_mass_kg, by_mass.design.initial_gas_mass_kg);
+    EXPECT_GT(Relative(by_mass.result.initial.pressure_Pa, by_mass.design.initial_pressure_Pa), 1e-3);
+  }
+  // The ideal gas: both fills are the sizing's state (to rounding, 1e-14).
+  const Replayed ideal = Replay("default.toml", {"tank.fill=pressure", "simulation.corrections=2"});
+  EXPECT_LT(Relative(ideal.result.initial.gas_mass_kg, ideal.design.initial_gas_mass_kg), 1e-14);
+  EXPECT_LT(Relative(ideal.result.initial.pressure_Pa, ideal.design.initial_pressure_Pa), 1e-14);
+}
+
+// The isenthalpic regulator with the stagnation mass flow: the nozzles' T_0 is the throttled
+// gas's, some tens of kelvin below the tank's, so eq. 4.45 passes more gas per jet than the
+// isothermal regulator (at the same tank state by sqrt(T_tank/T_0), ~6 %); the first jet's mass
+// flow at the start of life shows it (the event-free first jet: from the gas used).
+TEST(IsenthalpicRegulatorReplay, ColderNozzleGasPassesMoreMass) {
+  const std::vector<std::string> common = {"gas.model=reference", "simulation.mass_flow=stagnation", "simulation.corrections=3"};
+  std::vector<std::string> isenthalpic = common;
+  isenthalpic.push_back("feed_line.regulator=isenthalpic");
+  const Replayed cold = Replay("default.toml", isenthalpic);
+  const Replayed warm = Replay("default.toml", common);
+  const double ratio = cold.recorder.rows.front().gas_used_kg / warm.recorder.rows.front().gas_used_kg;
+  // T_0 of nitrogen throttled from 160.5 bar, 273 K to 3 bar (models/reference_gas_test.cpp: 20-40 K colder).
+  EXPECT_GT(ratio, std::sqrt(273.0 / 253.0));
+  EXPECT_LT(ratio, std::sqrt(273.0 / 233.0));
+}
+
+// States outside the equation's validity: a NumericalError (exit status 4) naming the state.
+TEST(ReferenceGasReplay, StatesOutsideValidityAreNumericalErrorsNamingThem) {
+  // Below the triple point at t = 0.
+  try {
+    Replay("default.toml", {"gas.model=reference", "satellite.temperature_K=50"});
+    ADD_FAILURE() << "no NumericalError";
+  } catch (const NumericalError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("the tank at t = 0"), std::string::npos) << message;
+    EXPECT_NE(message.find("below the triple point"), std::string::npos) << message;
+  }
+  // Throttled into the dome during the first jet: nitrogen at 140 K to 3 bar.
+  try {
+    Replay("default.toml", {"gas.model=reference", "satellite.temperature_K=140", "simulation.mass_flow=stagnation",
+                            "feed_line.regulator=isenthalpic"});
+    ADD_FAILURE() << "no NumericalError";
+  } catch (const NumericalError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("correction 1"), std::string::npos) << message;
+    EXPECT_NE(message.find("first_jet"), std::string::npos) << message;
+    EXPECT_NE(message.find("refused by the equation of state"), std::string::npos) << message;
+    EXPECT_NE(message.find("no valid single-phase state"), std::string::npos) << message;
+    EXPECT_NE(message.find("140 K"), std::string::npos) << message;
+  }
+  // fill = "pressure" at a (p_i, T_i) where nitrogen is no gas.
+  EXPECT_THROW(Replay("default.toml", {"gas.model=reference", "tank.fill=pressure", "satellite.temperature_K=100"}),
+               NumericalError);
+}
+
+}  // namespace
+}  // namespace coldgas::sim
