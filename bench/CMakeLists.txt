@@ -14,3 +14,8 @@ target_link_libraries(bench_eos PRIVATE coldgas::models benchmark::benchmark)
 add_executable(bench_sweep sweep_bench.cpp)
 target_link_libraries(bench_sweep PRIVATE coldgas::io benchmark::benchmark)
 target_compile_definitions(bench_sweep PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The replay with the reference real gas and the isenthalpic regulator against the ideal gas (issue 9).
+add_executable(bench_real_gas real_gas_bench.cpp)
+target_link_libraries(bench_real_gas PRIVATE coldgas::io benchmark::benchmark)
+target_compile_definitions(bench_real_gas PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@ add_library(coldgas_studies
   sweep.cpp     # the sizing over a grid of one or two numeric keys, typed points
   montecarlo.cpp  # the as-built system under dispersions, run by run from (seed, run)
   optimize.cpp  # the cheapest design of a box: coarse grid, NLopt COBYLA from its best points, shadow prices
+  assess.cpp    # what each of the report's assumptions costs: replays under each physics, the load for N_c
 )
 add_library(coldgas::studies ALIAS coldgas_studies)
 target_include_directories(coldgas_studies PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)

@@ -38,6 +38,7 @@ add_library(coldgas_cli
   cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
   cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
+  cli/assess_command.cpp    # coldgas assess (studies/assess.hpp): what each of the report's assumptions costs
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)

@@ -18,6 +18,7 @@ int RunSize(const ScenarioArgs& args);                                     // to
 int RunSelect(const std::vector<std::string>& paths,
               const std::vector<std::string>& overrides, bool json);       // tools/size_command.cpp
 int RunSimulate(const ScenarioArgs& args, const std::string& output_path); // tools/simulate_command.cpp
+int RunAssess(const ScenarioArgs& args);                                   // tools/cli/assess_command.cpp
 
 struct SweepArgs {
   ScenarioArgs scenario;

@@ -243,6 +243,20 @@ int Run(int argc, char** argv) {
   AddOverrideOption(*montecarlo, montecarlo_args.scenario.overrides);
   montecarlo->footer(kMonteCarloExamples);
 
+  coldgas::ScenarioArgs assess_args;
+  CLI::App* assess = app.add_subcommand(
+      "assess", "Replay the sized design under each departure from the report's physics alone, then all together");
+  assess->add_option("scenario", assess_args.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  AddJsonFlag(*assess, assess_args.json);
+  AddOverrideOption(*assess, assess_args.overrides);
+  assess->footer(R"(
+Rows: the report; gas.model = "reference"; feed_line.regulator = "isenthalpic"; simulation.mass_flow =
+"stagnation"; the reference gas with the stagnation flow; all together. Each: corrections supported, gas
+left and tank pressure at correction N_c, and the initial load that supports exactly N_c.
+Examples:
+  coldgas assess scenarios/default.toml
+  coldgas assess scenarios/default.toml --json)");
+
   coldgas::ExportArgs export_args;
   CLI::App* export_command = app.add_subcommand(
       "export", "Write the design as a GMAT script fragment or a Basilisk thruster description (fitted polynomials)");
@@ -281,6 +295,7 @@ The file's header says which polynomial form it follows, the fit's range and its
       return coldgas::RunSimulate(scenario_args, output_path);
     }
     if (optimize->parsed()) return coldgas::RunOptimize(optimize_args);
+    if (assess->parsed()) return coldgas::RunAssess(assess_args);
     if (export_command->parsed()) {
       coldgas::CheckOutputPath(export_args.output_path);
       return coldgas::RunExport(export_args);

@@ -1,0 +1,94 @@
+// Speed of the mission replay with the reference real gas (issue 9, sec. 2 and "Performance"):
+// the default mission (1000 corrections) with gas.model = "reference" and
+// feed_line.regulator = "isenthalpic" against the ideal-gas replay, in both mass-flow modes.
+// With simulation.mass_flow = "design" (the default) the nozzles' T_0 is never read, so the
+// isenthalpic throttle is not solved: the cost is the tank's first law (one Helmholtz evaluation
+// per right-hand side). With "stagnation" every right-hand side also solves T(p_0, h_tank)
+// (2-D Newton, warm-started: ~2 evaluations). Run: bench_real_gas; compare CPU times of the same
+// run (the machine may be shared) and the per-correction counters.
+//
+// Figures (2-core AMD EPYC build machine, shared, load ~4-5; CPU time, medians of 5 repetitions;
+// RHS evaluations per correction in brackets):
+//   ideal, design flow (the default replay)          2.68 ms  (24.0)
+//   reference, isothermal, design flow               7.52 ms  (24.0)   2.8x
+//   reference, isenthalpic, design flow              7.35 ms  (24.0)   2.7x (T_0 not read: no throttle solve)
+//   ideal, stagnation flow                           2.79 ms  (24.0)
+//   reference, isothermal, stagnation flow           7.42 ms  (24.0)   2.7x
+//   reference, isenthalpic, stagnation flow         23.3 ms   (26.1)   8.4x the ideal stagnation replay,
+//                                                                      8.7x the default (goal: within 10x)
+// A Helmholtz evaluation of nitrogen costs ~0.2 us (the tank's first law: one a right-hand side);
+// the throttle ~0.6 us a right-hand side: the tank state once more for h, then two warm-started
+// Newton steps. Sharing the tank evaluation between the throttle and the first law would save
+// about a quarter of the last figure.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace {
+
+using namespace coldgas;
+
+#ifdef COLDGAS_SOURCE_DIR
+std::string DefaultScenario() { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml"; }
+#else
+std::string DefaultScenario() { return "scenarios/default.toml"; }
+#endif
+
+class StreamingLedger final : public sim::MissionRecorder {
+ public:
+  void OnCorrection(const sim::CorrectionRecord& row) override {
+    checksum += row.end.pressure_Pa + row.end.temperature_K + row.end.gas_mass_kg + row.achieved_angle_rad;
+  }
+  double checksum = 0.0;
+};
+
+struct Mission {
+  Scenario scenario;
+  SizingResult design;
+};
+
+// range(0): 0 ideal, 1 reference + isothermal, 2 reference + isenthalpic; range(1): 0 design, 1 stagnation.
+const Mission& MissionFor(int physics, int stagnation) {
+  static std::map<std::pair<int, int>, Mission> cache;
+  const auto key = std::pair{physics, stagnation};
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    std::vector<std::string> overrides;
+    if (physics >= 1) overrides.push_back("gas.model=reference");
+    if (physics == 2) overrides.push_back("feed_line.regulator=isenthalpic");
+    if (stagnation == 1) overrides.push_back("simulation.mass_flow=stagnation");
+    Scenario scenario = LoadScenario(DefaultScenario(), overrides);
+    SizingResult design = SizeDesign(scenario);
+    it = cache.emplace(key, Mission{std::move(scenario), std::move(design)}).first;
+  }
+  return it->second;
+}
+
+void BM_ReplayDefaultMissionGas(benchmark::State& state) {
+  const Mission& mission = MissionFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  sim::MissionResult result;
+  for (auto _ : state) {
+    StreamingLedger ledger;
+    result = sim::ReplayMission(mission.scenario, mission.scenario.simulation, mission.design, ledger);
+    benchmark::DoNotOptimize(ledger.checksum);
+  }
+  const double per = 1.0 / result.corrections_simulated;
+  state.counters["steps_per_correction"] = static_cast<double>(result.counters.steps) * per;
+  state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
+  state.counters["supported"] = result.corrections_supported;
+  static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic"};
+  state.SetLabel(std::string(kPhysics[state.range(0)]) + (state.range(1) ? ", stagnation flow" : ", design flow"));
+}
+BENCHMARK(BM_ReplayDefaultMissionGas)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

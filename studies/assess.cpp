@@ -1,0 +1,137 @@
+// What each of the report's assumptions costs (studies/assess.hpp).
+#include "studies/assess.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "models/errors.hpp"
+#include "models/fluids/fluid.hpp"
+#include "models/roots.hpp"
+#include "sim/mission.hpp"
+
+namespace coldgas::studies {
+namespace {
+
+/// Keeps nothing: the assessment reads the replay's result only.
+class NullRecorder final : public sim::MissionRecorder {
+ public:
+  void OnCorrection(const sim::CorrectionRecord&) override {}
+};
+
+void Report(Scenario&) {}
+void ReferenceGasOn(Scenario& s) { s.gas.model = GasModel::kReference; }
+void IsenthalpicOn(Scenario& s) { s.feed_line.regulator = RegulatorModel::kIsenthalpic; }
+void StagnationOn(Scenario& s) { s.simulation.mass_flow = MassFlowModel::kStagnation; }
+void ReferenceStagnationOn(Scenario& s) {
+  ReferenceGasOn(s);
+  StagnationOn(s);
+}
+void AllOn(Scenario& s) {
+  ReferenceGasOn(s);
+  IsenthalpicOn(s);
+  StagnationOn(s);
+  // kWallHeatDeparture: tank.heat_transfer = "wall" goes here too.
+}
+
+/// The design with its load scaled by s in a tank scaled by s (the same density, so the same p_i
+/// for the perfect gas and for a "mass"-filled real gas).
+SizingResult ScaledLoad(const SizingResult& design, double scale) {
+  SizingResult scaled = design;
+  scaled.initial_gas_mass_kg = scale * design.initial_gas_mass_kg;
+  scaled.tank_volume_m3 = scale * design.tank_volume_m3;
+  return scaled;
+}
+
+sim::MissionResult Replay(const Scenario& scenario, const SizingResult& design, bool until_depleted) {
+  SimulationParams simulation = scenario.simulation;
+  simulation.corrections.reset();  // exactly the mission's N_c
+  simulation.continue_until_depleted = until_depleted;
+  simulation.output = OutputLevel::kCorrections;
+  NullRecorder recorder;
+  return sim::ReplayMission(scenario, simulation, design, recorder);
+}
+
+}  // namespace
+
+const std::vector<Departure>& AssessedDepartures() {
+  static const std::vector<Departure> departures = {
+      {"report", "", Report},
+      {"reference gas", "gas.model = \"reference\"", ReferenceGasOn},
+      {"isenthalpic regulator", "feed_line.regulator = \"isenthalpic\"", IsenthalpicOn},
+      // kWallHeatDeparture: {"wall heat exchange", "tank.heat_transfer = \"wall\"", WallHeatOn},
+      {"stagnation mass flow", "simulation.mass_flow = \"stagnation\"", StagnationOn},
+      {"reference gas, stagnation flow", "gas.model = \"reference\", simulation.mass_flow = \"stagnation\"",
+       ReferenceStagnationOn},
+      {"all together",
+       "gas.model = \"reference\", feed_line.regulator = \"isenthalpic\", simulation.mass_flow = \"stagnation\"", AllOn},
+  };
+  return departures;
+}
+
+AssessRow AssessOne(const Scenario& base, const SizingResult& design, const Departure& departure) {
+  Scenario scenario = base;
+  departure.apply(scenario);
+  AssessRow row;
+  row.physics = departure.name;
+  row.keys = departure.keys;
+  const int n_c = scenario.mission.corrections;
+
+  // Corrections supported: on past N_c while every correction holds (at most 100 N_c).
+  const sim::MissionResult depleted = Replay(scenario, design, true);
+  row.corrections_supported = depleted.corrections_supported;
+  row.supported_at_cap = depleted.termination == sim::Termination::kCorrectionCap;
+  row.gas_left_kg = depleted.end_of_life.gas_mass_kg;
+  row.tank_pressure_Pa = depleted.end_of_life.pressure_Pa;
+  row.replays = 1;
+
+  // The load for exactly N_c: p at the end of correction N_c equal to p_f (eq. 4.18).
+  const double p_f = design.final_pressure_Pa;
+  const auto margin = [&](double scale) {
+    ++row.replays;
+    return Replay(scenario, ScaledLoad(design, scale), false).end_of_life.pressure_Pa / p_f - 1.0;
+  };
+  double lo = 1.0, hi = 1.0;
+  double f_lo = margin(1.0), f_hi = f_lo;
+  // Bracket: widen by 1.25x until the margin changes sign (at most 0.01x to 100x the sized load).
+  for (int i = 0; i < 40 && (f_lo > 0.0) == (f_hi > 0.0) && f_lo != 0.0; ++i) {
+    if (f_lo > 0.0) {
+      hi = lo, f_hi = f_lo;
+      lo /= 1.25, f_lo = margin(lo);
+    } else {
+      lo = hi, f_lo = f_hi;
+      hi *= 1.25, f_hi = margin(hi);
+    }
+    if (lo < 0.01 || hi > 100.0) break;
+  }
+  if ((f_lo > 0.0) == (f_hi > 0.0) && f_lo != 0.0) {
+    throw NoSolutionError("eq. 4.18 in the replay", fmt::format("{}: no initial load between {:.3g} and {:.3g} m_i "
+                                                                 "leaves p_f at the end of correction {}",
+                                                                 departure.name, lo, hi, n_c));
+  }
+  // Brent to 1e-10 relative in s: the replay's own rounding is ~1e-13 in p (rtol 1e-12).
+  RootOptions options;
+  options.relative_tolerance = 1e-10;
+  const double scale = f_lo == 0.0 ? lo : FindRoot(margin, lo, hi, "eq. 4.18 in the replay", options);
+  row.required_over_sized = scale;
+  row.required_initial_gas_mass_kg = scale * design.initial_gas_mass_kg;
+  return row;
+}
+
+Assessment Assess(const Scenario& scenario, const SizingResult& design) {
+  if (!GasFromName(scenario.gas.name)) {
+    throw ScenarioError(fmt::format("{}: key 'gas.name' = \"{}\": coldgas assess replays the reference gas and "
+                                    "needs \"nitrogen\", \"helium\" or \"argon\"",
+                                    scenario.path, scenario.gas.name));
+  }
+  Assessment assessment;
+  assessment.corrections_designed = scenario.mission.corrections;
+  assessment.sized_initial_gas_mass_kg = design.initial_gas_mass_kg;
+  assessment.sized_initial_pressure_Pa = design.initial_pressure_Pa;
+  assessment.final_pressure_Pa = design.final_pressure_Pa;
+  for (const Departure& departure : AssessedDepartures()) assessment.rows.push_back(AssessOne(scenario, design, departure));
+  return assessment;
+}
+
+}  // namespace coldgas::studies

@@ -1,0 +1,92 @@
+// coldgas assess: what each of the report's assumptions costs (studies/assess.hpp): one row per
+// physics, the report's sizing replayed under it.
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "models/sizing.hpp"
+#include "studies/assess.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
+
+namespace coldgas {
+namespace {
+
+constexpr const char* kWallHeatNote =
+    "wall heat exchange (tank.heat_transfer = \"wall\"): not on this branch; its row goes after the regulator's";
+
+nlohmann::json AssessJson(const Scenario& scenario, const studies::Assessment& a, double wall_time_s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const studies::AssessRow& row : a.rows) {
+    rows.push_back({{"physics", row.physics},
+                    {"keys", row.keys},
+                    {"corrections_supported", row.corrections_supported},
+                    {"supported_at_cap", row.supported_at_cap},
+                    {"gas_left_kg", row.gas_left_kg},
+                    {"tank_pressure_Pa", row.tank_pressure_Pa},
+                    {"required_initial_gas_mass_kg", row.required_initial_gas_mass_kg},
+                    {"required_over_sized", row.required_over_sized},
+                    {"replays", row.replays}});
+  }
+  return {{"scenario", scenario.path},
+          {"corrections_designed", a.corrections_designed},
+          {"sized_initial_gas_mass_kg", a.sized_initial_gas_mass_kg},
+          {"sized_initial_pressure_Pa", a.sized_initial_pressure_Pa},
+          {"final_pressure_Pa", a.final_pressure_Pa},
+          {"rows", rows},
+          {"wall_heat", kWallHeatNote},
+          {"wall_time_s", wall_time_s}};
+}
+
+std::string AssessReport(const Scenario& scenario, const studies::Assessment& a, double wall_time_s) {
+  std::string out;
+  const auto line = [&out](const std::string& text) { out += text + "\n"; };
+  line(fmt::format("coldgas assess: {}", scenario.title));
+  line(fmt::format("  scenario {}", scenario.path));
+  line(fmt::format("  sized (report, closed form): N_c = {}, m_i = {:.5f} kg, p_i = {:.4f} bar, p_f = {:.4f} bar",
+                   a.corrections_designed, a.sized_initial_gas_mass_kg, a.sized_initial_pressure_Pa / 1e5,
+                   a.final_pressure_Pa / 1e5));
+  line("");
+  line(fmt::format("  {:<32} {:>10} {:>14} {:>16} {:>18} {:>10}", "physics", "supported", "gas left [kg]",
+                   "p there [bar]", "m_i for N_c [kg]", "/ sized"));
+  for (const studies::AssessRow& row : a.rows) {
+    line(fmt::format("  {:<32} {:>10} {:>14.6f} {:>16.5f} {:>18.6f} {:>10.6f}", row.physics,
+                     fmt::format("{}{}", row.supported_at_cap ? ">=" : "", row.corrections_supported), row.gas_left_kg,
+                     row.tank_pressure_Pa / 1e5, row.required_initial_gas_mass_kg, row.required_over_sized));
+  }
+  line("");
+  line("  supported: corrections from the first on, each regulated through both jets (replayed until depleted);");
+  line(fmt::format("  gas left, p there: at the end of the last jet of correction N_c = {}; m_i for N_c: the load (in a",
+                   a.corrections_designed));
+  line("  tank at the same p_i, V = m_i R T_i / p_i) whose replay leaves p_f at that instant (eq. 4.18).");
+  line("  The isenthalpic regulator alone is the report (a perfect gas throttles isothermally); its cost is");
+  line("  \"all together\" against \"reference gas, stagnation flow\".");
+  line(fmt::format("  {}", kWallHeatNote));
+  line(fmt::format("  wall time {:.3f} s", wall_time_s));
+  return out;
+}
+
+}  // namespace
+
+int RunAssess(const ScenarioArgs& args) {
+  const Scenario scenario = LoadScenario(args.path, args.overrides);
+  const SizingResult design = SizeDesign(scenario);
+  RequireCorrectionFitsInterval(scenario, design);
+  spdlog::info("assessing {}: {} physics", args.path, studies::AssessedDepartures().size());
+  const auto start = std::chrono::steady_clock::now();
+  const studies::Assessment assessment = studies::Assess(scenario, design);
+  const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (args.json) {
+    std::cout << AssessJson(scenario, assessment, wall_time_s).dump(2) << "\n";
+  } else {
+    std::cout << AssessReport(scenario, assessment, wall_time_s);
+  }
+  return 0;
+}
+
+}  // namespace coldgas
