@@ -52,4 +52,5 @@ coldgas_test(test_studies coldgas::cli
   studies/optimize_test.cpp
   studies/montecarlo_test.cpp      # the Monte Carlo engine and the as-built design
   studies/montecarlo_cli_test.cpp  # coldgas montecarlo: files, threads, MPI processes, bad input
+  studies/assess_test.cpp          # coldgas assess: the report row, the load for exactly N_c, the JSON
 )

@@ -1,0 +1,121 @@
+// coldgas assess (studies/assess.hpp): the report's row is the report's sizing, each row's load
+// for N_c replays to exactly N_c supported corrections, and the command's JSON carries the table.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "studies/assess.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::studies {
+namespace {
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+class NullRecorder final : public sim::MissionRecorder {
+ public:
+  void OnCorrection(const sim::CorrectionRecord&) override {}
+};
+
+/// Corrections supported by the design with its load (and tank) scaled by `scale`.
+int SupportedWithLoad(const Scenario& base, const Departure& departure, const SizingResult& design, double scale) {
+  Scenario scenario = base;
+  departure.apply(scenario);
+  SimulationParams simulation = scenario.simulation;
+  simulation.continue_until_depleted = true;
+  SizingResult scaled = design;
+  scaled.initial_gas_mass_kg *= scale;
+  scaled.tank_volume_m3 *= scale;
+  NullRecorder recorder;
+  return sim::ReplayMission(scenario, simulation, scaled, recorder).corrections_supported;
+}
+
+struct Assessed {
+  Scenario scenario;
+  SizingResult design;
+  Assessment assessment;
+};
+const Assessed& DefaultAssessment() {
+  static const Assessed assessed = [] {
+    Assessed a;
+    a.scenario = LoadScenario(ScenarioPath("default.toml"));
+    a.design = SizeDesign(a.scenario);
+    a.assessment = Assess(a.scenario, a.design);
+    return a;
+  }();
+  return assessed;
+}
+
+// The report's physics is the sizing's: the replay reproduces the closed forms to 1e-9
+// (tests/sim/mission_test.cpp), so the load for N_c is the sized m_i. Tolerance 1e-8: a
+// pressure error e at the end of life moves the load by ~e m_f/m_i = e/50 (p_f ~ m_f), far
+// below. The end-of-life gas and pressure: the closed form's, to the replay's 1e-9.
+TEST(Assess, TheReportRowIsTheSizing) {
+  const Assessed& a = DefaultAssessment();
+  const AssessRow& report = a.assessment.rows.front();
+  EXPECT_EQ(report.physics, "report");
+  EXPECT_EQ(report.corrections_supported, a.scenario.mission.corrections);
+  EXPECT_NEAR(report.required_over_sized, 1.0, 1e-8);
+  EXPECT_NEAR(report.gas_left_kg / a.design.residual_gas_mass_kg, 1.0, 1e-9);
+  EXPECT_NEAR(report.tank_pressure_Pa / a.design.final_pressure_Pa, 1.0, 1e-9);
+  // The isenthalpic regulator alone is the report (a perfect gas throttles isothermally, and the
+  // design mass flow does not read T_0): the same replay, bit for bit.
+  const AssessRow& regulator = a.assessment.rows[2];
+  EXPECT_EQ(regulator.physics, "isenthalpic regulator");
+  EXPECT_EQ(regulator.gas_left_kg, report.gas_left_kg);
+  EXPECT_EQ(regulator.corrections_supported, report.corrections_supported);
+}
+
+// The defining property of each row's load: replayed until depleted it supports N_c corrections,
+// and 1e-5 less gas (2e-5 kg: ~10 ms of a jet, far past the 1e-6 s an event may be taken as the
+// valve's closing) does not.
+TEST(Assess, EachRowsLoadSupportsExactlyTheDesignedCorrections) {
+  const Assessed& a = DefaultAssessment();
+  const int n_c = a.scenario.mission.corrections;
+  ASSERT_EQ(a.assessment.rows.size(), AssessedDepartures().size());
+  for (std::size_t i = 0; i < a.assessment.rows.size(); ++i) {
+    const AssessRow& row = a.assessment.rows[i];
+    SCOPED_TRACE(row.physics);
+    const Departure& departure = AssessedDepartures()[i];
+    EXPECT_EQ(SupportedWithLoad(a.scenario, departure, a.design, row.required_over_sized * (1.0 + 1e-12)), n_c);
+    EXPECT_LT(SupportedWithLoad(a.scenario, departure, a.design, row.required_over_sized * (1.0 - 1e-5)), n_c);
+    EXPECT_EQ(SupportedWithLoad(a.scenario, departure, a.design, 1.0), row.corrections_supported);
+  }
+  // All together the design falls short (Joule-Thomson-cooled nozzle gas flows faster, eq. 4.45).
+  EXPECT_LT(a.assessment.rows.back().corrections_supported, n_c);
+  EXPECT_GT(a.assessment.rows.back().required_over_sized, 1.0);
+}
+
+TEST(Assess, AGasWithoutAReferenceEquationIsBadInput) {
+  const Scenario scenario = LoadScenario(ScenarioPath("default.toml"), {"gas.name=xenon"});
+  const SizingResult design = SizeDesign(scenario);
+  EXPECT_THROW(Assess(scenario, design), ScenarioError);
+}
+
+TEST(Assess, TheCommandPrintsTheTableAsJson) {
+  const std::string command = std::string(COLDGAS_BINARY) + " assess " + ScenarioPath("default.toml") + " --json -q";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  ASSERT_TRUE(pipe);
+  std::string out;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe.get())) > 0;) out.append(buffer, n);
+  const nlohmann::json json = nlohmann::json::parse(out);
+  ASSERT_EQ(json["rows"].size(), AssessedDepartures().size());
+  const Assessed& a = DefaultAssessment();
+  for (std::size_t i = 0; i < a.assessment.rows.size(); ++i) {
+    EXPECT_EQ(json["rows"][i]["physics"], a.assessment.rows[i].physics);
+    EXPECT_EQ(json["rows"][i]["corrections_supported"], a.assessment.rows[i].corrections_supported);
+    EXPECT_EQ(json["rows"][i]["required_initial_gas_mass_kg"].get<double>(), a.assessment.rows[i].required_initial_gas_mass_kg);
+  }
+  EXPECT_EQ(json["corrections_designed"], 1000);
+  EXPECT_LT(json["wall_time_s"].get<double>(), 5.0);  // the goal; ~1 s measured
+}
+
+}  // namespace
+}  // namespace coldgas::studies
