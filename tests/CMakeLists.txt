@@ -45,6 +45,7 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/size_command_test.cpp
   tools/cli/sweep_test.cpp
   tools/cli/output_test.cpp
+  tools/cli/real_gas_cli_test.cpp   # simulate with gas.model, tank.fill: the initial tank, exit 2 and 4
   tools/plot_test.cpp
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
