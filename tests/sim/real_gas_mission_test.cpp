@@ -165,6 +165,24 @@ TEST(IsenthalpicRegulatorReplay, ColderNozzleGasPassesMoreMass) {
   EXPECT_LT(ratio, std::sqrt(273.0 / 233.0));
 }
 
+// The throttle's Newton solve is warm-started from the last right-hand side's outlet state; the
+// recording (output = "full") must not change what is computed: the same rows, bit for bit.
+TEST(IsenthalpicRegulatorReplay, FullOutputComputesTheSameReplay) {
+  const std::vector<std::string> physics = {"gas.model=reference", "simulation.mass_flow=stagnation",
+                                            "feed_line.regulator=isenthalpic", "simulation.corrections=30"};
+  std::vector<std::string> full = physics;
+  full.push_back("simulation.output=full");
+  const Replayed a = Replay("default.toml", physics);
+  const Replayed b = Replay("default.toml", full);
+  ASSERT_EQ(a.recorder.rows.size(), b.recorder.rows.size());
+  for (std::size_t i = 0; i < a.recorder.rows.size(); ++i) {
+    EXPECT_EQ(a.recorder.rows[i].end.pressure_Pa, b.recorder.rows[i].end.pressure_Pa) << i;
+    EXPECT_EQ(a.recorder.rows[i].end.temperature_K, b.recorder.rows[i].end.temperature_K) << i;
+    EXPECT_EQ(a.recorder.rows[i].achieved_angle_rad, b.recorder.rows[i].achieved_angle_rad) << i;
+  }
+  EXPECT_GT(b.recorder.samples.size(), 30u * 8u);
+}
+
 // States outside the equation's validity: a NumericalError (exit status 4) naming the state.
 TEST(ReferenceGasReplay, StatesOutsideValidityAreNumericalErrorsNamingThem) {
   // Below the triple point at t = 0.
