@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "models/fluids/fluid.hpp"
+
 namespace coldgas {
 
 namespace {
@@ -323,6 +325,23 @@ std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
     return fmt::format("key 'limits.min_throat_diameter_m' = {}: expected less than "
                        "'limits.max_throat_diameter_m' = {}",
                        scenario.limits.min_throat_diameter_m, scenario.limits.max_throat_diameter_m);
+  }
+  // gas.model = "reference": a gas the reference equations know, with its R within 1 % (the
+  // loader says the same with the file's lines, tools/io/scenario.cpp).
+  if (scenario.gas.model == GasModel::kReference) {
+    const std::optional<Gas> known = GasFromName(scenario.gas.name);
+    if (!known) {
+      return fmt::format("key 'gas.model' = \"reference\" needs a gas with a reference equation of state: "
+                         "'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" or \"argon\"",
+                         scenario.gas.name);
+    }
+    const Fluid& fluid = FluidOf(*known);
+    const double r = fluid.SpecificGasConstant_J_per_kgK();
+    if (std::fabs(scenario.gas.gas_constant_J_per_kgK - r) > 0.01 * r) {
+      return fmt::format("key 'gas.gas_constant_J_per_kgK' = {}: expected a number within 1 % of {}'s R = {:.6g} "
+                         "J/(kg K) (gas.model = \"reference\")",
+                         scenario.gas.gas_constant_J_per_kgK, fluid.name, r);
+    }
   }
   return std::nullopt;
 }

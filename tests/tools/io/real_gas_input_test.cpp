@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
 
 namespace coldgas {
 namespace {
@@ -114,6 +115,19 @@ TEST(RealGasKeys, ReferenceNeedsTheFluidsGasConstant) {
                         kPath, line));
   // Nitrogen's R of the report (296.76) is within 0.02 % of the equation's 296.80.
   EXPECT_NO_THROW(ParseScenario(text, kPath, {"gas.model=reference"}));
+}
+
+// A typed scenario (a sweep point, a Monte Carlo run) is checked by the same rule.
+TEST(RealGasKeys, ValidateScenarioKeepsTheReferenceGasRule) {
+  Scenario scenario = ParseScenario(DefaultText(), kPath, {"gas.model=reference"});
+  EXPECT_EQ(ValidateScenario(scenario), std::nullopt);
+  scenario.gas.gas_constant_J_per_kgK = 310.0;
+  EXPECT_EQ(ValidateScenario(scenario).value_or(""),
+            "key 'gas.gas_constant_J_per_kgK' = 310: expected a number within 1 % of nitrogen's R = 296.804 J/(kg K) "
+            "(gas.model = \"reference\")");
+  scenario.gas.gas_constant_J_per_kgK = 296.76;
+  scenario.gas.name = "neon";
+  EXPECT_NE(ValidateScenario(scenario).value_or("").find("'gas.name' = \"neon\""), std::string::npos);
 }
 
 }  // namespace
