@@ -7,19 +7,18 @@
 // (2-D Newton, warm-started: ~2 evaluations). Run: bench_real_gas; compare CPU times of the same
 // run (the machine may be shared) and the per-correction counters.
 //
-// Figures (2-core AMD EPYC build machine, shared, load ~4-5; CPU time, medians of 5 repetitions;
+// Figures (2-core AMD EPYC build machine, shared, load ~4-6; CPU time, medians of 5 repetitions;
 // RHS evaluations per correction in brackets):
-//   ideal, design flow (the default replay)          2.68 ms  (24.0)
-//   reference, isothermal, design flow               7.52 ms  (24.0)   2.8x
-//   reference, isenthalpic, design flow              7.35 ms  (24.0)   2.7x (T_0 not read: no throttle solve)
-//   ideal, stagnation flow                           2.79 ms  (24.0)
-//   reference, isothermal, stagnation flow           7.42 ms  (24.0)   2.7x
-//   reference, isenthalpic, stagnation flow         23.3 ms   (26.1)   8.4x the ideal stagnation replay,
-//                                                                      8.7x the default (goal: within 10x)
-// A Helmholtz evaluation of nitrogen costs ~0.2 us (the tank's first law: one a right-hand side);
-// the throttle ~0.6 us a right-hand side: the tank state once more for h, then two warm-started
-// Newton steps. Sharing the tank evaluation between the throttle and the first law would save
-// about a quarter of the last figure.
+//   ideal, design flow (the default replay)          2.57 ms  (24.0)
+//   reference, isothermal, design flow               7.36 ms  (24.0)   2.9x
+//   reference, isenthalpic, design flow              7.40 ms  (24.0)   2.9x (T_0 not read: no throttle solve)
+//   ideal, stagnation flow                           2.68 ms  (24.0)
+//   reference, isothermal, stagnation flow           7.26 ms  (24.0)   2.7x
+//   reference, isenthalpic, stagnation flow         19.4 ms   (26.1)   7.2x the ideal stagnation replay,
+//                                                                      7.5x the default (goal: within 10x)
+// A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
+// side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
+// law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).
 #include <benchmark/benchmark.h>
 
 #include <map>

@@ -30,6 +30,17 @@ bool Valid(const Fluid& fluid, double density_kg_per_m3, double temperature_K, d
   return !CheckDensityTemperature(fluid, density_kg_per_m3, temperature_K).has_value();
 }
 
+/// The tank's state at (rho, T), from the gas's cache when it holds that (rho, T).
+const FluidState& TankState(const ReferenceGas& gas, double density_kg_per_m3, double temperature_K) {
+  TankStateCache& last = gas.last;
+  if (last.density_kg_per_m3 != density_kg_per_m3 || last.temperature_K != temperature_K) {
+    last.state = StateFromDensityTemperature(*gas.fluid, density_kg_per_m3, temperature_K);
+    last.density_kg_per_m3 = density_kg_per_m3;
+    last.temperature_K = temperature_K;
+  }
+  return last.state;
+}
+
 }  // namespace
 
 double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
@@ -41,7 +52,7 @@ double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double tempe
   const Fluid& fluid = *gas.fluid;
   const double density = mass_kg / volume_m3;
   if (!(density > 0.0) || !(temperature_K > 0.0)) return kNaN;
-  const FluidState s = StateFromDensityTemperature(fluid, density, temperature_K);
+  const FluidState& s = TankState(gas, density, temperature_K);
   if (!Valid(fluid, density, temperature_K, s.pressure_Pa) || !(s.cv_J_per_kgK > 0.0)) return kNaN;
   // m c_v dT/dt = (h - u - rho (du/drho)_T) dm/dt + Q_wall  (models/equation_of_state.hpp)
   const double energy_per_mass_out = s.pressure_Pa / density - density * s.du_drho_at_constant_T_J_m3_per_kg2;
@@ -139,7 +150,7 @@ double IsenthalpicOutletTemperature(const ReferenceGas& gas, double mass_kg, dou
   const Fluid& fluid = *gas.fluid;
   const double density = mass_kg / volume_m3;
   if (!(density > 0.0) || !(temperature_K > 0.0)) return kNaN;
-  const FluidState tank = StateFromDensityTemperature(fluid, density, temperature_K);
+  const FluidState tank = TankState(gas, density, temperature_K);
   if (!Valid(fluid, density, temperature_K, tank.pressure_Pa)) return kNaN;
   // Guess: the last outlet state, else one Joule-Thomson step from the tank, T + mu_JT (p_out - p).
   double temperature_guess = guess != nullptr ? guess->temperature_K : 0.0;

@@ -28,9 +28,20 @@
 
 namespace coldgas {
 
-/// A reference fluid (nitrogen, helium, argon) as the tank's gas.
+/// The last tank state evaluated: within one right-hand side the throttle (for h_tank) and then
+/// the first law evaluate the same (rho, T); the second reuses the first's evaluation (the same
+/// numbers, bit for bit: the same function of the same arguments).
+struct TankStateCache {
+  double density_kg_per_m3 = -1.0;
+  double temperature_K = -1.0;
+  FluidState state;
+};
+
+/// A reference fluid (nitrogen, helium, argon) as the tank's gas. Each replay holds its own copy
+/// (the cache is per copy): not to be shared between threads.
 struct ReferenceGas {
   const Fluid* fluid = nullptr;
+  mutable TankStateCache last{};
 };
 
 /// p(rho, T) of the Helmholtz equation, rho = m/V (no checks: any m, T > 0 gives a number).
