@@ -26,9 +26,11 @@ coldgas_test(test_models coldgas::scenario
   models/table53_test.cpp
   models/helmholtz_test.cpp
   models/replay_blocks_test.cpp
+  models/reference_gas_test.cpp   # the reference gas in the replay: first law, isenthalpic regulator
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
+  sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -38,12 +40,14 @@ coldgas_test(test_io coldgas::io
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
   tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
+  tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
   tools/cli/size_command_test.cpp
   tools/cli/sweep_test.cpp
   tools/cli/output_test.cpp
+  tools/cli/real_gas_cli_test.cpp   # simulate with gas.model, tank.fill: the initial tank, exit 2 and 4
   tools/plot_test.cpp
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
@@ -51,4 +55,5 @@ coldgas_test(test_studies coldgas::cli
   studies/optimize_test.cpp
   studies/montecarlo_test.cpp      # the Monte Carlo engine and the as-built design
   studies/montecarlo_cli_test.cpp  # coldgas montecarlo: files, threads, MPI processes, bad input
+  studies/assess_test.cpp          # coldgas assess: the report row, the load for exactly N_c, the JSON
 )

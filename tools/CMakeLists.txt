@@ -41,6 +41,7 @@ add_library(coldgas_cli
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
   cli/processes.cpp         # the processes of an MPI launch: blocks, gathers (montecarlo, sweep)
   cli/sweep_wire.cpp        # sweep points as bytes between processes (CBOR)
+  cli/assess_command.cpp    # coldgas assess (studies/assess.hpp): what each of the report's assumptions costs
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)
