@@ -25,6 +25,8 @@ coldgas_test(test_models coldgas::scenario
   models/table53_test.cpp
   models/helmholtz_test.cpp
   models/replay_blocks_test.cpp
+  models/wall_heat_test.cpp       # inner natural convection, lumped wall (issue 9)
+  models/blowdown_model_test.cpp  # vessel geometry, orifice, perfect gas of the blowdown (issue 9)
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp

@@ -1,0 +1,144 @@
+#include "models/blowdown.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "models/helmholtz.hpp"
+#include "models/real_gas.hpp"
+
+namespace coldgas {
+
+VesselGeometry CylinderGeometry(double length_m, double inner_diameter_m, double wall_thickness_m,
+                                VesselOrientation orientation) {
+  constexpr double pi = std::numbers::pi;
+  const double outer_diameter_m = inner_diameter_m + 2.0 * wall_thickness_m;
+  const double outer_length_m = length_m + 2.0 * wall_thickness_m;
+  VesselGeometry geometry;
+  geometry.volume_m3 = pi / 4.0 * inner_diameter_m * inner_diameter_m * length_m;
+  geometry.inner_area_m2 = pi * inner_diameter_m * length_m + pi / 2.0 * inner_diameter_m * inner_diameter_m;
+  geometry.outer_area_m2 = pi * outer_diameter_m * outer_length_m + pi / 2.0 * outer_diameter_m * outer_diameter_m;
+  geometry.wall_volume_m3 = pi / 4.0 * outer_diameter_m * outer_diameter_m * outer_length_m - geometry.volume_m3;
+  geometry.convection_length_m = orientation == VesselOrientation::kVertical ? length_m : inner_diameter_m;
+  return geometry;
+}
+
+VesselGeometry SphereGeometry(double inner_diameter_m, double wall_thickness_m) {
+  constexpr double pi = std::numbers::pi;
+  const double outer_diameter_m = inner_diameter_m + 2.0 * wall_thickness_m;
+  VesselGeometry geometry;
+  geometry.volume_m3 = pi / 6.0 * inner_diameter_m * inner_diameter_m * inner_diameter_m;
+  geometry.inner_area_m2 = pi * inner_diameter_m * inner_diameter_m;
+  geometry.outer_area_m2 = pi * outer_diameter_m * outer_diameter_m;
+  geometry.wall_volume_m3 = pi / 6.0 * outer_diameter_m * outer_diameter_m * outer_diameter_m - geometry.volume_m3;
+  geometry.convection_length_m = inner_diameter_m;
+  return geometry;
+}
+
+LumpedWall WallOf(const BlowdownParams& params) {
+  LumpedWall wall;
+  wall.mass_kg = params.vessel.wall_volume_m3 * params.wall_density_kg_per_m3;
+  wall.specific_heat_J_per_kgK = params.wall_specific_heat_J_per_kgK;
+  wall.inner_area_m2 = params.vessel.inner_area_m2;
+  wall.outer_area_m2 = params.vessel.outer_area_m2;
+  wall.outer_coefficient_W_per_m2K = params.outer_heat_transfer_coefficient_W_per_m2K;
+  wall.ambient_temperature_K = params.ambient_temperature_K;
+  return wall;
+}
+
+BlowdownGas::BlowdownGas(Gas gas, BlowdownGasModel model, double initial_temperature_K)
+    : fluid_(FluidOf(gas)), model_(model), gas_constant_(fluid_.SpecificGasConstant_J_per_kgK()) {
+  // c_v0 = -R tau^2 alpha0_tautau (the ideal part alone; its delta dependence is ln delta).
+  const double tau = fluid_.reducing_temperature_K / initial_temperature_K;
+  cv_ = -gas_constant_ * IdealAlpha(fluid_.ideal, tau, 1.0).tt;
+}
+
+GasPoint BlowdownGas::FromDensityTemperature(double density_kg_per_m3, double temperature_K) const {
+  GasPoint point;
+  point.density_kg_per_m3 = density_kg_per_m3;
+  point.temperature_K = temperature_K;
+  if (model_ == BlowdownGasModel::kIdeal) {
+    point.pressure_Pa = density_kg_per_m3 * gas_constant_ * temperature_K;
+    point.cv_J_per_kgK = cv_;
+    point.cp_J_per_kgK = cv_ + gas_constant_;
+    point.internal_energy_J_per_kg = cv_ * temperature_K;  // u = 0 at 0 K: only differences count
+    point.enthalpy_J_per_kg = point.cp_J_per_kgK * temperature_K;
+    point.ideal_heat_capacity_ratio = point.cp_J_per_kgK / cv_;
+    return point;
+  }
+  const FluidState state = StateFromDensityTemperature(fluid_, density_kg_per_m3, temperature_K);
+  point.pressure_Pa = state.pressure_Pa;
+  point.cv_J_per_kgK = state.cv_J_per_kgK;
+  point.cp_J_per_kgK = state.cp_J_per_kgK;
+  point.internal_energy_J_per_kg = state.internal_energy_J_per_kg;
+  point.enthalpy_J_per_kg = state.enthalpy_J_per_kg;
+  const double cv0 = -gas_constant_ * IdealAlpha(fluid_.ideal, fluid_.reducing_temperature_K / temperature_K, 1.0).tt;
+  point.ideal_heat_capacity_ratio = (cv0 + gas_constant_) / cv0;
+  return point;
+}
+
+GasPoint BlowdownGas::FromPressureTemperature(double pressure_Pa, double temperature_K) const {
+  const double density = model_ == BlowdownGasModel::kIdeal
+                             ? pressure_Pa / (gas_constant_ * temperature_K)
+                             : DensityFromPressureTemperature(fluid_, pressure_Pa, temperature_K);
+  return FromDensityTemperature(density, temperature_K);
+}
+
+GasPoint BlowdownGas::FromDensityEnergy(double density_kg_per_m3, double internal_energy_J_per_kg,
+                                        double guess_K) const {
+  const double temperature_K =
+      model_ == BlowdownGasModel::kIdeal
+          ? internal_energy_J_per_kg / cv_
+          : TemperatureFromDensityEnergy(fluid_, density_kg_per_m3, internal_energy_J_per_kg, guess_K);
+  return FromDensityTemperature(density_kg_per_m3, temperature_K);
+}
+
+FilmProperties BlowdownGas::Film(double pressure_Pa, double film_temperature_K) const {
+  if (model_ == BlowdownGasModel::kIdeal) {
+    return PerfectGasFilm(fluid_, pressure_Pa, film_temperature_K, cv_ + gas_constant_);
+  }
+  return RealGasFilm(fluid_, pressure_Pa, film_temperature_K);
+}
+
+double OrificeMassFlow_kg_per_s(double discharge_coefficient, double orifice_diameter_m, double back_pressure_Pa,
+                                double stagnation_pressure_Pa, double stagnation_density_kg_per_m3,
+                                double heat_capacity_ratio) {
+  if (stagnation_pressure_Pa <= back_pressure_Pa) return 0.0;
+  const double k = heat_capacity_ratio;
+  const double area_m2 = std::numbers::pi / 4.0 * orifice_diameter_m * orifice_diameter_m;
+  const double ratio = back_pressure_Pa / stagnation_pressure_Pa;
+  const double critical_ratio = std::pow(2.0 / (k + 1.0), k / (k - 1.0));
+  const double rho_p = stagnation_density_kg_per_m3 * stagnation_pressure_Pa;
+  if (ratio <= critical_ratio) {
+    return discharge_coefficient * area_m2 * std::sqrt(k * rho_p * std::pow(2.0 / (k + 1.0), (k + 1.0) / (k - 1.0)));
+  }
+  const double bracket = std::pow(ratio, 2.0 / k) - std::pow(ratio, (k + 1.0) / k);
+  return discharge_coefficient * area_m2 * std::sqrt(2.0 * k / (k - 1.0) * rho_p * std::max(bracket, 0.0));
+}
+
+BlowdownRates ComputeBlowdownRates(const BlowdownParams& params, const BlowdownGas& gas, double gas_mass_kg,
+                                   double gas_energy_J, double wall_temperature_K, double guess_temperature_K) {
+  BlowdownRates rates;
+  const double density = gas_mass_kg / params.vessel.volume_m3;
+  rates.gas = gas.FromDensityEnergy(density, gas_energy_J / gas_mass_kg, guess_temperature_K);
+  const GasPoint& g = rates.gas;
+  rates.mass_flow_kg_per_s =
+      OrificeMassFlow_kg_per_s(params.discharge_coefficient, params.orifice_diameter_m, params.back_pressure_Pa,
+                               g.pressure_Pa, g.density_kg_per_m3, g.ideal_heat_capacity_ratio);
+  if (params.heat_transfer == BlowdownHeat::kWall) {
+    const LumpedWall wall = WallOf(params);
+    const double film_temperature_K = 0.5 * (g.temperature_K + wall_temperature_K);
+    const FilmProperties film = gas.Film(g.pressure_Pa, film_temperature_K);
+    rates.inner_coefficient_W_per_m2K =
+        InnerNaturalConvection(film, wall_temperature_K, g.temperature_K, params.vessel.convection_length_m)
+            .coefficient_W_per_m2K;
+    rates.wall_to_gas_W =
+        WallToGasHeat_W(rates.inner_coefficient_W_per_m2K, wall.inner_area_m2, wall_temperature_K, g.temperature_K);
+    rates.ambient_to_wall_W = AmbientToWallHeat_W(wall, wall_temperature_K);
+    rates.wall_temperature_rate_K_per_s = WallTemperatureRate_K_per_s(wall, wall_temperature_K, rates.wall_to_gas_W);
+  }
+  rates.gas_mass_rate_kg_per_s = -rates.mass_flow_kg_per_s;
+  rates.gas_energy_rate_W = -g.enthalpy_J_per_kg * rates.mass_flow_kg_per_s + rates.wall_to_gas_W;
+  return rates;
+}
+
+}  // namespace coldgas

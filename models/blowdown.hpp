@@ -1,0 +1,150 @@
+#pragma once
+/// A ground-test blowdown as pure functions: a rigid vessel of gas discharging through an orifice,
+/// with or without heat exchange with its wall (models/wall_heat.hpp). sim/blowdown.* integrates
+/// it in time. The balances (control volume = the vessel's gas, V fixed):
+///   dm/dt = -mdot
+///   d(m u)/dt = -h mdot + Q_wall                       (h: the vessel gas's own enthalpy)
+///   m_w c_w dT_w/dt = h_out A_out (T_amb - T_w) - Q_wall, Q_wall = h_in A_in (T_w - T)
+/// and the gas state from (rho = m/V, u): the reference equation of state (T from (rho, u) by
+/// Newton, models/real_gas.hpp) or a perfect gas (u = c_v T with the fluid's R and its ideal-gas
+/// c_v at the initial temperature, constant).
+///
+/// The orifice (OrificeMassFlow_kg_per_s) is the isentropic nozzle of a perfect gas with the exponent
+/// k = c_p0/c_v0 (the ideal-gas ratio at the vessel temperature) and the pressure and density of the
+/// real stagnation state (the vessel gas), as HydDown computes it
+/// (andr1976/HydDown src/hyddown/transport.py, gas_release_rate, after the Yellow Book, CPR 14E (1996), eq. 2.22):
+///   choked, p_b/p_0 <= (2/(k+1))^(k/(k-1)):  mdot = C_d A sqrt(k rho_0 p_0 (2/(k+1))^((k+1)/(k-1)))
+///   else:  mdot = C_d A sqrt(2 k/(k-1) rho_0 p_0 [(p_b/p_0)^(2/k) - (p_b/p_0)^((k+1)/k)])
+/// Why this and not the isentropic expansion computed with the real equation of state: C_d is the
+/// one fitted number of such an experiment and it absorbs the throat's real-gas departure (at
+/// 150 bar and 288 K nitrogen has Z = 1.016 in the vessel, closer to 1 at the throat); the
+/// formula keeps the calibrated C_d comparable with the one HydDown's users fit, and it never
+/// needs a throat state, which for the adiabatic models would fall inside the two-phase dome.
+
+#include <optional>
+
+#include "models/fluids/fluid.hpp"
+#include "models/wall_heat.hpp"
+
+namespace coldgas {
+
+enum class BlowdownGasModel { kIdeal, kReference };
+enum class BlowdownHeat { kAdiabatic, kWall };
+enum class VesselShape { kSizedSphere, kSphere, kCylinder };
+enum class VesselOrientation { kVertical, kHorizontal };
+
+/// The [blowdown] section as the scenario file gives it (docs/scenario-format.md); the command
+/// resolves it into BlowdownParams (the sized sphere from the sizing).
+struct BlowdownInputs {
+  Gas gas = Gas::kNitrogen;
+  BlowdownGasModel gas_model = BlowdownGasModel::kReference;
+  BlowdownHeat heat_transfer = BlowdownHeat::kWall;
+  VesselShape vessel = VesselShape::kSizedSphere;
+  VesselOrientation orientation = VesselOrientation::kVertical;
+  std::optional<double> length_m;
+  std::optional<double> inner_diameter_m;
+  std::optional<double> wall_thickness_m;
+  std::optional<double> wall_density_kg_per_m3;
+  double wall_specific_heat_J_per_kgK = 500.0;
+  double outer_heat_transfer_coefficient_W_per_m2K = 5.0;
+  std::optional<double> ambient_temperature_K;
+  std::optional<double> initial_pressure_Pa;
+  std::optional<double> initial_temperature_K;
+  std::optional<double> orifice_diameter_m;
+  double discharge_coefficient = 0.8;
+  double back_pressure_Pa = 101325.0;
+  double end_time_s = 3600.0;
+  double output_interval_s = 0.1;
+  double relative_tolerance = 1e-10;
+};
+
+/// The vessel's inner volume and areas and its wall, from its shape (flat-ended cylinder: the
+/// outer cylinder is D + 2t by L + 2t).
+struct VesselGeometry {
+  double volume_m3 = 0.0;
+  double inner_area_m2 = 0.0;
+  double outer_area_m2 = 0.0;
+  double wall_volume_m3 = 0.0;
+  double convection_length_m = 0.0;  // the height of a vertical cylinder, else the inner diameter
+};
+VesselGeometry CylinderGeometry(double length_m, double inner_diameter_m, double wall_thickness_m,
+                                VesselOrientation orientation);
+VesselGeometry SphereGeometry(double inner_diameter_m, double wall_thickness_m);
+
+/// Everything a blowdown run needs, in SI.
+struct BlowdownParams {
+  Gas gas = Gas::kNitrogen;
+  BlowdownGasModel gas_model = BlowdownGasModel::kReference;
+  BlowdownHeat heat_transfer = BlowdownHeat::kWall;
+  VesselGeometry vessel;
+  double wall_density_kg_per_m3 = 7800.0;
+  double wall_specific_heat_J_per_kgK = 500.0;
+  double outer_heat_transfer_coefficient_W_per_m2K = 5.0;
+  double ambient_temperature_K = 288.0;
+  double orifice_diameter_m = 0.0;
+  double discharge_coefficient = 0.8;
+  double back_pressure_Pa = 101325.0;
+  double initial_pressure_Pa = 0.0;
+  double initial_temperature_K = 0.0;
+  double end_time_s = 100.0;
+  double output_interval_s = 0.1;
+  double relative_tolerance = 1e-10;
+};
+
+LumpedWall WallOf(const BlowdownParams& params);
+
+/// The vessel gas's state as the balances need it.
+struct GasPoint {
+  double density_kg_per_m3 = 0.0;
+  double temperature_K = 0.0;
+  double pressure_Pa = 0.0;
+  double internal_energy_J_per_kg = 0.0;
+  double enthalpy_J_per_kg = 0.0;
+  double cp_J_per_kgK = 0.0;
+  double cv_J_per_kgK = 0.0;
+  double ideal_heat_capacity_ratio = 0.0;  // k0 = c_p0/c_v0 at T (the orifice's exponent)
+};
+
+/// The gas of a blowdown: the reference equation or the perfect gas of the same fluid.
+class BlowdownGas {
+ public:
+  BlowdownGas(Gas gas, BlowdownGasModel model, double initial_temperature_K);
+  const Fluid& fluid() const { return fluid_; }
+  BlowdownGasModel model() const { return model_; }
+  /// The perfect gas's constants (R, c_v0 at the initial temperature).
+  double gas_constant_J_per_kgK() const { return gas_constant_; }
+  double perfect_cv_J_per_kgK() const { return cv_; }
+  GasPoint FromPressureTemperature(double pressure_Pa, double temperature_K) const;
+  GasPoint FromDensityTemperature(double density_kg_per_m3, double temperature_K) const;
+  /// Throws NoSolutionError where the reference equation has no gas state (the dome, the range).
+  GasPoint FromDensityEnergy(double density_kg_per_m3, double internal_energy_J_per_kg, double guess_K) const;
+  /// The film's properties at (p, T_film) for the wall correlation (nitrogen only).
+  FilmProperties Film(double pressure_Pa, double film_temperature_K) const;
+
+ private:
+  const Fluid& fluid_;
+  BlowdownGasModel model_;
+  double gas_constant_ = 0.0;
+  double cv_ = 0.0;
+};
+
+/// The orifice flow above, 0 when p_0 <= p_b (no inflow).
+double OrificeMassFlow_kg_per_s(double discharge_coefficient, double orifice_diameter_m, double back_pressure_Pa,
+                                double stagnation_pressure_Pa, double stagnation_density_kg_per_m3,
+                                double heat_capacity_ratio);
+
+/// The right-hand side at one state (m, U = m u, T_w).
+struct BlowdownRates {
+  GasPoint gas;
+  double mass_flow_kg_per_s = 0.0;
+  double inner_coefficient_W_per_m2K = 0.0;
+  double wall_to_gas_W = 0.0;
+  double ambient_to_wall_W = 0.0;
+  double gas_mass_rate_kg_per_s = 0.0;     // dm/dt
+  double gas_energy_rate_W = 0.0;          // d(m u)/dt
+  double wall_temperature_rate_K_per_s = 0.0;
+};
+BlowdownRates ComputeBlowdownRates(const BlowdownParams& params, const BlowdownGas& gas, double gas_mass_kg,
+                                   double gas_energy_J, double wall_temperature_K, double guess_temperature_K);
+
+}  // namespace coldgas

@@ -1,0 +1,71 @@
+#include "models/wall_heat.hpp"
+
+#include <cmath>
+
+#include "models/real_gas.hpp"
+
+namespace coldgas {
+
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K) {
+  const double density = DensityFromPressureTemperature(fluid, pressure_Pa, film_temperature_K);
+  const FluidState state = StateFromDensityTemperature(fluid, density, film_temperature_K);
+  const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
+  FilmProperties film;
+  film.density_kg_per_m3 = density;
+  film.cp_J_per_kgK = state.cp_J_per_kgK;
+  film.viscosity_Pa_s = transport.viscosity_Pa_s;
+  film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
+  // beta = -(1/rho)(drho/dT)_p = (dp/dT)_rho / (rho (dp/drho)_T)
+  film.expansion_coefficient_per_K =
+      state.dp_dT_at_constant_rho_Pa_per_K / (density * state.dp_drho_at_constant_T_m2_per_s2);
+  return film;
+}
+
+FilmProperties PerfectGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                              double cp_J_per_kgK) {
+  const double density = pressure_Pa / (fluid.SpecificGasConstant_J_per_kgK() * film_temperature_K);
+  const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
+  FilmProperties film;
+  film.density_kg_per_m3 = density;
+  film.cp_J_per_kgK = cp_J_per_kgK;
+  film.viscosity_Pa_s = transport.viscosity_Pa_s;
+  film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
+  film.expansion_coefficient_per_K = 1.0 / film_temperature_K;
+  return film;
+}
+
+double NaturalConvectionNusselt(double rayleigh) {
+  // Geankoplis (1993) eq. 4.7-4, Table 4.7-1, vertical planes and cylinders.
+  if (rayleigh >= 1e9) return 0.13 * std::cbrt(rayleigh);
+  if (rayleigh >= 1e4) return 0.59 * std::sqrt(std::sqrt(rayleigh));
+  return 1.36 * std::pow(rayleigh, 0.2);
+}
+
+NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall_temperature_K,
+                                         double gas_temperature_K, double length_m) {
+  NaturalConvection result;
+  const double kinematic_viscosity_m2_per_s = film.viscosity_Pa_s / film.density_kg_per_m3;
+  result.grashof = kStandardGravity_m_per_s2 * film.expansion_coefficient_per_K *
+                   std::abs(wall_temperature_K - gas_temperature_K) * length_m * length_m * length_m /
+                   (kinematic_viscosity_m2_per_s * kinematic_viscosity_m2_per_s);
+  result.prandtl = film.cp_J_per_kgK * film.viscosity_Pa_s / film.thermal_conductivity_W_per_mK;
+  result.rayleigh = result.grashof * result.prandtl;
+  result.nusselt = NaturalConvectionNusselt(result.rayleigh);
+  result.coefficient_W_per_m2K = result.nusselt * film.thermal_conductivity_W_per_mK / length_m;
+  return result;
+}
+
+double WallToGasHeat_W(double inner_coefficient_W_per_m2K, double inner_area_m2, double wall_temperature_K,
+                       double gas_temperature_K) {
+  return inner_coefficient_W_per_m2K * inner_area_m2 * (wall_temperature_K - gas_temperature_K);
+}
+
+double AmbientToWallHeat_W(const LumpedWall& wall, double wall_temperature_K) {
+  return wall.outer_coefficient_W_per_m2K * wall.outer_area_m2 * (wall.ambient_temperature_K - wall_temperature_K);
+}
+
+double WallTemperatureRate_K_per_s(const LumpedWall& wall, double wall_temperature_K, double wall_to_gas_W) {
+  return (AmbientToWallHeat_W(wall, wall_temperature_K) - wall_to_gas_W) / (wall.mass_kg * wall.specific_heat_J_per_kgK);
+}
+
+}  // namespace coldgas

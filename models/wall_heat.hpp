@@ -1,0 +1,81 @@
+#pragma once
+/// Heat exchange between a vessel's gas, its wall and the surroundings, as pure functions: the
+/// inner natural convection (a Nusselt correlation with the gas properties at the film
+/// temperature) and a lumped wall (one temperature, mass and specific heat) with a constant outer
+/// coefficient to an ambient temperature.
+///
+/// The inner correlation (NaturalConvectionNusselt): Nu = C Ra^n with Ra = Gr Pr,
+/// Gr = g beta |T_w - T_g| L^3 / nu^2, Pr = c_p mu / k, h = Nu k / L, in the three ranges of
+/// C. J. Geankoplis, "Transport Processes and Unit Operations", 3rd ed., Prentice-Hall (1993),
+/// eq. 4.7-4 and Table 4.7-1, vertical planes and cylinders:
+///   Ra < 1e4        C = 1.36, n = 1/5
+///   1e4 <= Ra < 1e9 C = 0.59, n = 1/4   (laminar)
+///   Ra >= 1e9       C = 0.13, n = 1/3   (turbulent; h then does not depend on L)
+/// This is the form, and the film temperature (T_w + T_g)/2 at the vessel pressure, that HydDown
+/// uses for vessel blowdown (andr1976/HydDown, src/hyddown/transport.py, Nu() and h_inside(),
+/// citing the same Geankoplis equation; HydDown writes the exponent 1/3 as 0.333). L is the
+/// vessel's height for a vertical cylinder and its inner diameter for a sphere or a horizontal
+/// cylinder (VesselGeometry::convection_length_m); those shapes take the vertical-plate constants
+/// too, as HydDown does (in the turbulent range, where a gas vessel at tens of bar sits, the
+/// correlations for horizontal cylinders and spheres have the same 0.13 Ra^(1/3) form).
+
+#include "models/fluids/fluid.hpp"
+
+namespace coldgas {
+
+inline constexpr double kStandardGravity_m_per_s2 = 9.80665;
+
+/// The gas properties the correlation needs, at the film state.
+struct FilmProperties {
+  double density_kg_per_m3 = 0.0;
+  double cp_J_per_kgK = 0.0;
+  double viscosity_Pa_s = 0.0;
+  double thermal_conductivity_W_per_mK = 0.0;
+  double expansion_coefficient_per_K = 0.0;  // beta = -(1/rho) (drho/dT)_p
+};
+
+/// The film of a real gas at (p, T_film): rho from the reference equation (gas root), beta =
+/// (dp/dT)_rho / (rho (dp/drho)_T), mu and k from the fluid's transport correlation (nitrogen
+/// only; NoSolutionError for a fluid without one, or a state outside the equation's range).
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K);
+
+/// The film of a perfect gas: rho = p/(R T), beta = 1/T, the given c_p, and mu and k from the
+/// fluid's transport correlation at that density (nitrogen only).
+FilmProperties PerfectGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                              double cp_J_per_kgK);
+
+/// Geankoplis Table 4.7-1 (above): Nu of a Rayleigh number >= 0.
+double NaturalConvectionNusselt(double rayleigh);
+
+struct NaturalConvection {
+  double grashof = 0.0;
+  double prandtl = 0.0;
+  double rayleigh = 0.0;
+  double nusselt = 0.0;
+  double coefficient_W_per_m2K = 0.0;  // h = Nu k / L
+};
+
+/// The inner coefficient for a wall at T_wall and gas at T_gas, the film's properties given, over
+/// the characteristic length L.
+NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall_temperature_K,
+                                         double gas_temperature_K, double length_m);
+
+/// The lumped wall: one temperature for the whole shell.
+struct LumpedWall {
+  double mass_kg = 0.0;
+  double specific_heat_J_per_kgK = 0.0;
+  double inner_area_m2 = 0.0;
+  double outer_area_m2 = 0.0;
+  double outer_coefficient_W_per_m2K = 0.0;  // to the ambient (constant)
+  double ambient_temperature_K = 0.0;
+};
+
+/// Heat from the wall into the gas: Q = h A_in (T_w - T_g), W.
+double WallToGasHeat_W(double inner_coefficient_W_per_m2K, double inner_area_m2, double wall_temperature_K,
+                       double gas_temperature_K);
+/// Heat from the ambient into the wall: h_out A_out (T_amb - T_w), W.
+double AmbientToWallHeat_W(const LumpedWall& wall, double wall_temperature_K);
+/// dT_w/dt = (Q_ambient - Q_gas) / (m_w c_w).
+double WallTemperatureRate_K_per_s(const LumpedWall& wall, double wall_temperature_K, double wall_to_gas_W);
+
+}  // namespace coldgas

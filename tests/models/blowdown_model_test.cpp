@@ -1,0 +1,100 @@
+// models/blowdown: the vessel geometry against the derived geometry of the Haque I1 data file
+// (tests/data/haque1992_I1.json, computed there independently), the orifice against the
+// isentropic nozzle's closed forms, and the gas of the balances against the equation of state.
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "models/blowdown.hpp"
+#include "models/real_gas.hpp"
+
+namespace coldgas {
+namespace {
+
+nlohmann::json HaqueData() {
+  std::ifstream in(std::string(COLDGAS_SOURCE_DIR) + "/tests/data/haque1992_I1.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(BlowdownModel, CylinderGeometryEqualsTheDataFilesDerivation) {
+  // Rounding only: 1e-12 relative.
+  const nlohmann::json derived = HaqueData()["setup"]["derived_geometry"];
+  const VesselGeometry g = CylinderGeometry(1.524, 0.273, 0.025, VesselOrientation::kVertical);
+  EXPECT_NEAR(g.volume_m3 / derived["inner_volume_m3"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(g.inner_area_m2 / derived["inner_area_m2"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(g.outer_area_m2 / derived["outer_area_m2"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(g.wall_volume_m3 / derived["wall_volume_m3"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(g.convection_length_m, 1.524);
+  EXPECT_EQ(CylinderGeometry(1.524, 0.273, 0.025, VesselOrientation::kHorizontal).convection_length_m, 0.273);
+}
+
+TEST(BlowdownModel, SphereGeometry) {
+  const VesselGeometry g = SphereGeometry(0.28, 0.002);
+  EXPECT_NEAR(g.volume_m3, std::numbers::pi / 6 * 0.28 * 0.28 * 0.28, 1e-17);
+  EXPECT_NEAR(g.inner_area_m2, std::numbers::pi * 0.28 * 0.28, 1e-16);
+  EXPECT_NEAR(g.wall_volume_m3, std::numbers::pi / 6 * (0.284 * 0.284 * 0.284 - 0.28 * 0.28 * 0.28), 1e-17);
+  EXPECT_EQ(g.convection_length_m, 0.28);
+}
+
+TEST(BlowdownModel, OrificeChokedAndUnchokedClosedForms) {
+  // C_d 0.7, d 5 mm, p_0 100 bar, rho_0 110 kg/m3, k 1.4: choked mdot =
+  // 0.7 * pi/4 * 0.005^2 * sqrt(1.4 * 110 * 1e7 * (2/2.4)^6) = 0.31213650 kg/s (by hand).
+  EXPECT_NEAR(OrificeMassFlow_kg_per_s(0.7, 0.005, 1e5, 100e5, 110.0, 1.4) / 0.3121364971429178, 1.0, 1e-12);
+  // p_b/p_0 = 0.9: 0.7 A sqrt(2*1.4/0.4 * 110 * 1e7 * (0.9^(2/1.4) - 0.9^(2.4/1.4))) = 0.19263451 kg/s.
+  EXPECT_NEAR(OrificeMassFlow_kg_per_s(0.7, 0.005, 90e5, 100e5, 110.0, 1.4) / 0.19263451293714484, 1.0, 1e-12);
+  // Continuous at the critical ratio (2/(k+1))^(k/(k-1)): the two forms meet (1e-12: rounding).
+  const double k = 1.4;
+  const double critical = std::pow(2.0 / (k + 1.0), k / (k - 1.0));
+  const double choked = OrificeMassFlow_kg_per_s(0.7, 0.005, critical * 100e5 * (1 - 1e-15), 100e5, 110.0, k);
+  const double unchoked = OrificeMassFlow_kg_per_s(0.7, 0.005, critical * 100e5 * (1 + 1e-13), 100e5, 110.0, k);
+  EXPECT_NEAR(unchoked / choked, 1.0, 1e-12);
+  EXPECT_EQ(OrificeMassFlow_kg_per_s(0.7, 0.005, 100e5, 100e5, 110.0, k), 0.0);  // no pressure difference
+  EXPECT_EQ(OrificeMassFlow_kg_per_s(0.7, 0.005, 101e5, 100e5, 110.0, k), 0.0);  // no inflow modelled
+}
+
+TEST(BlowdownModel, PerfectGasIsNitrogensIdealGasAtTheInitialTemperature) {
+  // Nitrogen's ideal-gas c_v0/R at 288 K is 2.5 to within 0.1 % (the vibrational mode is frozen).
+  const BlowdownGas ideal(Gas::kNitrogen, BlowdownGasModel::kIdeal, 288.0);
+  EXPECT_NEAR(ideal.perfect_cv_J_per_kgK() / ideal.gas_constant_J_per_kgK(), 2.5, 2.5e-3);
+  const GasPoint point = ideal.FromPressureTemperature(150e5, 288.0);
+  EXPECT_NEAR(point.pressure_Pa / (point.density_kg_per_m3 * ideal.gas_constant_J_per_kgK() * 288.0), 1.0, 1e-15);
+  EXPECT_NEAR(ideal.FromDensityEnergy(point.density_kg_per_m3, point.internal_energy_J_per_kg, 0.0).temperature_K, 288.0, 1e-12);
+  // The reference gas at the same state: real nitrogen at 150 bar, 288 K is 1.6 % less dense than
+  // the perfect gas (Z = 1.016; issue 9 quotes 0.98-1.06 over 157-246 bar), and T from (rho, u)
+  // returns the state's T (to 1e-9 relative).
+  const BlowdownGas real(Gas::kNitrogen, BlowdownGasModel::kReference, 288.0);
+  const GasPoint r = real.FromPressureTemperature(150e5, 288.0);
+  const double z = r.pressure_Pa / (r.density_kg_per_m3 * real.gas_constant_J_per_kgK() * 288.0);
+  EXPECT_GT(z, 1.01);
+  EXPECT_LT(z, 1.02);
+  EXPECT_NEAR(real.FromDensityEnergy(r.density_kg_per_m3, r.internal_energy_J_per_kg, 250.0).temperature_K / 288.0, 1.0, 1e-9);
+  // The orifice's exponent is the ideal-gas k0 = c_p0/c_v0 of the real gas's temperature.
+  EXPECT_NEAR(r.ideal_heat_capacity_ratio, point.ideal_heat_capacity_ratio, 1e-12);
+}
+
+TEST(BlowdownModel, RatesCloseTheEnergyBalance) {
+  BlowdownParams params;
+  params.vessel = CylinderGeometry(1.524, 0.273, 0.025, VesselOrientation::kVertical);
+  params.orifice_diameter_m = 0.00635;
+  params.initial_temperature_K = 288.0;
+  const BlowdownGas gas(Gas::kNitrogen, BlowdownGasModel::kReference, 288.0);
+  const GasPoint start = gas.FromPressureTemperature(60e5, 230.0);
+  const double m = start.density_kg_per_m3 * params.vessel.volume_m3;
+  const BlowdownRates rates = ComputeBlowdownRates(params, gas, m, m * start.internal_energy_J_per_kg, 285.0, 230.0);
+  EXPECT_GT(rates.wall_to_gas_W, 0.0);  // the warmer wall heats the gas
+  EXPECT_NEAR(rates.gas_energy_rate_W,
+              -start.enthalpy_J_per_kg * rates.mass_flow_kg_per_s + rates.wall_to_gas_W,
+              1e-9 * std::abs(start.enthalpy_J_per_kg * rates.mass_flow_kg_per_s));
+  EXPECT_EQ(rates.gas_mass_rate_kg_per_s, -rates.mass_flow_kg_per_s);
+  params.heat_transfer = BlowdownHeat::kAdiabatic;
+  const BlowdownRates adiabatic = ComputeBlowdownRates(params, gas, m, m * start.internal_energy_J_per_kg, 285.0, 230.0);
+  EXPECT_EQ(adiabatic.wall_to_gas_W, 0.0);
+  EXPECT_EQ(adiabatic.wall_temperature_rate_K_per_s, 0.0);
+}
+
+}  // namespace
+}  // namespace coldgas

@@ -1,0 +1,108 @@
+// models/wall_heat: the inner natural-convection coefficient against values computed by hand from
+// Geankoplis's Nu = C Ra^n (the arithmetic is written beside each), the film properties against
+// the equation of state's own derivatives and the perfect-gas limits, and the lumped wall.
+// Tolerances: 1e-12 relative where the same closed form is evaluated in another order (rounding
+// only); looser ones are stated where a finite difference or a physical limit is compared.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "models/errors.hpp"
+#include "models/fluids/fluid.hpp"
+#include "models/real_gas.hpp"
+#include "models/wall_heat.hpp"
+
+namespace coldgas {
+namespace {
+
+FilmProperties HandFilm() {
+  FilmProperties film;
+  film.density_kg_per_m3 = 100.0;
+  film.cp_J_per_kgK = 1100.0;
+  film.viscosity_Pa_s = 2e-5;
+  film.thermal_conductivity_W_per_mK = 0.03;
+  film.expansion_coefficient_per_K = 0.004;
+  return film;
+}
+
+TEST(WallHeat, TurbulentRangeAgainstHandValues) {
+  // nu = 2e-5/100 = 2e-7 m2/s; Gr = 9.80665 * 0.004 * 50 * 1.5^3 / (2e-7)^2 = 1.6548721875e14;
+  // Pr = 1100 * 2e-5 / 0.03 = 0.733333; Ra = 1.2135729375e14 >= 1e9: Nu = 0.13 Ra^(1/3) = 6436.2363;
+  // h = Nu * 0.03 / 1.5 = 128.72473 W/(m2 K).
+  const NaturalConvection c = InnerNaturalConvection(HandFilm(), 300.0, 250.0, 1.5);
+  EXPECT_NEAR(c.grashof / 1.6548721875e14, 1.0, 1e-12);
+  EXPECT_NEAR(c.prandtl, 0.7333333333333334, 1e-15);
+  EXPECT_NEAR(c.rayleigh / 1.2135729375e14, 1.0, 1e-12);
+  EXPECT_NEAR(c.nusselt / 6436.236294453994, 1.0, 1e-12);
+  EXPECT_NEAR(c.coefficient_W_per_m2K / 128.72472588907988, 1.0, 1e-12);
+  // Only |T_w - T_g| counts: the gas warmer than the wall gives the same coefficient.
+  EXPECT_EQ(InnerNaturalConvection(HandFilm(), 250.0, 300.0, 1.5).coefficient_W_per_m2K, c.coefficient_W_per_m2K);
+}
+
+TEST(WallHeat, LaminarAndLowRangesAgainstHandValues) {
+  // L = 0.01 m, dT = 10 K: Ra = 7.1915433e6 in [1e4, 1e9): Nu = 0.59 Ra^(1/4) = 30.553259, h = 91.659776.
+  const NaturalConvection laminar = InnerNaturalConvection(HandFilm(), 260.0, 250.0, 0.01);
+  EXPECT_NEAR(laminar.rayleigh / 7191543.333333334, 1.0, 1e-12);
+  EXPECT_NEAR(laminar.nusselt / 30.553258681388787, 1.0, 1e-12);
+  EXPECT_NEAR(laminar.coefficient_W_per_m2K / 91.65977604416635, 1.0, 1e-12);
+  // L = 1 mm, dT = 1 K: Ra = 719.15433 < 1e4: Nu = 1.36 Ra^(1/5) = 5.0687787, h = 152.06336.
+  const NaturalConvection low = InnerNaturalConvection(HandFilm(), 251.0, 250.0, 0.001);
+  EXPECT_NEAR(low.nusselt / 5.068778678050549, 1.0, 1e-12);
+  EXPECT_NEAR(low.coefficient_W_per_m2K / 152.06336034151647, 1.0, 1e-12);
+  // The range ends, on their upper side (Table 4.7-1's rows start there).
+  EXPECT_DOUBLE_EQ(NaturalConvectionNusselt(1e9), 0.13 * 1e3);
+  EXPECT_DOUBLE_EQ(NaturalConvectionNusselt(1e4), 0.59 * 10.0);
+  EXPECT_EQ(NaturalConvectionNusselt(0.0), 0.0);  // no temperature difference, no convection
+}
+
+TEST(WallHeat, RealGasFilmMatchesTheEquationOfState) {
+  const Fluid& n2 = Nitrogen();
+  const double p = 100e5;
+  const double T = 250.0;
+  const FilmProperties film = RealGasFilm(n2, p, T);
+  EXPECT_NEAR(PressureFromDensityTemperature(n2, film.density_kg_per_m3, T) / p, 1.0, 1e-12);
+  // beta = -(1/rho)(drho/dT)_p by a central difference of rho(p, T) with dT = 1e-3 K: truncation
+  // ~ (dT)^2 rho'''/6 ~ 1e-8 relative, rounding ~ 1e-16/1e-3 ~ 1e-13: checked to 1e-6.
+  const double dT = 1e-3;
+  const double drho_dT = (DensityFromPressureTemperature(n2, p, T + dT) - DensityFromPressureTemperature(n2, p, T - dT)) / (2 * dT);
+  EXPECT_NEAR(film.expansion_coefficient_per_K / (-drho_dT / film.density_kg_per_m3), 1.0, 1e-6);
+  const TransportProperties transport = TransportFromDensityTemperature(n2, film.density_kg_per_m3, T);
+  EXPECT_EQ(film.viscosity_Pa_s, transport.viscosity_Pa_s);
+  EXPECT_EQ(film.thermal_conductivity_W_per_mK, transport.thermal_conductivity_W_per_mK);
+  // Real nitrogen at 100 bar, 250 K expands more than a perfect gas (beta T > 1): 1 < beta T < 1.5.
+  EXPECT_GT(film.expansion_coefficient_per_K * T, 1.0);
+  EXPECT_LT(film.expansion_coefficient_per_K * T, 1.5);
+}
+
+TEST(WallHeat, RealFilmTendsToThePerfectOneAtLowPressure) {
+  // At 1 kPa nitrogen's Z - 1 is ~ 1e-5, so rho and beta agree with the perfect gas to 1e-4.
+  const Fluid& n2 = Nitrogen();
+  const FilmProperties real = RealGasFilm(n2, 1e3, 300.0);
+  const FilmProperties perfect = PerfectGasFilm(n2, 1e3, 300.0, real.cp_J_per_kgK);
+  EXPECT_NEAR(real.density_kg_per_m3 / perfect.density_kg_per_m3, 1.0, 1e-4);
+  EXPECT_NEAR(real.expansion_coefficient_per_K / perfect.expansion_coefficient_per_K, 1.0, 1e-4);
+  EXPECT_EQ(perfect.expansion_coefficient_per_K, 1.0 / 300.0);
+}
+
+TEST(WallHeat, NoTransportDataIsNamed) {
+  EXPECT_THROW(RealGasFilm(Helium(), 1e6, 300.0), NoSolutionError);
+}
+
+TEST(WallHeat, LumpedWallRates) {
+  LumpedWall wall;
+  wall.mass_kg = 310.0;
+  wall.specific_heat_J_per_kgK = 500.0;
+  wall.inner_area_m2 = 1.4;
+  wall.outer_area_m2 = 1.8;
+  wall.outer_coefficient_W_per_m2K = 5.0;
+  wall.ambient_temperature_K = 288.0;
+  // Q_gas = 100 * 1.4 * (285 - 200) = 11900 W; Q_amb = 5 * 1.8 * (288 - 285) = 27 W;
+  // dT_w/dt = (27 - 11900) / (310 * 500) = -0.0766 K/s.
+  const double q_gas = WallToGasHeat_W(100.0, wall.inner_area_m2, 285.0, 200.0);
+  EXPECT_DOUBLE_EQ(q_gas, 11900.0);
+  EXPECT_DOUBLE_EQ(AmbientToWallHeat_W(wall, 285.0), 27.0);
+  EXPECT_NEAR(WallTemperatureRate_K_per_s(wall, 285.0, q_gas), (27.0 - 11900.0) / 155000.0, 1e-16);
+}
+
+}  // namespace
+}  // namespace coldgas
