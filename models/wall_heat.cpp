@@ -5,6 +5,9 @@
 #include "models/real_gas.hpp"
 
 namespace coldgas {
+namespace {
+constexpr double kGravity_m_per_s2 = 9.80665;  // standard gravity
+}  // namespace
 
 FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K) {
   const double density = DensityFromPressureTemperature(fluid, pressure_Pa, film_temperature_K);
@@ -45,7 +48,7 @@ NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall
                                          double gas_temperature_K, double length_m) {
   NaturalConvection result;
   const double kinematic_viscosity_m2_per_s = film.viscosity_Pa_s / film.density_kg_per_m3;
-  result.grashof = kStandardGravity_m_per_s2 * film.expansion_coefficient_per_K *
+  result.grashof = kGravity_m_per_s2 * film.expansion_coefficient_per_K *
                    std::abs(wall_temperature_K - gas_temperature_K) * length_m * length_m * length_m /
                    (kinematic_viscosity_m2_per_s * kinematic_viscosity_m2_per_s);
   result.prandtl = film.cp_J_per_kgK * film.viscosity_Pa_s / film.thermal_conductivity_W_per_mK;

@@ -5,7 +5,7 @@
 /// coefficient to an ambient temperature.
 ///
 /// The inner correlation (NaturalConvectionNusselt): Nu = C Ra^n with Ra = Gr Pr,
-/// Gr = g beta |T_w - T_g| L^3 / nu^2, Pr = c_p mu / k, h = Nu k / L, in the three ranges of
+/// Gr = g beta |T_w - T_g| L^3 / nu^2 (g = 9.80665 m/s2), Pr = c_p mu / k, h = Nu k / L, in the three ranges of
 /// C. J. Geankoplis, "Transport Processes and Unit Operations", 3rd ed., Prentice-Hall (1993),
 /// eq. 4.7-4 and Table 4.7-1, vertical planes and cylinders:
 ///   Ra < 1e4        C = 1.36, n = 1/5
@@ -22,8 +22,6 @@
 #include "models/fluids/fluid.hpp"
 
 namespace coldgas {
-
-inline constexpr double kStandardGravity_m_per_s2 = 9.80665;
 
 /// The gas properties the correlation needs, at the film state.
 struct FilmProperties {

@@ -30,6 +30,7 @@ coldgas_test(test_models coldgas::scenario
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
+  sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp

@@ -10,6 +10,7 @@ add_library(coldgas_scenario
   io/scenario_text.cpp   # Scenario::text with the --set values written in
   io/suggestions.cpp     # "did you mean"
   io/toml_values.cpp     # --set values read as their key's type, TOML text of values
+  io/blowdown_scenario.cpp # [blowdown] resolved: the sized sphere or the given vessel
 )
 add_library(coldgas::scenario ALIAS coldgas_scenario)
 target_include_directories(coldgas_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
@@ -23,6 +24,7 @@ add_library(coldgas_io
   io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
   io/sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
+  io/blowdown_file.cpp  # coldgas blowdown: the measured pressure CSV in, the HDF5 file out
 )
 add_library(coldgas::io ALIAS coldgas_io)
 target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
@@ -38,6 +40,7 @@ add_library(coldgas_cli
   cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
   cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
+  cli/blowdown_command.cpp  # coldgas blowdown: a vessel through an orifice, --calibrate C_d
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)

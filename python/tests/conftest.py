@@ -13,7 +13,9 @@ import pytest
 SOURCE_DIR = pathlib.Path(os.environ.get("COLDGAS_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 BINARY = os.environ.get("COLDGAS_BINARY", str(SOURCE_DIR / "build" / "tools" / "coldgas"))
 DEFAULT = str(SOURCE_DIR / "scenarios" / "default.toml")
-SCENARIOS = sorted(str(p) for p in (SOURCE_DIR / "scenarios").rglob("*.toml"))
+# The mission scenarios: scenarios/validation/ holds ground-test blowdowns (coldgas blowdown), which
+# have no mission to size or replay.
+SCENARIOS = sorted(str(p) for p in (SOURCE_DIR / "scenarios").rglob("*.toml") if p.parent.name != "validation")
 
 
 def run_cli(*args, expect=0):

@@ -21,6 +21,7 @@
 #include <spdlog/spdlog.h>
 
 #include "models/errors.hpp"
+#include "tools/cli/blowdown_command.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/export_command.hpp"
 #include "tools/cli/montecarlo_command.hpp"
@@ -260,6 +261,25 @@ Examples:
   coldgas export basilisk scenarios/default.toml -o thruster.json
 The file's header says which polynomial form it follows, the fit's range and its worst residual.)");
 
+  coldgas::BlowdownArgs blowdown_args;
+  CLI::App* blowdown = app.add_subcommand(
+      "blowdown", "Discharge a vessel through an orifice in time ([blowdown]); --calibrate fits C_d to a measured pressure");
+  blowdown->add_option("scenario", blowdown_args.scenario.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  blowdown->add_option("-o,--output", blowdown_args.output_path, "Write the time series (HDF5, .h5)")->type_name("FILE");
+  blowdown->add_option("--calibrate", blowdown_args.calibrate_path,
+                       "Fit the discharge coefficient to a measured pressure series (CSV: time_s,pressure_Pa), "
+                       "then run with it")
+      ->type_name("MEASURED.csv");
+  AddJsonFlag(*blowdown, blowdown_args.scenario.json);
+  AddOverrideOption(*blowdown, blowdown_args.scenario.overrides);
+  blowdown->footer(R"(
+Examples:
+  coldgas blowdown scenarios/validation/haque1992_I1.toml -o i1.h5
+  coldgas blowdown scenarios/validation/haque1992_I1.toml --calibrate tests/data/haque1992_I1_pressure.csv --json
+  coldgas blowdown scenarios/validation/haque1992_I1.toml --set blowdown.heat_transfer=adiabatic
+  tools/plot_blowdown.py i1.h5 --measured tests/data/haque1992_I1.json -o i1.png
+The [blowdown] keys: docs/scenario-format.md; the file: docs/results-format.md, "The blowdown file".)");
+
   app.footer(kExamples);
 
   try {
@@ -284,6 +304,10 @@ The file's header says which polynomial form it follows, the fit's range and its
     if (export_command->parsed()) {
       coldgas::CheckOutputPath(export_args.output_path);
       return coldgas::RunExport(export_args);
+    }
+    if (blowdown->parsed()) {
+      coldgas::CheckOutputPath(blowdown_args.output_path);
+      return coldgas::RunBlowdownCommand(blowdown_args);
     }
     if (montecarlo->parsed()) {
       coldgas::CheckOutputPath(montecarlo_args.output_path);

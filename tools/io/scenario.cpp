@@ -663,9 +663,71 @@ void ReadDispersions(Reader& reader, const toml::table& root, Scenario& scenario
   }
 }
 
+/// [blowdown] (coldgas blowdown): the choices, then the schema's numeric keys.
+void ReadBlowdown(const Section& blowdown, Scenario& scenario, GivenKeys& given) {
+  BlowdownInputs& params = scenario.blowdown;
+  params.gas = blowdown.Choice("gas", {{"nitrogen", Gas::kNitrogen}, {"helium", Gas::kHelium}, {"argon", Gas::kArgon}},
+                               params.gas);
+  params.gas_model = blowdown.Choice(
+      "gas_model", {{"ideal", BlowdownGasModel::kIdeal}, {"reference", BlowdownGasModel::kReference}}, params.gas_model);
+  params.heat_transfer = blowdown.Choice(
+      "heat_transfer", {{"adiabatic", BlowdownHeat::kAdiabatic}, {"wall", BlowdownHeat::kWall}}, params.heat_transfer);
+  params.vessel = blowdown.Choice("vessel",
+                                  {{"sized-sphere", VesselShape::kSizedSphere},
+                                   {"sphere", VesselShape::kSphere},
+                                   {"cylinder", VesselShape::kCylinder}},
+                                  params.vessel);
+  params.orientation = blowdown.Choice(
+      "orientation", {{"vertical", VesselOrientation::kVertical}, {"horizontal", VesselOrientation::kHorizontal}},
+      params.orientation);
+  ReadNumericKeys(blowdown, "blowdown", scenario, given);
+}
+
+/// What each vessel needs of [blowdown] (docs/scenario-format.md), named with the file and line.
+void CheckBlowdown(const Reader& reader, const Section& blowdown, const Scenario& scenario, const GivenKeys& given) {
+  const BlowdownInputs& params = scenario.blowdown;
+  const auto require = [&](std::string_view key, std::string_view why) {
+    const std::string dotted = fmt::format("blowdown.{}", key);
+    if (given.Has(dotted)) return;
+    const ScenarioKey* schema = FindScenarioKey(dotted);
+    reader.FailAt(dotted, blowdown.Node(""),
+                  fmt::format("missing key '{}': expected {} ({})", dotted, schema->Expectation(), why));
+  };
+  const auto refuse = [&](std::string_view key, std::string_view why) {
+    const std::string dotted = fmt::format("blowdown.{}", key);
+    if (!given.Has(dotted)) return;
+    reader.FailAt(dotted, blowdown.Node(key), fmt::format("key '{}' is not allowed {}", dotted, why));
+  };
+  require("orifice_diameter_m", "coldgas blowdown discharges the vessel through it");
+  if (params.vessel == VesselShape::kSizedSphere) {
+    for (const char* key : {"length_m", "inner_diameter_m", "wall_thickness_m"}) {
+      refuse(key, "with vessel = \"sized-sphere\": the sizing gives the tank (D_r, e_p)");
+    }
+  } else {
+    const bool cylinder = params.vessel == VesselShape::kCylinder;
+    if (cylinder) require("length_m", "vessel = \"cylinder\"");
+    if (!cylinder) refuse("length_m", "with vessel = \"sphere\"");
+    require("inner_diameter_m", cylinder ? "vessel = \"cylinder\"" : "vessel = \"sphere\"");
+    require("initial_pressure_Pa", "a vessel that is not the sized tank");
+    require("initial_temperature_K", "a vessel that is not the sized tank");
+    if (params.heat_transfer == BlowdownHeat::kWall) require("wall_thickness_m", "heat_transfer = \"wall\"");
+  }
+  if (params.heat_transfer == BlowdownHeat::kWall && FluidOf(params.gas).transport == nullptr) {
+    reader.Fail("blowdown.heat_transfer", blowdown.Node("heat_transfer"),
+                fmt::format("expected \"adiabatic\" for blowdown.gas = \"{}\": the wall correlation needs the "
+                            "gas's viscosity and conductivity, which coldgas has for nitrogen only",
+                            FluidOf(params.gas).name));
+  }
+  if (params.initial_pressure_Pa && *params.initial_pressure_Pa <= params.back_pressure_Pa * 1.001) {
+    reader.Fail("blowdown.initial_pressure_Pa", blowdown.Node("initial_pressure_Pa"),
+                fmt::format("expected more than the back pressure, 'blowdown.back_pressure_Pa' = {} Pa (by 0.1 %)",
+                            params.back_pressure_Pa));
+  }
+}
+
 /// The scenario of `text`, parsed as `root` (which receives the --set overrides).
 Scenario ReadScenario(const std::string& text, toml::table& root, const std::string& path,
-                      const std::vector<std::string>& overrides) {
+                      const std::vector<std::string>& overrides, bool blowdown_only = false) {
   Reader reader(root, path, overrides);
   Scenario scenario;
   scenario.path = path;
@@ -674,6 +736,17 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const Section top(reader, "");
   const std::string stem = std::filesystem::path(path).stem().string();
   scenario.title = top.OptionalString("title").value_or(stem.empty() ? "untitled" : stem);
+  if (blowdown_only) {
+    // A blowdown of a vessel given in [blowdown] has no other section; of the sized tank, all.
+    const Section blowdown(reader, "blowdown");
+    ReadBlowdown(blowdown, scenario, given);
+    if (scenario.blowdown.vessel != VesselShape::kSizedSphere) {
+      reader.Finish();
+      CheckBlowdown(reader, blowdown, scenario, given);
+      scenario.text = ScenarioText(text, overrides, reader.edits(), root);
+      return scenario;
+    }
+  }
 
   ReadGas(Section(reader, "gas"), scenario, given);
   for (const char* name : {"satellite", "thrusters", "feed_line", "tank", "mission", "costs"}) {
@@ -690,10 +763,13 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const Section as_built(reader, "as_built");
   ReadNumericKeys(as_built, "as_built", scenario, given);
   ReadDispersions(reader, root, scenario);
+  const Section blowdown(reader, "blowdown");
+  if (!blowdown_only) ReadBlowdown(blowdown, scenario, given);
 
   reader.Finish();
   CheckDesign(reader, design, scenario, given);
   CheckLimits(reader, limits, scenario.limits);
+  if (blowdown_only) CheckBlowdown(reader, blowdown, scenario, given);
   scenario.text = ScenarioText(text, overrides, reader.edits(), root);
   return scenario;
 }
@@ -727,6 +803,35 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   std::ostringstream text;
   text << file.rdbuf();
   return ParseScenario(text.str(), path, overrides);
+}
+
+Scenario ParseBlowdownScenario(const std::string& toml_text, const std::string& path,
+                               const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, path);
+  } catch (const toml::parse_error& error) {
+    const toml::source_region& where = error.source();
+    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", path.empty() ? "<scenario>" : path,
+                                    where.begin.line, where.begin.column, error.description()));
+  }
+  return ReadScenario(toml_text, root, path, overrides, true);
+}
+
+Scenario LoadBlowdownScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", path));
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw ScenarioError(fmt::format(
+        "{}: cannot read the scenario file ({})", path,
+        std::filesystem::exists(path, error) ? "permission denied" : "no such file"));
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseBlowdownScenario(text.str(), path, overrides);
 }
 
 }  // namespace coldgas

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "models/as_built.hpp"
+#include "models/blowdown.hpp"
 #include "models/parameters.hpp"
 #include "sim/simulation_params.hpp"
 
@@ -44,6 +45,7 @@ struct Scenario : SystemParams {
   SimulationParams simulation;
   AsBuiltParams as_built;                  // [as_built]: the replay's hardware (the sizing ignores it)
   std::vector<DispersionSpec> dispersions; // [[dispersion]]: read by coldgas montecarlo only
+  BlowdownInputs blowdown;                 // [blowdown]: read by coldgas blowdown only
 };
 
 /// Reads and validates a scenario file, then applies the overrides ("section.key=value") in order.
@@ -52,5 +54,13 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 /// The same from TOML text; `path` is used in messages and kept in Scenario::path.
 Scenario ParseScenario(const std::string& toml_text, const std::string& path,
                        const std::vector<std::string>& overrides = {});
+
+/// A blowdown scenario (coldgas blowdown, docs/scenario-format.md "[blowdown]"): the top-level
+/// title and [blowdown]; with blowdown.vessel = "sized-sphere" (the default) also every section
+/// of a mission scenario, whose sized tank is the vessel. The rules joining the [blowdown] keys
+/// (what each vessel needs) are checked here, with the file and line.
+Scenario LoadBlowdownScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario ParseBlowdownScenario(const std::string& toml_text, const std::string& path,
+                               const std::vector<std::string>& overrides = {});
 
 }  // namespace coldgas

@@ -1,0 +1,261 @@
+#include "sim/blowdown.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "models/errors.hpp"
+#include "models/real_gas.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+// The state vector.
+enum StateIndex { kMass, kEnergy, kWallTemperature, kMassOut, kEnthalpyOut, kHeatToGas, kHeatFromAmbient, kStates };
+enum WitnessIndex { kBackPressureWitness, kDewLineWitness };
+
+// The run ends when the vessel is within this fraction of the back pressure (unchoked flow only
+// approaches it) or of the vapour pressure (the reference equation's gas ends at the dew line).
+constexpr double kBackPressureMargin = 1e-3;
+constexpr double kDewLineMargin = 1e-3;
+
+class BlowdownSystem : public OdeSystem {
+ public:
+  BlowdownSystem(const BlowdownParams& params, const BlowdownGas& gas) : params_(params), gas_(gas) {}
+
+  BlowdownRates Rates(const double* y) {
+    BlowdownRates rates = ComputeBlowdownRates(params_, gas_, y[kMass], y[kEnergy], y[kWallTemperature], guess_K_);
+    guess_K_ = rates.gas.temperature_K;
+    return rates;
+  }
+
+  int Derivatives(double, const double* y, double* ydot) override {
+    if (!(y[kMass] > 0.0)) return 1;
+    try {
+      const BlowdownRates rates = Rates(y);
+      ydot[kMass] = rates.gas_mass_rate_kg_per_s;
+      ydot[kEnergy] = rates.gas_energy_rate_W;
+      ydot[kWallTemperature] = rates.wall_temperature_rate_K_per_s;
+      ydot[kMassOut] = rates.mass_flow_kg_per_s;
+      ydot[kEnthalpyOut] = rates.gas.enthalpy_J_per_kg * rates.mass_flow_kg_per_s;
+      ydot[kHeatToGas] = rates.wall_to_gas_W;
+      ydot[kHeatFromAmbient] = rates.ambient_to_wall_W;
+      return 0;
+    } catch (const std::exception& error) {
+      last_error_ = error.what();
+      return 1;  // a stage outside the gas region: the step is retried smaller
+    }
+  }
+
+  int Witnesses(double, const double* y, double* g) override {
+    g[kBackPressureWitness] = 1.0;
+    g[kDewLineWitness] = 1.0;
+    if (!(y[kMass] > 0.0)) return 1;
+    try {
+      const BlowdownRates rates = Rates(y);
+      const double p = rates.gas.pressure_Pa;
+      g[kBackPressureWitness] = p / (params_.back_pressure_Pa * (1.0 + kBackPressureMargin)) - 1.0;
+      const Fluid& fluid = gas_.fluid();
+      if (gas_.model() == BlowdownGasModel::kReference && rates.gas.temperature_K < fluid.critical_temperature_K) {
+        const double vapour_pressure_Pa = EvaluateAncillary(fluid.saturation_pressure, rates.gas.temperature_K);
+        g[kDewLineWitness] = 1.0 - p / (vapour_pressure_Pa * (1.0 - kDewLineMargin));
+      }
+      return 0;
+    } catch (const std::exception& error) {
+      last_error_ = error.what();
+      return -1;
+    }
+  }
+
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  const BlowdownParams& params_;
+  const BlowdownGas& gas_;
+  double guess_K_ = 0.0;
+  std::string last_error_;
+};
+
+BlowdownSample Sample(double t, const double* y, BlowdownSystem& system) {
+  const BlowdownRates rates = system.Rates(y);
+  BlowdownSample s;
+  s.time_s = t;
+  s.pressure_Pa = rates.gas.pressure_Pa;
+  s.gas_temperature_K = rates.gas.temperature_K;
+  s.wall_temperature_K = y[kWallTemperature];
+  s.gas_mass_kg = y[kMass];
+  s.mass_flow_kg_per_s = rates.mass_flow_kg_per_s;
+  s.density_kg_per_m3 = rates.gas.density_kg_per_m3;
+  s.gas_internal_energy_J = y[kEnergy];
+  s.inner_coefficient_W_per_m2K = rates.inner_coefficient_W_per_m2K;
+  s.mass_out_kg = y[kMassOut];
+  s.enthalpy_out_J = y[kEnthalpyOut];
+  s.heat_to_gas_J = y[kHeatToGas];
+  s.heat_from_ambient_J = y[kHeatFromAmbient];
+  return s;
+}
+
+}  // namespace
+
+const char* BlowdownEndName(BlowdownEnd end) {
+  switch (end) {
+    case BlowdownEnd::kEndTime: return "end_time";
+    case BlowdownEnd::kBackPressure: return "back_pressure";
+    case BlowdownEnd::kDewLine: return "dew_line";
+  }
+  return "";
+}
+
+std::vector<double> UniformSampleTimes(double end_time_s, double interval_s) {
+  std::vector<double> times;
+  for (long i = 0;; ++i) {
+    const double t = static_cast<double>(i) * interval_s;
+    if (t >= end_time_s * (1.0 - 1e-12)) break;
+    times.push_back(t);
+  }
+  times.push_back(end_time_s);
+  return times;
+}
+
+BlowdownResult RunBlowdown(const BlowdownParams& params, std::span<const double> sample_times, bool record_end) {
+  const BlowdownGas gas(params.gas, params.gas_model, params.initial_temperature_K);
+  const GasPoint initial = gas.FromPressureTemperature(params.initial_pressure_Pa, params.initial_temperature_K);
+  if (!(params.initial_pressure_Pa > params.back_pressure_Pa * (1.0 + kBackPressureMargin))) {
+    throw NoSolutionError("blowdown", fmt::format("the initial pressure {} Pa is not above the back pressure {} Pa",
+                                                  params.initial_pressure_Pa, params.back_pressure_Pa));
+  }
+  const double m0 = initial.density_kg_per_m3 * params.vessel.volume_m3;
+  const double energy_scale_J = m0 * std::abs(initial.enthalpy_J_per_kg) + m0 * initial.cv_J_per_kgK * initial.temperature_K;
+  std::vector<double> y0(kStates, 0.0);
+  y0[kMass] = m0;
+  y0[kEnergy] = m0 * initial.internal_energy_J_per_kg;
+  y0[kWallTemperature] = params.initial_temperature_K;
+
+  BlowdownSystem system(params, gas);
+  const double a = params.relative_tolerance;
+  std::vector<StateVariable> states = {
+      {"m", m0 * a},          {"U", energy_scale_J * a},      {"T_w", params.initial_temperature_K * a},
+      {"m_out", m0 * a},      {"H_out", energy_scale_J * a},  {"Q_gas", energy_scale_J * a},
+      {"Q_ambient", energy_scale_J * a}};
+  IntegratorOptions options;
+  options.relative_tolerance = params.relative_tolerance;
+  options.method = IntegratorMethod::kArkodeErk;
+  options.max_steps = 10000000;
+  OdeIntegrator integrator(system, std::move(states),
+                           {{"back_pressure", -1}, {"dew_line", -1}}, options);
+  integrator.Reinit(0.0, y0);
+  integrator.SetStopTime(params.end_time_s);
+
+  BlowdownResult result;
+  result.initial = Sample(0.0, y0.data(), system);
+  std::size_t next = 0;
+  while (next < sample_times.size() && sample_times[next] <= 0.0) {
+    BlowdownSample s = result.initial;
+    s.time_s = sample_times[next++];
+    result.samples.push_back(s);
+  }
+  std::vector<double> y(kStates, 0.0);
+  for (;;) {
+    StepOutcome outcome;
+    try {
+      outcome = integrator.Step(params.end_time_s);
+    } catch (const NumericalError& error) {
+      throw NumericalError(fmt::format("{}{}", error.what(),
+                                       system.last_error().empty() ? "" : "; last refused state: " + system.last_error()));
+    }
+    for (; next < sample_times.size() && sample_times[next] <= outcome.t; ++next) {
+      if (sample_times[next] == outcome.t) {
+        std::copy(integrator.state().begin(), integrator.state().end(), y.begin());
+      } else {
+        integrator.Interpolate(sample_times[next], y);
+      }
+      result.samples.push_back(Sample(sample_times[next], y.data(), system));
+    }
+    if (outcome.kind == StepOutcome::Kind::kStep) continue;
+    result.end_time_s = outcome.t;
+    if (outcome.kind == StepOutcome::Kind::kRoot) {
+      result.end = outcome.root == kBackPressureWitness ? BlowdownEnd::kBackPressure : BlowdownEnd::kDewLine;
+      const bool already = !result.samples.empty() && result.samples.back().time_s == outcome.t;
+      if (record_end && !already) {
+        std::copy(integrator.state().begin(), integrator.state().end(), y.begin());
+        result.samples.push_back(Sample(outcome.t, y.data(), system));
+      }
+    }
+    break;
+  }
+  result.counters = integrator.counters();
+  return result;
+}
+
+PressureFit FitPressure(const BlowdownParams& params, std::span<const double> measured_time_s,
+                        std::span<const double> measured_pressure_Pa) {
+  std::vector<double> times;
+  for (double t : measured_time_s) {
+    if (t >= 0.0 && t <= params.end_time_s) times.push_back(t);
+  }
+  const BlowdownResult run = RunBlowdown(params, times, false);
+  PressureFit fit;
+  double sum = 0.0;
+  std::size_t j = 0;
+  for (const BlowdownSample& s : run.samples) {
+    while (j < measured_time_s.size() && measured_time_s[j] != s.time_s) ++j;
+    if (j == measured_time_s.size()) break;
+    const double relative = (s.pressure_Pa - measured_pressure_Pa[j]) / measured_pressure_Pa[j];
+    sum += relative * relative;
+    ++fit.points;
+  }
+  fit.rms_relative_error = fit.points > 0 ? std::sqrt(sum / fit.points) : 0.0;
+  return fit;
+}
+
+Calibration CalibrateDischargeCoefficient(BlowdownParams params, std::span<const double> measured_time_s,
+                                          std::span<const double> measured_pressure_Pa, double low, double high,
+                                          double tolerance) {
+  Calibration calibration;
+  auto rms = [&](double cd) {
+    params.discharge_coefficient = cd;
+    ++calibration.runs;
+    const PressureFit fit = FitPressure(params, measured_time_s, measured_pressure_Pa);
+    if (fit.points == 0) {
+      throw NoSolutionError("blowdown calibration", "no measured point inside the blowdown's time span");
+    }
+    return fit.rms_relative_error;
+  };
+  // Golden-section search (Kiefer 1953): the bracket shrinks by 1/phi each run.
+  const double inverse_phi = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = low;
+  double b = high;
+  double c = b - inverse_phi * (b - a);
+  double d = a + inverse_phi * (b - a);
+  double fc = rms(c);
+  double fd = rms(d);
+  while (b - a > tolerance) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - inverse_phi * (b - a);
+      fc = rms(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + inverse_phi * (b - a);
+      fd = rms(d);
+    }
+  }
+  calibration.discharge_coefficient = fc < fd ? c : d;
+  calibration.rms_relative_error = std::min(fc, fd);
+  const double margin = 10.0 * tolerance;
+  if (calibration.discharge_coefficient - low < margin || high - calibration.discharge_coefficient < margin) {
+    throw NoSolutionError("blowdown calibration",
+                          fmt::format("the best discharge coefficient is at the end of the bracket [{}, {}] "
+                                      "(C_d = {:.7f}): the minimum is not inside it",
+                                      low, high, calibration.discharge_coefficient));
+  }
+  return calibration;
+}
+
+}  // namespace coldgas::sim

@@ -1,0 +1,75 @@
+#pragma once
+/// The ground-test blowdown in time (models/blowdown.hpp gives the balances): the vessel gas's
+/// mass and energy, the wall temperature, and four running integrals that let a test close the
+/// balances (mass out, enthalpy out, heat into the gas, heat from the ambient), integrated by
+/// sim/ode_integrator (ARKODE ERK) until the end time, the back pressure (the vessel within
+/// 0.1 % of it) or, for the reference gas, the dew line (p within 0.1 % of the vapour pressure
+/// at the gas temperature: the single-phase model ends there). And the calibration of the
+/// orifice's discharge coefficient on a measured pressure series.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "models/blowdown.hpp"
+#include "sim/ode_integrator.hpp"
+
+namespace coldgas::sim {
+
+struct BlowdownSample {
+  double time_s = 0.0;
+  double pressure_Pa = 0.0;
+  double gas_temperature_K = 0.0;
+  double wall_temperature_K = 0.0;
+  double gas_mass_kg = 0.0;
+  double mass_flow_kg_per_s = 0.0;
+  double density_kg_per_m3 = 0.0;
+  double gas_internal_energy_J = 0.0;        // m u
+  double inner_coefficient_W_per_m2K = 0.0;  // h_in (0 when adiabatic)
+  double mass_out_kg = 0.0;                  // integral of mdot
+  double enthalpy_out_J = 0.0;               // integral of h mdot
+  double heat_to_gas_J = 0.0;                // integral of Q_wall
+  double heat_from_ambient_J = 0.0;          // integral of h_out A_out (T_amb - T_w)
+};
+
+enum class BlowdownEnd { kEndTime, kBackPressure, kDewLine };
+const char* BlowdownEndName(BlowdownEnd end);  // "end_time", "back_pressure", "dew_line"
+
+struct BlowdownResult {
+  std::vector<BlowdownSample> samples;  // at the asked times reached, then the end if an event ended it
+  BlowdownEnd end = BlowdownEnd::kEndTime;
+  double end_time_s = 0.0;
+  BlowdownSample initial;
+  IntegratorCounters counters;
+};
+
+/// sample_times: ascending, in [0, end_time_s]. With record_end, the state where an event ended
+/// the run is appended (when it is not a sample time already).
+BlowdownResult RunBlowdown(const BlowdownParams& params, std::span<const double> sample_times, bool record_end = true);
+
+/// 0, dt, 2 dt, ... up to and including end (the last one end itself).
+std::vector<double> UniformSampleTimes(double end_time_s, double interval_s);
+
+/// The RMS of (p_model - p_measured)/p_measured over the measured points the run reached (the
+/// model sampled at the measured times), and how many those were.
+struct PressureFit {
+  double rms_relative_error = 0.0;
+  int points = 0;
+};
+PressureFit FitPressure(const BlowdownParams& params, std::span<const double> measured_time_s,
+                        std::span<const double> measured_pressure_Pa);
+
+/// The discharge coefficient minimising FitPressure's RMS: golden-section search on [low, high]
+/// to a bracket narrower than `tolerance` (deterministic: the same runs in the same order, so a
+/// second calibration returns the same number). The minimum must be inside the bracket: a best
+/// value at either end throws NoSolutionError naming the end.
+struct Calibration {
+  double discharge_coefficient = 0.0;
+  double rms_relative_error = 0.0;
+  int runs = 0;
+};
+Calibration CalibrateDischargeCoefficient(BlowdownParams params, std::span<const double> measured_time_s,
+                                          std::span<const double> measured_pressure_Pa, double low = 0.3,
+                                          double high = 1.0, double tolerance = 1e-7);
+
+}  // namespace coldgas::sim

@@ -1,0 +1,310 @@
+// sim/blowdown: the ground-test blowdown in time.
+//  - The balances close: gas mass + mass out = m_0; gas energy + enthalpy out - heat in = U_0;
+//    wall energy change = heat from the ambient - heat to the gas; and the recorded T is the
+//    state's (m u(rho, T) = U): each to 1e-9 relative (they are linear invariants of the ODE, which
+//    a Runge-Kutta method keeps to rounding; the T inversion converges to ~1e-18).
+//  - Adiabatic blowdown is isentropic: at every sample T = T(rho, s_0), the reference gas by the
+//    equation of state's own inversion, the perfect gas by T_0 (rho/rho_0)^(R/c_v).
+//  - Haque et al. (1992) experiment I1 (tests/data/haque1992_I1.json): C_d calibrated on the
+//    pressure, then the gas temperature validated against the thermocouples' mean, as issue 9 asks.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "models/real_gas.hpp"
+#include "sim/blowdown.hpp"
+#include "tools/io/blowdown_scenario.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
+
+BlowdownParams Haque(BlowdownGasModel gas, BlowdownHeat heat) {
+  BlowdownParams params = ResolveBlowdown(LoadBlowdownScenario(SourcePath("scenarios/validation/haque1992_I1.toml")));
+  params.gas_model = gas;
+  params.heat_transfer = heat;
+  return params;
+}
+
+struct Series {
+  std::vector<double> time_s;
+  std::vector<double> value;
+};
+
+Series Measured(const std::string& name, double scale = 1.0) {
+  std::ifstream in(SourcePath("tests/data/haque1992_I1.json"));
+  const nlohmann::json data = nlohmann::json::parse(in)["measured"][name];
+  Series series{data["time_s"].get<std::vector<double>>(), data["value"].get<std::vector<double>>()};
+  for (double& v : series.value) v *= scale;
+  return series;
+}
+
+/// Linear interpolation of a series at t (t inside it).
+double At(const Series& s, double t) {
+  const auto upper = std::upper_bound(s.time_s.begin(), s.time_s.end(), t);
+  const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(upper - s.time_s.begin()), 1, s.time_s.size() - 1);
+  const double w = (t - s.time_s[i - 1]) / (s.time_s[i] - s.time_s[i - 1]);
+  return s.value[i - 1] + w * (s.value[i] - s.value[i - 1]);
+}
+
+/// The thermocouples' mean at the upper one's time stamps (the lower one interpolated there),
+/// where both exist.
+Series ThermocoupleMean() {
+  const Series high = Measured("T_gas_high_K");
+  const Series low = Measured("T_gas_low_K");
+  Series mean;
+  for (std::size_t i = 0; i < high.time_s.size(); ++i) {
+    const double t = high.time_s[i];
+    if (t < low.time_s.front() || t > low.time_s.back()) continue;
+    mean.time_s.push_back(t);
+    mean.value.push_back(0.5 * (high.value[i] + At(low, t)));
+  }
+  return mean;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Balances and the isentrope.
+
+struct Case {
+  BlowdownGasModel gas;
+  BlowdownHeat heat;
+  const char* name;
+};
+const Case kCases[] = {{BlowdownGasModel::kIdeal, BlowdownHeat::kAdiabatic, "adiabatic-ideal"},
+                       {BlowdownGasModel::kReference, BlowdownHeat::kAdiabatic, "adiabatic-real"},
+                       {BlowdownGasModel::kIdeal, BlowdownHeat::kWall, "wall-ideal"},
+                       {BlowdownGasModel::kReference, BlowdownHeat::kWall, "wall-real"}};
+
+TEST(Blowdown, MassAndEnergyBalancesClose) {
+  for (const Case& c : kCases) {
+    const BlowdownParams params = Haque(c.gas, c.heat);
+    const BlowdownResult run = RunBlowdown(params, UniformSampleTimes(params.end_time_s, 1.0));
+    ASSERT_GT(run.samples.size(), 50u) << c.name;
+    const BlowdownGas gas(params.gas, params.gas_model, params.initial_temperature_K);
+    const double m0 = run.initial.gas_mass_kg;
+    const double u0 = run.initial.gas_internal_energy_J;
+    const double wall_heat_capacity_J_per_K = WallOf(params).mass_kg * params.wall_specific_heat_J_per_kgK;
+    for (const BlowdownSample& s : run.samples) {
+      const std::string where = fmt::format("{} at t = {} s", c.name, s.time_s);
+      EXPECT_NEAR((s.gas_mass_kg + s.mass_out_kg) / m0, 1.0, 1e-9) << where;
+      const double energy_scale = std::abs(s.enthalpy_out_J) + std::abs(u0);
+      EXPECT_NEAR((s.gas_internal_energy_J + s.enthalpy_out_J - s.heat_to_gas_J - u0) / energy_scale, 0.0, 1e-9) << where;
+      const double gas_u = gas.FromDensityTemperature(s.density_kg_per_m3, s.gas_temperature_K).internal_energy_J_per_kg;
+      EXPECT_NEAR(s.gas_mass_kg * gas_u / s.gas_internal_energy_J, 1.0, 1e-9) << where;
+      if (c.heat == BlowdownHeat::kWall) {
+        const double wall_change_J = wall_heat_capacity_J_per_K * (s.wall_temperature_K - params.initial_temperature_K);
+        const double heat_scale = std::abs(s.heat_to_gas_J) + std::abs(s.heat_from_ambient_J) + 1.0;
+        EXPECT_NEAR((wall_change_J - s.heat_from_ambient_J + s.heat_to_gas_J) / heat_scale, 0.0, 1e-9) << where;
+      } else {
+        EXPECT_EQ(s.heat_to_gas_J, 0.0) << where;
+        // the dense output of a constant: to rounding
+        EXPECT_NEAR(s.wall_temperature_K / params.initial_temperature_K, 1.0, 1e-14) << where;
+      }
+    }
+  }
+}
+
+// The isentrope is reached only to the integrator's accuracy: at relative tolerance 1e-10 the
+// largest departure measured is 6.6e-10 of T (both gas models, over the whole run); 1e-8 relative
+// (3 uK at 288 K) leaves a factor 15. A model that exchanges heat is kelvins off it within 20 s.
+TEST(Blowdown, AdiabaticBlowdownFollowsTheIsentrope) {
+  for (const Case& c : kCases) {
+    const BlowdownParams params = Haque(c.gas, c.heat);
+    const BlowdownResult run = RunBlowdown(params, UniformSampleTimes(params.end_time_s, 1.0));
+    const BlowdownGas gas(params.gas, params.gas_model, params.initial_temperature_K);
+    const Fluid& fluid = gas.fluid();
+    const double rho0 = run.initial.density_kg_per_m3;
+    const double T0 = params.initial_temperature_K;
+    const double s0 = StateFromDensityTemperature(fluid, rho0, T0).entropy_J_per_kgK;
+    double worst_K = 0.0;
+    for (const BlowdownSample& s : run.samples) {
+      // With the wall, the gas's own density late in the run would put the isentropic state inside
+      // the dome (no gas state): the first 20 s show the departure.
+      if (c.heat == BlowdownHeat::kWall && s.time_s > 20.0) break;
+      const double isentropic_K =
+          c.gas == BlowdownGasModel::kIdeal
+              ? T0 * std::pow(s.density_kg_per_m3 / rho0, gas.gas_constant_J_per_kgK() / gas.perfect_cv_J_per_kgK())
+              : TemperatureFromDensityEntropy(fluid, s.density_kg_per_m3, s0, s.gas_temperature_K);
+      if (c.heat == BlowdownHeat::kAdiabatic) {
+        EXPECT_NEAR(s.gas_temperature_K / isentropic_K, 1.0, 1e-8) << c.name << " at t = " << s.time_s << " s";
+      }
+      worst_K = std::max(worst_K, std::abs(s.gas_temperature_K - isentropic_K));
+    }
+    if (c.heat == BlowdownHeat::kWall) {
+      EXPECT_GT(worst_K, 10.0) << c.name << ": the wall heats the gas off the isentrope";
+    }
+  }
+}
+
+TEST(Blowdown, EndsAtTheBackPressureOrTheDewLine) {
+  // Adiabatic real nitrogen cools to its dew line (p within 0.1 % of the vapour pressure) and the
+  // single-phase model stops there; with the wall it reaches the back pressure (within 0.1 %).
+  BlowdownParams adiabatic = Haque(BlowdownGasModel::kReference, BlowdownHeat::kAdiabatic);
+  adiabatic.end_time_s = 1000.0;
+  const BlowdownResult cold = RunBlowdown(adiabatic, UniformSampleTimes(adiabatic.end_time_s, 10.0));
+  EXPECT_EQ(cold.end, BlowdownEnd::kDewLine);
+  const BlowdownSample& last = cold.samples.back();
+  const double vapour_pressure_Pa = SaturationFromTemperature(Nitrogen(), last.gas_temperature_K).pressure_Pa;
+  EXPECT_NEAR(last.pressure_Pa / vapour_pressure_Pa, 0.999, 2e-4) << "T = " << last.gas_temperature_K << " K";
+  BlowdownParams wall = Haque(BlowdownGasModel::kReference, BlowdownHeat::kWall);
+  wall.end_time_s = 1000.0;
+  const BlowdownResult warm = RunBlowdown(wall, UniformSampleTimes(wall.end_time_s, 10.0));
+  EXPECT_EQ(warm.end, BlowdownEnd::kBackPressure);
+  EXPECT_NEAR(warm.samples.back().pressure_Pa / (wall.back_pressure_Pa * 1.001), 1.0, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Haque et al. (1992) I1.
+
+struct Validation {
+  double discharge_coefficient = 0.0;
+  BlowdownEnd end = BlowdownEnd::kEndTime;
+  double end_time_s = 0.0;
+  double pressure_rms_percent = 0.0;    // of reading, 5-100 s, at the measured time stamps reached
+  double pressure_worst_percent = 0.0;
+  double temperature_rms_K = 0.0;       // against the thermocouples' mean, 5-100 s
+  double temperature_worst_K = 0.0;
+  double min_temperature_K = 0.0;       // the model's, on a 0.1 s grid
+  double min_temperature_time_s = 0.0;
+};
+
+Validation Validate(const BlowdownParams& params) {
+  const BlowdownResult run = RunBlowdown(params, UniformSampleTimes(params.end_time_s, 0.1));
+  Series p_model, t_model;
+  Validation v;
+  v.discharge_coefficient = params.discharge_coefficient;
+  v.end = run.end;
+  v.end_time_s = run.end_time_s;
+  v.min_temperature_K = 1e9;
+  for (const BlowdownSample& s : run.samples) {
+    p_model.time_s.push_back(s.time_s);
+    p_model.value.push_back(s.pressure_Pa);
+    t_model.time_s.push_back(s.time_s);
+    t_model.value.push_back(s.gas_temperature_K);
+    if (s.gas_temperature_K < v.min_temperature_K) {
+      v.min_temperature_K = s.gas_temperature_K;
+      v.min_temperature_time_s = s.time_s;
+    }
+  }
+  const auto compare = [&](const Series& measured, const Series& model, bool relative, double& rms, double& worst) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < measured.time_s.size(); ++i) {
+      const double t = measured.time_s[i];
+      if (t < 5.0 || t > 100.0 || t > run.end_time_s) continue;
+      const double error = relative ? 100.0 * (At(model, t) - measured.value[i]) / measured.value[i]
+                                    : At(model, t) - measured.value[i];
+      sum += error * error;
+      worst = std::max(worst, std::abs(error));
+      ++n;
+    }
+    rms = std::sqrt(sum / n);
+  };
+  compare(Measured("pressure_bar", 1e5), p_model, true, v.pressure_rms_percent, v.pressure_worst_percent);
+  compare(ThermocoupleMean(), t_model, false, v.temperature_rms_K, v.temperature_worst_K);
+  return v;
+}
+
+/// The pressure series as `coldgas blowdown --calibrate` reads it (tests/data/haque1992_I1_pressure.csv).
+Series PressureCsv() {
+  std::ifstream in(SourcePath("tests/data/haque1992_I1_pressure.csv"));
+  Series s;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    s.time_s.push_back(std::stod(line.substr(0, comma)));
+    s.value.push_back(std::stod(line.substr(comma + 1)));
+  }
+  return s;
+}
+
+TEST(BlowdownHaqueI1, MeasuredMinimumOfTheThermocouplesMean) {
+  // The figure issue 9 quotes: 197.3 K at 39.9 s.
+  const Series mean = ThermocoupleMean();
+  const auto lowest = std::min_element(mean.value.begin(), mean.value.end());
+  EXPECT_NEAR(*lowest, 197.3, 0.05);
+  EXPECT_NEAR(mean.time_s[static_cast<std::size_t>(lowest - mean.value.begin())], 39.9, 0.05);
+}
+
+TEST(BlowdownHaqueI1, CalibratedWallRealModelMeetsTheGoal) {
+  const Series pressure = PressureCsv();
+  BlowdownParams params = Haque(BlowdownGasModel::kReference, BlowdownHeat::kWall);
+  const Calibration first = CalibrateDischargeCoefficient(params, pressure.time_s, pressure.value);
+  const Calibration second = CalibrateDischargeCoefficient(params, pressure.time_s, pressure.value);
+  EXPECT_NEAR(second.discharge_coefficient, first.discharge_coefficient, 1e-6) << "the calibration is not reproducible";
+  params.discharge_coefficient = first.discharge_coefficient;
+  const Validation v = Validate(params);
+  std::cout << fmt::format("wall-real: C_d = {:.6f} (calibration RMS {:.3f} % over all points, {} runs); 5-100 s: "
+                           "pressure RMS {:.2f} %, worst {:.2f} %; gas T RMS {:.2f} K, worst {:.2f} K; "
+                           "min {:.2f} K at {:.1f} s\n",
+                           first.discharge_coefficient, 100 * first.rms_relative_error, first.runs,
+                           v.pressure_rms_percent, v.pressure_worst_percent, v.temperature_rms_K,
+                           v.temperature_worst_K, v.min_temperature_K, v.min_temperature_time_s);
+  // Issue 9's goal, data from 5 s to 100 s.
+  EXPECT_LT(v.pressure_rms_percent, 3.0);
+  EXPECT_LT(v.temperature_rms_K, 2.0);
+  EXPECT_NEAR(v.min_temperature_K, 197.3, 3.0);
+  EXPECT_NEAR(v.min_temperature_time_s, 39.9, 5.0);
+  EXPECT_EQ(v.end, BlowdownEnd::kEndTime);
+}
+
+TEST(BlowdownHaqueI1, AdiabaticModelsAreVisiblyWrongOnTheTemperature) {
+  // Without the wall's heat the gas expands isentropically: tens of kelvin colder than measured,
+  // and real nitrogen reaches its dew line before 100 s. The calibration cannot hide it: it fits
+  // the pressure (the adiabatic pressure falls faster, so C_d comes out lower), not the temperature.
+  const Series pressure = PressureCsv();
+  for (const BlowdownGasModel gas : {BlowdownGasModel::kIdeal, BlowdownGasModel::kReference}) {
+    BlowdownParams params = Haque(gas, BlowdownHeat::kAdiabatic);
+    for (const bool calibrated : {false, true}) {
+      if (calibrated) {
+        params.discharge_coefficient =
+            CalibrateDischargeCoefficient(params, pressure.time_s, pressure.value).discharge_coefficient;
+      }
+      const Validation v = Validate(params);
+      const std::string name = fmt::format("adiabatic-{} C_d = {:.4f}", gas == BlowdownGasModel::kIdeal ? "ideal" : "real",
+                                           v.discharge_coefficient);
+      EXPECT_GT(v.temperature_rms_K, 15.0) << name;
+      EXPECT_LT(v.min_temperature_K, 197.3 - 40.0) << name;
+      if (gas == BlowdownGasModel::kReference) {
+        EXPECT_EQ(v.end, BlowdownEnd::kDewLine) << name;
+      }
+    }
+  }
+}
+
+// The validation table of the issue (printed, for the record): each model with C_d = 0.8 and with
+// the C_d calibrated on the pressure.
+TEST(BlowdownHaqueI1, ValidationTable) {
+  const Series pressure = PressureCsv();
+  std::cout << "| model | C_d | end | p RMS [%] | p worst [%] | T RMS [K] | T worst [K] | min T [K] | at [s] |\n"
+               "|---|---|---|---|---|---|---|---|---|\n";
+  for (const Case& c : kCases) {
+    if (c.gas == BlowdownGasModel::kIdeal && c.heat == BlowdownHeat::kWall) continue;
+    BlowdownParams params = Haque(c.gas, c.heat);
+    for (const bool calibrated : {false, true}) {
+      params.discharge_coefficient =
+          calibrated ? CalibrateDischargeCoefficient(params, pressure.time_s, pressure.value).discharge_coefficient : 0.8;
+      const Validation v = Validate(params);
+      std::cout << fmt::format("| {} | {:.4f}{} | {} {:.1f} s | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.1f} |\n",
+                               c.name, v.discharge_coefficient, calibrated ? " (calibrated)" : "",
+                               BlowdownEndName(v.end), v.end_time_s, v.pressure_rms_percent, v.pressure_worst_percent,
+                               v.temperature_rms_K, v.temperature_worst_K, v.min_temperature_K,
+                               v.min_temperature_time_s);
+      EXPECT_TRUE(std::isfinite(v.pressure_rms_percent) && std::isfinite(v.temperature_rms_K)) << c.name;
+    }
+  }
+  std::cout << "measured: min of the thermocouples' mean 197.3 K at 39.9 s\n";
+}
+
+}  // namespace
+}  // namespace coldgas::sim

@@ -1,0 +1,124 @@
+// coldgas blowdown (tools/cli/blowdown_command.hpp).
+#include "tools/cli/blowdown_command.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <optional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sim/blowdown.hpp"
+#include "tools/io/blowdown_file.hpp"
+#include "tools/io/blowdown_scenario.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas {
+namespace {
+
+const char* VesselName(VesselShape shape) {
+  switch (shape) {
+    case VesselShape::kSizedSphere: return "sized-sphere";
+    case VesselShape::kSphere: return "sphere";
+    case VesselShape::kCylinder: return "cylinder";
+  }
+  return "";
+}
+
+nlohmann::json SampleJson(const sim::BlowdownSample& s) {
+  return {{"time_s", s.time_s},
+          {"pressure_Pa", s.pressure_Pa},
+          {"gas_temperature_K", s.gas_temperature_K},
+          {"wall_temperature_K", s.wall_temperature_K},
+          {"gas_mass_kg", s.gas_mass_kg},
+          {"mass_flow_kg_per_s", s.mass_flow_kg_per_s}};
+}
+
+}  // namespace
+
+int RunBlowdownCommand(const BlowdownArgs& args) {
+  const Scenario scenario = LoadBlowdownScenario(args.scenario.path, args.scenario.overrides);
+  BlowdownParams params = ResolveBlowdown(scenario);
+
+  std::optional<BlowdownCalibrationRecord> calibration;
+  if (!args.calibrate_path.empty()) {
+    const PressureSeries measured = ReadPressureSeries(args.calibrate_path);
+    const sim::Calibration fit = sim::CalibrateDischargeCoefficient(params, measured.time_s, measured.pressure_Pa);
+    params.discharge_coefficient = fit.discharge_coefficient;
+    BlowdownCalibrationRecord record;
+    record.measured_path = args.calibrate_path;
+    record.discharge_coefficient = fit.discharge_coefficient;
+    record.rms_relative_error = fit.rms_relative_error;
+    record.runs = fit.runs;
+    record.points = sim::FitPressure(params, measured.time_s, measured.pressure_Pa).points;
+    calibration = record;
+  }
+
+  const sim::BlowdownResult result =
+      sim::RunBlowdown(params, sim::UniformSampleTimes(params.end_time_s, params.output_interval_s));
+  const auto coldest = std::min_element(result.samples.begin(), result.samples.end(),
+                                        [](const auto& a, const auto& b) { return a.gas_temperature_K < b.gas_temperature_K; });
+  if (!args.output_path.empty()) {
+    WriteBlowdownHdf5({&scenario, &params, &result, calibration}, args.output_path);
+  }
+
+  if (args.scenario.json) {
+    nlohmann::json json{{"title", scenario.title},
+                        {"gas", std::string(FluidOf(params.gas).name)},
+                        {"gas_model", GasModelName(params.gas_model)},
+                        {"heat_transfer", HeatTransferName(params.heat_transfer)},
+                        {"vessel", VesselName(scenario.blowdown.vessel)},
+                        {"vessel_volume_m3", params.vessel.volume_m3},
+                        {"wall_mass_kg", WallOf(params).mass_kg},
+                        {"orifice_diameter_m", params.orifice_diameter_m},
+                        {"discharge_coefficient", params.discharge_coefficient},
+                        {"back_pressure_Pa", params.back_pressure_Pa},
+                        {"initial", SampleJson(result.initial)},
+                        {"final", SampleJson(result.samples.back())},
+                        {"min_gas_temperature_K", coldest->gas_temperature_K},
+                        {"min_gas_temperature_time_s", coldest->time_s},
+                        {"termination", sim::BlowdownEndName(result.end)},
+                        {"end_time_s", result.end_time_s},
+                        {"samples", result.samples.size()},
+                        {"steps", result.counters.steps},
+                        {"rhs_evaluations", result.counters.rhs_evaluations},
+                        {"output", args.output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.output_path)},
+                        {"calibration", nullptr}};
+    if (calibration) {
+      json["calibration"] = {{"measured_file", calibration->measured_path},
+                             {"discharge_coefficient", calibration->discharge_coefficient},
+                             {"rms_relative_error", calibration->rms_relative_error},
+                             {"runs", calibration->runs},
+                             {"points", calibration->points}};
+    }
+    std::cout << json.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("coldgas blowdown: {}\n", scenario.title);
+  std::cout << fmt::format("  {} ({} gas, {}), {} vessel of {:.6g} m3, wall {:.4g} kg\n", FluidOf(params.gas).name,
+                           GasModelName(params.gas_model), HeatTransferName(params.heat_transfer),
+                           VesselName(scenario.blowdown.vessel), params.vessel.volume_m3, WallOf(params).mass_kg);
+  std::cout << fmt::format("  orifice {:.6g} mm, back pressure {:.6g} bar\n", params.orifice_diameter_m * 1e3,
+                           params.back_pressure_Pa * 1e-5);
+  if (calibration) {
+    std::cout << fmt::format("  calibrated on {} ({} points, {} runs): C_d = {:.7f}, RMS pressure error {:.4f} % of reading\n",
+                             calibration->measured_path, calibration->points, calibration->runs,
+                             calibration->discharge_coefficient, 100.0 * calibration->rms_relative_error);
+  } else {
+    std::cout << fmt::format("  C_d = {:.6g}\n", params.discharge_coefficient);
+  }
+  const sim::BlowdownSample& first = result.initial;
+  const sim::BlowdownSample& last = result.samples.back();
+  std::cout << fmt::format("  start: {:.6g} bar, {:.2f} K, {:.6g} kg\n", first.pressure_Pa * 1e-5, first.gas_temperature_K,
+                           first.gas_mass_kg);
+  std::cout << fmt::format("  end ({} at {:.4g} s): {:.6g} bar, gas {:.2f} K, wall {:.2f} K, {:.6g} kg\n",
+                           sim::BlowdownEndName(result.end), result.end_time_s, last.pressure_Pa * 1e-5,
+                           last.gas_temperature_K, last.wall_temperature_K, last.gas_mass_kg);
+  std::cout << fmt::format("  coldest gas: {:.2f} K at {:.4g} s\n", coldest->gas_temperature_K, coldest->time_s);
+  std::cout << fmt::format("  integrator: {} steps, {} right-hand sides\n", result.counters.steps,
+                           result.counters.rhs_evaluations);
+  if (!args.output_path.empty()) std::cout << fmt::format("  written: {}\n", args.output_path);
+  return 0;
+}
+
+}  // namespace coldgas
