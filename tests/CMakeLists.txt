@@ -39,6 +39,7 @@ coldgas_test(test_io coldgas::io
   tools/io/result_file_test.cpp
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
+  tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

@@ -713,10 +713,11 @@ void CheckBlowdown(const Reader& reader, const Section& blowdown, const Scenario
     if (params.heat_transfer == BlowdownHeat::kWall) require("wall_thickness_m", "heat_transfer = \"wall\"");
   }
   if (params.heat_transfer == BlowdownHeat::kWall && FluidOf(params.gas).transport == nullptr) {
-    reader.Fail("blowdown.heat_transfer", blowdown.Node("heat_transfer"),
-                fmt::format("expected \"adiabatic\" for blowdown.gas = \"{}\": the wall correlation needs the "
-                            "gas's viscosity and conductivity, which coldgas has for nitrogen only",
-                            FluidOf(params.gas).name));
+    reader.FailAt("blowdown.gas", blowdown.Node("gas"),
+                  fmt::format("blowdown.gas = \"{}\" with blowdown.heat_transfer = \"wall\": the wall correlation needs "
+                              "the gas's viscosity and conductivity, which coldgas has for nitrogen only: expected "
+                              "heat_transfer = \"adiabatic\" or gas = \"nitrogen\"",
+                              FluidOf(params.gas).name));
   }
   if (params.initial_pressure_Pa && *params.initial_pressure_Pa <= params.back_pressure_Pa * 1.001) {
     reader.Fail("blowdown.initial_pressure_Pa", blowdown.Node("initial_pressure_Pa"),
