@@ -179,4 +179,28 @@ TEST_F(PlotTest, SweepPlotOfTwoAndOneVariedKeys) {
   EXPECT_EQ(result_file.status, 2);
 }
 
+TEST_F(PlotTest, BlowdownAgainstTheHaqueMeasurement) {
+  const std::string scenario = kSource + "/scenarios/validation/haque1992_I1.toml";
+  const Outcome wall = Shell(fmt::format("'{}' blowdown '{}' -o '{}'", kColdgas, scenario, File("wall.h5")));
+  ASSERT_EQ(wall.status, 0) << wall.errors;
+  const Outcome adiabatic = Shell(fmt::format("'{}' blowdown '{}' --set blowdown.heat_transfer=adiabatic -o '{}'",
+                                              kColdgas, scenario, File("adiabatic.h5")));
+  ASSERT_EQ(adiabatic.status, 0) << adiabatic.errors;
+  const Outcome plot = Script("plot_blowdown.py", fmt::format("'{}' '{}' --measured '{}/tests/data/haque1992_I1.json' -o '{}'",
+                                                              File("wall.h5"), File("adiabatic.h5"), kSource, File("i1.png")));
+  ASSERT_EQ(plot.status, 0) << plot.errors;
+  ExpectPng(File("i1.png"), 1100, 1200);
+
+  // A mission result file is not a blowdown file; an experiment file needs its series.
+  const Outcome simulate = Simulate("corrections", File("mission.h5"));
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+  const Outcome mission = Script("plot_blowdown.py", fmt::format("'{}'", File("mission.h5")));
+  EXPECT_EQ(mission.status, 2);
+  EXPECT_TRUE(HasText(mission.errors, "is not a coldgas blowdown file"));
+  std::ofstream(File("empty.json")) << "{\"measured\": {}}";
+  const Outcome no_series = Script("plot_blowdown.py", fmt::format("'{}' --measured '{}'", File("wall.h5"), File("empty.json")));
+  EXPECT_EQ(no_series.status, 2);
+  EXPECT_TRUE(HasText(no_series.errors, "has no pressure_bar"));
+}
+
 }  // namespace

@@ -1,0 +1,166 @@
+// coldgas blowdown end to end, as a user runs it: the real binary on the Haque I1 scenario and on
+// the default scenario's sized sphere; the JSON, the HDF5 file (datasets, units, attributes), the
+// calibration (the same C_d as the library's, twice the same), and bad input (exit 2).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <nlohmann/json.hpp>
+
+#include "sim/blowdown.hpp"
+#include "tools/io/blowdown_file.hpp"
+#include "tools/io/blowdown_scenario.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = COLDGAS_SOURCE_DIR;
+const std::string kColdgas = COLDGAS_BINARY;
+const std::string kHaque = kSource + "/scenarios/validation/haque1992_I1.toml";
+const std::string kMeasured = kSource + "/tests/data/haque1992_I1_pressure.csv";
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string errors;
+};
+
+class BlowdownCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("coldgas_blowdown_test_{}_{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string File(const std::string& name) const { return (dir_ / name).string(); }
+
+  Outcome Run(const std::string& arguments) const {
+    const int raw = std::system(fmt::format("'{}' blowdown {} >'{}' 2>'{}'", kColdgas, arguments, File("out.txt"),
+                                            File("err.txt")).c_str());
+    const auto read = [](const std::string& path) {
+      std::ifstream in(path);
+      std::ostringstream text;
+      text << in.rdbuf();
+      return text.str();
+    };
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read(File("out.txt")), read(File("err.txt"))};
+  }
+  fs::path dir_;
+};
+
+std::vector<double> ReadDataset(const std::string& path, const std::string& name, std::string& unit) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(file, 0) << path;
+  const hid_t dataset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(dataset, 0) << name;
+  const hid_t space = H5Dget_space(dataset);
+  std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  const hid_t attribute = H5Aopen(dataset, "unit", H5P_DEFAULT);
+  const hid_t type = H5Aget_type(attribute);
+  std::string text(H5Tget_size(type), '\0');
+  H5Aread(attribute, type, text.data());
+  unit = text.c_str();
+  H5Tclose(type);
+  H5Aclose(attribute);
+  H5Sclose(space);
+  H5Dclose(dataset);
+  H5Fclose(file);
+  return values;
+}
+
+TEST_F(BlowdownCommand, WritesTheTimeSeriesWithUnits) {
+  const Outcome run = Run(fmt::format("'{}' -o '{}' --json", kHaque, File("i1.h5")));
+  ASSERT_EQ(run.status, 0) << run.errors;
+  const nlohmann::json json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["termination"], "end_time");
+  EXPECT_EQ(json["discharge_coefficient"], 0.8);
+  EXPECT_EQ(json["calibration"], nullptr);
+  EXPECT_EQ(json["samples"], 1001);  // 0, 0.1, ..., 100 s
+  const std::pair<const char*, const char*> columns[] = {
+      {"time_s", "s"},           {"pressure_Pa", "Pa"}, {"gas_temperature_K", "K"}, {"wall_temperature_K", "K"},
+      {"gas_mass_kg", "kg"},     {"mass_flow_kg_per_s", "kg/s"}};
+  for (const auto& [name, expected_unit] : columns) {
+    std::string unit;
+    const std::vector<double> values = ReadDataset(File("i1.h5"), std::string("/timeseries/") + name, unit);
+    EXPECT_EQ(values.size(), 1001u) << name;
+    EXPECT_EQ(unit, expected_unit) << name;
+  }
+  std::string unit;
+  const std::vector<double> pressure = ReadDataset(File("i1.h5"), "/timeseries/pressure_Pa", unit);
+  EXPECT_NEAR(pressure.front() / 150e5, 1.0, 1e-12);  // p(rho(p_0, T_0), T_0): the inversion's 1e-12
+  EXPECT_EQ(pressure.back(), json["final"]["pressure_Pa"].get<double>());
+  // Only the file itself is left in the directory (the temporary was renamed).
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir_)) ++entries;
+  EXPECT_EQ(entries, 3);  // i1.h5, out.txt, err.txt
+}
+
+TEST_F(BlowdownCommand, CalibratesAsTheLibraryDoesAndPrintsIt) {
+  const Outcome first = Run(fmt::format("'{}' --calibrate '{}' --json", kHaque, kMeasured));
+  ASSERT_EQ(first.status, 0) << first.errors;
+  const nlohmann::json json = nlohmann::json::parse(first.out);
+  const double cd = json["calibration"]["discharge_coefficient"].get<double>();
+  EXPECT_EQ(json["discharge_coefficient"].get<double>(), cd);
+  EXPECT_EQ(json["calibration"]["points"], 21);
+  const PressureSeries measured = ReadPressureSeries(kMeasured);
+  const sim::Calibration library = sim::CalibrateDischargeCoefficient(
+      ResolveBlowdown(LoadBlowdownScenario(kHaque)), measured.time_s, measured.pressure_Pa);
+  EXPECT_EQ(cd, library.discharge_coefficient);  // the same runs: bit for bit
+  EXPECT_EQ(json["calibration"]["rms_relative_error"].get<double>(), library.rms_relative_error);
+  // The readable report says the same.
+  const Outcome text = Run(fmt::format("'{}' --calibrate '{}'", kHaque, kMeasured));
+  ASSERT_EQ(text.status, 0) << text.errors;
+  EXPECT_NE(text.out.find(fmt::format("C_d = {:.7f}", cd)), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("RMS pressure error"), std::string::npos) << text.out;
+}
+
+TEST_F(BlowdownCommand, TheSizedTankOfAMissionScenario) {
+  const Outcome run = Run(fmt::format("'{}/scenarios/default.toml' --set blowdown.orifice_diameter_m=0.001 "
+                                      "--set blowdown.end_time_s=2000 --json", kSource));
+  ASSERT_EQ(run.status, 0) << run.errors;
+  const nlohmann::json json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["vessel"], "sized-sphere");
+  EXPECT_EQ(json["termination"], "back_pressure");
+  EXPECT_LT(json["final"]["pressure_Pa"].get<double>(), 1.02e5);
+}
+
+TEST_F(BlowdownCommand, BadInputIsExitTwoWithTheFileAndLine) {
+  // A cylinder given in [blowdown] makes the mission sections unknown.
+  const Outcome mission = Run(fmt::format("'{}' --set blowdown.vessel=cylinder", kSource + "/scenarios/default.toml"));
+  EXPECT_EQ(mission.status, 2);
+  EXPECT_NE(mission.errors.find("unknown section [gas]"), std::string::npos) << mission.errors;
+  std::ofstream(File("no_orifice.toml")) << "[blowdown]\nvessel = \"sphere\"\ninner_diameter_m = 0.3\n"
+                                            "initial_pressure_Pa = 1e7\ninitial_temperature_K = 290\n"
+                                            "heat_transfer = \"adiabatic\"\n";
+  const Outcome missing = Run(fmt::format("'{}'", File("no_orifice.toml")));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.errors.find(File("no_orifice.toml") + ":1: missing key 'blowdown.orifice_diameter_m'"), std::string::npos)
+      << missing.errors;
+
+  std::ofstream(File("bad.csv")) << "time_s,pressure_Pa\n0,150e5\n0,140e5\n";
+  const Outcome bad = Run(fmt::format("'{}' --calibrate '{}'", kHaque, File("bad.csv")));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.errors.find(File("bad.csv") + ":3: 0,140e5: expected times strictly increasing"), std::string::npos)
+      << bad.errors;
+  std::ofstream(File("header.csv")) << "t,p\n0,1\n";
+  EXPECT_EQ(Run(fmt::format("'{}' --calibrate '{}'", kHaque, File("header.csv"))).status, 2);
+  EXPECT_EQ(Run(fmt::format("'{}' --calibrate '{}'", kHaque, File("none.csv"))).status, 2);
+  EXPECT_EQ(Run(fmt::format("'{}' -o '{}'", kHaque, dir_.string())).status, 2);  // -o a directory
+}
+
+}  // namespace
+}  // namespace coldgas
