@@ -47,6 +47,7 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/sweep_test.cpp
   tools/cli/output_test.cpp
   tools/cli/blowdown_command_test.cpp  # coldgas blowdown: file, JSON, --calibrate, bad input (issue 9)
+  tools/cli/properties_command_test.cpp  # coldgas properties: the library's values, validity, bad input (issue 9)
   tools/plot_test.cpp
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.

@@ -41,6 +41,7 @@ add_library(coldgas_cli
   cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
   cli/blowdown_command.cpp  # coldgas blowdown: a vessel through an orifice, --calibrate C_d
+  cli/properties_command.cpp  # coldgas properties: the reference equations of state at (p, T)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)

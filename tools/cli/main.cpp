@@ -25,6 +25,7 @@
 #include "tools/cli/commands.hpp"
 #include "tools/cli/export_command.hpp"
 #include "tools/cli/montecarlo_command.hpp"
+#include "tools/cli/properties_command.hpp"
 #include "tools/cli/optimize_command.hpp"
 #include "tools/io/output_file.hpp"
 #include "tools/io/scenario.hpp"
@@ -280,6 +281,22 @@ Examples:
   tools/plot_blowdown.py i1.h5 --measured tests/data/haque1992_I1.json -o i1.png
 The [blowdown] keys: docs/scenario-format.md; the file: docs/results-format.md, "The blowdown file".)");
 
+  coldgas::PropertiesArgs properties_args;
+  CLI::App* properties = app.add_subcommand(
+      "properties", "The reference equation of state's properties of a gas at (p, T), and nitrogen's transport");
+  properties->add_option("gas", properties_args.gas, "The gas")->type_name("nitrogen|helium|argon")->required();
+  properties->add_option("--pressure-Pa", properties_args.pressure_Pa, "The pressure, Pa")->type_name("P")->required();
+  properties->add_option("--temperature-K", properties_args.temperature_K, "The temperature, K")
+      ->type_name("T")
+      ->required();
+  AddJsonFlag(*properties, properties_args.json);
+  properties->footer(R"(
+Examples:
+  coldgas properties nitrogen --pressure-Pa 150e5 --temperature-K 288
+  coldgas properties helium --pressure-Pa 1e6 --temperature-K 20 --json
+u, h and s are those of each equation's reference state, which the output names (only their
+differences have a meaning). A state outside the equation's validity is no solution (exit 3).)");
+
   app.footer(kExamples);
 
   try {
@@ -305,6 +322,7 @@ The [blowdown] keys: docs/scenario-format.md; the file: docs/results-format.md, 
       coldgas::CheckOutputPath(export_args.output_path);
       return coldgas::RunExport(export_args);
     }
+    if (properties->parsed()) return coldgas::RunProperties(properties_args);
     if (blowdown->parsed()) {
       coldgas::CheckOutputPath(blowdown_args.output_path);
       return coldgas::RunBlowdownCommand(blowdown_args);
