@@ -56,7 +56,9 @@ class BlowdownSystem : public OdeSystem {
     try {
       const BlowdownRates rates = Rates(y);
       const double p = rates.gas.pressure_Pa;
-      g[kBackPressureWitness] = p / (params_.back_pressure_Pa * (1.0 + kBackPressureMargin)) - 1.0;
+      if (params_.back_pressure_Pa > 0.0) {
+        g[kBackPressureWitness] = p / (params_.back_pressure_Pa * (1.0 + kBackPressureMargin)) - 1.0;
+      }
       const Fluid& fluid = gas_.fluid();
       if (gas_.model() == BlowdownGasModel::kReference && rates.gas.temperature_K < fluid.critical_temperature_K) {
         const double vapour_pressure_Pa = EvaluateAncillary(fluid.saturation_pressure, rates.gas.temperature_K);

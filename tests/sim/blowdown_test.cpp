@@ -22,6 +22,8 @@
 #include "sim/blowdown.hpp"
 #include "tools/io/blowdown_scenario.hpp"
 #include "tools/io/scenario.hpp"
+#include "tools/io/scenario_schema.hpp"
+#include "models/errors.hpp"
 
 namespace coldgas::sim {
 namespace {
@@ -160,6 +162,48 @@ TEST(Blowdown, EndsAtTheBackPressureOrTheDewLine) {
   const BlowdownResult warm = RunBlowdown(wall, UniformSampleTimes(wall.end_time_s, 10.0));
   EXPECT_EQ(warm.end, BlowdownEnd::kBackPressure);
   EXPECT_NEAR(warm.samples.back().pressure_Pa / (wall.back_pressure_Pa * 1.001), 1.0, 1e-9);
+}
+
+// Issue 8's rule for every numeric key, here for [blowdown]: at both ends of its range, one at a
+// time on the Haque scenario (20 s of it unless the key is the time span itself), a blowdown either
+// runs with every recorded number finite, or is refused by a rule joining keys (exit 2, naming a
+// blowdown key) or has no solution (exit 3); never a numerical failure (exit 4).
+TEST(Blowdown, EveryKeyAtBothEndsOfItsRangeRunsOrIsRefused) {
+  int ran = 0, refused = 0, no_solution = 0;
+  for (const ScenarioKey& key : ScenarioKeys()) {
+    if (!key.numeric() || key.section() != "blowdown") continue;
+    for (const double value : {key.bounds.low, key.bounds.high}) {
+      std::vector<std::string> overrides = {fmt::format("{}={}", key.key, value)};
+      if (key.key != "blowdown.end_time_s" && key.key != "blowdown.output_interval_s") {
+        overrides.push_back("blowdown.end_time_s=20");
+      }
+      const std::string where = fmt::format("{} = {}", key.key, value);
+      try {
+        const BlowdownParams params =
+            ResolveBlowdown(LoadBlowdownScenario(SourcePath("scenarios/validation/haque1992_I1.toml"), overrides));
+        const BlowdownResult run = RunBlowdown(params, UniformSampleTimes(params.end_time_s, params.output_interval_s));
+        for (const BlowdownSample& s : run.samples) {
+          ASSERT_TRUE(std::isfinite(s.pressure_Pa) && std::isfinite(s.gas_temperature_K) &&
+                      std::isfinite(s.wall_temperature_K) && std::isfinite(s.gas_mass_kg) &&
+                      std::isfinite(s.mass_flow_kg_per_s))
+              << where << " at t = " << s.time_s;
+        }
+        ++ran;
+      } catch (const ScenarioError& error) {
+        EXPECT_NE(std::string(error.what()).find("blowdown."), std::string::npos) << where << ": " << error.what();
+        ++refused;
+        std::cout << where << ": refused: " << error.what() << "\n";
+      } catch (const NoSolutionError& error) {
+        EXPECT_FALSE(std::string(error.what()).empty()) << where;
+        ++no_solution;
+        std::cout << where << ": no solution: " << error.what() << "\n";
+      } catch (const NumericalError& error) {
+        ADD_FAILURE() << where << ": a legal value ends in a numerical failure: " << error.what();
+      }
+    }
+  }
+  std::cout << "blowdown bounds: " << ran << " ran, " << refused << " refused, " << no_solution << " without a solution\n";
+  EXPECT_GT(ran, 20);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -719,6 +719,12 @@ void CheckBlowdown(const Reader& reader, const Section& blowdown, const Scenario
                               "heat_transfer = \"adiabatic\" or gas = \"nitrogen\"",
                               FluidOf(params.gas).name));
   }
+  // /timeseries/ holds a row per output interval: at most 1e6 rows (13 numbers a row in memory).
+  if (params.end_time_s / params.output_interval_s > 1e6) {
+    reader.Fail("blowdown.output_interval_s", blowdown.Node("output_interval_s"),
+                fmt::format("expected at least blowdown.end_time_s / 1e6 = {} s (at most 1e6 rows of /timeseries/)",
+                            params.end_time_s / 1e6));
+  }
   if (params.initial_pressure_Pa && *params.initial_pressure_Pa <= params.back_pressure_Pa * 1.001) {
     reader.Fail("blowdown.initial_pressure_Pa", blowdown.Node("initial_pressure_Pa"),
                 fmt::format("expected more than the back pressure, 'blowdown.back_pressure_Pa' = {} Pa (by 0.1 %)",
