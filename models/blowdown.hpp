@@ -20,6 +20,9 @@
 /// 150 bar and 288 K nitrogen has Z = 1.016 in the vessel, closer to 1 at the throat); the
 /// formula keeps the calibrated C_d comparable with the one HydDown's users fit, and it never
 /// needs a throat state, which for the adiabatic models would fall inside the two-phase dome.
+/// What it costs (tests/models/blowdown_model_test.cpp): its choked flux is 5.9 % below the real
+/// gas's isentropic nozzle at 150 bar and 288 K, 0.05 % below at 2 bar, so a calibrated C_d is
+/// the formula's, about 6 % above the orifice's physical one early in a blowdown.
 
 #include <optional>
 

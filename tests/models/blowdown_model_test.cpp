@@ -6,6 +6,10 @@
 #include <numbers>
 #include <string>
 
+#include <algorithm>
+#include <iostream>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -94,6 +98,53 @@ TEST(BlowdownModel, RatesCloseTheEnergyBalance) {
   const BlowdownRates adiabatic = ComputeBlowdownRates(params, gas, m, m * start.internal_energy_J_per_kg, 285.0, 230.0);
   EXPECT_EQ(adiabatic.wall_to_gas_W, 0.0);
   EXPECT_EQ(adiabatic.wall_temperature_rate_K_per_s, 0.0);
+}
+
+}  // namespace
+}  // namespace coldgas
+
+namespace coldgas {
+namespace {
+
+/// The real gas's isentropic choked mass flux from (rho_0, T_0): the largest rho sqrt(2 (h_0 - h))
+/// along the isentrope s = s_0 (T from (rho, s) by the equation of state), by golden section
+/// over rho in [0.2 rho_0, rho_0] to 1e-10 relative.
+double RealIsentropicChokedFlux(const Fluid& fluid, double rho0, double T0) {
+  const FluidState stagnation = StateFromDensityTemperature(fluid, rho0, T0);
+  const auto flux = [&](double rho) {
+    const double T = TemperatureFromDensityEntropy(fluid, rho, stagnation.entropy_J_per_kgK, T0);
+    const double h = StateFromDensityTemperature(fluid, rho, T).enthalpy_J_per_kg;
+    return rho * std::sqrt(2.0 * std::max(stagnation.enthalpy_J_per_kg - h, 0.0));
+  };
+  const double r = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = 0.2 * rho0, b = rho0;
+  while (b - a > 1e-10 * rho0) {
+    const double c = b - r * (b - a), d = a + r * (b - a);
+    if (flux(c) > flux(d)) b = d; else a = c;
+  }
+  return flux(0.5 * (a + b));
+}
+
+// What the orifice formula leaves to C_d (models/blowdown.hpp says why it is used): against the
+// real gas's own isentropic nozzle at the same stagnation state, its choked flux is 5.87 % lower at
+// Haque I1's 150 bar and 288 K and 0.05 % lower at 2 bar and 230 K, where nitrogen is nearly
+// ideal. A calibrated C_d is therefore the formula's, not the orifice's: about 6 % above the
+// physical one early in the blowdown, equal to it at the end. The values are pinned to 5e-4 (the
+// golden section converges to 1e-10 of rho; the digits printed are those compared).
+TEST(BlowdownModel, OrificeFormulaAgainstTheRealIsentropicNozzle) {
+  const BlowdownGas gas(Gas::kNitrogen, BlowdownGasModel::kReference, 288.0);
+  const double area_m2 = std::numbers::pi / 4.0 * 0.00635 * 0.00635;
+  const auto ratio = [&](double p, double T) {
+    const GasPoint g = gas.FromPressureTemperature(p, T);
+    const double formula = OrificeMassFlow_kg_per_s(1.0, 0.00635, 1e3, p, g.density_kg_per_m3, g.ideal_heat_capacity_ratio);
+    return formula / (area_m2 * RealIsentropicChokedFlux(gas.fluid(), g.density_kg_per_m3, T));
+  };
+  const double high = ratio(150e5, 288.0);
+  const double low = ratio(2e5, 230.0);
+  std::cout << fmt::format("orifice formula / real isentropic choked flux: {:.5f} at 150 bar 288 K, {:.5f} at 2 bar 230 K\n",
+                           high, low);
+  EXPECT_NEAR(low, 0.99947, 5e-4);  // nearly ideal: the formula is the isentropic nozzle itself
+  EXPECT_NEAR(high, 0.94133, 5e-4);  // dense: the perfect-gas exponent and Z_0 underestimate the flux
 }
 
 }  // namespace
