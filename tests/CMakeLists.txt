@@ -27,10 +27,13 @@ coldgas_test(test_models coldgas::scenario
   models/helmholtz_test.cpp
   models/replay_blocks_test.cpp
   models/reference_gas_test.cpp   # the reference gas in the replay: first law, isenthalpic regulator
+  models/wall_heat_test.cpp       # inner natural convection, lumped wall (issue 9)
+  models/blowdown_model_test.cpp  # vessel geometry, orifice, perfect gas of the blowdown (issue 9)
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
   sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
+  sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -41,6 +44,7 @@ coldgas_test(test_io coldgas::io
   tools/io/toml_input_test.cpp
   tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
   tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
+  tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
@@ -48,6 +52,8 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/sweep_test.cpp
   tools/cli/output_test.cpp
   tools/cli/real_gas_cli_test.cpp   # simulate with gas.model, tank.fill: the initial tank, exit 2 and 4
+  tools/cli/blowdown_command_test.cpp  # coldgas blowdown: file, JSON, --calibrate, bad input (issue 9)
+  tools/cli/properties_command_test.cpp  # coldgas properties: the library's values, validity, bad input (issue 9)
   tools/plot_test.cpp
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.

@@ -11,6 +11,7 @@ add_library(coldgas_scenario
   io/suggestions.cpp     # "did you mean"
   io/input_hints.cpp     # warnings for likely unit slips (accepted values engineers rarely mean)
   io/toml_values.cpp     # --set values read as their key's type, TOML text of values
+  io/blowdown_scenario.cpp # [blowdown] resolved: the sized sphere or the given vessel
 )
 add_library(coldgas::scenario ALIAS coldgas_scenario)
 target_include_directories(coldgas_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
@@ -24,6 +25,7 @@ add_library(coldgas_io
   io/result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
   io/sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
+  io/blowdown_file.cpp  # coldgas blowdown: the measured pressure CSV in, the HDF5 file out
 )
 add_library(coldgas::io ALIAS coldgas_io)
 target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
@@ -42,6 +44,8 @@ add_library(coldgas_cli
   cli/processes.cpp         # the processes of an MPI launch: blocks, gathers (montecarlo, sweep)
   cli/sweep_wire.cpp        # sweep points as bytes between processes (CBOR)
   cli/assess_command.cpp    # coldgas assess (studies/assess.hpp): what each of the report's assumptions costs
+  cli/blowdown_command.cpp  # coldgas blowdown: a vessel through an orifice, --calibrate C_d
+  cli/properties_command.cpp  # coldgas properties: the reference equations of state at (p, T)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)
