@@ -249,10 +249,16 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
     line(fmt::format("EVENTS{}", events.size() == kListedEvents ? fmt::format(" (first {})", kListedEvents) : ""));
     const auto fields = sim::EventFields();
     for (const auto& e : events) {
-      line(fmt::format("  {:<18} correction {:>6} {:<10} t = {:.9g} s (local {:.9f} s): p {:.6g} -> thrust {:.6g} N -> {:.6g} N",
+      // At a regulator dropout the thrust is continuous (p_0 = p_0b on both sides); what changes is
+      // that it falls with the tank from then on: say that, not "0.15 N -> 0.15 N" (issue 14).
+      const double before = FieldValue(fields, "before_thrust_N", e), after = FieldValue(fields, "after_thrust_N", e);
+      const std::string thrust =
+          e.kind == sim::EventKind::kRegulatorDropout && before == after
+              ? fmt::format("thrust {:.6g} N, from here falling with the tank pressure", before)
+              : fmt::format("thrust {:.6g} N -> {:.6g} N", before, after);
+      line(fmt::format("  {:<18} correction {:>6} {:<10} t = {:.9g} s (local {:.9f} s): p {:.6g} Pa, {}",
                        sim::EventName(e.kind), e.correction, sim::PhaseName(e.phase), FieldValue(fields, "time_s", e),
-                       FieldValue(fields, "local_time_s", e), FieldValue(fields, "before_pressure_Pa", e),
-                       FieldValue(fields, "before_thrust_N", e), FieldValue(fields, "after_thrust_N", e)));
+                       FieldValue(fields, "local_time_s", e), FieldValue(fields, "before_pressure_Pa", e), thrust));
     }
   }
   const EndOfLifeComparison eol = CompareEndOfLife(scenario, design, result);

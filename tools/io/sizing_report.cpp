@@ -330,7 +330,7 @@ std::string SizingReport(const Scenario& s, const SizingResult& r) {
                    r.total_mass_kg));
   line(fmt::format("  C_T = {:.2f}", r.total_cost));
   line("");
-  line("STATIONS AT END OF LIFE (R tank, SR tank outlet, E nozzle inlet, G throat, S exit)");
+  line("STATIONS AT END OF LIFE (R tank, SR tank outlet, E nozzle inlet, G throat, S exit), one nozzle's own line");
   std::string heading = fmt::format("  {:<14}", "");
   for (const StationPlace& place : kStationPlaces) heading += fmt::format("{:>12}", place.letter);
   line(heading);

@@ -180,5 +180,18 @@ TEST(SimulateCommand, AGasMarginSupportsMoreCorrections) {
   }
 }
 
+// Issue 14: at a regulator dropout the thrust does not jump; the event line said "thrust 0.15 N ->
+// 0.15 N". It says what changes: from there the thrust falls with the tank pressure.
+TEST(SimulateCommand, RegulatorDropoutLineSaysWhatChanges) {
+  const CommandResult run = RunCommand(
+      fmt::format("{} simulate {} --set simulation.continue_until_depleted=true", COLDGAS_BINARY, kDefault));
+  ASSERT_EQ(run.status, 0) << run.out;
+  const std::size_t dropout = run.out.find("  regulator_dropout");
+  ASSERT_NE(dropout, std::string::npos) << run.out;
+  const std::string event = run.out.substr(dropout, run.out.find('\n', dropout) - dropout);
+  EXPECT_NE(event.find("from here falling with the tank pressure"), std::string::npos) << event;
+  EXPECT_EQ(event.find(" N -> "), std::string::npos) << event;
+}
+
 }  // namespace
 }  // namespace coldgas
