@@ -31,6 +31,7 @@
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/cli/montecarlo_command.hpp"
+#include "tools/cli/properties_command.hpp"
 #include "studies/montecarlo.hpp"
 #include "studies/parallel_map.hpp"
 #include "tools/io/sizing_fields.hpp"
@@ -329,6 +330,16 @@ py::dict JetFlow(const py::object& scenario_arg, const py::array_t<double>& pres
   return dict;
 }
 
+/// `coldgas properties GAS --pressure-Pa P --temperature-K T --json` as a dict.
+py::dict Properties(const std::string& gas, double pressure_Pa, double temperature_K) {
+  nlohmann::json json;
+  {
+    py::gil_scoped_release release;  // the equation of state touches no Python object
+    json = PropertiesJson(gas, pressure_Pa, temperature_K);
+  }
+  return ToPython(json);
+}
+
 }  // namespace
 }  // namespace coldgas
 
@@ -375,6 +386,11 @@ PYBIND11_MODULE(coldgas, m) {
         "Monte Carlo of the as-built system as `coldgas montecarlo --json` does (the scenario's\n"
         "[[dispersion]] entries). Returns the summary as a dict, plus 'run_table': numpy arrays named as\n"
         "the /runs/ datasets of the Monte Carlo file. The GIL is released during the runs.");
+  m.def("properties", &Properties, py::arg("gas"), py::arg("pressure_Pa"), py::arg("temperature_K"),
+        "The reference equation of state's properties of nitrogen, helium or argon at (p [Pa], T [K]) as\n"
+        "`coldgas properties GAS --pressure-Pa P --temperature-K T --json` prints them, as a dict.\n"
+        "A state outside the equation's validity raises NoSolutionError; an unknown gas or a p or T\n"
+        "that is not a positive number, ScenarioError. The GIL is released during the computation.");
   m.def("sweep", &SweepScenario, py::arg("scenario"), py::arg("vary"), py::arg("set") = py::none(),
         py::arg("threads") = 0,
         "Size a grid of designs as `coldgas sweep --json` does; vary= 'KEY=LO:HI:N' or a list of\n"
