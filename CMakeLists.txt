@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # libeigen3-dev: the rigid body in three axes (models/rigid_body.*)
 find_package(Threads REQUIRED)
 find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)  # libnlopt-cxx-dev (studies/)
 # MPI (libopenmpi-dev): coldgas montecarlo splits its runs over the processes of an mpirun.

@@ -6,6 +6,7 @@ add_library(coldgas_models
   feed_line.cpp
   tank.cpp
   maneuver.cpp
+  rigid_body.cpp        # the satellite in three axes (Euler, quaternions, swing-twist; Eigen)
   cost.cpp
   sizing.cpp
   as_built.cpp          # the as-built hardware in the design the replay flies ([as_built])
@@ -18,4 +19,4 @@ add_library(coldgas_models
 )
 add_library(coldgas::models ALIAS coldgas_models)
 target_include_directories(coldgas_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
-target_link_libraries(coldgas_models PUBLIC fmt::fmt)  # error messages only
+target_link_libraries(coldgas_models PUBLIC fmt::fmt Eigen3::Eigen)  # fmt: error messages only; Eigen: the rigid body

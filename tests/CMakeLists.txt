@@ -28,6 +28,7 @@ coldgas_test(test_models coldgas::scenario
 )
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
+  sim/rigid_body_test.cpp     # the three-axis rigid body through the integrator
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
