@@ -2,6 +2,7 @@
 /// How the replay is run ([simulation] of docs/scenario-format.md): the physics switches of the
 /// time-domain model and the integrator's settings. Nothing here changes the sizing.
 
+#include <array>
 #include <optional>
 
 namespace coldgas {
@@ -10,6 +11,9 @@ enum class MassFlowModel { kDesign, kStagnation };
 enum class RewarmingModel { kEquilibrium, kRelaxation };
 enum class OutputLevel { kCorrections, kFull };
 enum class InertiaModel { kSatellite, kWithNozzles };
+/// The attitude of the replay: about the correction axis alone (the report), or the rigid body in
+/// three axes (models/rigid_body.hpp; issue 10).
+enum class AttitudeModel { kSingleAxis, kThreeAxis };
 /// The integrator of the replay (sim/ode_integrator.hpp says why the default is the default).
 enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
 
@@ -27,6 +31,12 @@ struct SimulationParams {
   double relative_tolerance = 1e-12;
   double absolute_tolerance_scale = 1e-12;  // times each state's natural scale
   IntegratorMethod integrator = IntegratorMethod::kArkodeErk;
+  // Three axes (simulation.attitude = "three_axis"); the sizing never reads these.
+  AttitudeModel attitude = AttitudeModel::kSingleAxis;
+  std::optional<std::array<double, 9>> inertia_tensor_kgm2;         // satellite.inertia_tensor_kgm2, row-major, body frame
+  std::array<double, 3> correction_axis{0.0, 0.0, 1.0};              // mission.correction_axis, normalised, body frame
+  std::optional<std::array<double, 3>> disturbance_torque_body_Nm;  // simulation.disturbance_torque_Nm given as a vector
+  std::optional<double> satellite_mass_kg;                           // satellite.mass_kg: the delta-v of each correction
 };
 
 

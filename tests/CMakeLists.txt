@@ -37,6 +37,7 @@ coldgas_test(test_io coldgas::io
   tools/io/result_file_test.cpp
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
+  tools/io/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

@@ -34,6 +34,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "models/rigid_body.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/io/scenario_text.hpp"
 #include "tools/io/suggestions.hpp"
@@ -158,10 +159,56 @@ class Reader {
       }
     }
 
+    /// An array of `rows` arrays of `columns` numbers (rows 0: one flat array of `columns`), each
+    /// in `bounds`: row-major, empty when left out. Anything else fails with `expected`.
+    std::optional<std::vector<double>> Numbers(std::string_view key, int rows, int columns, const Bounds& bounds,
+                                               const std::string& expected) const {
+      const toml::node* node = reader_.Find(name_, key, ValueKind::kArray, expected, false);
+      if (node == nullptr) return std::nullopt;
+      return ArrayNumbers(key, *node, rows, columns, bounds, expected);
+    }
+
+    /// A number in `bounds`, or an array of 3 numbers each in `bounds`; empty when left out.
+    std::optional<std::vector<double>> NumberOrVector(std::string_view key, const Bounds& bounds,
+                                                      const std::string& expected) const {
+      const toml::node* node = reader_.Find(name_, key, ValueKind::kNumberOrArray, expected, false);
+      if (node == nullptr) return std::nullopt;
+      if (node->is_number()) {
+        const double number = *node->value<double>();
+        if (!bounds.Contains(number)) reader_.Fail(Dotted(name_, key), node, "expected " + expected);
+        return std::vector<double>{number};
+      }
+      return ArrayNumbers(key, *node, 0, 3, bounds, expected);
+    }
+
     /// The line the key is on (or the section header's when `key` is left out or not given).
     const toml::node* Node(std::string_view key) const { return reader_.NodeOf(name_, key); }
 
    private:
+    std::vector<double> ArrayNumbers(std::string_view key, const toml::node& node, int rows, int columns,
+                                     const Bounds& bounds, const std::string& expected) const {
+      std::vector<double> numbers;
+      const auto row = [&](const toml::node& element) {
+        const toml::array* array = element.as_array();
+        if (array == nullptr || static_cast<int>(array->size()) != columns) {
+          reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+        }
+        for (const toml::node& entry : *array) {
+          const std::optional<double> number = entry.is_number() ? entry.value<double>() : std::nullopt;
+          if (!number || !bounds.Contains(*number)) reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+          numbers.push_back(*number);
+        }
+      };
+      if (rows == 0) {
+        row(node);
+        return numbers;
+      }
+      const toml::array& outer = *node.as_array();
+      if (static_cast<int>(outer.size()) != rows) reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+      for (const toml::node& element : outer) row(element);
+      return numbers;
+    }
+
     std::optional<double> NumberOr(std::string_view key, const Bounds& bounds, bool required) const {
       const std::string expected = NumberExpectation(bounds, false);
       const toml::node* node = reader_.Find(name_, key, ValueKind::kNumber, expected, required);
@@ -307,6 +354,8 @@ class Reader {
         case ValueKind::kBoolean: return node->is_boolean();
         case ValueKind::kString: return node->is_string();
         case ValueKind::kNumberOrString: return node->is_number() || node->is_string();
+        case ValueKind::kArray: return node->is_array();
+        case ValueKind::kNumberOrArray: return node->is_number() || node->is_array();
       }
       return false;
     }();
@@ -420,6 +469,9 @@ using Section = Reader::Section;
 
 using Section = Reader::Section;
 
+/// Any finite number (arrays whose entries have no range of their own).
+constexpr Bounds NoLimits() { return {}; }
+
 // ---------------------------------------------------------------------------------------------
 // The sections. Each reads every one of its keys, whatever the values of the others, so that
 // every key is known to the unknown-key check. The numeric keys come from the schema
@@ -532,6 +584,46 @@ void CheckLimits(const Reader& reader, const Section& limits, const LimitParams&
                           params.max_throat_diameter_m));
 }
 
+/// The keys of the attitude in three axes (issue 10): the inertia tensor (symmetric positive
+/// definite), the correction axis (not zero; normalised here), the disturbance as a number (about
+/// the correction axis) or a body vector. Read whatever simulation.attitude says, so that a file is
+/// checked the same either way.
+void ReadThreeAxisKeys(Reader& reader, Scenario& scenario) {
+  SimulationParams& params = scenario.simulation;
+  const Section satellite(reader, "satellite");
+  const ScenarioKey& tensor_key = *FindScenarioKey("satellite.inertia_tensor_kgm2");
+  if (const auto tensor = satellite.Numbers("inertia_tensor_kgm2", 3, 3, NoLimits(), tensor_key.Expectation())) {
+    Eigen::Matrix3d inertia;
+    for (int i = 0; i < 9; ++i) inertia(i / 3, i % 3) = (*tensor)[static_cast<std::size_t>(i)];
+    if (!IsInertiaTensor(inertia)) {
+      reader.Fail("satellite.inertia_tensor_kgm2", satellite.Node("inertia_tensor_kgm2"),
+                  "expected a symmetric (to 1e-12 of its largest entry) positive definite inertia tensor");
+    }
+    params.inertia_tensor_kgm2.emplace();
+    std::copy(tensor->begin(), tensor->end(), params.inertia_tensor_kgm2->begin());
+  }
+  const Section mission(reader, "mission");
+  const ScenarioKey& axis_key = *FindScenarioKey("mission.correction_axis");
+  if (const auto axis = mission.Numbers("correction_axis", 0, 3, NoLimits(), axis_key.Expectation())) {
+    const double norm = std::hypot((*axis)[0], (*axis)[1], (*axis)[2]);
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      reader.Fail("mission.correction_axis", mission.Node("correction_axis"),
+                  "expected a non-zero vector [x, y, z] (the axis every correction turns about, normalised on loading)");
+    }
+    for (std::size_t i = 0; i < 3; ++i) params.correction_axis[i] = (*axis)[i] / norm;
+  }
+  const Section simulation(reader, "simulation");
+  const ScenarioKey& torque_key = *FindScenarioKey("simulation.disturbance_torque_Nm");
+  if (const auto torque = simulation.NumberOrVector("disturbance_torque_Nm", torque_key.bounds, torque_key.Expectation())) {
+    if (torque->size() == 1) {
+      params.disturbance_torque_Nm = (*torque)[0];
+    } else {
+      params.disturbance_torque_body_Nm.emplace();
+      std::copy(torque->begin(), torque->end(), params.disturbance_torque_body_Nm->begin());
+    }
+  }
+}
+
 void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& given) {
   SimulationParams& params = scenario.simulation;
   params.mass_flow = simulation.Choice(
@@ -555,6 +647,9 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
                                          {"cvode-bdf", IntegratorMethod::kCvodeBdf},
                                          {"arkode-erk", IntegratorMethod::kArkodeErk}},
                                         params.integrator);
+  params.attitude = simulation.Choice(
+      "attitude", {{"single_axis", AttitudeModel::kSingleAxis}, {"three_axis", AttitudeModel::kThreeAxis}},
+      params.attitude);
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 
@@ -687,6 +782,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const Section limits(reader, "limits");
   ReadNumericKeys(limits, "limits", scenario, given);
   ReadSimulation(Section(reader, "simulation"), scenario, given);
+  ReadThreeAxisKeys(reader, scenario);
   const Section as_built(reader, "as_built");
   ReadNumericKeys(as_built, "as_built", scenario, given);
   ReadDispersions(reader, root, scenario);

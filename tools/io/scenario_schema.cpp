@@ -82,6 +82,11 @@ const ScenarioKey kKeys[] = {
      "T_i, the tank temperature the thermal control holds", {}, COLDGAS_NUMBER(satellite.temperature_K)},
     {"satellite.ambient_pressure_Pa", K::kNumber, P::kRequired, "Pa", 1.0, Closed(0.0, 2.0e5), "",
      "p_a around the nozzles (0 in orbit)", {}, COLDGAS_NUMBER(satellite.ambient_pressure_Pa)},
+    {"satellite.inertia_tensor_kgm2", K::kMatrix3, P::kDefault, "kg m^2", 1.0, NoBounds(),
+     "satellite.inertia_kgm2 on the diagonal", "I, the body-frame inertia tensor of three_axis (symmetric positive definite)"},
+    {"satellite.mass_kg", K::kNumber, P::kOptional, "kg", 1.0, Closed(1e-3, 1e7), "",
+     "the satellite's mass: the delta-v of each correction (three_axis)", {},
+     COLDGAS_OPTIONAL_NUMBER(simulation.satellite_mass_kg)},
 
     // [thrusters]
     {"thrusters.count", K::kInteger, P::kRequired, "1", 1.0, Closed(2.0, 64.0), "",
@@ -122,6 +127,8 @@ const ScenarioKey kKeys[] = {
      "T_m, the mission's duration", {}, COLDGAS_NUMBER(mission.duration_s)},
     {"mission.cost", K::kNumber, P::kRequired, "cost unit", 1.0, Closed(1e-3, 1e15), "",
      "C_m, the cost of the mission per unit of time lost (eq. 4.49)", {}, COLDGAS_NUMBER(mission.cost)},
+    {"mission.correction_axis", K::kVector3, P::kDefault, "1", 1.0, NoBounds(), "[0, 0, 1]",
+     "the body axis every correction turns about (three_axis; normalised, not zero)"},
 
     // [costs]
     {"costs.gas_per_kg", K::kNumber, P::kRequired, "cost unit/kg", 1.0, Closed(0.0, 1e12), "",
@@ -189,7 +196,7 @@ const ScenarioKey kKeys[] = {
      "the corrections scheduled in the replay", {}, COLDGAS_OPTIONAL_INTEGER(simulation.corrections)},
     {"simulation.continue_until_depleted", K::kBoolean, P::kDefault, "", 1.0, NoBounds(), "false",
      "go on past the schedule while the corrections hold (at most 100 N_c)"},
-    {"simulation.disturbance_torque_Nm", K::kNumber, P::kDefault, "N m", 1.0, Closed(-100.0, 100.0), "0",
+    {"simulation.disturbance_torque_Nm", K::kNumberOrVector3, P::kDefault, "N m", 1.0, Closed(-100.0, 100.0), "0",
      "a constant torque about the maneuver axis during the corrections", {},
      COLDGAS_NUMBER(simulation.disturbance_torque_Nm)},
     {"simulation.output", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"corrections\"",
@@ -203,6 +210,8 @@ const ScenarioKey kKeys[] = {
      COLDGAS_NUMBER(simulation.absolute_tolerance_scale)},
     {"simulation.integrator", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"arkode-erk\"",
      "ARKODE explicit Runge-Kutta, CVODE Adams, or CVODE BDF", "arkode-erk, cvode-adams, cvode-bdf"},
+    {"simulation.attitude", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"single_axis\"",
+     "about the correction axis alone, or the rigid body in three axes", "single_axis, three_axis"},
 
     // [as_built]: the hardware the replay flies; the sizing always sizes the nominal scenario
     {"as_built.regulated_pressure_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.5, 2.0), "1",
@@ -246,6 +255,10 @@ std::string ScenarioKey::Expectation() const {
     case KeyType::kNumber: return NumberExpectation(bounds, false);
     case KeyType::kInteger: return NumberExpectation(bounds, true);
     case KeyType::kOptimalOrNumber: return fmt::format("\"optimal\" or {}", NumberExpectation(bounds, false));
+    case KeyType::kVector3: return "an array of 3 finite numbers [x, y, z]";
+    case KeyType::kMatrix3: return "a 3x3 array of finite numbers [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]";
+    case KeyType::kNumberOrVector3:
+      return fmt::format("{}, or an array of 3 such numbers [x, y, z]", NumberExpectation(bounds, false));
     case KeyType::kBoolean: return "true or false";
     case KeyType::kString: return "a string";
     case KeyType::kChoice: {

@@ -46,6 +46,9 @@ enum class KeyType {
   kString,
   kChoice,           // one of the named strings
   kOptimalOrNumber,  // "optimal" or a number
+  kVector3,          // an array of 3 numbers [x, y, z]
+  kMatrix3,          // an array of 3 arrays of 3 numbers
+  kNumberOrVector3,  // a number (numeric: get/set the number) or an array of 3 numbers
 };
 
 /// Whether a key must be given.

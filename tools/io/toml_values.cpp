@@ -31,6 +31,15 @@ std::optional<std::string> ParseString(std::string_view text) {
   return std::nullopt;
 }
 
+/// A --set array as TOML reads `value = TEXT` (`[0, 0, 1]`, `[[1, 0, 0], [0, 2, 0], [0, 0, 3]]`).
+std::optional<toml::array> ParseArray(std::string_view text) {
+  if (!IsUtf8(text) || !text.starts_with('[')) return std::nullopt;
+  const auto parsed = ParseTomlValue(text);
+  if (!parsed) return std::nullopt;
+  if (const auto* value = (*parsed)["value"].as_array()) return *value;
+  return std::nullopt;
+}
+
 }  // namespace
 
 bool IsUtf8(std::string_view text) {
@@ -133,6 +142,7 @@ std::string TomlText(const OverrideValue& value) {
     std::string operator()(std::int64_t integer) const { return std::to_string(integer); }
     std::string operator()(bool boolean) const { return boolean ? "true" : "false"; }
     std::string operator()(const std::string& text) const { return TomlString(text); }
+    std::string operator()(const toml::array& array) const { return Show(array); }
   };
   return std::visit(Writer{}, value);
 }
@@ -156,6 +166,12 @@ std::optional<OverrideValue> CoerceOverride(std::string_view text, ValueKind kin
     case ValueKind::kString:
       if (auto string = ParseString(text)) return *string;
       return std::nullopt;
+    case ValueKind::kNumberOrArray:
+      if (const auto number = ParseNumber(text)) return *number;
+      [[fallthrough]];
+    case ValueKind::kArray:
+      if (auto array = ParseArray(text)) return *array;
+      return std::nullopt;
   }
   return std::nullopt;
 }
@@ -167,7 +183,11 @@ std::string Show(const toml::node& node) {
   if (const auto* integer = node.as_integer()) return std::to_string(integer->get());
   if (const auto* boolean = node.as_boolean()) return boolean->get() ? "true" : "false";
   if (node.is_table()) return "a table";
-  if (node.is_array()) return "an array";
+  if (const auto* array = node.as_array()) {
+    std::string shown = "[";
+    for (std::size_t i = 0; i < array->size(); ++i) shown += (i == 0 ? "" : ", ") + Show(*array->get(i));
+    return shown + "]";
+  }
   std::ostringstream out;  // a date or a time
   node.visit([&out](const auto& value) { out << value; });
   return out.str();

@@ -28,9 +28,13 @@ std::optional<double> ParseNumber(std::string_view text);
 std::optional<std::int64_t> ParseInteger(std::string_view text);
 
 /// What a key accepts, which decides how a --set VALUE is read.
-enum class ValueKind { kNumber, kInteger, kBoolean, kString, kNumberOrString };
+enum class ValueKind {
+  kNumber, kInteger, kBoolean, kString, kNumberOrString,
+  kArray,          // a TOML array (vectors and matrices: `[0, 0, 1]`, `[[1, 0, 0], ...]`)
+  kNumberOrArray,  // a number or an array (simulation.disturbance_torque_Nm)
+};
 
-using OverrideValue = std::variant<double, std::int64_t, bool, std::string>;
+using OverrideValue = std::variant<double, std::int64_t, bool, std::string, toml::array>;
 
 /// The --set VALUE read as `kind`, or empty when it cannot be read as one.
 std::optional<OverrideValue> CoerceOverride(std::string_view text, ValueKind kind);
@@ -41,7 +45,7 @@ std::string ShowNumber(double number);
 std::string TomlString(std::string_view text);
 /// The TOML text of a --set value.
 std::string TomlText(const OverrideValue& value);
-/// The value as it would be written in TOML, for messages.
+/// The value as it would be written in TOML, for messages (an array of numbers as `[1.0, 2.0]`).
 std::string Show(const toml::node& node);
 /// "section.key" ("key" at the top level).
 std::string Dotted(std::string_view section, std::string_view key);

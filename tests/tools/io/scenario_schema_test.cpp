@@ -67,6 +67,9 @@ std::string TypeName(KeyType type) {
     case KeyType::kString: return "string";
     case KeyType::kChoice: return "choice";
     case KeyType::kOptimalOrNumber: return "number or \"optimal\"";
+    case KeyType::kVector3: return "array 3";
+    case KeyType::kMatrix3: return "array 3x3";
+    case KeyType::kNumberOrVector3: return "number or array 3";
   }
   return "";
 }

@@ -1,0 +1,126 @@
+// The keys of the attitude in three axes (issue 10) through the loader: arrays, their checks and
+// messages (file:line, key, value, what was expected), their defaults, and --set of an array.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tools/io/scenario.hpp"
+
+namespace coldgas {
+namespace {
+
+std::string DefaultPath() { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml"; }
+
+std::string DefaultText() {
+  std::ifstream file(DefaultPath());
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+/// The default scenario with `line` put in right under the header of `section`; the 1-based line
+/// number it lands on in `*at`.
+std::string WithLine(const std::string& section, const std::string& line, int* at) {
+  std::string text = DefaultText();
+  const std::string header = "[" + section + "]\n";
+  std::size_t where = text.find(header);
+  if (where == std::string::npos) {
+    text += "\n" + header;
+    where = text.find(header);
+  }
+  where += header.size();
+  *at = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(where), '\n'));
+  text.insert(where, line + "\n");
+  return text;
+}
+
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    ParseScenario(text, "x.toml", overrides);
+  } catch (const ScenarioError& error) {
+    return error.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ScenarioThreeAxis, DefaultsAreTheSingleAxisModel) {
+  const Scenario scenario = LoadScenario(DefaultPath());
+  EXPECT_EQ(scenario.simulation.attitude, AttitudeModel::kSingleAxis);
+  EXPECT_FALSE(scenario.simulation.inertia_tensor_kgm2.has_value());
+  EXPECT_EQ(scenario.simulation.correction_axis, (std::array<double, 3>{0.0, 0.0, 1.0}));
+  EXPECT_FALSE(scenario.simulation.disturbance_torque_body_Nm.has_value());
+  EXPECT_FALSE(scenario.simulation.satellite_mass_kg.has_value());
+}
+
+TEST(ScenarioThreeAxis, ReadsTheArraysAndNormalisesTheAxis) {
+  int line = 0;
+  const Scenario base = ParseScenario(WithLine("satellite", "inertia_tensor_kgm2 = [[10.0, 0.5, 0], [0.5, 9, -0.2], [0, -0.2, 7]]\nmass_kg = 120", &line), "x.toml",
+                                      {"mission.correction_axis=[3, 0, 4]", "simulation.attitude=three_axis",
+                                       "simulation.disturbance_torque_Nm=[1e-5, 0, -2e-5]"});
+  EXPECT_EQ(base.simulation.attitude, AttitudeModel::kThreeAxis);
+  ASSERT_TRUE(base.simulation.inertia_tensor_kgm2.has_value());
+  EXPECT_EQ((*base.simulation.inertia_tensor_kgm2)[1], 0.5);
+  EXPECT_EQ((*base.simulation.inertia_tensor_kgm2)[7], -0.2);
+  EXPECT_DOUBLE_EQ(base.simulation.correction_axis[0], 0.6);  // [3, 0, 4] / 5: exact to rounding
+  EXPECT_DOUBLE_EQ(base.simulation.correction_axis[2], 0.8);
+  ASSERT_TRUE(base.simulation.disturbance_torque_body_Nm.has_value());
+  EXPECT_EQ((*base.simulation.disturbance_torque_body_Nm)[2], -2e-5);
+  EXPECT_EQ(base.simulation.satellite_mass_kg, 120.0);
+  // The text kept in the result files reads back as the same scenario (the --set arrays written in).
+  const Scenario again = ParseScenario(base.text, "again.toml");
+  EXPECT_EQ(again.simulation.correction_axis, base.simulation.correction_axis);
+  EXPECT_EQ(again.simulation.disturbance_torque_body_Nm, base.simulation.disturbance_torque_body_Nm);
+  // A number stays a number: about the correction axis.
+  const Scenario number = LoadScenario(DefaultPath(), {"simulation.disturbance_torque_Nm=1e-4"});
+  EXPECT_EQ(number.simulation.disturbance_torque_Nm, 1e-4);
+  EXPECT_FALSE(number.simulation.disturbance_torque_body_Nm.has_value());
+}
+
+TEST(ScenarioThreeAxis, BadInertiaTensorsAreRefusedWithTheirLine) {
+  int line = 0;
+  const std::string asymmetric = WithLine("satellite", "inertia_tensor_kgm2 = [[10, 0.5, 0], [0, 9, 0], [0, 0, 7]]", &line);
+  EXPECT_EQ(ErrorOf(asymmetric),
+            "x.toml:" + std::to_string(line) + ": key 'satellite.inertia_tensor_kgm2' = [[10, 0.5, 0], [0, 9, 0], [0, 0, 7]]: "
+            "expected a symmetric (to 1e-12 of its largest entry) positive definite inertia tensor");
+  const std::string indefinite = WithLine("satellite", "inertia_tensor_kgm2 = [[1, 2, 0], [2, 1, 0], [0, 0, 3]]", &line);
+  EXPECT_NE(ErrorOf(indefinite).find("x.toml:" + std::to_string(line) + ": key 'satellite.inertia_tensor_kgm2'"),
+            std::string::npos) << ErrorOf(indefinite);
+  const std::string flat = WithLine("satellite", "inertia_tensor_kgm2 = [10, 9, 7]", &line);
+  EXPECT_EQ(ErrorOf(flat), "x.toml:" + std::to_string(line) +
+                               ": key 'satellite.inertia_tensor_kgm2' = [10, 9, 7]: expected a 3x3 array of finite "
+                               "numbers [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]");
+  const std::string text_entry = WithLine("satellite", "inertia_tensor_kgm2 = [[10, 0, 0], [0, \"9\", 0], [0, 0, 7]]", &line);
+  EXPECT_NE(ErrorOf(text_entry).find("x.toml:" + std::to_string(line)), std::string::npos) << ErrorOf(text_entry);
+  const std::string number = WithLine("satellite", "inertia_tensor_kgm2 = 9.7", &line);
+  EXPECT_NE(ErrorOf(number).find("key 'satellite.inertia_tensor_kgm2' = 9.7: expected a 3x3 array"), std::string::npos)
+      << ErrorOf(number);
+}
+
+TEST(ScenarioThreeAxis, BadAxesAndTorquesAreRefused) {
+  int line = 0;
+  const std::string zero = WithLine("mission", "correction_axis = [0, 0.0, 0]", &line);
+  EXPECT_EQ(ErrorOf(zero), "x.toml:" + std::to_string(line) +
+                               ": key 'mission.correction_axis' = [0, 0.0, 0]: expected a non-zero vector [x, y, z] (the "
+                               "axis every correction turns about, normalised on loading)");
+  const std::string two = WithLine("mission", "correction_axis = [0, 1]", &line);
+  EXPECT_EQ(ErrorOf(two), "x.toml:" + std::to_string(line) +
+                              ": key 'mission.correction_axis' = [0, 1]: expected an array of 3 finite numbers [x, y, z]");
+  EXPECT_EQ(ErrorOf(DefaultText(), {"simulation.disturbance_torque_Nm=[0, 0, 1e3]"}),
+            "x.toml: --set simulation.disturbance_torque_Nm=[0, 0, 1e3]: key 'simulation.disturbance_torque_Nm' = "
+            "[0, 0, 1000.0]: expected a number in [-100, 100], or an array of 3 such numbers [x, y, z]");
+  EXPECT_EQ(ErrorOf(DefaultText(), {"mission.correction_axis=z"}),
+            "x.toml: --set mission.correction_axis=z: key 'mission.correction_axis' = z: expected an array of 3 finite "
+            "numbers [x, y, z]");
+  EXPECT_EQ(ErrorOf(DefaultText(), {"simulation.attitude=3d"}),
+            "x.toml: --set simulation.attitude=3d: key 'simulation.attitude' = \"3d\": expected one of \"single_axis\", "
+            "\"three_axis\"");
+}
+
+}  // namespace
+}  // namespace coldgas
