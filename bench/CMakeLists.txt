@@ -14,3 +14,8 @@ target_link_libraries(bench_eos PRIVATE coldgas::models benchmark::benchmark)
 add_executable(bench_sweep sweep_bench.cpp)
 target_link_libraries(bench_sweep PRIVATE coldgas::io benchmark::benchmark)
 target_compile_definitions(bench_sweep PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The replay in three axes against the single-axis one (issue 10: within 3x).
+add_executable(bench_three_axis three_axis_bench.cpp)
+target_link_libraries(bench_three_axis PRIVATE coldgas::scenario coldgas::sim benchmark::benchmark)
+target_compile_definitions(bench_three_axis PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

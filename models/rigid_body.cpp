@@ -41,11 +41,16 @@ Eigen::Matrix3d RotationMatrix(const Quaternion& q) {
   return r;
 }
 
+Eigen::Vector3d BodyAngularAcceleration(const RigidBody& body, const Eigen::Vector3d& omega_rad_per_s,
+                                        const Eigen::Vector3d& torque_Nm) {
+  const Eigen::Vector3d momentum = body.inertia_kgm2 * omega_rad_per_s;
+  return body.inverse_inertia_per_kgm2 * (torque_Nm - omega_rad_per_s.cross(momentum));
+}
+
 RigidBodyRates RigidBodyDerivatives(const RigidBody& body, const Quaternion& q, const Eigen::Vector3d& omega_rad_per_s,
                                     const Eigen::Vector3d& torque_Nm) {
   RigidBodyRates rates;
-  const Eigen::Vector3d momentum = body.inertia_kgm2 * omega_rad_per_s;
-  rates.body_rate_rad_per_s2 = body.inverse_inertia_per_kgm2 * (torque_Nm - omega_rad_per_s.cross(momentum));
+  rates.body_rate_rad_per_s2 = BodyAngularAcceleration(body, omega_rad_per_s, torque_Nm);
   const Quaternion pure{0.0, omega_rad_per_s[0], omega_rad_per_s[1], omega_rad_per_s[2]};
   // The unit-norm constraint, stabilised (Baumgarte): -|omega|/4 (|q|^2 - 1) q vanishes on
   // |q| = 1, so the exact solution is unchanged, and pulls an integrator's drift of the norm back
@@ -55,6 +60,28 @@ RigidBodyRates RigidBodyDerivatives(const RigidBody& body, const Quaternion& q, 
   const double drift = q.squaredNorm() - 1.0;
   rates.quaternion_per_s = 0.5 * QuaternionProduct(q, pure) - 0.25 * omega_rad_per_s.norm() * drift * q;
   return rates;
+}
+
+Eigen::Vector3d RotationVectorRate(const Eigen::Vector3d& phi_rad, const Eigen::Vector3d& omega_rad_per_s) {
+  const Eigen::Vector3d cross = phi_rad.cross(omega_rad_per_s);
+  const double angle2 = phi_rad.squaredNorm();
+  // (1 - (t/2) cot(t/2)) / t^2 = 1/12 + t^2/720 + t^4/30240 + ...: the series below 1e-2 rad,
+  // where the closed form would lose digits to cancellation (its truncation there is < 1e-17).
+  double coefficient = 1.0 / 12.0 + angle2 / 720.0 + angle2 * angle2 / 30240.0;
+  if (angle2 > 1e-4) {
+    const double angle = std::sqrt(angle2);
+    coefficient = (1.0 - 0.5 * angle / std::tan(0.5 * angle)) / angle2;
+  }
+  return omega_rad_per_s + 0.5 * cross + coefficient * phi_rad.cross(cross);
+}
+
+Quaternion QuaternionOfRotationVector(const Eigen::Vector3d& phi_rad) {
+  const double angle = phi_rad.norm();
+  Quaternion q{std::cos(0.5 * angle), 0.0, 0.0, 0.0};
+  // sin(t/2)/t, by its series where t is tiny (t = 0 included).
+  const double factor = angle > 1e-4 ? std::sin(0.5 * angle) / angle : 0.5 - angle * angle / 48.0;
+  q.tail<3>() = factor * phi_rad;
+  return q;
 }
 
 Eigen::Vector3d InertialAngularMomentum(const RigidBody& body, const Quaternion& q, const Eigen::Vector3d& omega_rad_per_s) {

@@ -36,9 +36,23 @@ struct RigidBodyRates {
   Eigen::Vector3d body_rate_rad_per_s2 = Eigen::Vector3d::Zero();         // domega/dt
 };
 
+/// Euler's equations alone: domega/dt = I^-1 (tau - omega x I omega).
+Eigen::Vector3d BodyAngularAcceleration(const RigidBody& body, const Eigen::Vector3d& omega_rad_per_s,
+                                        const Eigen::Vector3d& torque_Nm);
+
 /// Euler's equations and the kinematics at (q, omega) under the body torque tau.
 RigidBodyRates RigidBodyDerivatives(const RigidBody& body, const Quaternion& q, const Eigen::Vector3d& omega_rad_per_s,
                                     const Eigen::Vector3d& torque_Nm);
+
+/// The kinematics in the rotation vector phi of the body relative to a reference attitude q_0
+/// (q = q_0 (x) exp(phi/2)), the form the replay integrates (sim/mission.cpp says why):
+///   dphi/dt = omega + 1/2 phi x omega + (1/|phi|^2)(1 - (|phi|/2) cot(|phi|/2)) phi x (phi x omega)
+/// (the inverse right Jacobian of SO(3); the last coefficient -> 1/12 as phi -> 0). For a turn
+/// about a fixed axis (phi parallel to omega) both cross products vanish: dphi/dt = omega exactly.
+/// Valid for |phi| < 2 pi; the replay re-bases q_0 at every phase start.
+Eigen::Vector3d RotationVectorRate(const Eigen::Vector3d& phi_rad, const Eigen::Vector3d& omega_rad_per_s);
+/// exp(phi/2): the unit quaternion of the rotation vector phi.
+Quaternion QuaternionOfRotationVector(const Eigen::Vector3d& phi_rad);
 
 /// The Hamilton product a (x) b of scalar-first quaternions.
 Quaternion QuaternionProduct(const Quaternion& a, const Quaternion& b);

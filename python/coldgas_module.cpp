@@ -203,7 +203,20 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const s
   dict["corrections"] = Table(sim::CorrectionFields(), recorder.corrections);
   dict["closed_form"] = Table(sim::ClosedFormFields(), closed_form);
   dict["event_table"] = Table(sim::EventFields(), recorder.events);
-  if (scenario.simulation.output == OutputLevel::kFull) dict["timeseries"] = Table(sim::SampleFields(), recorder.samples);
+  if (scenario.simulation.output == OutputLevel::kFull) {
+    py::dict timeseries = Table(sim::SampleFields(), recorder.samples);
+    if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
+      // The N x width columns (quaternion, body_rate_rad_per_s), as the HDF5 datasets.
+      for (const auto& field : sim::SampleVectorFields()) {
+        const auto rows = static_cast<py::ssize_t>(recorder.samples.size());
+        py::array_t<double> array({rows, static_cast<py::ssize_t>(field.width)});
+        double* out = array.mutable_data();
+        for (py::ssize_t i = 0; i < rows; ++i) field.values(recorder.samples[static_cast<std::size_t>(i)], out + i * field.width);
+        timeseries[field.name] = array;
+      }
+    }
+    dict["timeseries"] = timeseries;
+  }
   return dict;
 }
 

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "models/attitude.hpp"
+#include "models/rigid_body.hpp"
 #include "models/equation_of_state.hpp"
 #include "models/errors.hpp"
 #include "models/feed.hpp"
@@ -58,6 +59,12 @@ struct Plant {
   SingleAxis axis;
   double arm_m = 0.0;                  // R_a
   double disturbance_torque_Nm = 0.0;
+  // Attitude in three axes (simulation.attitude = "three_axis"): the rigid body, the correction
+  // axis a (the couples torque about it) and the disturbance as a body vector.
+  bool three_axis = false;
+  RigidBody body;
+  Eigen::Vector3d correction_axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d disturbance_body_Nm = Eigen::Vector3d::Zero();
   // Re-warming
   bool relaxation = false;
   double rewarming_time_constant_s = 0.0;
@@ -84,6 +91,19 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
       simulation.inertia == InertiaModel::kWithNozzles ? design.total_inertia_kgm2 : params.satellite.inertia_kgm2;
   plant.arm_m = params.satellite.thruster_arm_m;
   plant.disturbance_torque_Nm = simulation.disturbance_torque_Nm;
+  if (const auto& body = simulation.disturbance_torque_body_Nm) {  // a body vector: its component along the axis
+    plant.disturbance_torque_Nm = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) plant.disturbance_torque_Nm += (*body)[i] * simulation.correction_axis[i];
+  }
+  plant.three_axis = simulation.attitude == AttitudeModel::kThreeAxis;
+  plant.correction_axis = Eigen::Vector3d(simulation.correction_axis.data());
+  // Default tensor: the single-axis inertia about every axis (docs/scenario-format.md).
+  Eigen::Matrix3d inertia = plant.axis.inertia_kgm2 * Eigen::Matrix3d::Identity();
+  if (const auto& tensor = simulation.inertia_tensor_kgm2) inertia = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>(tensor->data());
+  plant.body = MakeRigidBody(inertia);
+  plant.disturbance_body_Nm = simulation.disturbance_torque_body_Nm
+                                  ? Eigen::Vector3d(simulation.disturbance_torque_body_Nm->data())
+                                  : Eigen::Vector3d(simulation.disturbance_torque_Nm * plant.correction_axis);
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   return plant;
@@ -93,10 +113,29 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
 struct StateLayout {
   int gas_mass = 0;         // m, tank gas mass [kg]
   int gas_temperature = 1;  // T, tank gas temperature [K]
-  int angle = 2;            // psi, attitude angle from the correction's start [rad]
-  int rate = 3;             // omega, attitude rate [rad/s]
+  int angle = 2;            // psi, attitude angle from the correction's start [rad] (single axis; -1 in three)
+  int rate = 3;             // omega, attitude rate [rad/s] (single axis; -1 in three)
+  int rotation = -1;        // phi, 3 states: the body's rotation vector since the phase started [rad] (three axes)
+  int body_rate = -1;       // omega, 3 states, body frame [rad/s] (three axes)
   int size = 4;
 };
+
+/// The layout of the attitude model: single axis as above; three axes: m, T, phi (3), omega (3).
+///
+/// Why the rotation vector phi and not the quaternion as the integrated attitude: the attitude is
+/// the quaternion q = q_phase (x) exp(phi/2) (models/rigid_body.hpp), with q_phase the attitude at
+/// the start of the phase (re-based at every phase start, where the integrator restarts anyway, so
+/// |phi| stays the turn of one phase, far from the 2 pi where the form is singular). For a turn
+/// about a fixed axis, phi's kinematics is dphi/dt = omega exactly, a polynomial in t that the
+/// explicit Runge-Kutta integrates exactly in one step per phase, as it does psi in one axis: the
+/// couples then take the single-axis replay's steps and reproduce it (the tank to the last bit).
+/// Integrating q instead (sin and cos of psi/2) made ARKODE take 7 steps a correction instead of 3
+/// and moved the tank's end-of-life gas by up to 5e-12 relative (the single-axis replay's own
+/// integration error), and let |q| drift by 1e-11 within one correction.
+StateLayout MakeLayout(const SimulationParams& simulation) {
+  if (simulation.attitude != AttitudeModel::kThreeAxis) return {};
+  return {0, 1, -1, -1, 2, 5, 8};
+}
 
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
 /// handler sets the feed from then on. Simultaneous events are taken in this order.
@@ -160,18 +199,28 @@ class MissionSystem final : public OdeSystem {
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
             JetTorque(sign, plant_.nozzles_per_jet, flow.thrust_N, plant_.arm_m, plant_.disturbance_torque_Nm);
-        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], torque);
         ydot[x_.gas_mass] = tank.mass_kg_per_s;
         ydot[x_.gas_temperature] = tank.temperature_K_per_s;
+        if (plant_.three_axis) {
+          // The couples about the correction axis (eq. 2.1-2.5 in its direction) plus the disturbance.
+          const double couple_Nm = sign * plant_.nozzles_per_jet * flow.thrust_N * plant_.arm_m;
+          RigidBodyDerivatives(y, couple_Nm * plant_.correction_axis + plant_.disturbance_body_Nm, ydot);
+          return 0;
+        }
+        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], torque);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
         return 0;
       }
       case Phase::kCoast: {
         // Valves shut: the tank is still; the attitude coasts under the disturbance alone.
-        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.gas_mass] = 0.0;
         ydot[x_.gas_temperature] = 0.0;
+        if (plant_.three_axis) {
+          RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
+          return 0;
+        }
+        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
         return 0;
@@ -179,10 +228,7 @@ class MissionSystem final : public OdeSystem {
       case Phase::kRest: {
         // Between corrections the attitude is held (the next correction starts at rest) and the
         // tank re-warms at constant volume towards T_i (Newton's law, time constant tau).
-        ydot[x_.gas_mass] = 0.0;
-        ydot[x_.gas_temperature] = 0.0;
-        ydot[x_.angle] = 0.0;
-        ydot[x_.rate] = 0.0;
+        for (int i = 0; i < x_.size; ++i) ydot[i] = 0.0;
         if (plant_.relaxation) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
@@ -192,6 +238,17 @@ class MissionSystem final : public OdeSystem {
       }
     }
     return -1;
+  }
+
+  /// The rigid body's rates (models/rigid_body.hpp) into ydot, under the body torque: Euler's
+  /// equations and the rotation vector's kinematics.
+  void RigidBodyDerivatives(const double* y, const Eigen::Vector3d& torque_Nm, double* ydot) const {
+    const Eigen::Vector3d phi(y + x_.rotation);
+    const Eigen::Vector3d omega(y + x_.body_rate);
+    const Eigen::Vector3d phi_rate = RotationVectorRate(phi, omega);
+    const Eigen::Vector3d omega_rate = BodyAngularAcceleration(plant_.body, omega, torque_Nm);
+    for (int i = 0; i < 3; ++i) ydot[x_.rotation + i] = phi_rate[i];
+    for (int i = 0; i < 3; ++i) ydot[x_.body_rate + i] = omega_rate[i];
   }
 
   int Witnesses(double, const double* y, double* g) override {
@@ -252,6 +309,16 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   std::vector<StateVariable> states(static_cast<std::size_t>(layout.size));
   states[static_cast<std::size_t>(layout.gas_mass)] = {"m", factor * design.initial_gas_mass_kg};
   states[static_cast<std::size_t>(layout.gas_temperature)] = {"T", factor * params.satellite.temperature_K};
+  if (layout.rotation >= 0) {
+    // Three axes: phi scales as the correction angle, the body rates as omega.
+    const char* phi_names[] = {"phi_x", "phi_y", "phi_z"};
+    const char* rate_names[] = {"omega_x", "omega_y", "omega_z"};
+    for (int i = 0; i < 3; ++i) states[static_cast<std::size_t>(layout.rotation + i)] = {phi_names[i], factor * angle_scale_rad};
+    for (int i = 0; i < 3; ++i) {
+      states[static_cast<std::size_t>(layout.body_rate + i)] = {rate_names[i], factor * rate_scale_rad_per_s};
+    }
+    return states;
+  }
   states[static_cast<std::size_t>(layout.angle)] = {"psi", factor * angle_scale_rad};
   states[static_cast<std::size_t>(layout.rate)] = {"omega", factor * rate_scale_rad_per_s};
   return states;
@@ -273,6 +340,7 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
+        layout_(MakeLayout(simulation)),
         plant_(MakePlant(gas, params, simulation, design)),
         system_(plant_, layout_),
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(),
@@ -309,14 +377,45 @@ class Replay {
   EventState Observe(const std::vector<double>& y, Feed feed, Phase phase) const {
     EventState state;
     state.tank = Tank(y);
-    state.angle_rad = y[At(layout_.angle)];
-    state.rate_rad_per_s = y[At(layout_.rate)];
+    if (plant_.three_axis) {
+      const AxisMotion motion = Motion(y);
+      state.angle_rad = motion.twist_rad;
+      state.rate_rad_per_s = motion.axis_rate_rad_per_s;
+    } else {
+      state.angle_rad = y[At(layout_.angle)];
+      state.rate_rad_per_s = y[At(layout_.rate)];
+    }
     if (phase == Phase::kFirstJet || phase == Phase::kSecondJet) {
       const NozzleFlow flow = system_.JetFlow(feed, y.data());
       state.thrust_N = flow.thrust_N;
       state.mass_flow_kg_per_s = flow.mass_flow_kg_per_s;
     }
     return state;
+  }
+
+  /// Three axes: the correction's rotation q_start^-1 q (q_start the body at its start, the
+  /// inertial frame while rest_attitude is "reset") split about the correction axis, and the rates.
+  struct AxisMotion {
+    double twist_rad = 0.0;            // the achieved angle about a
+    double swing_rad = 0.0;            // the cross-axis error: how far a is tipped
+    double axis_rate_rad_per_s = 0.0;  // omega . a
+    double body_rate_rad_per_s = 0.0;  // |omega|
+  };
+  /// q = q_phase (x) exp(phi/2): the attitude of the state y of the running phase.
+  Quaternion Attitude(const std::vector<double>& y) const {
+    return QuaternionProduct(phase_attitude_, QuaternionOfRotationVector(Eigen::Vector3d(y.data() + layout_.rotation)));
+  }
+  /// Makes the phase's start the new reference: q_phase = q, phi = 0 (the attitude is unchanged).
+  void Rebase(std::vector<double>& y) {
+    if (!plant_.three_axis) return;
+    phase_attitude_ = Attitude(y);
+    std::fill(y.begin() + layout_.rotation, y.begin() + layout_.rotation + 3, 0.0);
+  }
+  AxisMotion Motion(const std::vector<double>& y) const {
+    const Quaternion q = Attitude(y);
+    const Eigen::Vector3d omega(y.data() + layout_.body_rate);
+    const SwingTwist split = DecomposeSwingTwist(RelativeRotation(correction_start_attitude_, q), plant_.correction_axis);
+    return {split.twist_rad, split.swing_rad, omega.dot(plant_.correction_axis), omega.norm()};
   }
 
   void RecordSample(double local_time_s, const std::vector<double>& y) {
@@ -330,6 +429,12 @@ class Replay {
     sample.thrust_N = observed.thrust_N;
     sample.phase = mode.phase;
     sample.correction = correction_;
+    if (plant_.three_axis) {
+      sample.three_axis = true;
+      const Quaternion q = Attitude(y);
+      for (std::size_t i = 0; i < 4; ++i) sample.quaternion[i] = q[static_cast<Eigen::Index>(i)];
+      for (std::size_t i = 0; i < 3; ++i) sample.body_rate_rad_per_s[i] = y[At(layout_.body_rate) + i];
+    }
     recorder_.OnSample(sample);
   }
 
@@ -382,6 +487,8 @@ class Replay {
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
   Feed jet_feed_ = Feed::kRegulated;  // the feed at the end of the last jet
+  Quaternion correction_start_attitude_{1.0, 0.0, 0.0, 0.0};  // three axes: q at the correction's start
+  Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};             // three axes: q where phi = 0 (see MakeLayout)
   int correction_ = 0;             // n of the correction running
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
@@ -422,6 +529,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     // solution is smooth enough to cross in one step. A relaxing rest starts with one time
     // constant: its solution changes on that scale.
     const double rest_of_phase = phase == Phase::kRest ? std::min(t_end - t, plant_.rewarming_time_constant_s) : t_end - t;
+    Rebase(y);
     integrator_.Reinit(t, y, rest_of_phase);
     integrator_.SetStopTime(t_end);
     const StepOutcome outcome = Integrate(t_begin, t_end);
@@ -535,8 +643,14 @@ MissionResult Replay<Gas>::Run() {
     correction_ = n;
     correction_start_s_ = (n - 1) * interval_s_;
     // Each correction starts at rest (sec. 2.1).
-    y[At(layout_.angle)] = 0.0;
-    y[At(layout_.rate)] = 0.0;
+    if (plant_.three_axis) {
+      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);
+      phase_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
+      correction_start_attitude_ = phase_attitude_;
+    } else {
+      y[At(layout_.angle)] = 0.0;
+      y[At(layout_.rate)] = 0.0;
+    }
     CorrectionRecord row;
     row.index = n;
     row.start_time_s = correction_start_s_;
@@ -549,10 +663,22 @@ MissionResult Replay<Gas>::Run() {
     regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
 
     row.end = Tank(y);
-    row.achieved_angle_rad = y[At(layout_.angle)];
-    row.end_rate_rad_per_s = y[At(layout_.rate)];
+    if (plant_.three_axis) {
+      const AxisMotion motion = Motion(y);
+      row.achieved_angle_rad = motion.twist_rad;
+      row.end_rate_rad_per_s = motion.axis_rate_rad_per_s;
+      row.cross_axis_error_rad = motion.swing_rad;
+      row.end_body_rate_rad_per_s = motion.body_rate_rad_per_s;
+    } else {
+      row.achieved_angle_rad = y[At(layout_.angle)];
+      row.end_rate_rad_per_s = y[At(layout_.rate)];
+      row.end_body_rate_rad_per_s = std::abs(row.end_rate_rad_per_s);
+    }
+    // The couples make no net force (fig. 2.1): no delta-v, recorded when the mass is given.
+    row.delta_v_m_per_s = simulation_.satellite_mass_kg ? 0.0 : std::numeric_limits<double>::quiet_NaN();
     row.gas_used_kg = row.start.gas_mass_kg - row.end.gas_mass_kg;
     row.regulated = regulated;
+    row.supported = regulated;  // open loop: the regulator held p_0b through both jets
     recorder_.OnCorrection(row);
 
     result_.corrections_simulated = n;
@@ -565,6 +691,11 @@ MissionResult Replay<Gas>::Run() {
       result_.max_supported_correction_error_deg = std::max(result_.max_supported_correction_error_deg, error_deg);
     }
     result_.final_angle_deg = achieved_deg;
+    result_.max_cross_axis_error_deg =
+        std::max(result_.max_cross_axis_error_deg, row.cross_axis_error_rad * kDegreesPerRadian);
+    if (simulation_.satellite_mass_kg) {
+      result_.max_delta_v_m_per_s = std::max(result_.max_delta_v_m_per_s.value_or(0.0), row.delta_v_m_per_s);
+    }
     if (n == result_.end_of_life_correction) {
       result_.end_of_life = row.end;
     }

@@ -54,6 +54,8 @@ struct MissionResult {
   double max_correction_error_deg = 0.0;  // max |achieved - delta psi| over the corrections
   double max_supported_correction_error_deg = 0.0;  // the same over the supported corrections only
   double final_angle_deg = 0.0;           // achieved by the last correction
+  double max_cross_axis_error_deg = 0.0;  // the largest swing of the correction axis (three axes; 0 in one)
+  std::optional<double> max_delta_v_m_per_s;  // the largest delta-v of a correction (with satellite.mass_kg)
   double correction_interval_s = 0.0;
   int events = 0;
   IntegratorCounters counters;

@@ -1,6 +1,7 @@
 // The field tables of the replay's records: the one place their names and units are listed.
 #include "sim/records.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <numbers>
 
@@ -29,6 +30,15 @@ constexpr RecordField<C> kCorrectionFields[] = {
      "1 while the regulator held p_0b through both jets"},
     {"end_rate_deg_per_s", "deg/s", ColumnType::kReal, [](const C& r) { return r.end_rate_rad_per_s * kDegreesPerRadian; }},
     {"gas_used_kg", "kg", ColumnType::kReal, [](const C& r) { return r.gas_used_kg; }},
+    {"cross_axis_error_deg", "deg", ColumnType::kReal, [](const C& r) { return r.cross_axis_error_rad * kDegreesPerRadian; },
+     nullptr, "the swing of the correction's rotation q_start^-1 q_end: how far the correction axis tipped (0 in single_axis)"},
+    {"end_body_rate_deg_per_s", "deg/s", ColumnType::kReal,
+     [](const C& r) { return r.end_body_rate_rad_per_s * kDegreesPerRadian; }, nullptr,
+     "|omega| when the correction ends"},
+    {"delta_v_m_per_s", "m/s", ColumnType::kReal, [](const C& r) { return r.delta_v_m_per_s; }, nullptr,
+     "|net impulse| / satellite.mass_kg; NaN without satellite.mass_kg"},
+    {"supported", "1", ColumnType::kInt8, [](const C& r) { return r.supported ? 1.0 : 0.0; }, nullptr,
+     "open loop: 1 while the regulator held p_0b through both jets"},
 };
 
 using F = ClosedFormRecord;
@@ -53,6 +63,14 @@ constexpr RecordField<S> kSampleFields[] = {
     {"thrust_N", "N", ColumnType::kReal, [](const S& r) { return r.thrust_N; }},
     {"phase", "1", ColumnType::kInt8, [](const S& r) { return double(static_cast<int>(r.phase)); }, kPhaseCodes},
     {"correction", "1", ColumnType::kInt32, [](const S& r) { return double(r.correction); }},
+};
+
+constexpr RecordVectorField<S> kSampleVectorFields[] = {
+    {"quaternion", "1", 4, [](const S& r, double* out) { std::copy(r.quaternion.begin(), r.quaternion.end(), out); },
+     "q = (w, x, y, z), scalar first, body to inertial (three_axis)"},
+    {"body_rate_rad_per_s", "rad/s", 3,
+     [](const S& r, double* out) { std::copy(r.body_rate_rad_per_s.begin(), r.body_rate_rad_per_s.end(), out); },
+     "omega in the body frame (three_axis)"},
 };
 
 using E = EventRecord;
@@ -95,5 +113,6 @@ std::span<const RecordField<CorrectionRecord>> CorrectionFields() { return kCorr
 std::span<const RecordField<ClosedFormRecord>> ClosedFormFields() { return kClosedFormFields; }
 std::span<const RecordField<Sample>> SampleFields() { return kSampleFields; }
 std::span<const RecordField<EventRecord>> EventFields() { return kEventFields; }
+std::span<const RecordVectorField<Sample>> SampleVectorFields() { return kSampleVectorFields; }
 
 }  // namespace coldgas::sim

@@ -10,6 +10,7 @@
 /// Times are global (from the start of life) in time_s and local (from the start of the
 /// correction, where they are exact) in local_time_s.
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -38,6 +39,11 @@ struct CorrectionRecord {
   bool regulated = true;             // the regulator held p_0b through both jets
   double end_rate_rad_per_s = 0.0;   // omega left at the end of the second jet (0 for a perfect correction)
   double gas_used_kg = 0.0;          // start minus end gas mass
+  // Three axes (issue 10); single axis: 0, |omega|, as below, and supported = regulated.
+  double cross_axis_error_rad = 0.0;     // the swing of the correction's rotation: how far the axis tipped
+  double end_body_rate_rad_per_s = 0.0;  // |omega| when the second jet ends
+  double delta_v_m_per_s = 0.0;          // |net impulse| / satellite.mass_kg; NaN without the mass
+  bool supported = true;                 // open loop: = regulated
 };
 
 /// One integrator step (output = "full"), and the start of every phase.
@@ -48,6 +54,9 @@ struct Sample {
   double attitude_rate_rad_per_s = 0.0;
   double thrust_N = 0.0;                // per nozzle, 0 when no jet flows
   Phase phase = Phase::kRest;
+  bool three_axis = false;              // quaternion and body rate hold the rigid body's state
+  std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};   // scalar first, body to inertial
+  std::array<double, 3> body_rate_rad_per_s{0.0, 0.0, 0.0};
   int correction = 0;                   // n: the correction the sample belongs to, its rest
                                         // included (the rest's last sample and the next
                                         // correction's first share a time; the angle resets between)
@@ -107,9 +116,21 @@ struct RecordField {
   const char* description = nullptr;  // a one-line meaning, where the name is not enough
 };
 
+/// A column of several components per row (an N x width dataset): the quaternion, the body rate.
+template <typename Record>
+struct RecordVectorField {
+  const char* name;                            // "quaternion"
+  const char* unit;                            // "1", "rad/s"
+  int width;                                   // components per row
+  void (*values)(const Record&, double* out);  // `width` values, in `unit`
+  const char* description;
+};
+
 std::span<const RecordField<CorrectionRecord>> CorrectionFields();
 std::span<const RecordField<ClosedFormRecord>> ClosedFormFields();
 std::span<const RecordField<Sample>> SampleFields();
 std::span<const RecordField<EventRecord>> EventFields();
+/// The samples' vector columns, written only in three axes (Sample::three_axis).
+std::span<const RecordVectorField<Sample>> SampleVectorFields();
 
 }  // namespace coldgas::sim

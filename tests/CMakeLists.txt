@@ -29,6 +29,7 @@ coldgas_test(test_models coldgas::scenario
 coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
   sim/rigid_body_test.cpp     # the three-axis rigid body through the integrator
+  sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -38,6 +39,7 @@ coldgas_test(test_io coldgas::io
   tools/io/output_file_test.cpp
   tools/io/toml_input_test.cpp
   tools/io/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
+  tools/io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

@@ -154,6 +154,67 @@ TEST(RigidBody, DzhanibekovFlipPeriodMatchesTheEllipticIntegral) {
               std::abs(measured_s - period_s) / period_s);
 }
 
+/// The replay's form (sim/mission.cpp): phi (3) and omega (3), q = exp(phi/2).
+class TorqueFreeRotationVector final : public OdeSystem {
+ public:
+  explicit TorqueFreeRotationVector(const RigidBody& body) : body_(body) {}
+  int Derivatives(double, const double* y, double* ydot) override {
+    const Eigen::Vector3d phi(y), omega(y + 3);
+    const Eigen::Vector3d phi_rate = RotationVectorRate(phi, omega);
+    const Eigen::Vector3d omega_rate = BodyAngularAcceleration(body_, omega, Eigen::Vector3d::Zero());
+    for (int i = 0; i < 3; ++i) ydot[i] = phi_rate[i], ydot[3 + i] = omega_rate[i];
+    return 0;
+  }
+  int Witnesses(double, const double*, double* g) override {
+    g[0] = 1.0;
+    return 0;
+  }
+
+ private:
+  RigidBody body_;
+};
+
+// The rotation vector's kinematics (the inverse right Jacobian) against the quaternion's, on the
+// same torque-free tumble with a full tensor, over 30 s (a turn of 2.6 rad, inside |phi| < 2 pi):
+// the two attitudes agree to 1e-11 (both integrated at 1e-12 relative; the bound allows each its
+// accumulated error over ~100 steps), and phi stays exactly on a fixed axis for a spin about it.
+TEST(RigidBody, RotationVectorKinematicsAgreesWithTheQuaternion) {
+  Eigen::Matrix3d inertia;
+  inertia << 12.0, 0.5, -0.3, 0.5, 9.0, 0.2, -0.3, 0.2, 7.0;
+  const RigidBody body = MakeRigidBody(inertia);
+  const Eigen::Vector3d omega0(0.03, -0.06, 0.05);
+  IntegratorOptions options;
+  TorqueFree quaternion_system(body, Eigen::Vector3d::Zero());
+  OdeIntegrator by_quaternion(quaternion_system, States(omega0.norm()), {{"none", 0}}, options);
+  by_quaternion.Reinit(0.0, Initial(Quaternion(1, 0, 0, 0), omega0));
+  TorqueFreeRotationVector vector_system(body);
+  std::vector<StateVariable> states;
+  for (const char* name : {"phi_x", "phi_y", "phi_z"}) states.push_back({name, 1e-12});
+  for (const char* name : {"omega_x", "omega_y", "omega_z"}) states.push_back({name, 1e-12 * omega0.norm()});
+  OdeIntegrator by_vector(vector_system, states, {{"none", 0}}, options);
+  by_vector.Reinit(0.0, std::vector<double>{0, 0, 0, omega0[0], omega0[1], omega0[2]});
+  double worst = 0.0, largest_turn = 0.0;
+  for (int i = 1; i <= 30; ++i) {
+    for (OdeIntegrator* integrator : {&by_quaternion, &by_vector}) {
+      integrator->SetStopTime(i);
+      ASSERT_EQ(integrator->IntegrateTo(i).kind, StepOutcome::Kind::kStopTime);
+    }
+    const auto a = by_quaternion.state();
+    const auto b = by_vector.state();
+    const Eigen::Vector3d phi(b[0], b[1], b[2]);
+    const Quaternion q = QuaternionOfRotationVector(phi);
+    const double sign = q.dot(Quaternion(a[0], a[1], a[2], a[3])) < 0 ? -1.0 : 1.0;
+    worst = std::max(worst, (sign * q - Quaternion(a[0], a[1], a[2], a[3])).norm());
+    largest_turn = std::max(largest_turn, phi.norm());
+  }
+  EXPECT_GT(largest_turn, 2.0);  // far from the small-angle series: the closed form is exercised
+  EXPECT_LT(worst, 1e-11);
+  std::printf("rotation vector vs quaternion over 30 s: %.3g (turn up to %.3g rad)\n", worst, largest_turn);
+  // About a fixed axis both cross products vanish: dphi/dt = omega, exactly.
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.0, 0.0, 0.3);
+  EXPECT_EQ(RotationVectorRate(Eigen::Vector3d(0.0, 0.0, 1.7), axis), axis);
+}
+
 TEST(RigidBody, SwingTwistOfKnownRotations) {
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
   const Eigen::Vector3d across = axis.unitOrthogonal();

@@ -170,7 +170,10 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
       {"attitude",
        {{"max_correction_error_deg", result.max_correction_error_deg},
         {"max_supported_correction_error_deg", result.max_supported_correction_error_deg},
-        {"final_angle_deg", result.final_angle_deg}}},
+        {"final_angle_deg", result.final_angle_deg},
+        {"max_cross_axis_error_deg", result.max_cross_axis_error_deg},
+        {"max_delta_v_m_per_s",
+         result.max_delta_v_m_per_s ? nlohmann::json(*result.max_delta_v_m_per_s) : nlohmann::json(nullptr)}}},
       {"integrator",
        {{"steps", result.counters.steps},
         {"rhs_evaluations", result.counters.rhs_evaluations},
@@ -220,6 +223,12 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line(fmt::format("  correction error               max {:.3e} deg (supported corrections: {:.3e} deg), last "
                    "correction {:.9f} deg",
                    result.max_correction_error_deg, result.max_supported_correction_error_deg, result.final_angle_deg));
+  if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
+    line(fmt::format("  three axes                     worst cross-axis error {:.3e} deg, largest delta-v {}",
+                     result.max_cross_axis_error_deg,
+                     result.max_delta_v_m_per_s ? fmt::format("{:.3e} m/s", *result.max_delta_v_m_per_s)
+                                                : std::string("(no satellite.mass_kg)")));
+  }
   line(fmt::format("  integrator                     {}: {} steps, {} RHS, {} root evaluations ({:.1f} / {:.1f} / {:.1f} per "
                    "correction), {} events",
                    IntegratorDescription(scenario.simulation.integrator),

@@ -102,6 +102,58 @@ class Column {
   std::vector<std::int64_t> integers_;
 };
 
+/// One extendible N x width dataset of reals (the samples' vector fields), a chunk at a time.
+class MatrixColumn {
+ public:
+  MatrixColumn(Hdf5File& file, hid_t group, const sim::RecordVectorField<sim::Sample>& field, hsize_t chunk_rows)
+      : name_(field.name), width_(static_cast<hsize_t>(field.width)), chunk_rows_(chunk_rows) {
+    const hsize_t initial[2] = {0, width_};
+    const hsize_t maximum[2] = {H5S_UNLIMITED, width_};
+    Handle space(Check(H5Screate_simple(2, initial, maximum), "H5Screate_simple", "create a space"), H5Sclose);
+    Handle create(Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose);
+    const hsize_t chunk[2] = {chunk_rows_, width_};
+    Check(H5Pset_chunk(create.get(), 2, chunk), "H5Pset_chunk", "chunk " + name_);
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+      Check(H5Pset_shuffle(create.get()), "H5Pset_shuffle", "shuffle " + name_);
+      Check(H5Pset_deflate(create.get(), kDeflateLevel), "H5Pset_deflate", "compress " + name_);
+    }
+    dataset_ = file.CreateDataset(group, name_, H5T_IEEE_F64LE, space.get(), create.get());
+    WriteStringAttribute(dataset_.get(), "unit", field.unit);
+    if (field.description != nullptr) WriteStringAttribute(dataset_.get(), "description", field.description);
+    values_.reserve(chunk_rows_ * width_);
+  }
+  void Push(const sim::RecordVectorField<sim::Sample>& field, const sim::Sample& sample) {
+    values_.resize(values_.size() + width_);
+    field.values(sample, values_.data() + values_.size() - width_);
+    if (values_.size() >= chunk_rows_ * width_) Flush();
+  }
+  void Flush() {
+    const hsize_t rows = values_.size() / width_;
+    if (rows == 0) return;
+    const hsize_t size[2] = {written_ + rows, width_};
+    Check(H5Dset_extent(dataset_.get(), size), "H5Dset_extent", "extend " + name_);
+    Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
+    const hsize_t start[2] = {written_, 0};
+    const hsize_t count[2] = {rows, width_};
+    Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab",
+          "select in " + name_);
+    Handle memory_space(Check(H5Screate_simple(2, count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
+    Check(H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, values_.data()),
+          "H5Dwrite", "write " + name_);
+    written_ += rows;
+    values_.clear();
+  }
+  bool Close() { return dataset_.Close(); }
+
+ private:
+  std::string name_;
+  hsize_t width_;
+  hsize_t chunk_rows_;
+  hsize_t written_ = 0;
+  Handle dataset_;
+  std::vector<double> values_;
+};
+
 hid_t IntegerFileType(sim::ColumnType type) {
   switch (type) {
     case sim::ColumnType::kInt8: return H5T_STD_I8LE;
@@ -256,10 +308,17 @@ struct ResultFileWriter::Impl {
   double initial_mass_kg = 0, mass_per_correction_kg = 0, initial_pressure_Pa = 0, initial_temperature_K = 0, k = 0;
   // One column per field of each record, in the order of its field table.
   std::vector<Column*> correction_columns, closed_form_columns, sample_columns, event_columns;
+  std::deque<MatrixColumn> sample_vectors;  // three axes: /timeseries/quaternion, body_rate_rad_per_s
+
+  bool CloseVectors() {
+    bool ok = true;
+    for (auto& column : sample_vectors) ok = column.Close() && ok;
+    return ok;
+  }
 
   /// Closes every table, then the file; false when any close failed.
   bool CloseAll() {
-    bool ok = true;
+    bool ok = CloseVectors();
     for (auto* table : {corrections.get(), closed_form.get(), timeseries.get(), events.get()}) {
       if (table) ok = table->Close() && ok;
     }
@@ -301,6 +360,11 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
   if (scenario.simulation.output == OutputLevel::kFull) {
     m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
     m.sample_columns = m.timeseries->Columns(sim::SampleFields());
+    if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
+      for (const auto& field : sim::SampleVectorFields()) {
+        m.sample_vectors.emplace_back(file, m.timeseries->group(), field, kTimeseriesChunkRows);
+      }
+    }
   }
   m.events = std::make_unique<Table>(file, "events", 256, false);
   m.event_columns = m.events->Columns(sim::EventFields());
@@ -325,6 +389,8 @@ void ResultFileWriter::OnEvent(const sim::EventRecord& event) {
 void ResultFileWriter::OnSample(const sim::Sample& sample) {
   if (!impl_->timeseries) return;
   Append(impl_->sample_columns, sim::SampleFields(), sample);
+  const auto fields = sim::SampleVectorFields();
+  for (std::size_t i = 0; i < impl_->sample_vectors.size(); ++i) impl_->sample_vectors[i].Push(fields[i], sample);
 }
 
 void ResultFileWriter::Commit(const nlohmann::json& summary) {
@@ -333,6 +399,7 @@ void ResultFileWriter::Commit(const nlohmann::json& summary) {
     for (auto* table : {m.corrections.get(), m.closed_form.get(), m.timeseries.get(), m.events.get()}) {
       if (table) table->Flush();
     }
+    for (auto& column : m.sample_vectors) column.Flush();
     WriteStringAttribute(m.file->get(), "simulation_summary", summary.dump());
     if (!m.CloseAll()) throw FileWriteError(fmt::format("HDF5: cannot write '{}' (closing it failed)", m.temporary.path()));
     m.temporary.Commit();

@@ -1,0 +1,113 @@
+// The replay in three axes (simulation.attitude = "three_axis", issue 10) against the single-axis
+// replay it must reduce to: with the couples layout about a principal axis, the rigid body turns
+// about that axis alone, and gas, pressure and angle must be the single-axis ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+class Rows final : public MissionRecorder {
+ public:
+  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
+  void OnSample(const Sample& sample) override { samples.push_back(sample); }
+  std::vector<CorrectionRecord> rows;
+  std::vector<Sample> samples;
+};
+
+struct Replayed {
+  Rows recorder;
+  MissionResult result;
+};
+
+Replayed Replay(const std::string& name, const std::vector<std::string>& overrides) {
+  const Scenario scenario = LoadScenario(ScenarioPath(name), overrides);
+  const SizingResult design = SizeDesign(scenario);
+  Replayed run;
+  run.result = ReplayMission(scenario, scenario.simulation, design, run.recorder);
+  return run;
+}
+
+double Relative(double value, double reference) {
+  return reference == 0.0 ? std::abs(value) : std::abs(value - reference) / std::abs(reference);
+}
+
+const char* const kReportCases[] = {
+    "inpe3638/case01.toml", "inpe3638/case02.toml", "inpe3638/case03.toml", "inpe3638/case04.toml",
+    "inpe3638/case05.toml", "inpe3638/case06.toml", "inpe3638/case07.toml", "inpe3638/case08.toml",
+    "inpe3638/case09.toml", "inpe3638/case10.toml"};
+
+// The issue's test: couples in three_axis reproduce single_axis on the ten report cases, gas,
+// pressure and angle at every correction to 1e-12 relative. The default tensor is I_s on the
+// diagonal and the couples torque about z, so omega stays on z and q = (cos psi/2, 0, 0, sin psi/2):
+// the two replays integrate the same tank equations, and the attitude to the same tolerance
+// (relative 1e-12). A tolerance of 1e-12 relative is then what "the same to the integrator's
+// accuracy" means; the tank states differ only through the steps the integrator chooses.
+TEST(MissionThreeAxis, CouplesReproduceSingleAxisOnTheTenReportCases) {
+  for (const char* name : kReportCases) {
+    const Replayed single = Replay(name, {});
+    const Replayed three = Replay(name, {"simulation.attitude=three_axis"});
+    ASSERT_EQ(single.recorder.rows.size(), three.recorder.rows.size()) << name;
+    double worst_gas = 0.0, worst_pressure = 0.0, worst_angle = 0.0, worst_swing_deg = 0.0;
+    for (std::size_t i = 0; i < single.recorder.rows.size(); ++i) {
+      const CorrectionRecord& a = single.recorder.rows[i];
+      const CorrectionRecord& b = three.recorder.rows[i];
+      worst_gas = std::max({worst_gas, Relative(b.end.gas_mass_kg, a.end.gas_mass_kg), Relative(b.gas_used_kg, a.gas_used_kg)});
+      worst_pressure = std::max({worst_pressure, Relative(b.end.pressure_Pa, a.end.pressure_Pa),
+                                 Relative(b.start.pressure_Pa, a.start.pressure_Pa)});
+      worst_angle = std::max(worst_angle, Relative(b.achieved_angle_rad, a.achieved_angle_rad));
+      worst_swing_deg = std::max(worst_swing_deg, b.cross_axis_error_rad * kDegreesPerRadian);
+      EXPECT_EQ(a.regulated, b.regulated) << name << " correction " << a.index;
+      EXPECT_EQ(b.supported, b.regulated) << name << " correction " << a.index;
+    }
+    EXPECT_LT(worst_gas, 1e-12) << name;
+    EXPECT_LT(worst_pressure, 1e-12) << name;
+    EXPECT_LT(worst_angle, 1e-12) << name;
+    // omega stays on z, phi_x = phi_y = 0 exactly: the swing is rounding in the swing-twist
+    // product (w (-z/n) + z (w/n), a few ulps of 1), far below any physical cross-axis error.
+    EXPECT_LT(worst_swing_deg, 1e-13) << name;
+    EXPECT_EQ(single.result.corrections_supported, three.result.corrections_supported) << name;
+    std::printf("%s: worst relative gas %.2g, pressure %.2g, angle %.2g, swing %.2g deg; steps %lld vs %lld\n", name, worst_gas,
+                worst_pressure, worst_angle, worst_swing_deg, static_cast<long long>(single.result.counters.steps),
+                static_cast<long long>(three.result.counters.steps));
+  }
+}
+
+TEST(MissionThreeAxis, RecordsTheNewFieldsInBothModels) {
+  const Replayed single = Replay("default.toml", {"simulation.corrections=3"});
+  for (const CorrectionRecord& row : single.recorder.rows) {
+    EXPECT_EQ(row.cross_axis_error_rad, 0.0);
+    EXPECT_EQ(row.end_body_rate_rad_per_s, std::abs(row.end_rate_rad_per_s));
+    EXPECT_TRUE(std::isnan(row.delta_v_m_per_s));  // no satellite.mass_kg
+    EXPECT_TRUE(row.supported);
+  }
+  const Replayed three = Replay("default.toml", {"simulation.corrections=3", "simulation.attitude=three_axis",
+                                            "satellite.mass_kg=150", "simulation.output=full"});
+  for (const CorrectionRecord& row : three.recorder.rows) {
+    EXPECT_EQ(row.delta_v_m_per_s, 0.0);  // couples: no net force
+  }
+  ASSERT_FALSE(three.recorder.samples.empty());
+  for (const Sample& sample : three.recorder.samples) {
+    ASSERT_TRUE(sample.three_axis);
+    const double norm = std::hypot(std::hypot(sample.quaternion[0], sample.quaternion[1]),
+                                   std::hypot(sample.quaternion[2], sample.quaternion[3]));
+    EXPECT_NEAR(norm, 1.0, 1e-12);  // the rigid body's norm bound (tests/sim/rigid_body_test.cpp)
+  }
+  ASSERT_TRUE(three.result.max_delta_v_m_per_s.has_value());
+  EXPECT_EQ(*three.result.max_delta_v_m_per_s, 0.0);
+}
+
+}  // namespace
+}  // namespace coldgas::sim
