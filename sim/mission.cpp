@@ -65,6 +65,11 @@ struct Plant {
   RigidBody body;
   Eigen::Vector3d correction_axis = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d disturbance_body_Nm = Eigen::Vector3d::Zero();
+  // thrusters.layout = "explicit": per newton of each nozzle's thrust, the jet's torque sum r x d
+  // and net force sum d ([0] the first jet, [1] the second).
+  bool explicit_layout = false;
+  Eigen::Vector3d jet_torque_per_N[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d jet_force_per_N[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   // Re-warming
   bool relaxation = false;
   double rewarming_time_constant_s = 0.0;
@@ -104,6 +109,14 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
   plant.disturbance_body_Nm = simulation.disturbance_torque_body_Nm
                                   ? Eigen::Vector3d(simulation.disturbance_torque_body_Nm->data())
                                   : Eigen::Vector3d(simulation.disturbance_torque_Nm * plant.correction_axis);
+  plant.explicit_layout = plant.three_axis && simulation.layout == ThrusterLayout::kExplicit;
+  for (const NozzleMount& nozzle : simulation.nozzles) {
+    const Eigen::Vector3d position(nozzle.position_m.data());
+    const Eigen::Vector3d direction(nozzle.direction.data());
+    const int jet = nozzle.first_jet ? 0 : 1;
+    plant.jet_torque_per_N[jet] += position.cross(direction);  // r x F, F = thrust x d
+    plant.jet_force_per_N[jet] += direction;
+  }
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   return plant;
@@ -118,6 +131,7 @@ struct StateLayout {
   int rotation = -1;        // phi, 3 states: the body's rotation vector since the phase started [rad] (three axes)
   int body_rate = -1;       // omega, 3 states, body frame [rad/s] (three axes)
   int size = 4;
+  int impulse = -1;         // J, 3 states: the net impulse since the correction started, inertial frame [N s] ("explicit")
 };
 
 /// The layout of the attitude model: single axis as above; three axes: m, T, phi (3), omega (3).
@@ -134,6 +148,7 @@ struct StateLayout {
 /// integration error), and let |q| drift by 1e-11 within one correction.
 StateLayout MakeLayout(const SimulationParams& simulation) {
   if (simulation.attitude != AttitudeModel::kThreeAxis) return {};
+  if (simulation.layout == ThrusterLayout::kExplicit) return {0, 1, -1, -1, 2, 5, 11, 8};
   return {0, 1, -1, -1, 2, 5, 8};
 }
 
@@ -201,6 +216,15 @@ class MissionSystem final : public OdeSystem {
             JetTorque(sign, plant_.nozzles_per_jet, flow.thrust_N, plant_.arm_m, plant_.disturbance_torque_Nm);
         ydot[x_.gas_mass] = tank.mass_kg_per_s;
         ydot[x_.gas_temperature] = tank.temperature_K_per_s;
+        if (plant_.explicit_layout) {
+          // Every nozzle of the jet gives the feed's thrust along its direction: torque sum r x F,
+          // net force sum F, integrated in the inertial frame as the impulse.
+          const int jet = mode_.phase == Phase::kFirstJet ? 0 : 1;
+          RigidBodyDerivatives(y, flow.thrust_N * plant_.jet_torque_per_N[jet] + plant_.disturbance_body_Nm, ydot);
+          const Eigen::Vector3d force_N = RotationMatrix(Attitude(y)) * (flow.thrust_N * plant_.jet_force_per_N[jet]);
+          for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = force_N[i];
+          return 0;
+        }
         if (plant_.three_axis) {
           // The couples about the correction axis (eq. 2.1-2.5 in its direction) plus the disturbance.
           const double couple_Nm = sign * plant_.nozzles_per_jet * flow.thrust_N * plant_.arm_m;
@@ -218,6 +242,7 @@ class MissionSystem final : public OdeSystem {
         ydot[x_.gas_temperature] = 0.0;
         if (plant_.three_axis) {
           RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
+          if (plant_.explicit_layout) for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = 0.0;
           return 0;
         }
         const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
@@ -251,6 +276,19 @@ class MissionSystem final : public OdeSystem {
     for (int i = 0; i < 3; ++i) ydot[x_.body_rate + i] = omega_rate[i];
   }
 
+  /// Three axes: q = q_phase (x) exp(phi/2), q_phase the attitude where the phase's phi is 0.
+  Quaternion Attitude(const double* y) const {
+    return QuaternionProduct(phase_attitude_, QuaternionOfRotationVector(Eigen::Vector3d(y + x_.rotation)));
+  }
+  void SetPhaseAttitude(const Quaternion& q) { phase_attitude_ = q; }
+  /// The net force of the running jet in the body frame ("explicit"; 0 otherwise).
+  Eigen::Vector3d NetForce(const double* y) const {
+    if (!plant_.explicit_layout || (mode_.phase != Phase::kFirstJet && mode_.phase != Phase::kSecondJet)) {
+      return Eigen::Vector3d::Zero();
+    }
+    return JetFlow(mode_.feed, y).thrust_N * plant_.jet_force_per_N[mode_.phase == Phase::kFirstJet ? 0 : 1];
+  }
+
   int Witnesses(double, const double* y, double* g) override {
     for (int i = 0; i < kWitnessCount; ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
     return 0;
@@ -271,6 +309,7 @@ class MissionSystem final : public OdeSystem {
   }
 
   const Plant<Gas>& plant_;
+  Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};
   StateLayout x_;
   Mode mode_;
   std::array<bool, kWitnessCount> watched_{false, false, false};
@@ -316,6 +355,12 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
     for (int i = 0; i < 3; ++i) states[static_cast<std::size_t>(layout.rotation + i)] = {phi_names[i], factor * angle_scale_rad};
     for (int i = 0; i < 3; ++i) {
       states[static_cast<std::size_t>(layout.body_rate + i)] = {rate_names[i], factor * rate_scale_rad_per_s};
+    }
+    if (layout.impulse >= 0) {
+      // The impulse scales as a jet's: N_b/2 F_e t_1.
+      const double impulse_scale_Ns = 0.5 * params.thrusters.count * design.thrust_N * design.firing_time_s;
+      const char* impulse_names[] = {"J_x", "J_y", "J_z"};
+      for (int i = 0; i < 3; ++i) states[static_cast<std::size_t>(layout.impulse + i)] = {impulse_names[i], factor * impulse_scale_Ns};
     }
     return states;
   }
@@ -402,13 +447,11 @@ class Replay {
     double body_rate_rad_per_s = 0.0;  // |omega|
   };
   /// q = q_phase (x) exp(phi/2): the attitude of the state y of the running phase.
-  Quaternion Attitude(const std::vector<double>& y) const {
-    return QuaternionProduct(phase_attitude_, QuaternionOfRotationVector(Eigen::Vector3d(y.data() + layout_.rotation)));
-  }
+  Quaternion Attitude(const std::vector<double>& y) const { return system_.Attitude(y.data()); }
   /// Makes the phase's start the new reference: q_phase = q, phi = 0 (the attitude is unchanged).
   void Rebase(std::vector<double>& y) {
     if (!plant_.three_axis) return;
-    phase_attitude_ = Attitude(y);
+    system_.SetPhaseAttitude(Attitude(y));
     std::fill(y.begin() + layout_.rotation, y.begin() + layout_.rotation + 3, 0.0);
   }
   AxisMotion Motion(const std::vector<double>& y) const {
@@ -434,6 +477,8 @@ class Replay {
       const Quaternion q = Attitude(y);
       for (std::size_t i = 0; i < 4; ++i) sample.quaternion[i] = q[static_cast<Eigen::Index>(i)];
       for (std::size_t i = 0; i < 3; ++i) sample.body_rate_rad_per_s[i] = y[At(layout_.body_rate) + i];
+      const Eigen::Vector3d force_N = system_.NetForce(y.data());
+      for (std::size_t i = 0; i < 3; ++i) sample.net_force_N[i] = force_N[static_cast<Eigen::Index>(i)];
     }
     recorder_.OnSample(sample);
   }
@@ -488,7 +533,6 @@ class Replay {
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
   Feed jet_feed_ = Feed::kRegulated;  // the feed at the end of the last jet
   Quaternion correction_start_attitude_{1.0, 0.0, 0.0, 0.0};  // three axes: q at the correction's start
-  Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};             // three axes: q where phi = 0 (see MakeLayout)
   int correction_ = 0;             // n of the correction running
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
@@ -644,9 +688,9 @@ MissionResult Replay<Gas>::Run() {
     correction_start_s_ = (n - 1) * interval_s_;
     // Each correction starts at rest (sec. 2.1).
     if (plant_.three_axis) {
-      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);
-      phase_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
-      correction_start_attitude_ = phase_attitude_;
+      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
+      correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
+      system_.SetPhaseAttitude(correction_start_attitude_);
     } else {
       y[At(layout_.angle)] = 0.0;
       y[At(layout_.rate)] = 0.0;
@@ -674,8 +718,13 @@ MissionResult Replay<Gas>::Run() {
       row.end_rate_rad_per_s = y[At(layout_.rate)];
       row.end_body_rate_rad_per_s = std::abs(row.end_rate_rad_per_s);
     }
-    // The couples make no net force (fig. 2.1): no delta-v, recorded when the mass is given.
-    row.delta_v_m_per_s = simulation_.satellite_mass_kg ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    // The couples make no net force (fig. 2.1): no delta-v, recorded when the mass is given;
+    // "explicit": the net impulse of the correction over the mass.
+    row.delta_v_m_per_s = std::numeric_limits<double>::quiet_NaN();
+    if (simulation_.satellite_mass_kg) {
+      row.delta_v_m_per_s =
+          plant_.explicit_layout ? Eigen::Vector3d(y.data() + layout_.impulse).norm() / *simulation_.satellite_mass_kg : 0.0;
+    }
     row.gas_used_kg = row.start.gas_mass_kg - row.end.gas_mass_kg;
     row.regulated = regulated;
     row.supported = regulated;  // open loop: the regulator held p_0b through both jets

@@ -71,6 +71,8 @@ constexpr RecordVectorField<S> kSampleVectorFields[] = {
     {"body_rate_rad_per_s", "rad/s", 3,
      [](const S& r, double* out) { std::copy(r.body_rate_rad_per_s.begin(), r.body_rate_rad_per_s.end(), out); },
      "omega in the body frame (three_axis)"},
+    {"net_force_N", "N", 3, [](const S& r, double* out) { std::copy(r.net_force_N.begin(), r.net_force_N.end(), out); },
+     "the net force of the nozzles firing, body frame (three_axis; 0 for the couples and between jets)"},
 };
 
 using E = EventRecord;

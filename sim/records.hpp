@@ -57,6 +57,7 @@ struct Sample {
   bool three_axis = false;              // quaternion and body rate hold the rigid body's state
   std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};   // scalar first, body to inertial
   std::array<double, 3> body_rate_rad_per_s{0.0, 0.0, 0.0};
+  std::array<double, 3> net_force_N{0.0, 0.0, 0.0};       // body frame: 0 for the couples and between jets
   int correction = 0;                   // n: the correction the sample belongs to, its rest
                                         // included (the rest's last sample and the next
                                         // correction's first share a time; the angle resets between)

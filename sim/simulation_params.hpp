@@ -4,6 +4,7 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 namespace coldgas {
 
@@ -14,6 +15,15 @@ enum class InertiaModel { kSatellite, kWithNozzles };
 /// The attitude of the replay: about the correction axis alone (the report), or the rigid body in
 /// three axes (models/rigid_body.hpp; issue 10).
 enum class AttitudeModel { kSingleAxis, kThreeAxis };
+/// Where the nozzles are (thrusters.layout): the report's couples about the correction axis, or
+/// each nozzle's position and direction ([[thrusters.nozzle]], three axes).
+enum class ThrusterLayout { kCouples, kExplicit };
+struct NozzleMount {
+  std::array<double, 3> position_m{};  // from the centre of mass, body frame
+  std::array<double, 3> direction{};   // of the thrust, normalised, body frame
+  bool first_jet = true;               // fires in the first jet (else in the second)
+};
+
 /// The integrator of the replay (sim/ode_integrator.hpp says why the default is the default).
 enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
 
@@ -37,6 +47,8 @@ struct SimulationParams {
   std::array<double, 3> correction_axis{0.0, 0.0, 1.0};              // mission.correction_axis, normalised, body frame
   std::optional<std::array<double, 3>> disturbance_torque_body_Nm;  // simulation.disturbance_torque_Nm given as a vector
   std::optional<double> satellite_mass_kg;                           // satellite.mass_kg: the delta-v of each correction
+  ThrusterLayout layout = ThrusterLayout::kCouples;                  // thrusters.layout
+  std::vector<NozzleMount> nozzles;                                  // [[thrusters.nozzle]] ("explicit")
 };
 
 

@@ -1,7 +1,8 @@
 #pragma once
 /// The discrete mode the replay switches between: the phase of the correction and the feed.
 /// The continuous state is the system's (sim/mission.cpp declares it from its blocks: the tank
-/// gas mass and temperature, the attitude angle and rate about the maneuver axis); pressure,
+/// gas mass and temperature, the attitude angle and rate about the maneuver axis, or in three axes
+/// the rotation vector of the phase and the body rate, and with explicit nozzles the impulse); pressure,
 /// thrust and mass flow are derived from it when asked, never integrated.
 
 #include <cstdint>

@@ -273,6 +273,8 @@ class Reader {
 
   /// Makes a top-level key known (the [[dispersion]] array, read on its own).
   void MarkKnown(std::string_view key) { known_[""].insert(std::string(key)); }
+  /// The same for a key of a section ([[thrusters.nozzle]]).
+  void MarkKnown(std::string_view section, std::string_view key) { known_[std::string(section)].insert(std::string(key)); }
   const std::string& path() const { return path_; }
 
   /// Whether the value of `dotted` came from --set.
@@ -653,6 +655,107 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 
+/// thrusters.layout and the [[thrusters.nozzle]] entries (docs/scenario-format.md): with
+/// "explicit" exactly thrusters.count entries, each position_m = [x, y, z], direction = [x, y, z]
+/// (not zero; normalised here) and jet = "first" | "second", N_b/2 in each jet; "explicit" is for
+/// simulation.attitude = "three_axis". Errors name the file, the entry's line, the field and the value.
+void ReadNozzles(Reader& reader, const toml::table& root, Scenario& scenario) {
+  SimulationParams& params = scenario.simulation;
+  const Section thrusters(reader, "thrusters");
+  params.layout = thrusters.Choice("layout", {{"couples", ThrusterLayout::kCouples}, {"explicit", ThrusterLayout::kExplicit}},
+                                   params.layout);
+  reader.MarkKnown("thrusters", "nozzle");
+  const toml::node* node = root.at_path("thrusters.nozzle").node();
+  const auto where = [&](const toml::node& at) {
+    return at.source().begin.line > 0 ? fmt::format("{}:{}", reader.path(), at.source().begin.line) : reader.path();
+  };
+  const auto fail = [&](const toml::node& at, std::string_view field, const std::string& expected) {
+    throw ScenarioError(
+        fmt::format("{}: key 'thrusters.nozzle.{}' = {}: expected {}", where(at), field, Show(at), expected));
+  };
+  if (params.layout == ThrusterLayout::kCouples) {
+    if (node != nullptr) {
+      throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': [[thrusters.nozzle]] given, but 'thrusters.layout' is "
+                                      "\"couples\": set thrusters.layout = \"explicit\" to use them",
+                                      where(*node)));
+    }
+    return;
+  }
+  const toml::node* layout_node = thrusters.Node("layout");
+  if (params.attitude != AttitudeModel::kThreeAxis) {
+    reader.Fail("thrusters.layout", layout_node,
+                "expected \"couples\" with simulation.attitude = \"single_axis\" (\"explicit\" needs \"three_axis\")");
+  }
+  const toml::array* entries = node != nullptr ? node->as_array() : nullptr;
+  if (entries == nullptr || !entries->is_array_of_tables()) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': thrusters.layout = \"explicit\" needs "
+                                    "[[thrusters.nozzle]] entries, exactly thrusters.count = {} of them",
+                                    where(node != nullptr ? *node : *layout_node), scenario.thrusters.count));
+  }
+  const auto vector = [&](const toml::table& table, std::string_view field, bool unit) {
+    const toml::node* value = table.get(field);
+    const std::string expected = unit ? "a non-zero vector [x, y, z] of finite numbers (normalised on loading)"
+                                      : "an array of 3 finite numbers [x, y, z] (m, body frame, from the centre of mass)";
+    if (value == nullptr) {
+      throw ScenarioError(fmt::format("{}: [[thrusters.nozzle]] without 'thrusters.nozzle.{}': expected {}", where(table),
+                                      field, expected));
+    }
+    const toml::array* array = value->as_array();
+    std::array<double, 3> xyz{};
+    if (array == nullptr || array->size() != 3) fail(*value, field, expected);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const toml::node& entry = *array->get(i);
+      const std::optional<double> x = entry.is_number() ? entry.value<double>() : std::nullopt;
+      if (!x || !std::isfinite(*x)) fail(*value, field, expected);
+      xyz[i] = *x;
+    }
+    if (unit) {
+      const double norm = std::hypot(xyz[0], xyz[1], xyz[2]);
+      if (!(norm > 0.0)) fail(*value, field, expected);
+      for (double& x : xyz) x /= norm;
+    }
+    return xyz;
+  };
+  int first = 0;
+  for (const toml::node& element : *entries) {
+    const toml::table& table = *element.as_table();
+    for (const auto& [name, value] : table) {
+      const std::string field(name.str());
+      if (field != "position_m" && field != "direction" && field != "jet") {
+        throw ScenarioError(fmt::format("{}: unknown key 'thrusters.nozzle.{}' in [[thrusters.nozzle]]: expected "
+                                        "position_m, direction and jet",
+                                        where(value), field));
+      }
+    }
+    NozzleMount mount;
+    mount.position_m = vector(table, "position_m", false);
+    mount.direction = vector(table, "direction", true);
+    const toml::node* jet = table.get("jet");
+    if (jet == nullptr) {
+      throw ScenarioError(fmt::format("{}: [[thrusters.nozzle]] without 'thrusters.nozzle.jet': expected \"first\" or "
+                                      "\"second\"",
+                                      where(table)));
+    }
+    if (!jet->is_string() || (jet->as_string()->get() != "first" && jet->as_string()->get() != "second")) {
+      fail(*jet, "jet", "\"first\" or \"second\" (the jet of a correction in which the nozzle fires)");
+    }
+    mount.first_jet = jet->as_string()->get() == "first";
+    first += mount.first_jet ? 1 : 0;
+    params.nozzles.push_back(mount);
+  }
+  const int count = static_cast<int>(params.nozzles.size());
+  if (count != scenario.thrusters.count) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': {} [[thrusters.nozzle]] entries: expected exactly "
+                                    "thrusters.count = {}",
+                                    where(*node), count, scenario.thrusters.count));
+  }
+  if (2 * first != count) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle.jet': {} nozzles in the first jet and {} in the second: "
+                                    "expected N_b/2 = {} in each",
+                                    where(*node), first, count - first, count / 2));
+  }
+}
+
 /// The [[dispersion]] entries (docs/scenario-format.md): each names a numeric key of the schema
 /// once, with "normal" (sigma >= 0, mean: the scenario's value) or "uniform" (low <= high, both
 /// in the key's range). Errors name the file, the entry's line, the field and the value.
@@ -783,6 +886,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   ReadNumericKeys(limits, "limits", scenario, given);
   ReadSimulation(Section(reader, "simulation"), scenario, given);
   ReadThreeAxisKeys(reader, scenario);
+  ReadNozzles(reader, root, scenario);
   const Section as_built(reader, "as_built");
   ReadNumericKeys(as_built, "as_built", scenario, given);
   ReadDispersions(reader, root, scenario);

@@ -99,6 +99,8 @@ const ScenarioKey kKeys[] = {
      "m_b0, a nozzle's mass without its divergent", {}, COLDGAS_NUMBER(thrusters.base_mass_kg)},
     {"thrusters.density_kg_per_m3", K::kNumber, P::kRequired, "kg/m^3", 1.0, Closed(100.0, 25000.0), "",
      "rho_b, the nozzle material", {}, COLDGAS_NUMBER(thrusters.density_kg_per_m3)},
+    {"thrusters.layout", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"couples\"",
+     "the report's couples about the correction axis, or [[thrusters.nozzle]] (three_axis)", "couples, explicit"},
 
     // [feed_line]
     {"feed_line.diameter_m", K::kNumber, P::kRequired, "m", 1.0, Closed(2e-4, 0.1), "",

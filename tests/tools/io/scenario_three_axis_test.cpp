@@ -122,5 +122,68 @@ TEST(ScenarioThreeAxis, BadAxesAndTorquesAreRefused) {
             "\"three_axis\"");
 }
 
+/// The default scenario with thrusters.layout = "explicit" and these nozzle entries (three axes
+/// by --set: kThree).
+std::string WithNozzles(const std::vector<std::string>& entries) {
+  std::string text = DefaultText();
+  text.insert(text.find("[thrusters]\n") + 12, "layout = \"explicit\"\n");
+  for (const std::string& entry : entries) text += "\n[[thrusters.nozzle]]\n" + entry + "\n";
+  return text;
+}
+
+/// The 1-based line of the n-th (from 1) "[[thrusters.nozzle]]" header in `text`, plus `offset`.
+int NozzleLine(const std::string& text, int n, int offset = 0) {
+  std::size_t at = 0;
+  for (int i = 0; i < n; ++i) at = text.find("[[thrusters.nozzle]]", i == 0 ? 0 : at + 1);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n')) + offset;
+}
+
+const std::vector<std::string> kThree = {"simulation.attitude=three_axis"};
+const std::string kFirstA = "position_m = [0.5, 0, 0]\ndirection = [0, 1, 0]\njet = \"first\"";
+const std::string kFirstB = "position_m = [-0.5, 0, 0]\ndirection = [0, -1, 0]\njet = \"first\"";
+const std::string kSecondA = "position_m = [0.5, 0, 0]\ndirection = [0, -2, 0]\njet = \"second\"";
+const std::string kSecondB = "position_m = [-0.5, 0, 0]\ndirection = [0, 1, 0]\njet = \"second\"";
+
+TEST(ScenarioThreeAxis, ReadsTheNozzlesAndNormalisesTheirDirections) {
+  const Scenario scenario = ParseScenario(WithNozzles({kFirstA, kFirstB, kSecondA, kSecondB}), "x.toml", kThree);
+  EXPECT_EQ(scenario.simulation.layout, ThrusterLayout::kExplicit);
+  ASSERT_EQ(scenario.simulation.nozzles.size(), 4U);
+  EXPECT_EQ(scenario.simulation.nozzles[2].direction, (std::array<double, 3>{0.0, -1.0, 0.0}));
+  EXPECT_FALSE(scenario.simulation.nozzles[2].first_jet);
+  EXPECT_EQ(scenario.simulation.nozzles[1].position_m, (std::array<double, 3>{-0.5, 0.0, 0.0}));
+}
+
+TEST(ScenarioThreeAxis, BadNozzlesAreRefusedNamingTheKey) {
+  // A nozzle count that differs from thrusters.count.
+  std::string text = WithNozzles({kFirstA, kFirstB, kSecondA});
+  EXPECT_EQ(ErrorOf(text, kThree), "x.toml:" + std::to_string(NozzleLine(text, 1)) +
+                               ": key 'thrusters.nozzle': 3 [[thrusters.nozzle]] entries: expected exactly thrusters.count = 4");
+  // A zero direction.
+  text = WithNozzles({kFirstA, "position_m = [-0.5, 0, 0]\ndirection = [0, 0, 0]\njet = \"first\"", kSecondA, kSecondB});
+  EXPECT_EQ(ErrorOf(text, kThree), "x.toml:" + std::to_string(NozzleLine(text, 2, 2)) +
+                               ": key 'thrusters.nozzle.direction' = [0, 0, 0]: expected a non-zero vector [x, y, z] of "
+                               "finite numbers (normalised on loading)");
+  // First and second jets unbalanced.
+  text = WithNozzles({kFirstA, kFirstB, "position_m = [0.5, 0, 0]\ndirection = [0, -1, 0]\njet = \"first\"", kSecondB});
+  EXPECT_EQ(ErrorOf(text, kThree), "x.toml:" + std::to_string(NozzleLine(text, 1)) +
+                               ": key 'thrusters.nozzle.jet': 3 nozzles in the first jet and 1 in the second: expected "
+                               "N_b/2 = 2 in each");
+  // A bad jet, a missing position, an unknown field.
+  text = WithNozzles({kFirstA, kFirstB, kSecondA, "position_m = [-0.5, 0, 0]\ndirection = [0, 1, 0]\njet = \"third\""});
+  EXPECT_NE(ErrorOf(text, kThree).find(": key 'thrusters.nozzle.jet' = \"third\": expected \"first\" or \"second\""),
+            std::string::npos) << ErrorOf(text, kThree);
+  text = WithNozzles({kFirstA, kFirstB, kSecondA, "direction = [0, 1, 0]\njet = \"second\""});
+  EXPECT_NE(ErrorOf(text, kThree).find("without 'thrusters.nozzle.position_m'"), std::string::npos) << ErrorOf(text, kThree);
+  text = WithNozzles({kFirstA, kFirstB, kSecondA, kSecondB + "\nthrust_N = 1"});
+  EXPECT_NE(ErrorOf(text, kThree).find("unknown key 'thrusters.nozzle.thrust_N'"), std::string::npos) << ErrorOf(text, kThree);
+  // "explicit" needs three axes; nozzles need "explicit".
+  EXPECT_NE(ErrorOf(WithNozzles({kFirstA, kFirstB, kSecondA, kSecondB}), {"simulation.attitude=single_axis"})
+                .find("key 'thrusters.layout' = \"explicit\": expected \"couples\" with simulation.attitude"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(WithNozzles({kFirstA, kFirstB, kSecondA, kSecondB}), {"simulation.attitude=three_axis", "thrusters.layout=couples"})
+                .find("key 'thrusters.nozzle': [[thrusters.nozzle]] given, but 'thrusters.layout' is \"couples\""),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace coldgas
