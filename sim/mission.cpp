@@ -155,6 +155,12 @@ StateLayout MakeLayout(const SimulationParams& simulation) {
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
 /// handler sets the feed from then on. Simultaneous events are taken in this order.
 enum WitnessIndex : int { kRegulatorDropout = 0, kMassFloor = 1, kThrustCutoff = 2, kWitnessCount = 3 };
+/// simulation.control = "closed_loop" adds two witnesses that end a phase (declared after the
+/// feed's, so a simultaneous feed event is handled first):
+///   braking_start  (coast)       (angle to go - omega^2 / (2 alpha)) / delta psi falling, alpha the
+///                                angular acceleration the second jet would give at this instant
+///   turn_stopped   (second jet)  omega about the axis / its scale, falling through zero
+enum ControlWitness : int { kBrakingStart = 3, kTurnStopped = 4, kControlWitnessCount = 5 };
 struct JetEvent {
   const char* name;
   int direction;    // -1: falling
@@ -175,12 +181,41 @@ class MissionSystem final : public OdeSystem {
 
   void SetMode(const Mode& mode) {
     mode_ = mode;
-    watched_ = {false, false, false};
+    watched_ = {false, false, false, false, false};
+    if (closed_loop_ && mode.phase == Phase::kCoast) watched_[kBrakingStart] = true;
     if (mode.phase != Phase::kFirstJet && mode.phase != Phase::kSecondJet) return;
-    if (mode.feed == Feed::kRegulated) watched_ = {true, true, false};
-    if (mode.feed == Feed::kUnregulated) watched_ = {false, true, plant_.cutoff_pressure_Pa > 0.0};
+    if (closed_loop_ && mode.phase == Phase::kSecondJet) watched_[kTurnStopped] = true;
+    if (mode.feed == Feed::kRegulated) watched_[kRegulatorDropout] = true, watched_[kMassFloor] = true;
+    if (mode.feed == Feed::kUnregulated) watched_[kMassFloor] = true, watched_[kThrustCutoff] = plant_.cutoff_pressure_Pa > 0.0;
   }
-  void DisableWitnesses() { watched_ = {false, false, false}; }
+  /// Only the feed's witnesses (the control's still end their phase).
+  void DisableWitnesses() { watched_[kRegulatorDropout] = watched_[kMassFloor] = watched_[kThrustCutoff] = false; }
+  /// simulation.control = "closed_loop": the target angle about the axis and the rate scale.
+  void SetClosedLoop(double target_rad, double rate_scale_rad_per_s) {
+    closed_loop_ = true;
+    target_rad_ = target_rad;
+    rate_scale_rad_per_s_ = rate_scale_rad_per_s;
+  }
+  int witness_count() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
+  void SetCorrectionStart(const Quaternion& q) { correction_start_ = q; }
+  /// The angle since the correction started and the rate about the correction axis.
+  std::pair<double, double> AxisState(const double* y) const {
+    if (!plant_.three_axis) return {y[x_.angle], y[x_.rate]};
+    const Quaternion q = RelativeRotation(correction_start_, Attitude(y));
+    return {DecomposeSwingTwist(q, plant_.correction_axis).twist_rad,
+            Eigen::Vector3d(y + x_.body_rate).dot(plant_.correction_axis)};
+  }
+  /// The magnitude of the angular acceleration about the axis the second jet gives from state y
+  /// (the feed the tank gives now): N_b/2 F R_a / I, or in three axes (I^-1 torque) . a.
+  double BrakingAcceleration(const double* y) const {
+    const Feed feed = FeedFor(plant_.feed, Pressure(y), y[x_.gas_mass] <= plant_.exhausted_mass_kg, plant_.cutoff_pressure_Pa);
+    const double thrust_N = JetFlow(feed, y).thrust_N;
+    if (!plant_.three_axis) return plant_.nozzles_per_jet * thrust_N * plant_.arm_m / plant_.axis.inertia_kgm2;
+    const Eigen::Vector3d torque_Nm = plant_.explicit_layout ? Eigen::Vector3d(thrust_N * plant_.jet_torque_per_N[1])
+                                                             : Eigen::Vector3d(-plant_.nozzles_per_jet * thrust_N * plant_.arm_m *
+                                                                               plant_.correction_axis);
+    return std::abs((plant_.body.inverse_inertia_per_kgm2 * torque_Nm).dot(plant_.correction_axis));
+  }
   const Mode& mode() const { return mode_; }
 
   double Pressure(const double* y) const {
@@ -290,7 +325,7 @@ class MissionSystem final : public OdeSystem {
   }
 
   int Witnesses(double, const double* y, double* g) override {
-    for (int i = 0; i < kWitnessCount; ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
+    for (int i = 0; i < witness_count(); ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
     return 0;
   }
 
@@ -301,6 +336,14 @@ class MissionSystem final : public OdeSystem {
         return RegulatorMargin(plant_.feed, Pressure(y));
       case kMassFloor:
         return (y[x_.gas_mass] - plant_.exhausted_mass_kg) / plant_.initial_gas_mass_kg;
+      case kBrakingStart: {
+        const auto [angle_rad, rate_rad_per_s] = AxisState(y);
+        const double alpha = BrakingAcceleration(y);
+        const double braking_rad = alpha > 0.0 ? rate_rad_per_s * rate_rad_per_s / (2.0 * alpha) : 0.0;
+        return (target_rad_ - angle_rad - braking_rad) / target_rad_;
+      }
+      case kTurnStopped:
+        return AxisState(y).second / rate_scale_rad_per_s_;
       case kThrustCutoff:
         return CutoffMargin(plant_.feed, Pressure(y), plant_.cutoff_pressure_Pa);
       default:
@@ -312,7 +355,11 @@ class MissionSystem final : public OdeSystem {
   Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};
   StateLayout x_;
   Mode mode_;
-  std::array<bool, kWitnessCount> watched_{false, false, false};
+  std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
+  bool closed_loop_ = false;
+  double target_rad_ = 0.0;
+  double rate_scale_rad_per_s_ = 1.0;
+  Quaternion correction_start_{1.0, 0.0, 0.0, 0.0};
 };
 
 /// Stops with the offending numbers when the sizing handed over something no replay can use.
@@ -369,9 +416,13 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   return states;
 }
 
-std::vector<WitnessDeclaration> DeclareWitnesses() {
+std::vector<WitnessDeclaration> DeclareWitnesses(const SimulationParams& simulation) {
   std::vector<WitnessDeclaration> witnesses;
   for (const JetEvent& event : kJetEvents) witnesses.push_back({event.name, event.direction});
+  if (simulation.control == ControlMode::kClosedLoop) {
+    witnesses.push_back({"braking_start", -1});
+    witnesses.push_back({"turn_stopped", -1});
+  }
   return witnesses;
 }
 
@@ -388,13 +439,17 @@ class Replay {
         layout_(MakeLayout(simulation)),
         plant_(MakePlant(gas, params, simulation, design)),
         system_(plant_, layout_),
-        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(),
+        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
                     MakeIntegratorOptions(simulation, options)),
         full_output_(simulation.output == OutputLevel::kFull),
         interval_s_(CorrectionInterval(params, simulation)) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = options.initial_temperature_K.value_or(plant_.initial_temperature_K);
+    if (simulation.control == ControlMode::kClosedLoop) {
+      system_.SetClosedLoop(params.mission.correction_angle_rad,
+                            params.mission.correction_angle_rad / (design.firing_time_s + design.coast_time_s));
+    }
     integrator_.Reinit(0.0, y_);
   }
 
@@ -534,6 +589,9 @@ class Replay {
   Feed jet_feed_ = Feed::kRegulated;  // the feed at the end of the last jet
   Quaternion correction_start_attitude_{1.0, 0.0, 0.0, 0.0};  // three axes: q at the correction's start
   int correction_ = 0;             // n of the correction running
+  double phase_end_s_ = 0.0;       // where the last phase ended (closed loop: at its event)
+  bool control_event_ = false;     // the last phase ended by the control's event
+  double dropout_local_s_ = 0.0;   // the local time of the last regulator dropout found inside a jet
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
 };
@@ -574,13 +632,24 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     // constant: its solution changes on that scale.
     const double rest_of_phase = phase == Phase::kRest ? std::min(t_end - t, plant_.rewarming_time_constant_s) : t_end - t;
     Rebase(y);
-    integrator_.Reinit(t, y, rest_of_phase);
+    // Closed loop: the coast and the second jet end by an event, their scheduled end is only a cap
+    // (half the interval). Their steps are held to the planned correction, t_1 + t_d: the twist
+    // wraps at +-180 deg, and one step over the cap could turn the axis past a full revolution
+    // and hide the braking event's sign change.
+    const bool open_ended = simulation_.control == ControlMode::kClosedLoop &&
+                            (phase == Phase::kCoast || phase == Phase::kSecondJet);
+    const double max_step = open_ended ? design_.firing_time_s + design_.coast_time_s : 0.0;
+    integrator_.Reinit(t, y, open_ended ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
     const StepOutcome outcome = Integrate(t_begin, t_end);
     CopyState(y);
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
     const int witness = outcome.root;
+    if (witness >= kBrakingStart) {  // closed loop: the braking starts, or the turn has stopped
+      control_event_ = true;
+      break;
+    }
     if (t_end - t <= kSimultaneousEventTime_s) {
       // Simultaneous with the valve closing: finish the jet as it was (see kSimultaneousEventTime_s).
       // A root at the phase end itself, or a few ulps short of it, leaves nothing to integrate
@@ -593,6 +662,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     if (system_.mode().feed != Feed::kRegulated) regulated = false;
   }
   if (jet) jet_feed_ = system_.mode().feed;
+  phase_end_s_ = t;
   return regulated;
 }
 
@@ -604,6 +674,7 @@ void Replay<Gas>::HandleEvent(int witness, double t, const std::vector<double>& 
   Feed feed = declared.feed_after;
   if (feed == Feed::kUnregulated && FeedAt(y) == Feed::kExhausted) feed = Feed::kExhausted;
   RecordEvent(declared.kind, mode.phase, t, y, mode.feed, feed);
+  if (declared.kind == EventKind::kRegulatorDropout) dropout_local_s_ = t;
   mode.feed = feed;
   system_.SetMode(mode);
 }
@@ -691,6 +762,7 @@ MissionResult Replay<Gas>::Run() {
       std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
       correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
       system_.SetPhaseAttitude(correction_start_attitude_);
+      system_.SetCorrectionStart(correction_start_attitude_);
     } else {
       y[At(layout_.angle)] = 0.0;
       y[At(layout_.rate)] = 0.0;
@@ -703,8 +775,27 @@ MissionResult Replay<Gas>::Run() {
     row.coast_time_s = coast_s;
 
     bool regulated = RunPhase(Phase::kFirstJet, 0.0, firing_s, y);
-    if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
-    regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
+    bool stopped = true;
+    double correction_end_s = correction_s;
+    if (simulation_.control == ControlMode::kClosedLoop) {
+      // The coast until the braking angle at this instant's thrust equals the angle to go, then the
+      // second jet until the rate about the axis is zero; either may run at most to its cap
+      // (half the interval, then 0.9 of it): the turn was then not stopped.
+      control_event_ = false;
+      RunPhase(Phase::kCoast, firing_s, 0.5 * interval_s_, y);
+      control_event_ = false;
+      dropout_local_s_ = -std::numeric_limits<double>::infinity();
+      const bool second_regulated = RunPhase(Phase::kSecondJet, phase_end_s_, 0.9 * interval_s_, y);
+      stopped = control_event_;
+      correction_end_s = phase_end_s_;
+      // A dropout within kSimultaneousEventTime_s of the turn's stop is simultaneous with the
+      // valve closing, as in open loop (the designed end of life: p = p_f as the last jet ends).
+      const bool at_the_end = stopped && correction_end_s - dropout_local_s_ <= kSimultaneousEventTime_s;
+      regulated = (second_regulated || at_the_end) && regulated;
+    } else {
+      if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
+      regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
+    }
 
     row.end = Tank(y);
     if (plant_.three_axis) {
@@ -728,6 +819,11 @@ MissionResult Replay<Gas>::Run() {
     row.gas_used_kg = row.start.gas_mass_kg - row.end.gas_mass_kg;
     row.regulated = regulated;
     row.supported = regulated;  // open loop: the regulator held p_0b through both jets
+    if (simulation_.control == ControlMode::kClosedLoop) {
+      // Closed loop: the turn was stopped at its angle (to 1e-9 of delta psi).
+      row.supported = stopped && std::abs(row.achieved_angle_rad - params_.mission.correction_angle_rad) <=
+                                     1e-9 * params_.mission.correction_angle_rad;
+    }
     recorder_.OnCorrection(row);
 
     result_.corrections_simulated = n;
@@ -754,7 +850,7 @@ MissionResult Replay<Gas>::Run() {
       result_.termination = Terminate(n, scheduled, cap, until_depleted, regulated);
       break;
     }
-    Rest(correction_s, interval_s_, y);
+    Rest(correction_end_s, interval_s_, y);
   }
   result_.counters = integrator_.counters();
   return result_;

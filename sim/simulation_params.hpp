@@ -24,6 +24,10 @@ struct NozzleMount {
   bool first_jet = true;               // fires in the first jet (else in the second)
 };
 
+/// The schedule of a correction: t_1, t_d, t_1 (the report), or the second jet started and ended
+/// by state events (simulation.control).
+enum class ControlMode { kOpenLoop, kClosedLoop };
+
 /// The integrator of the replay (sim/ode_integrator.hpp says why the default is the default).
 enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
 
@@ -49,6 +53,7 @@ struct SimulationParams {
   std::optional<double> satellite_mass_kg;                           // satellite.mass_kg: the delta-v of each correction
   ThrusterLayout layout = ThrusterLayout::kCouples;                  // thrusters.layout
   std::vector<NozzleMount> nozzles;                                  // [[thrusters.nozzle]] ("explicit")
+  ControlMode control = ControlMode::kOpenLoop;                      // simulation.control
 };
 
 

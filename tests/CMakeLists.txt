@@ -31,6 +31,7 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/rigid_body_test.cpp     # the three-axis rigid body through the integrator
   sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
   sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
+  sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp

@@ -652,6 +652,8 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
   params.attitude = simulation.Choice(
       "attitude", {{"single_axis", AttitudeModel::kSingleAxis}, {"three_axis", AttitudeModel::kThreeAxis}},
       params.attitude);
+  params.control = simulation.Choice(
+      "control", {{"open_loop", ControlMode::kOpenLoop}, {"closed_loop", ControlMode::kClosedLoop}}, params.control);
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 

@@ -214,6 +214,8 @@ const ScenarioKey kKeys[] = {
      "ARKODE explicit Runge-Kutta, CVODE Adams, or CVODE BDF", "arkode-erk, cvode-adams, cvode-bdf"},
     {"simulation.attitude", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"single_axis\"",
      "about the correction axis alone, or the rigid body in three axes", "single_axis, three_axis"},
+    {"simulation.control", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"open_loop\"",
+     "the schedule t_1, t_d, t_1, or the second jet started and ended by state events", "open_loop, closed_loop"},
 
     // [as_built]: the hardware the replay flies; the sizing always sizes the nominal scenario
     {"as_built.regulated_pressure_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.5, 2.0), "1",
