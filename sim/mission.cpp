@@ -198,6 +198,9 @@ class MissionSystem final : public OdeSystem {
   }
   int witness_count() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
   void SetCorrectionStart(const Quaternion& q) { correction_start_ = q; }
+  /// simulation.rest_attitude = "free"; and whether the rest's re-warming is still integrated.
+  void SetFreeRest() { free_rest_ = true; }
+  void SetRelaxing(bool relaxing) { relaxing_ = relaxing; }
   /// The angle since the correction started and the rate about the correction axis.
   std::pair<double, double> AxisState(const double* y) const {
     if (!plant_.three_axis) return {y[x_.angle], y[x_.rate]};
@@ -288,8 +291,15 @@ class MissionSystem final : public OdeSystem {
       case Phase::kRest: {
         // Between corrections the attitude is held (the next correction starts at rest) and the
         // tank re-warms at constant volume towards T_i (Newton's law, time constant tau).
+        // simulation.rest_attitude = "free": the attitude moves under the disturbance alone.
         for (int i = 0; i < x_.size; ++i) ydot[i] = 0.0;
-        if (plant_.relaxation) {
+        if (free_rest_ && plant_.three_axis) RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
+        if (free_rest_ && !plant_.three_axis) {
+          const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
+          ydot[x_.angle] = attitude.angle_rad_per_s;
+          ydot[x_.rate] = attitude.rate_rad_per_s2;
+        }
+        if (plant_.relaxation && relaxing_) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
               TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K, 0.0, heating).temperature_K_per_s;
@@ -357,6 +367,8 @@ class MissionSystem final : public OdeSystem {
   Mode mode_;
   std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
   bool closed_loop_ = false;
+  bool free_rest_ = false;
+  bool relaxing_ = true;
   double target_rad_ = 0.0;
   double rate_scale_rad_per_s_ = 1.0;
   Quaternion correction_start_{1.0, 0.0, 0.0, 0.0};
@@ -446,6 +458,7 @@ class Replay {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = options.initial_temperature_K.value_or(plant_.initial_temperature_K);
+    if (simulation.rest_attitude == RestAttitude::kFree) system_.SetFreeRest();
     if (simulation.control == ControlMode::kClosedLoop) {
       system_.SetClosedLoop(params.mission.correction_angle_rad,
                             params.mission.correction_angle_rad / (design.firing_time_s + design.coast_time_s));
@@ -571,6 +584,7 @@ class Replay {
   void HandleEvent(int witness, double t, const std::vector<double>& y);
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
+  void FreeRest(double t_begin, double t_end, std::vector<double>& y);
   Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool regulated);
 
   const SystemParams& params_;
@@ -698,6 +712,10 @@ void Replay<Gas>::RecordEvent(EventKind kind, Phase phase, double t, const std::
 
 template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
+  if (simulation_.rest_attitude == RestAttitude::kFree) {
+    FreeRest(t_begin, t_end, y);
+    return;
+  }
   if (plant_.relaxation) {
     // Newton re-warming, integrated for at most kRelaxedTimeConstants time constants: past them
     // T - T_i has decayed by e^-40 = 4e-18, below the resolution of T_i in a double, so T is T_i.
@@ -716,6 +734,43 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   if (full_output_) RecordSample(t_begin, y);
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
   if (full_output_) RecordSample(t_end, y);
+}
+
+/// simulation.rest_attitude = "free": the whole rest integrated, the attitude under the disturbance
+/// (and the re-warming as in the reset rest: "relaxation" for at most kRelaxedTimeConstants time
+/// constants, then T = T_i; "equilibrium": T = T_i at the end). In three axes the rest is cut into
+/// pieces, each turning the body by at most 0.5 rad (the rotation vector is re-based at each, far
+/// from its singularity at 2 pi): |omega| sqrt(I_max / I_min) t + |I^-1 tau_d| t^2 / 2 <= 0.5, the
+/// rate's growth bounded by the disturbance and its transfer between the axes by the energy.
+template <TankEquationOfState Gas>
+void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y) {
+  double relaxed_until = t_begin;
+  if (plant_.relaxation) {
+    relaxed_until = std::min(t_end, t_begin + kRelaxedTimeConstants * plant_.rewarming_time_constant_s);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(plant_.body.inertia_kgm2);
+  const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
+  const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
+  system_.SetRelaxing(true);
+  for (double t = t_begin; t < t_end;) {
+    if (t >= relaxed_until && plant_.relaxation) {
+      y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
+      system_.SetRelaxing(false);
+    }
+    double piece = (t < relaxed_until ? relaxed_until : t_end) - t;
+    if (plant_.three_axis) {
+      const double rate = transfer * Eigen::Vector3d(y.data() + layout_.body_rate).norm();
+      // The largest t with rate t + a t^2 / 2 <= 0.5.
+      const double a = disturbance_rad_per_s2;
+      const double bound = a > 0.0 ? (std::sqrt(rate * rate + a) - rate) / a : (rate > 0.0 ? 0.5 / rate : piece);
+      piece = std::min(piece, bound);
+    }
+    const double t_next = piece < t_end - t ? t + piece : t_end;
+    RunPhase(Phase::kRest, t, t_next, y);
+    t = t_next;
+  }
+  system_.SetRelaxing(true);
+  y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;  // "equilibrium", or past the relaxation
 }
 
 /// Why the replay stops after correction n, with its message.
@@ -757,8 +812,18 @@ MissionResult Replay<Gas>::Run() {
   for (int n = 1;; ++n) {
     correction_ = n;
     correction_start_s_ = (n - 1) * interval_s_;
-    // Each correction starts at rest (sec. 2.1).
-    if (plant_.three_axis) {
+    // Each correction starts at rest (sec. 2.1), or with rest_attitude = "free" where the rest
+    // left it: the angle counts from there (psi = 0, or q_start = q), the rates are kept.
+    if (simulation_.rest_attitude == RestAttitude::kFree && n > 1) {
+      if (plant_.three_axis) {
+        correction_start_attitude_ = Attitude(y);
+        Rebase(y);
+        system_.SetCorrectionStart(correction_start_attitude_);
+        if (layout_.impulse >= 0) std::fill(y.begin() + layout_.impulse, y.begin() + layout_.impulse + 3, 0.0);
+      } else {
+        y[At(layout_.angle)] = 0.0;
+      }
+    } else if (plant_.three_axis) {
       std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
       correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
       system_.SetPhaseAttitude(correction_start_attitude_);

@@ -27,6 +27,8 @@ struct NozzleMount {
 /// The schedule of a correction: t_1, t_d, t_1 (the report), or the second jet started and ended
 /// by state events (simulation.control).
 enum class ControlMode { kOpenLoop, kClosedLoop };
+/// Between corrections (simulation.rest_attitude): held at rest (the report), or free.
+enum class RestAttitude { kReset, kFree };
 
 /// The integrator of the replay (sim/ode_integrator.hpp says why the default is the default).
 enum class IntegratorMethod { kCvodeAdams, kCvodeBdf, kArkodeErk };
@@ -54,6 +56,7 @@ struct SimulationParams {
   ThrusterLayout layout = ThrusterLayout::kCouples;                  // thrusters.layout
   std::vector<NozzleMount> nozzles;                                  // [[thrusters.nozzle]] ("explicit")
   ControlMode control = ControlMode::kOpenLoop;                      // simulation.control
+  RestAttitude rest_attitude = RestAttitude::kReset;                 // simulation.rest_attitude
 };
 
 

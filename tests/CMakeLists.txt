@@ -32,6 +32,7 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
   sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
   sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
+  sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -49,6 +50,7 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/sweep_test.cpp
   tools/cli/output_test.cpp
   tools/plot_test.cpp
+  tools/plot_attitude_test.cpp  # tools/plot_attitude.py: angle and cross-axis error per correction
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
 coldgas_test(test_studies coldgas::cli

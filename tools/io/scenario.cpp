@@ -654,6 +654,8 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
       params.attitude);
   params.control = simulation.Choice(
       "control", {{"open_loop", ControlMode::kOpenLoop}, {"closed_loop", ControlMode::kClosedLoop}}, params.control);
+  params.rest_attitude = simulation.Choice(
+      "rest_attitude", {{"reset", RestAttitude::kReset}, {"free", RestAttitude::kFree}}, params.rest_attitude);
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 

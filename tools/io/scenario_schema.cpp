@@ -216,6 +216,8 @@ const ScenarioKey kKeys[] = {
      "about the correction axis alone, or the rigid body in three axes", "single_axis, three_axis"},
     {"simulation.control", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"open_loop\"",
      "the schedule t_1, t_d, t_1, or the second jet started and ended by state events", "open_loop, closed_loop"},
+    {"simulation.rest_attitude", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"reset\"",
+     "each correction starts at rest, or where the rest under the disturbance left it", "reset, free"},
 
     // [as_built]: the hardware the replay flies; the sizing always sizes the nominal scenario
     {"as_built.regulated_pressure_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.5, 2.0), "1",
