@@ -105,3 +105,20 @@ def test_the_gil_is_released_during_the_replay():
     print(f"replay alone {alone_s * 1e3:.1f} ms, longest pause of the main thread {longest_pause_s * 1e3:.1f} ms")
     assert alone_s > 0.05, "the replay is too short to tell"
     assert longest_pause_s < 0.5 * alone_s
+
+
+def test_three_axis_arrays_equal_the_hdf5_datasets(tmp_path):
+    # simulation.attitude = "three_axis": /timeseries/quaternion (N x 4), body_rate_rad_per_s and
+    # net_force_N (N x 3) beside the 1-D series, and the new /corrections/ columns.
+    tensor = "[[9.7, 0, 0.3], [0, 8, 0], [0.3, 0, 11]]"
+    cli_file = tmp_path / "cli.h5"
+    run_cli("simulate", DEFAULT, "-o", str(cli_file), "--set", "simulation.corrections=10", "--set",
+            "simulation.output=full", "--set", "simulation.attitude=three_axis", "--set",
+            f"satellite.inertia_tensor_kgm2={tensor}")
+    result = coldgas.simulate(DEFAULT, set={"simulation.corrections": 10, "simulation.attitude": "three_axis",
+                                            "satellite.inertia_tensor_kgm2": tensor}, output="full")
+    assert_tables_equal_file(result, cli_file, ("corrections", "timeseries"))
+    rows = len(result["timeseries"]["time_s"])
+    assert result["timeseries"]["quaternion"].shape == (rows, 4)
+    assert result["timeseries"]["body_rate_rad_per_s"].shape == (rows, 3)
+    assert np.all(result["corrections"]["cross_axis_error_deg"] > 0)  # I_xz tips the axis
