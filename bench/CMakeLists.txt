@@ -19,3 +19,8 @@ target_compile_definitions(bench_sweep PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_real_gas real_gas_bench.cpp)
 target_link_libraries(bench_real_gas PRIVATE coldgas::io benchmark::benchmark)
 target_compile_definitions(bench_real_gas PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The replay in three axes against the single-axis one (issue 10: within 3x).
+add_executable(bench_three_axis three_axis_bench.cpp)
+target_link_libraries(bench_three_axis PRIVATE coldgas::scenario coldgas::sim benchmark::benchmark)
+target_compile_definitions(bench_three_axis PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

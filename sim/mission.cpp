@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "models/attitude.hpp"
+#include "models/rigid_body.hpp"
 #include "models/equation_of_state.hpp"
 #include "models/errors.hpp"
 #include "models/feed.hpp"
@@ -59,6 +60,17 @@ struct Plant {
   SingleAxis axis;
   double arm_m = 0.0;                  // R_a
   double disturbance_torque_Nm = 0.0;
+  // Attitude in three axes (simulation.attitude = "three_axis"): the rigid body, the correction
+  // axis a (the couples torque about it) and the disturbance as a body vector.
+  bool three_axis = false;
+  RigidBody body;
+  Eigen::Vector3d correction_axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d disturbance_body_Nm = Eigen::Vector3d::Zero();
+  // thrusters.layout = "explicit": per newton of each nozzle's thrust, the jet's torque sum r x d
+  // and net force sum d ([0] the first jet, [1] the second).
+  bool explicit_layout = false;
+  Eigen::Vector3d jet_torque_per_N[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d jet_force_per_N[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   // Re-warming
   bool relaxation = false;
   double rewarming_time_constant_s = 0.0;
@@ -101,6 +113,27 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
       simulation.inertia == InertiaModel::kWithNozzles ? design.total_inertia_kgm2 : params.satellite.inertia_kgm2;
   plant.arm_m = params.satellite.thruster_arm_m;
   plant.disturbance_torque_Nm = simulation.disturbance_torque_Nm;
+  if (const auto& body = simulation.disturbance_torque_body_Nm) {  // a body vector: its component along the axis
+    plant.disturbance_torque_Nm = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) plant.disturbance_torque_Nm += (*body)[i] * simulation.correction_axis[i];
+  }
+  plant.three_axis = simulation.attitude == AttitudeModel::kThreeAxis;
+  plant.correction_axis = Eigen::Vector3d(simulation.correction_axis.data());
+  // Default tensor: the single-axis inertia about every axis (docs/scenario-format.md).
+  Eigen::Matrix3d inertia = plant.axis.inertia_kgm2 * Eigen::Matrix3d::Identity();
+  if (const auto& tensor = simulation.inertia_tensor_kgm2) inertia = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>(tensor->data());
+  plant.body = MakeRigidBody(inertia);
+  plant.disturbance_body_Nm = simulation.disturbance_torque_body_Nm
+                                  ? Eigen::Vector3d(simulation.disturbance_torque_body_Nm->data())
+                                  : Eigen::Vector3d(simulation.disturbance_torque_Nm * plant.correction_axis);
+  plant.explicit_layout = plant.three_axis && simulation.layout == ThrusterLayout::kExplicit;
+  for (const NozzleMount& nozzle : simulation.nozzles) {
+    const Eigen::Vector3d position(nozzle.position_m.data());
+    const Eigen::Vector3d direction(nozzle.direction.data());
+    const int jet = nozzle.first_jet ? 0 : 1;
+    plant.jet_torque_per_N[jet] += position.cross(direction);  // r x F, F = thrust x d
+    plant.jet_force_per_N[jet] += direction;
+  }
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   plant.isenthalpic = params.feed_line.regulator == RegulatorModel::kIsenthalpic;
@@ -111,14 +144,41 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
 struct StateLayout {
   int gas_mass = 0;         // m, tank gas mass [kg]
   int gas_temperature = 1;  // T, tank gas temperature [K]
-  int angle = 2;            // psi, attitude angle from the correction's start [rad]
-  int rate = 3;             // omega, attitude rate [rad/s]
+  int angle = 2;            // psi, attitude angle from the correction's start [rad] (single axis; -1 in three)
+  int rate = 3;             // omega, attitude rate [rad/s] (single axis; -1 in three)
+  int rotation = -1;        // phi, 3 states: the body's rotation vector since the phase started [rad] (three axes)
+  int body_rate = -1;       // omega, 3 states, body frame [rad/s] (three axes)
   int size = 4;
+  int impulse = -1;         // J, 3 states: the net impulse since the correction started, inertial frame [N s] ("explicit")
 };
+
+/// The layout of the attitude model: single axis as above; three axes: m, T, phi (3), omega (3).
+///
+/// Why the rotation vector phi and not the quaternion as the integrated attitude: the attitude is
+/// the quaternion q = q_phase (x) exp(phi/2) (models/rigid_body.hpp), with q_phase the attitude at
+/// the start of the phase (re-based at every phase start, where the integrator restarts anyway, so
+/// |phi| stays the turn of one phase, far from the 2 pi where the form is singular). For a turn
+/// about a fixed axis, phi's kinematics is dphi/dt = omega exactly, a polynomial in t that the
+/// explicit Runge-Kutta integrates exactly in one step per phase, as it does psi in one axis: the
+/// couples then take the single-axis replay's steps and reproduce it (the tank to the last bit).
+/// Integrating q instead (sin and cos of psi/2) made ARKODE take 7 steps a correction instead of 3
+/// and moved the tank's end-of-life gas by up to 5e-12 relative (the single-axis replay's own
+/// integration error), and let |q| drift by 1e-11 within one correction.
+StateLayout MakeLayout(const SimulationParams& simulation) {
+  if (simulation.attitude != AttitudeModel::kThreeAxis) return {};
+  if (simulation.layout == ThrusterLayout::kExplicit) return {0, 1, -1, -1, 2, 5, 11, 8};
+  return {0, 1, -1, -1, 2, 5, 8};
+}
 
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
 /// handler sets the feed from then on. Simultaneous events are taken in this order.
 enum WitnessIndex : int { kRegulatorDropout = 0, kMassFloor = 1, kThrustCutoff = 2, kWitnessCount = 3 };
+/// simulation.control = "closed_loop" adds two witnesses that end a phase (declared after the
+/// feed's, so a simultaneous feed event is handled first):
+///   braking_start  (coast)       (angle to go - omega^2 / (2 alpha)) / delta psi falling, alpha the
+///                                angular acceleration the second jet would give at this instant
+///   turn_stopped   (second jet)  omega about the axis / its scale, falling through zero
+enum ControlWitness : int { kBrakingStart = 3, kTurnStopped = 4, kControlWitnessCount = 5 };
 struct JetEvent {
   const char* name;
   int direction;    // -1: falling
@@ -139,12 +199,44 @@ class MissionSystem final : public OdeSystem {
 
   void SetMode(const Mode& mode) {
     mode_ = mode;
-    watched_ = {false, false, false};
+    watched_ = {false, false, false, false, false};
+    if (closed_loop_ && mode.phase == Phase::kCoast) watched_[kBrakingStart] = true;
     if (mode.phase != Phase::kFirstJet && mode.phase != Phase::kSecondJet) return;
-    if (mode.feed == Feed::kRegulated) watched_ = {true, true, false};
-    if (mode.feed == Feed::kUnregulated) watched_ = {false, true, plant_.cutoff_pressure_Pa > 0.0};
+    if (closed_loop_ && mode.phase == Phase::kSecondJet) watched_[kTurnStopped] = true;
+    if (mode.feed == Feed::kRegulated) watched_[kRegulatorDropout] = true, watched_[kMassFloor] = true;
+    if (mode.feed == Feed::kUnregulated) watched_[kMassFloor] = true, watched_[kThrustCutoff] = plant_.cutoff_pressure_Pa > 0.0;
   }
-  void DisableWitnesses() { watched_ = {false, false, false}; }
+  /// Only the feed's witnesses (the control's still end their phase).
+  void DisableWitnesses() { watched_[kRegulatorDropout] = watched_[kMassFloor] = watched_[kThrustCutoff] = false; }
+  /// simulation.control = "closed_loop": the target angle about the axis and the rate scale.
+  void SetClosedLoop(double target_rad, double rate_scale_rad_per_s) {
+    closed_loop_ = true;
+    target_rad_ = target_rad;
+    rate_scale_rad_per_s_ = rate_scale_rad_per_s;
+  }
+  int witness_count() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
+  void SetCorrectionStart(const Quaternion& q) { correction_start_ = q; }
+  /// simulation.rest_attitude = "free"; and whether the rest's re-warming is still integrated.
+  void SetFreeRest() { free_rest_ = true; }
+  void SetRelaxing(bool relaxing) { relaxing_ = relaxing; }
+  /// The angle since the correction started and the rate about the correction axis.
+  std::pair<double, double> AxisState(const double* y) const {
+    if (!plant_.three_axis) return {y[x_.angle], y[x_.rate]};
+    const Quaternion q = RelativeRotation(correction_start_, Attitude(y));
+    return {DecomposeSwingTwist(q, plant_.correction_axis).twist_rad,
+            Eigen::Vector3d(y + x_.body_rate).dot(plant_.correction_axis)};
+  }
+  /// The magnitude of the angular acceleration about the axis the second jet gives from state y
+  /// (the feed the tank gives now): N_b/2 F R_a / I, or in three axes (I^-1 torque) . a.
+  double BrakingAcceleration(const double* y) const {
+    const Feed feed = FeedFor(plant_.feed, Pressure(y), y[x_.gas_mass] <= plant_.exhausted_mass_kg, plant_.cutoff_pressure_Pa);
+    const double thrust_N = JetFlow(feed, y).thrust_N;
+    if (!plant_.three_axis) return plant_.nozzles_per_jet * thrust_N * plant_.arm_m / plant_.axis.inertia_kgm2;
+    const Eigen::Vector3d torque_Nm = plant_.explicit_layout ? Eigen::Vector3d(thrust_N * plant_.jet_torque_per_N[1])
+                                                             : Eigen::Vector3d(-plant_.nozzles_per_jet * thrust_N * plant_.arm_m *
+                                                                               plant_.correction_axis);
+    return std::abs((plant_.body.inverse_inertia_per_kgm2 * torque_Nm).dot(plant_.correction_axis));
+  }
   const Mode& mode() const { return mode_; }
 
   double Pressure(const double* y) const {
@@ -195,18 +287,38 @@ class MissionSystem final : public OdeSystem {
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
             JetTorque(sign, plant_.nozzles_per_jet, flow.thrust_N, plant_.arm_m, plant_.disturbance_torque_Nm);
-        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], torque);
         ydot[x_.gas_mass] = tank.mass_kg_per_s;
         ydot[x_.gas_temperature] = tank.temperature_K_per_s;
+        if (plant_.explicit_layout) {
+          // Every nozzle of the jet gives the feed's thrust along its direction: torque sum r x F,
+          // net force sum F, integrated in the inertial frame as the impulse.
+          const int jet = mode_.phase == Phase::kFirstJet ? 0 : 1;
+          RigidBodyDerivatives(y, flow.thrust_N * plant_.jet_torque_per_N[jet] + plant_.disturbance_body_Nm, ydot);
+          const Eigen::Vector3d force_N = RotationMatrix(Attitude(y)) * (flow.thrust_N * plant_.jet_force_per_N[jet]);
+          for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = force_N[i];
+          return 0;
+        }
+        if (plant_.three_axis) {
+          // The couples about the correction axis (eq. 2.1-2.5 in its direction) plus the disturbance.
+          const double couple_Nm = sign * plant_.nozzles_per_jet * flow.thrust_N * plant_.arm_m;
+          RigidBodyDerivatives(y, couple_Nm * plant_.correction_axis + plant_.disturbance_body_Nm, ydot);
+          return 0;
+        }
+        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], torque);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
         return 0;
       }
       case Phase::kCoast: {
         // Valves shut: the tank is still; the attitude coasts under the disturbance alone.
-        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.gas_mass] = 0.0;
         ydot[x_.gas_temperature] = 0.0;
+        if (plant_.three_axis) {
+          RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
+          if (plant_.explicit_layout) for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = 0.0;
+          return 0;
+        }
+        const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
         return 0;
@@ -214,11 +326,15 @@ class MissionSystem final : public OdeSystem {
       case Phase::kRest: {
         // Between corrections the attitude is held (the next correction starts at rest) and the
         // tank re-warms at constant volume towards T_i (Newton's law, time constant tau).
-        ydot[x_.gas_mass] = 0.0;
-        ydot[x_.gas_temperature] = 0.0;
-        ydot[x_.angle] = 0.0;
-        ydot[x_.rate] = 0.0;
-        if (plant_.relaxation) {
+        // simulation.rest_attitude = "free": the attitude moves under the disturbance alone.
+        for (int i = 0; i < x_.size; ++i) ydot[i] = 0.0;
+        if (free_rest_ && plant_.three_axis) RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
+        if (free_rest_ && !plant_.three_axis) {
+          const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
+          ydot[x_.angle] = attitude.angle_rad_per_s;
+          ydot[x_.rate] = attitude.rate_rad_per_s2;
+        }
+        if (plant_.relaxation && relaxing_) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
               TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K, 0.0, heating).temperature_K_per_s;
@@ -230,8 +346,32 @@ class MissionSystem final : public OdeSystem {
     return -1;
   }
 
+  /// The rigid body's rates (models/rigid_body.hpp) into ydot, under the body torque: Euler's
+  /// equations and the rotation vector's kinematics.
+  void RigidBodyDerivatives(const double* y, const Eigen::Vector3d& torque_Nm, double* ydot) const {
+    const Eigen::Vector3d phi(y + x_.rotation);
+    const Eigen::Vector3d omega(y + x_.body_rate);
+    const Eigen::Vector3d phi_rate = RotationVectorRate(phi, omega);
+    const Eigen::Vector3d omega_rate = BodyAngularAcceleration(plant_.body, omega, torque_Nm);
+    for (int i = 0; i < 3; ++i) ydot[x_.rotation + i] = phi_rate[i];
+    for (int i = 0; i < 3; ++i) ydot[x_.body_rate + i] = omega_rate[i];
+  }
+
+  /// Three axes: q = q_phase (x) exp(phi/2), q_phase the attitude where the phase's phi is 0.
+  Quaternion Attitude(const double* y) const {
+    return QuaternionProduct(phase_attitude_, QuaternionOfRotationVector(Eigen::Vector3d(y + x_.rotation)));
+  }
+  void SetPhaseAttitude(const Quaternion& q) { phase_attitude_ = q; }
+  /// The net force of the running jet in the body frame ("explicit"; 0 otherwise).
+  Eigen::Vector3d NetForce(const double* y) const {
+    if (!plant_.explicit_layout || (mode_.phase != Phase::kFirstJet && mode_.phase != Phase::kSecondJet)) {
+      return Eigen::Vector3d::Zero();
+    }
+    return JetFlow(mode_.feed, y).thrust_N * plant_.jet_force_per_N[mode_.phase == Phase::kFirstJet ? 0 : 1];
+  }
+
   int Witnesses(double, const double* y, double* g) override {
-    for (int i = 0; i < kWitnessCount; ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
+    for (int i = 0; i < witness_count(); ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
     return 0;
   }
 
@@ -262,6 +402,14 @@ class MissionSystem final : public OdeSystem {
         return RegulatorMargin(plant_.feed, Pressure(y));
       case kMassFloor:
         return (y[x_.gas_mass] - plant_.exhausted_mass_kg) / plant_.initial_gas_mass_kg;
+      case kBrakingStart: {
+        const auto [angle_rad, rate_rad_per_s] = AxisState(y);
+        const double alpha = BrakingAcceleration(y);
+        const double braking_rad = alpha > 0.0 ? rate_rad_per_s * rate_rad_per_s / (2.0 * alpha) : 0.0;
+        return (target_rad_ - angle_rad - braking_rad) / target_rad_;
+      }
+      case kTurnStopped:
+        return AxisState(y).second / rate_scale_rad_per_s_;
       case kThrustCutoff:
         return CutoffMargin(plant_.feed, Pressure(y), plant_.cutoff_pressure_Pa);
       default:
@@ -270,11 +418,18 @@ class MissionSystem final : public OdeSystem {
   }
 
   const Plant<Gas>& plant_;
+  Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};
   StateLayout x_;
   Mode mode_;
-  std::array<bool, kWitnessCount> watched_{false, false, false};
+  std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   std::string invalid_state_;  // why the last right-hand side was refused
+  bool closed_loop_ = false;
+  bool free_rest_ = false;
+  bool relaxing_ = true;
+  double target_rad_ = 0.0;
+  double rate_scale_rad_per_s_ = 1.0;
+  Quaternion correction_start_{1.0, 0.0, 0.0, 0.0};
 };
 
 /// Stops with the offending numbers when the sizing handed over something no replay can use.
@@ -310,14 +465,34 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   std::vector<StateVariable> states(static_cast<std::size_t>(layout.size));
   states[static_cast<std::size_t>(layout.gas_mass)] = {"m", factor * design.initial_gas_mass_kg};
   states[static_cast<std::size_t>(layout.gas_temperature)] = {"T", factor * params.satellite.temperature_K};
+  if (layout.rotation >= 0) {
+    // Three axes: phi scales as the correction angle, the body rates as omega.
+    const char* phi_names[] = {"phi_x", "phi_y", "phi_z"};
+    const char* rate_names[] = {"omega_x", "omega_y", "omega_z"};
+    for (int i = 0; i < 3; ++i) states[static_cast<std::size_t>(layout.rotation + i)] = {phi_names[i], factor * angle_scale_rad};
+    for (int i = 0; i < 3; ++i) {
+      states[static_cast<std::size_t>(layout.body_rate + i)] = {rate_names[i], factor * rate_scale_rad_per_s};
+    }
+    if (layout.impulse >= 0) {
+      // The impulse scales as a jet's: N_b/2 F_e t_1.
+      const double impulse_scale_Ns = 0.5 * params.thrusters.count * design.thrust_N * design.firing_time_s;
+      const char* impulse_names[] = {"J_x", "J_y", "J_z"};
+      for (int i = 0; i < 3; ++i) states[static_cast<std::size_t>(layout.impulse + i)] = {impulse_names[i], factor * impulse_scale_Ns};
+    }
+    return states;
+  }
   states[static_cast<std::size_t>(layout.angle)] = {"psi", factor * angle_scale_rad};
   states[static_cast<std::size_t>(layout.rate)] = {"omega", factor * rate_scale_rad_per_s};
   return states;
 }
 
-std::vector<WitnessDeclaration> DeclareWitnesses() {
+std::vector<WitnessDeclaration> DeclareWitnesses(const SimulationParams& simulation) {
   std::vector<WitnessDeclaration> witnesses;
   for (const JetEvent& event : kJetEvents) witnesses.push_back({event.name, event.direction});
+  if (simulation.control == ControlMode::kClosedLoop) {
+    witnesses.push_back({"braking_start", -1});
+    witnesses.push_back({"turn_stopped", -1});
+  }
   return witnesses;
 }
 
@@ -331,9 +506,10 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
+        layout_(MakeLayout(simulation)),
         plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
-        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(),
+        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
                     MakeIntegratorOptions(simulation, options)),
         full_output_(simulation.output == OutputLevel::kFull),
         interval_s_(CorrectionInterval(params, simulation)) {
@@ -345,6 +521,11 @@ class Replay {
       throw NumericalError("the tank at t = 0: " + *problem);
     }
     result_.initial = Tank(y_);
+    if (simulation.rest_attitude == RestAttitude::kFree) system_.SetFreeRest();
+    if (simulation.control == ControlMode::kClosedLoop) {
+      system_.SetClosedLoop(params.mission.correction_angle_rad,
+                            params.mission.correction_angle_rad / (design.firing_time_s + design.coast_time_s));
+    }
     integrator_.Reinit(0.0, y_);
   }
 
@@ -375,14 +556,43 @@ class Replay {
   EventState Observe(const std::vector<double>& y, Feed feed, Phase phase) const {
     EventState state;
     state.tank = Tank(y);
-    state.angle_rad = y[At(layout_.angle)];
-    state.rate_rad_per_s = y[At(layout_.rate)];
+    if (plant_.three_axis) {
+      const AxisMotion motion = Motion(y);
+      state.angle_rad = motion.twist_rad;
+      state.rate_rad_per_s = motion.axis_rate_rad_per_s;
+    } else {
+      state.angle_rad = y[At(layout_.angle)];
+      state.rate_rad_per_s = y[At(layout_.rate)];
+    }
     if (phase == Phase::kFirstJet || phase == Phase::kSecondJet) {
       const NozzleFlow flow = system_.JetFlow(feed, y.data());
       state.thrust_N = flow.thrust_N;
       state.mass_flow_kg_per_s = flow.mass_flow_kg_per_s;
     }
     return state;
+  }
+
+  /// Three axes: the correction's rotation q_start^-1 q (q_start the body at its start, the
+  /// inertial frame while rest_attitude is "reset") split about the correction axis, and the rates.
+  struct AxisMotion {
+    double twist_rad = 0.0;            // the achieved angle about a
+    double swing_rad = 0.0;            // the cross-axis error: how far a is tipped
+    double axis_rate_rad_per_s = 0.0;  // omega . a
+    double body_rate_rad_per_s = 0.0;  // |omega|
+  };
+  /// q = q_phase (x) exp(phi/2): the attitude of the state y of the running phase.
+  Quaternion Attitude(const std::vector<double>& y) const { return system_.Attitude(y.data()); }
+  /// Makes the phase's start the new reference: q_phase = q, phi = 0 (the attitude is unchanged).
+  void Rebase(std::vector<double>& y) {
+    if (!plant_.three_axis) return;
+    system_.SetPhaseAttitude(Attitude(y));
+    std::fill(y.begin() + layout_.rotation, y.begin() + layout_.rotation + 3, 0.0);
+  }
+  AxisMotion Motion(const std::vector<double>& y) const {
+    const Quaternion q = Attitude(y);
+    const Eigen::Vector3d omega(y.data() + layout_.body_rate);
+    const SwingTwist split = DecomposeSwingTwist(RelativeRotation(correction_start_attitude_, q), plant_.correction_axis);
+    return {split.twist_rad, split.swing_rad, omega.dot(plant_.correction_axis), omega.norm()};
   }
 
   void RecordSample(double local_time_s, const std::vector<double>& y) {
@@ -396,6 +606,14 @@ class Replay {
     sample.thrust_N = observed.thrust_N;
     sample.phase = mode.phase;
     sample.correction = correction_;
+    if (plant_.three_axis) {
+      sample.three_axis = true;
+      const Quaternion q = Attitude(y);
+      for (std::size_t i = 0; i < 4; ++i) sample.quaternion[i] = q[static_cast<Eigen::Index>(i)];
+      for (std::size_t i = 0; i < 3; ++i) sample.body_rate_rad_per_s[i] = y[At(layout_.body_rate) + i];
+      const Eigen::Vector3d force_N = system_.NetForce(y.data());
+      for (std::size_t i = 0; i < 3; ++i) sample.net_force_N[i] = force_N[static_cast<Eigen::Index>(i)];
+    }
     recorder_.OnSample(sample);
   }
 
@@ -432,6 +650,7 @@ class Replay {
   void HandleEvent(int witness, double t, const std::vector<double>& y);
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
+  void FreeRest(double t_begin, double t_end, std::vector<double>& y);
   Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool regulated);
 
   const SystemParams& params_;
@@ -448,7 +667,11 @@ class Replay {
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
   Feed jet_feed_ = Feed::kRegulated;  // the feed at the end of the last jet
+  Quaternion correction_start_attitude_{1.0, 0.0, 0.0, 0.0};  // three axes: q at the correction's start
   int correction_ = 0;             // n of the correction running
+  double phase_end_s_ = 0.0;       // where the last phase ended (closed loop: at its event)
+  bool control_event_ = false;     // the last phase ended by the control's event
+  double dropout_local_s_ = 0.0;   // the local time of the last regulator dropout found inside a jet
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
 };
@@ -491,13 +714,25 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     // solution is smooth enough to cross in one step. A relaxing rest starts with one time
     // constant: its solution changes on that scale.
     const double rest_of_phase = phase == Phase::kRest ? std::min(t_end - t, plant_.rewarming_time_constant_s) : t_end - t;
-    integrator_.Reinit(t, y, rest_of_phase);
+    Rebase(y);
+    // Closed loop: the coast and the second jet end by an event, their scheduled end is only a cap
+    // (half the interval). Their steps are held to the planned correction, t_1 + t_d: the twist
+    // wraps at +-180 deg, and one step over the cap could turn the axis past a full revolution
+    // and hide the braking event's sign change.
+    const bool open_ended = simulation_.control == ControlMode::kClosedLoop &&
+                            (phase == Phase::kCoast || phase == Phase::kSecondJet);
+    const double max_step = open_ended ? design_.firing_time_s + design_.coast_time_s : 0.0;
+    integrator_.Reinit(t, y, open_ended ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
     const StepOutcome outcome = Integrate(t_begin, t_end);
     CopyState(y);
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
     const int witness = outcome.root;
+    if (witness >= kBrakingStart) {  // closed loop: the braking starts, or the turn has stopped
+      control_event_ = true;
+      break;
+    }
     if (t_end - t <= kSimultaneousEventTime_s) {
       // Simultaneous with the valve closing: finish the jet as it was (see kSimultaneousEventTime_s).
       // A root at the phase end itself, or a few ulps short of it, leaves nothing to integrate
@@ -510,6 +745,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     if (system_.mode().feed != Feed::kRegulated) regulated = false;
   }
   if (jet) jet_feed_ = system_.mode().feed;
+  phase_end_s_ = t;
   return regulated;
 }
 
@@ -521,6 +757,7 @@ void Replay<Gas>::HandleEvent(int witness, double t, const std::vector<double>& 
   Feed feed = declared.feed_after;
   if (feed == Feed::kUnregulated && FeedAt(y) == Feed::kExhausted) feed = Feed::kExhausted;
   RecordEvent(declared.kind, mode.phase, t, y, mode.feed, feed);
+  if (declared.kind == EventKind::kRegulatorDropout) dropout_local_s_ = t;
   mode.feed = feed;
   system_.SetMode(mode);
 }
@@ -544,6 +781,10 @@ void Replay<Gas>::RecordEvent(EventKind kind, Phase phase, double t, const std::
 
 template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
+  if (simulation_.rest_attitude == RestAttitude::kFree) {
+    FreeRest(t_begin, t_end, y);
+    return;
+  }
   if (plant_.relaxation) {
     // Newton re-warming, integrated for at most kRelaxedTimeConstants time constants: past them
     // T - T_i has decayed by e^-40 = 4e-18, below the resolution of T_i in a double, so T is T_i.
@@ -562,6 +803,43 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   if (full_output_) RecordSample(t_begin, y);
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
   if (full_output_) RecordSample(t_end, y);
+}
+
+/// simulation.rest_attitude = "free": the whole rest integrated, the attitude under the disturbance
+/// (and the re-warming as in the reset rest: "relaxation" for at most kRelaxedTimeConstants time
+/// constants, then T = T_i; "equilibrium": T = T_i at the end). In three axes the rest is cut into
+/// pieces, each turning the body by at most 0.5 rad (the rotation vector is re-based at each, far
+/// from its singularity at 2 pi): |omega| sqrt(I_max / I_min) t + |I^-1 tau_d| t^2 / 2 <= 0.5, the
+/// rate's growth bounded by the disturbance and its transfer between the axes by the energy.
+template <TankEquationOfState Gas>
+void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y) {
+  double relaxed_until = t_begin;
+  if (plant_.relaxation) {
+    relaxed_until = std::min(t_end, t_begin + kRelaxedTimeConstants * plant_.rewarming_time_constant_s);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(plant_.body.inertia_kgm2);
+  const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
+  const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
+  system_.SetRelaxing(true);
+  for (double t = t_begin; t < t_end;) {
+    if (t >= relaxed_until && plant_.relaxation) {
+      y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
+      system_.SetRelaxing(false);
+    }
+    double piece = (t < relaxed_until ? relaxed_until : t_end) - t;
+    if (plant_.three_axis) {
+      const double rate = transfer * Eigen::Vector3d(y.data() + layout_.body_rate).norm();
+      // The largest t with rate t + a t^2 / 2 <= 0.5.
+      const double a = disturbance_rad_per_s2;
+      const double bound = a > 0.0 ? (std::sqrt(rate * rate + a) - rate) / a : (rate > 0.0 ? 0.5 / rate : piece);
+      piece = std::min(piece, bound);
+    }
+    const double t_next = piece < t_end - t ? t + piece : t_end;
+    RunPhase(Phase::kRest, t, t_next, y);
+    t = t_next;
+  }
+  system_.SetRelaxing(true);
+  y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;  // "equilibrium", or past the relaxation
 }
 
 /// Why the replay stops after correction n, with its message.
@@ -603,9 +881,26 @@ MissionResult Replay<Gas>::Run() {
   for (int n = 1;; ++n) {
     correction_ = n;
     correction_start_s_ = (n - 1) * interval_s_;
-    // Each correction starts at rest (sec. 2.1).
-    y[At(layout_.angle)] = 0.0;
-    y[At(layout_.rate)] = 0.0;
+    // Each correction starts at rest (sec. 2.1), or with rest_attitude = "free" where the rest
+    // left it: the angle counts from there (psi = 0, or q_start = q), the rates are kept.
+    if (simulation_.rest_attitude == RestAttitude::kFree && n > 1) {
+      if (plant_.three_axis) {
+        correction_start_attitude_ = Attitude(y);
+        Rebase(y);
+        system_.SetCorrectionStart(correction_start_attitude_);
+        if (layout_.impulse >= 0) std::fill(y.begin() + layout_.impulse, y.begin() + layout_.impulse + 3, 0.0);
+      } else {
+        y[At(layout_.angle)] = 0.0;
+      }
+    } else if (plant_.three_axis) {
+      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
+      correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
+      system_.SetPhaseAttitude(correction_start_attitude_);
+      system_.SetCorrectionStart(correction_start_attitude_);
+    } else {
+      y[At(layout_.angle)] = 0.0;
+      y[At(layout_.rate)] = 0.0;
+    }
     CorrectionRecord row;
     row.index = n;
     row.start_time_s = correction_start_s_;
@@ -614,14 +909,55 @@ MissionResult Replay<Gas>::Run() {
     row.coast_time_s = coast_s;
 
     bool regulated = RunPhase(Phase::kFirstJet, 0.0, firing_s, y);
-    if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
-    regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
+    bool stopped = true;
+    double correction_end_s = correction_s;
+    if (simulation_.control == ControlMode::kClosedLoop) {
+      // The coast until the braking angle at this instant's thrust equals the angle to go, then the
+      // second jet until the rate about the axis is zero; either may run at most to its cap
+      // (half the interval, then 0.9 of it): the turn was then not stopped.
+      control_event_ = false;
+      RunPhase(Phase::kCoast, firing_s, 0.5 * interval_s_, y);
+      control_event_ = false;
+      dropout_local_s_ = -std::numeric_limits<double>::infinity();
+      const bool second_regulated = RunPhase(Phase::kSecondJet, phase_end_s_, 0.9 * interval_s_, y);
+      stopped = control_event_;
+      correction_end_s = phase_end_s_;
+      // A dropout within kSimultaneousEventTime_s of the turn's stop is simultaneous with the
+      // valve closing, as in open loop (the designed end of life: p = p_f as the last jet ends).
+      const bool at_the_end = stopped && correction_end_s - dropout_local_s_ <= kSimultaneousEventTime_s;
+      regulated = (second_regulated || at_the_end) && regulated;
+    } else {
+      if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
+      regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
+    }
 
     row.end = Tank(y);
-    row.achieved_angle_rad = y[At(layout_.angle)];
-    row.end_rate_rad_per_s = y[At(layout_.rate)];
+    if (plant_.three_axis) {
+      const AxisMotion motion = Motion(y);
+      row.achieved_angle_rad = motion.twist_rad;
+      row.end_rate_rad_per_s = motion.axis_rate_rad_per_s;
+      row.cross_axis_error_rad = motion.swing_rad;
+      row.end_body_rate_rad_per_s = motion.body_rate_rad_per_s;
+    } else {
+      row.achieved_angle_rad = y[At(layout_.angle)];
+      row.end_rate_rad_per_s = y[At(layout_.rate)];
+      row.end_body_rate_rad_per_s = std::abs(row.end_rate_rad_per_s);
+    }
+    // The couples make no net force (fig. 2.1): no delta-v, recorded when the mass is given;
+    // "explicit": the net impulse of the correction over the mass.
+    row.delta_v_m_per_s = std::numeric_limits<double>::quiet_NaN();
+    if (simulation_.satellite_mass_kg) {
+      row.delta_v_m_per_s =
+          plant_.explicit_layout ? Eigen::Vector3d(y.data() + layout_.impulse).norm() / *simulation_.satellite_mass_kg : 0.0;
+    }
     row.gas_used_kg = row.start.gas_mass_kg - row.end.gas_mass_kg;
     row.regulated = regulated;
+    row.supported = regulated;  // open loop: the regulator held p_0b through both jets
+    if (simulation_.control == ControlMode::kClosedLoop) {
+      // Closed loop: the turn was stopped at its angle (to 1e-9 of delta psi).
+      row.supported = stopped && std::abs(row.achieved_angle_rad - params_.mission.correction_angle_rad) <=
+                                     1e-9 * params_.mission.correction_angle_rad;
+    }
     recorder_.OnCorrection(row);
 
     result_.corrections_simulated = n;
@@ -634,6 +970,11 @@ MissionResult Replay<Gas>::Run() {
       result_.max_supported_correction_error_deg = std::max(result_.max_supported_correction_error_deg, error_deg);
     }
     result_.final_angle_deg = achieved_deg;
+    result_.max_cross_axis_error_deg =
+        std::max(result_.max_cross_axis_error_deg, row.cross_axis_error_rad * kDegreesPerRadian);
+    if (simulation_.satellite_mass_kg) {
+      result_.max_delta_v_m_per_s = std::max(result_.max_delta_v_m_per_s.value_or(0.0), row.delta_v_m_per_s);
+    }
     if (n == result_.end_of_life_correction) {
       result_.end_of_life = row.end;
     }
@@ -643,7 +984,7 @@ MissionResult Replay<Gas>::Run() {
       result_.termination = Terminate(n, scheduled, cap, until_depleted, regulated);
       break;
     }
-    Rest(correction_s, interval_s_, y);
+    Rest(correction_end_s, interval_s_, y);
   }
   result_.counters = integrator_.counters();
   return result_;

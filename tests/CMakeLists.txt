@@ -34,6 +34,11 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
   sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
   sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
+  sim/rigid_body_test.cpp     # the three-axis rigid body through the integrator
+  sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
+  sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
+  sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
+  sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -45,6 +50,8 @@ coldgas_test(test_io coldgas::io
   tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
   tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
   tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
+  tools/io/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
+  tools/io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
@@ -55,6 +62,7 @@ coldgas_test(test_cli coldgas::cli
   tools/cli/blowdown_command_test.cpp  # coldgas blowdown: file, JSON, --calibrate, bad input (issue 9)
   tools/cli/properties_command_test.cpp  # coldgas properties: the library's values, validity, bad input (issue 9)
   tools/plot_test.cpp
+  tools/plot_attitude_test.cpp  # tools/plot_attitude.py: angle and cross-axis error per correction
 )
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
 coldgas_test(test_studies coldgas::cli

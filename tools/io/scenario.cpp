@@ -35,6 +35,7 @@
 #include <toml++/toml.h>
 
 #include "models/fluids/fluid.hpp"
+#include "models/rigid_body.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/io/scenario_text.hpp"
 #include "tools/io/suggestions.hpp"
@@ -159,10 +160,56 @@ class Reader {
       }
     }
 
+    /// An array of `rows` arrays of `columns` numbers (rows 0: one flat array of `columns`), each
+    /// in `bounds`: row-major, empty when left out. Anything else fails with `expected`.
+    std::optional<std::vector<double>> Numbers(std::string_view key, int rows, int columns, const Bounds& bounds,
+                                               const std::string& expected) const {
+      const toml::node* node = reader_.Find(name_, key, ValueKind::kArray, expected, false);
+      if (node == nullptr) return std::nullopt;
+      return ArrayNumbers(key, *node, rows, columns, bounds, expected);
+    }
+
+    /// A number in `bounds`, or an array of 3 numbers each in `bounds`; empty when left out.
+    std::optional<std::vector<double>> NumberOrVector(std::string_view key, const Bounds& bounds,
+                                                      const std::string& expected) const {
+      const toml::node* node = reader_.Find(name_, key, ValueKind::kNumberOrArray, expected, false);
+      if (node == nullptr) return std::nullopt;
+      if (node->is_number()) {
+        const double number = *node->value<double>();
+        if (!bounds.Contains(number)) reader_.Fail(Dotted(name_, key), node, "expected " + expected);
+        return std::vector<double>{number};
+      }
+      return ArrayNumbers(key, *node, 0, 3, bounds, expected);
+    }
+
     /// The line the key is on (or the section header's when `key` is left out or not given).
     const toml::node* Node(std::string_view key) const { return reader_.NodeOf(name_, key); }
 
    private:
+    std::vector<double> ArrayNumbers(std::string_view key, const toml::node& node, int rows, int columns,
+                                     const Bounds& bounds, const std::string& expected) const {
+      std::vector<double> numbers;
+      const auto row = [&](const toml::node& element) {
+        const toml::array* array = element.as_array();
+        if (array == nullptr || static_cast<int>(array->size()) != columns) {
+          reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+        }
+        for (const toml::node& entry : *array) {
+          const std::optional<double> number = entry.is_number() ? entry.value<double>() : std::nullopt;
+          if (!number || !bounds.Contains(*number)) reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+          numbers.push_back(*number);
+        }
+      };
+      if (rows == 0) {
+        row(node);
+        return numbers;
+      }
+      const toml::array& outer = *node.as_array();
+      if (static_cast<int>(outer.size()) != rows) reader_.Fail(Dotted(name_, key), &node, "expected " + expected);
+      for (const toml::node& element : outer) row(element);
+      return numbers;
+    }
+
     std::optional<double> NumberOr(std::string_view key, const Bounds& bounds, bool required) const {
       const std::string expected = NumberExpectation(bounds, false);
       const toml::node* node = reader_.Find(name_, key, ValueKind::kNumber, expected, required);
@@ -227,6 +274,8 @@ class Reader {
 
   /// Makes a top-level key known (the [[dispersion]] array, read on its own).
   void MarkKnown(std::string_view key) { known_[""].insert(std::string(key)); }
+  /// The same for a key of a section ([[thrusters.nozzle]]).
+  void MarkKnown(std::string_view section, std::string_view key) { known_[std::string(section)].insert(std::string(key)); }
   const std::string& path() const { return path_; }
 
   /// Whether the value of `dotted` came from --set.
@@ -308,6 +357,8 @@ class Reader {
         case ValueKind::kBoolean: return node->is_boolean();
         case ValueKind::kString: return node->is_string();
         case ValueKind::kNumberOrString: return node->is_number() || node->is_string();
+        case ValueKind::kArray: return node->is_array();
+        case ValueKind::kNumberOrArray: return node->is_number() || node->is_array();
       }
       return false;
     }();
@@ -420,6 +471,9 @@ class Reader {
 using Section = Reader::Section;
 
 using Section = Reader::Section;
+
+/// Any finite number (arrays whose entries have no range of their own).
+constexpr Bounds NoLimits() { return {}; }
 
 // ---------------------------------------------------------------------------------------------
 // The sections. Each reads every one of its keys, whatever the values of the others, so that
@@ -579,6 +633,46 @@ void CheckLimits(const Reader& reader, const Section& limits, const LimitParams&
                           params.max_throat_diameter_m));
 }
 
+/// The keys of the attitude in three axes (issue 10): the inertia tensor (symmetric positive
+/// definite), the correction axis (not zero; normalised here), the disturbance as a number (about
+/// the correction axis) or a body vector. Read whatever simulation.attitude says, so that a file is
+/// checked the same either way.
+void ReadThreeAxisKeys(Reader& reader, Scenario& scenario) {
+  SimulationParams& params = scenario.simulation;
+  const Section satellite(reader, "satellite");
+  const ScenarioKey& tensor_key = *FindScenarioKey("satellite.inertia_tensor_kgm2");
+  if (const auto tensor = satellite.Numbers("inertia_tensor_kgm2", 3, 3, NoLimits(), tensor_key.Expectation())) {
+    Eigen::Matrix3d inertia;
+    for (int i = 0; i < 9; ++i) inertia(i / 3, i % 3) = (*tensor)[static_cast<std::size_t>(i)];
+    if (!IsInertiaTensor(inertia)) {
+      reader.Fail("satellite.inertia_tensor_kgm2", satellite.Node("inertia_tensor_kgm2"),
+                  "expected a symmetric (to 1e-12 of its largest entry) positive definite inertia tensor");
+    }
+    params.inertia_tensor_kgm2.emplace();
+    std::copy(tensor->begin(), tensor->end(), params.inertia_tensor_kgm2->begin());
+  }
+  const Section mission(reader, "mission");
+  const ScenarioKey& axis_key = *FindScenarioKey("mission.correction_axis");
+  if (const auto axis = mission.Numbers("correction_axis", 0, 3, NoLimits(), axis_key.Expectation())) {
+    const double norm = std::hypot((*axis)[0], (*axis)[1], (*axis)[2]);
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      reader.Fail("mission.correction_axis", mission.Node("correction_axis"),
+                  "expected a non-zero vector [x, y, z] (the axis every correction turns about, normalised on loading)");
+    }
+    for (std::size_t i = 0; i < 3; ++i) params.correction_axis[i] = (*axis)[i] / norm;
+  }
+  const Section simulation(reader, "simulation");
+  const ScenarioKey& torque_key = *FindScenarioKey("simulation.disturbance_torque_Nm");
+  if (const auto torque = simulation.NumberOrVector("disturbance_torque_Nm", torque_key.bounds, torque_key.Expectation())) {
+    if (torque->size() == 1) {
+      params.disturbance_torque_Nm = (*torque)[0];
+    } else {
+      params.disturbance_torque_body_Nm.emplace();
+      std::copy(torque->begin(), torque->end(), params.disturbance_torque_body_Nm->begin());
+    }
+  }
+}
+
 void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& given) {
   SimulationParams& params = scenario.simulation;
   params.mass_flow = simulation.Choice(
@@ -602,7 +696,115 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
                                          {"cvode-bdf", IntegratorMethod::kCvodeBdf},
                                          {"arkode-erk", IntegratorMethod::kArkodeErk}},
                                         params.integrator);
+  params.attitude = simulation.Choice(
+      "attitude", {{"single_axis", AttitudeModel::kSingleAxis}, {"three_axis", AttitudeModel::kThreeAxis}},
+      params.attitude);
+  params.control = simulation.Choice(
+      "control", {{"open_loop", ControlMode::kOpenLoop}, {"closed_loop", ControlMode::kClosedLoop}}, params.control);
+  params.rest_attitude = simulation.Choice(
+      "rest_attitude", {{"reset", RestAttitude::kReset}, {"free", RestAttitude::kFree}}, params.rest_attitude);
   ReadNumericKeys(simulation, "simulation", scenario, given);
+}
+
+/// thrusters.layout and the [[thrusters.nozzle]] entries (docs/scenario-format.md): with
+/// "explicit" exactly thrusters.count entries, each position_m = [x, y, z], direction = [x, y, z]
+/// (not zero; normalised here) and jet = "first" | "second", N_b/2 in each jet; "explicit" is for
+/// simulation.attitude = "three_axis". Errors name the file, the entry's line, the field and the value.
+void ReadNozzles(Reader& reader, const toml::table& root, Scenario& scenario) {
+  SimulationParams& params = scenario.simulation;
+  const Section thrusters(reader, "thrusters");
+  params.layout = thrusters.Choice("layout", {{"couples", ThrusterLayout::kCouples}, {"explicit", ThrusterLayout::kExplicit}},
+                                   params.layout);
+  reader.MarkKnown("thrusters", "nozzle");
+  const toml::node* node = root.at_path("thrusters.nozzle").node();
+  const auto where = [&](const toml::node& at) {
+    return at.source().begin.line > 0 ? fmt::format("{}:{}", reader.path(), at.source().begin.line) : reader.path();
+  };
+  const auto fail = [&](const toml::node& at, std::string_view field, const std::string& expected) {
+    throw ScenarioError(
+        fmt::format("{}: key 'thrusters.nozzle.{}' = {}: expected {}", where(at), field, Show(at), expected));
+  };
+  if (params.layout == ThrusterLayout::kCouples) {
+    if (node != nullptr) {
+      throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': [[thrusters.nozzle]] given, but 'thrusters.layout' is "
+                                      "\"couples\": set thrusters.layout = \"explicit\" to use them",
+                                      where(*node)));
+    }
+    return;
+  }
+  const toml::node* layout_node = thrusters.Node("layout");
+  if (params.attitude != AttitudeModel::kThreeAxis) {
+    reader.Fail("thrusters.layout", layout_node,
+                "expected \"couples\" with simulation.attitude = \"single_axis\" (\"explicit\" needs \"three_axis\")");
+  }
+  const toml::array* entries = node != nullptr ? node->as_array() : nullptr;
+  if (entries == nullptr || !entries->is_array_of_tables()) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': thrusters.layout = \"explicit\" needs "
+                                    "[[thrusters.nozzle]] entries, exactly thrusters.count = {} of them",
+                                    where(node != nullptr ? *node : *layout_node), scenario.thrusters.count));
+  }
+  const auto vector = [&](const toml::table& table, std::string_view field, bool unit) {
+    const toml::node* value = table.get(field);
+    const std::string expected = unit ? "a non-zero vector [x, y, z] of finite numbers (normalised on loading)"
+                                      : "an array of 3 finite numbers [x, y, z] (m, body frame, from the centre of mass)";
+    if (value == nullptr) {
+      throw ScenarioError(fmt::format("{}: [[thrusters.nozzle]] without 'thrusters.nozzle.{}': expected {}", where(table),
+                                      field, expected));
+    }
+    const toml::array* array = value->as_array();
+    std::array<double, 3> xyz{};
+    if (array == nullptr || array->size() != 3) fail(*value, field, expected);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const toml::node& entry = *array->get(i);
+      const std::optional<double> x = entry.is_number() ? entry.value<double>() : std::nullopt;
+      if (!x || !std::isfinite(*x)) fail(*value, field, expected);
+      xyz[i] = *x;
+    }
+    if (unit) {
+      const double norm = std::hypot(xyz[0], xyz[1], xyz[2]);
+      if (!(norm > 0.0)) fail(*value, field, expected);
+      for (double& x : xyz) x /= norm;
+    }
+    return xyz;
+  };
+  int first = 0;
+  for (const toml::node& element : *entries) {
+    const toml::table& table = *element.as_table();
+    for (const auto& [name, value] : table) {
+      const std::string field(name.str());
+      if (field != "position_m" && field != "direction" && field != "jet") {
+        throw ScenarioError(fmt::format("{}: unknown key 'thrusters.nozzle.{}' in [[thrusters.nozzle]]: expected "
+                                        "position_m, direction and jet",
+                                        where(value), field));
+      }
+    }
+    NozzleMount mount;
+    mount.position_m = vector(table, "position_m", false);
+    mount.direction = vector(table, "direction", true);
+    const toml::node* jet = table.get("jet");
+    if (jet == nullptr) {
+      throw ScenarioError(fmt::format("{}: [[thrusters.nozzle]] without 'thrusters.nozzle.jet': expected \"first\" or "
+                                      "\"second\"",
+                                      where(table)));
+    }
+    if (!jet->is_string() || (jet->as_string()->get() != "first" && jet->as_string()->get() != "second")) {
+      fail(*jet, "jet", "\"first\" or \"second\" (the jet of a correction in which the nozzle fires)");
+    }
+    mount.first_jet = jet->as_string()->get() == "first";
+    first += mount.first_jet ? 1 : 0;
+    params.nozzles.push_back(mount);
+  }
+  const int count = static_cast<int>(params.nozzles.size());
+  if (count != scenario.thrusters.count) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle': {} [[thrusters.nozzle]] entries: expected exactly "
+                                    "thrusters.count = {}",
+                                    where(*node), count, scenario.thrusters.count));
+  }
+  if (2 * first != count) {
+    throw ScenarioError(fmt::format("{}: key 'thrusters.nozzle.jet': {} nozzles in the first jet and {} in the second: "
+                                    "expected N_b/2 = {} in each",
+                                    where(*node), first, count - first, count / 2));
+  }
 }
 
 /// The [[dispersion]] entries (docs/scenario-format.md): each names a numeric key of the schema
@@ -824,6 +1026,8 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   const Section limits(reader, "limits");
   ReadNumericKeys(limits, "limits", scenario, given);
   ReadSimulation(Section(reader, "simulation"), scenario, given);
+  ReadThreeAxisKeys(reader, scenario);
+  ReadNozzles(reader, root, scenario);
   const Section as_built(reader, "as_built");
   ReadNumericKeys(as_built, "as_built", scenario, given);
   ReadDispersions(reader, root, scenario);
