@@ -1,6 +1,6 @@
-"""What the plotting scripts (tools/plot_pressure_decay.py, tools/plot_sweep.py) share: reading a
-coldgas HDF5 file and its attributes, the scenario kept in it, and writing the image the way
-coldgas writes its files (tools/io/output_file.hpp), with the same exit statuses:
+"""What the plotting scripts (tools/plot_*.py) share: reading a coldgas HDF5 file and its
+attributes, the scenario kept in it, describing a figure in text (--describe), and writing the
+image the way coldgas writes its files (tools/io/output_file.hpp), with the same exit statuses:
 
   2  bad input: no such file, not the file the script reads, an -o that is not a regular file
      (a FIFO, a device, a directory) or is in a missing or read-only directory -- found before
@@ -109,9 +109,39 @@ def save_figure(figure, path, dpi):
         temporary.unlink(missing_ok=True)
 
 
+def figure_description(figure):
+    """What `figure` shows, one line each, for --describe (and the tests): the titles, every axis
+    label, every legend entry and every text drawn (annotations, contour labels, notes)."""
+    lines = []
+    figures = [figure]
+    while figures:  # the figure and its subfigures: their titles and texts
+        node = figures.pop(0)
+        if getattr(node, "_suptitle", None) is not None and node._suptitle.get_text():
+            lines.append(f"title: {node._suptitle.get_text()}")
+        lines.extend(f"text: {text.get_text()}" for text in node.texts
+                     if text.get_text() and text is not getattr(node, "_suptitle", None))
+        figures.extend(getattr(node, "subfigs", []))
+    for number, axis in enumerate(figure.axes):  # every axes of the figure and its subfigures
+        box = axis.get_position()  # where it is drawn, in figure fractions: twins share it
+        where = f"axes {number} [{box.x0:.3f} {box.y0:.3f} {box.x1:.3f} {box.y1:.3f}]"
+        for place in ("left", "center", "right"):
+            if axis.get_title(place):
+                lines.append(f"{where} title: {axis.get_title(place)}")
+        for name, label, limits in (("x", axis.get_xlabel(), axis.get_xlim()),
+                                    ("y", axis.get_ylabel(), axis.get_ylim())):
+            if label:
+                lines.append(f"{where} {name} label: {label}")
+                lines.append(f"{where} {name} range: {min(limits):.6g} to {max(limits):.6g}")
+        legend = axis.get_legend()
+        if legend is not None:
+            lines.extend(f"{where} legend: {text.get_text()}" for text in legend.get_texts())
+        lines.extend(f"{where} text: {text.get_text()}" for text in axis.texts if text.get_text())
+    return lines
+
+
 def run(name, main):
-    """Runs `main()` (which returns the image path it wrote), prints that path, and turns the
-    errors into messages and exit statuses (see above)."""
+    """Runs `main()` (which returns the image path it wrote, or that path and the lines of
+    --describe), prints them, and turns the errors into messages and exit statuses (see above)."""
     try:
         output = main()
     except InputError as error:
@@ -120,7 +150,10 @@ def run(name, main):
     except OutputError as error:
         print(f"{name}: {error}", file=sys.stderr)
         return 1
+    output, description = output if isinstance(output, tuple) else (output, [])
     try:
+        for line in description:
+            print(line)
         print(output)
         sys.stdout.flush()
     except OSError as error:  # a full disk, a closed pipe

@@ -1,7 +1,9 @@
 // The plotting scripts end to end, as a user runs them: the real coldgas binary writes a result
 // or sweep file from scenarios/default.toml, the system python3 plots it, and the PNG comes out
 // at the size the script promises (read from its IHDR chunk). Files without what a plot needs
-// fail with a clear message and a non-zero exit status.
+// fail with a clear message and a non-zero exit status. What a figure shows (its labels, legend
+// entries and texts, each axes' place and range) the scripts print with --describe, one line
+// each, so that a test reads what the plot says.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -9,12 +11,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -34,7 +39,15 @@ const std::string kScenario = kSource + "/scenarios/default.toml";
 struct Outcome {
   int status = -1;     // the exit status
   std::string errors;  // what it wrote on stderr
+  std::string output;  // what it wrote on stdout
 };
+
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
 
 class PlotTest : public ::testing::Test {
  protected:
@@ -48,14 +61,12 @@ class PlotTest : public ::testing::Test {
 
   std::string File(const std::string& name) const { return (dir_ / name).string(); }
 
-  /// Runs a shell command with stdout discarded and stderr kept.
+  /// Runs a shell command with its stdout and stderr kept.
   Outcome Shell(const std::string& command) const {
-    const std::string errors = File("stderr.txt");
-    const int raw = std::system(fmt::format("{} >/dev/null 2>'{}'", command, errors).c_str());
-    std::ifstream file(errors);
-    std::ostringstream text;
-    text << file.rdbuf();
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
+    const std::string errors = File("stderr.txt"), output = File("stdout.txt");
+    const int raw =
+        std::system(fmt::format("{} >'{}' 2>'{}'", command, output, errors).c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadText(errors), ReadText(output)};
   }
 
   Outcome Simulate(const std::string& output_level, const std::string& result) const {
@@ -177,6 +188,52 @@ TEST_F(PlotTest, SweepPlotOfTwoAndOneVariedKeys) {
 
   const Outcome result_file = Script("plot_sweep.py", fmt::format("'{}'", File("none.h5")));
   EXPECT_EQ(result_file.status, 2);
+}
+
+// Issue 14, section 5: pressures in bar, the throat's two limits each labelled, the cost axis in
+// plain words, and every criterion either drawn or listed as failing or passing everywhere. The
+// limits are moved so that one criterion fails at every point (D_r/e_p <= 10 asks for p_i above
+// 1485 bar) and one passes at every point (a 10 m tank), and the grid spans D_g from 0.76 mm
+// (0.4 N at 5 bar) to 2.3 mm (1.5 N at 2 bar), across both throat limits (0.8 and 2.0 mm).
+TEST_F(PlotTest, SweepPlotSaysWhatEveryCriterionDoes) {
+  const std::string plane = File("plane.h5");
+  const Outcome sweep = Shell(fmt::format(
+      "'{}' sweep '{}' --vary design.thrust_N=0.4:1.5:6 "
+      "--vary design.stagnation_pressure_Pa=2e5:5e5:5 --set limits.max_diameter_to_thickness=10 "
+      "--set limits.max_tank_diameter_m=10 --no-progress -o '{}'",
+      kColdgas, kScenario, plane));
+  ASSERT_EQ(sweep.status, 0) << sweep.errors;
+  const Outcome plot =
+      Script("plot_sweep.py", fmt::format("'{}' --describe -o '{}'", plane, File("plane.png")));
+  ASSERT_EQ(plot.status, 0) << plot.errors;
+  ExpectPng(File("plane.png"), 1100, 800);
+  const std::string& shown = plot.output;
+  EXPECT_TRUE(HasText(shown, "y label: design.stagnation_pressure_Pa [bar]"));
+  EXPECT_TRUE(HasText(shown, "y range: 2 to 5"));  // 2e5 to 5e5 Pa, in bar, no offset
+  EXPECT_EQ(shown.find("[Pa]"), std::string::npos) << shown;
+  EXPECT_TRUE(HasText(shown, "legend: D_g min 0.8 mm limit"));
+  EXPECT_TRUE(HasText(shown, "legend: D_g max 2 mm limit"));
+  EXPECT_TRUE(HasText(shown, "y label: total cost $C_T$ (eq. 4.49), in cost units"));
+  EXPECT_EQ(shown.find("ORTN"), std::string::npos) << shown;
+  EXPECT_TRUE(HasText(shown, "legend: max_initial_pressure limit"));
+  EXPECT_TRUE(HasText(shown, "legend: min_firing_time limit"));
+  EXPECT_TRUE(HasText(shown, "max_diameter_to_thickness: fails everywhere, passes at 0 of 30"));
+  EXPECT_TRUE(HasText(shown, "max_tank_diameter: passes everywhere, passes at 30 of 30"));
+  EXPECT_TRUE(HasText(shown, "throat_diameter: boundary drawn (min: boundary drawn, max: boundary drawn)"));
+
+  // One varied key: the throat's bounds as two margins, the pressure in bar on the x axis.
+  const std::string line = File("line.h5");
+  const Outcome sweep_line = Shell(fmt::format(
+      "'{}' sweep '{}' --vary design.stagnation_pressure_Pa=2e5:5e5:4 --no-progress -o '{}'",
+      kColdgas, kScenario, line));
+  ASSERT_EQ(sweep_line.status, 0) << sweep_line.errors;
+  const Outcome plot_line =
+      Script("plot_sweep.py", fmt::format("'{}' --describe -o '{}'", line, File("line.png")));
+  ASSERT_EQ(plot_line.status, 0) << plot_line.errors;
+  EXPECT_TRUE(HasText(plot_line.output, "x label: design.stagnation_pressure_Pa [bar]"));
+  EXPECT_TRUE(HasText(plot_line.output, "legend: D_g min 0.8 mm"));
+  EXPECT_TRUE(HasText(plot_line.output, "legend: D_g max 2 mm"));
+  EXPECT_TRUE(HasText(plot_line.output, "max_tank_diameter: "));
 }
 
 TEST_F(PlotTest, BlowdownAgainstTheHaqueMeasurement) {
