@@ -5,9 +5,15 @@ Reads only the HDF5 result file of `coldgas simulate` (docs/results-format.md):
 
   left   the tank pressure at the start and at the end of every correction, replay against the
          closed form of eq. 2.36/2.37, with the regulator limit p_f (eq. 4.11) and the regulator
-         dropout; below it the replay's departure from the closed form, in per cent.
+         dropout, against the correction number or (--days) the days from the start of life;
+         below it the replay's departure from the closed form: in per cent when the replay flies
+         the report's physics, in bar when it differs on purpose (simulation.mass_flow =
+         "stagnation", gas.model = "reference", feed_line.regulator = "isenthalpic"), with the
+         corrections the replay supports against N_c (--difference percent|bar chooses).
   right  one correction (--correction N, default the last) in time, from /timeseries: tank
-         pressure and temperature, attitude angle, attitude rate, with the phases shaded.
+         pressure, tank temperature, attitude angle (with the target delta psi), attitude rate,
+         each on its own axis, the phases shaded; a correction the regulator did not hold
+         through both jets (/corrections/regulated = 0) is marked FAILED, with the angle reached.
 
 A file written without a time series (simulation.output = "corrections") has no right-hand
 panel: the script says so and fails, unless --no-timeseries asks for the left panel only.
@@ -17,10 +23,15 @@ no such correction, an -o that is not a regular file or is in a missing or read-
 1 the image could not be written (tools/plot_common.py).
 
     tools/plot_pressure_decay.py RESULT.h5 [-o FILE.png|.pdf|.svg] [--correction N] [--log]
-                                           [--no-timeseries]
+                                           [--no-timeseries] [--days]
+                                           [--difference auto|percent|bar] [--describe]
+
+--describe prints what the figure shows (titles, axis labels, legend entries, texts), one line
+each, before the image path.
 """
 
 import argparse
+import json
 import pathlib
 import sys
 
@@ -33,10 +44,15 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from plot_common import (InputError, check_output, open_hdf5, run, save_figure,  # noqa: E402
-                         scenario_of, text_attribute, text_of)
+from plot_common import (InputError, check_output, figure_description, open_hdf5,  # noqa: E402
+                         run, save_figure, scenario_of, text_attribute, text_of)
 
 PA_PER_BAR = 1.0e5
+S_PER_DAY = 86400.0
+FAILED_COLOR = "tab:red"
+# The replay's physics where it is the report's: the difference to the closed form is then a
+# numerical one, in per cent; any other choice departs on purpose, and the difference is in bar.
+REPORT_PHYSICS = {"mass_flow": "design", "gas_model": "ideal", "regulator": "isothermal"}
 DPI = 100
 FIGURE_SIZE_IN = (16.0, 9.0)       # both panels: 1600 x 900 px
 FIGURE_SIZE_DECAY_IN = (11.0, 7.0)  # --no-timeseries: 1100 x 700 px
@@ -97,7 +113,21 @@ def dropout_correction(result, correction_numbers):
     return None
 
 
-def plot_decay(result, axis, difference_axis, log_scale):
+def summary_of(result):
+    """The `coldgas simulate --json` object kept in the root attribute simulation_summary."""
+    try:
+        return json.loads(text_attribute(result, "simulation_summary") or "{}")
+    except json.JSONDecodeError:
+        return {}
+
+
+def physics_departures(summary):
+    """The replay's choices that are not the report's (`mass_flow = "stagnation"`, ...)."""
+    return [f'{key} = "{summary[key]}"' for key, report in REPORT_PHYSICS.items()
+            if summary.get(key, report) != report]
+
+
+def plot_decay(result, axis, difference_axis, log_scale, in_days=False, difference="auto"):
     corrections, closed_form = result["corrections"], result["closed_form"]
     start_bar = read(corrections, "start_pressure_Pa") / PA_PER_BAR
     end_bar = read(corrections, "end_pressure_Pa") / PA_PER_BAR
@@ -106,14 +136,18 @@ def plot_decay(result, axis, difference_axis, log_scale):
     closed_start_bar = read(closed_form, "start_pressure_Pa") / PA_PER_BAR
     closed_end_bar = read(closed_form, "end_pressure_Pa") / PA_PER_BAR
     marker = "o" if number.size <= 60 else None
+    # The x axis: the correction number, or the days from the start of life to its start.
+    x = read(corrections, "start_time_s") / S_PER_DAY if in_days else number
+    x_label = ("days from the start of life (at the start of each correction)" if in_days
+               else "correction number")
 
-    axis.plot(number, start_bar, color="tab:blue", marker=marker, markersize=3, lw=1.4,
+    axis.plot(x, start_bar, color="tab:blue", marker=marker, markersize=3, lw=1.4,
               label="replay, start of correction")
-    axis.plot(number, end_bar, color="tab:red", marker=marker, markersize=3, lw=1.4,
+    axis.plot(x, end_bar, color="tab:red", marker=marker, markersize=3, lw=1.4,
               label="replay, end of correction")
-    axis.plot(number, closed_start_bar, color="black", ls="--", lw=0.9,
+    axis.plot(x, closed_start_bar, color="black", ls="--", lw=0.9,
               label="closed form, start (eq. 2.36)")
-    axis.plot(number, closed_end_bar, color="black", ls=":", lw=1.2,
+    axis.plot(x, closed_end_bar, color="black", ls=":", lw=1.2,
               label="closed form, end (eq. 2.37)")
     if "sizing" in result and "final_pressure_Pa" in result["sizing"]:
         final_bar = float(result["sizing"]["final_pressure_Pa"][()]) / PA_PER_BAR
@@ -121,9 +155,11 @@ def plot_decay(result, axis, difference_axis, log_scale):
                      label=f"regulator limit $p_f$ = {final_bar:.3g} bar (eq. 4.11)")
     dropout = dropout_correction(result, number)
     if dropout is not None:
+        dropout_x = x[np.flatnonzero(number == dropout)[0]] if (number == dropout).any() else dropout
         for each_axis in (axis, difference_axis):
-            each_axis.axvline(dropout, color="tab:purple", ls="-.", lw=1.2)
-        axis.annotate(f"regulator dropout\ncorrection {dropout}", xy=(dropout, 0.5),
+            each_axis.axvline(dropout_x, color="tab:purple", ls="-.", lw=1.2)
+        when = f", day {dropout_x:.4g}" if in_days else ""
+        axis.annotate(f"regulator dropout\ncorrection {dropout}{when}", xy=(dropout_x, 0.5),
                       xycoords=("data", "axes fraction"), xytext=(-6, 0),
                       textcoords="offset points", ha="right", color="tab:purple")
 
@@ -133,16 +169,33 @@ def plot_decay(result, axis, difference_axis, log_scale):
     axis.set_title("tank pressure at the start and end of every correction")
     axis.grid(True, which="both", alpha=0.3)
     axis.legend(loc="best", fontsize=9)
-    axis.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))
+    if not in_days:
+        axis.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))
     axis.tick_params(labelbottom=False)
 
-    # How far the replay departs from the closed form: the curves above overlay too closely to see.
+    # How far the replay departs from the closed form: the curves above overlay too closely to
+    # see. In per cent where the replay flies the report's physics (a numerical difference); in
+    # bar where it departs on purpose, when a relative difference near the end of life, where
+    # the closed form's pressure falls to p_f or below, reads thousands of per cent.
+    summary = summary_of(result)
+    departures = physics_departures(summary)
+    in_bar = difference == "bar" or (difference == "auto" and bool(departures))
     with np.errstate(divide="ignore", invalid="ignore"):
-        start_difference = 100.0 * (start_bar - closed_start_bar) / closed_start_bar
-        end_difference = 100.0 * (end_bar - closed_end_bar) / closed_end_bar
-    difference_axis.plot(number, start_difference, color="tab:blue", lw=1.0, label="start")
-    difference_axis.plot(number, end_difference, color="tab:red", lw=1.0, label="end")
+        if in_bar:
+            start_difference = start_bar - closed_start_bar
+            end_difference = end_bar - closed_end_bar
+        else:
+            start_difference = 100.0 * (start_bar - closed_start_bar) / closed_start_bar
+            end_difference = 100.0 * (end_bar - closed_end_bar) / closed_end_bar
+    difference_axis.plot(x, start_difference, color="tab:blue", lw=1.0, label="start")
+    difference_axis.plot(x, end_difference, color="tab:red", lw=1.0, label="end")
     difference_axis.axhline(0.0, color="black", lw=0.6)
+    if "corrections_supported" in summary and "corrections_designed" in summary:
+        why = f" with {', '.join(departures)}" if departures else ""
+        difference_axis.set_title(
+            f"the replay{why} supports {summary['corrections_supported']} corrections of the "
+            f"{summary.get('corrections_simulated', number.size)} replayed; the design (closed "
+            f"form) {summary['corrections_designed']} ($N_c$)", fontsize=9)
     # Scaled to the regulated corrections: after a dropout the closed form no longer applies.
     held = number < dropout if dropout is not None else np.full(number.size, True)
     shown = np.concatenate([start_difference[held], end_difference[held]])
@@ -150,8 +203,9 @@ def plot_decay(result, axis, difference_axis, log_scale):
     if shown.size and np.ptp(shown) > 0:
         pad = 0.1 * np.ptp(shown)
         difference_axis.set_ylim(shown.min() - pad, shown.max() + pad)
-    difference_axis.set_xlabel("correction number")
-    difference_axis.set_ylabel("replay − closed form\n[% of closed form]")
+    difference_axis.set_xlabel(x_label)
+    difference_axis.set_ylabel("replay − closed form\n" +
+                               ("[bar]" if in_bar else "[% of closed form]"))
     difference_axis.grid(True, alpha=0.3)
     difference_axis.legend(loc="best", fontsize=8, ncol=2)
 
@@ -201,7 +255,7 @@ def plot_correction(result, axes, correction):
     angle_deg = read(series, "attitude_angle_deg")[window]
     rate_deg_per_s = read(series, "attitude_rate_deg_per_s")[window]
 
-    pressure_axis, angle_axis, rate_axis = axes
+    pressure_axis, temperature_axis, angle_axis, rate_axis = axes
     shown_phases = set()
     for span_start, span_end, span_phase in phase_spans(t, phase[window]):
         if span_phase == 0:
@@ -210,18 +264,22 @@ def plot_correction(result, axes, correction):
         for axis in axes:
             axis.axvspan(span_start, span_end, color=PHASES[span_phase][1], alpha=0.6, lw=0)
 
+    # Pressure and temperature each on an axis of its own (on twin axes the curves overlay).
     pressure_axis.plot(t, pressure_bar, color="tab:blue", lw=1.5, marker=".", markersize=3)
-    pressure_axis.set_ylabel("tank pressure [bar]", color="tab:blue")
-    pressure_axis.tick_params(axis="y", colors="tab:blue")
+    pressure_axis.set_ylabel("tank pressure [bar]")
     pressure_axis.ticklabel_format(axis="y", useOffset=False)
-    temperature_axis = pressure_axis.twinx()
-    temperature_axis.plot(t, temperature_K, color="tab:red", lw=1.2, ls="--")
-    temperature_axis.set_ylabel("tank temperature [K]", color="tab:red")
-    temperature_axis.tick_params(axis="y", colors="tab:red")
+    temperature_axis.plot(t, temperature_K, color="tab:red", lw=1.5, marker=".", markersize=3)
+    temperature_axis.set_ylabel("tank temperature [K]")
     temperature_axis.ticklabel_format(axis="y", useOffset=False)
 
     angle_axis.plot(t, angle_deg, color="black", lw=1.5, marker=".", markersize=4)
     angle_axis.set_ylabel("attitude angle [deg]")
+    target_deg = scenario_of(result).get("mission", {}).get("correction_angle_deg")
+    if isinstance(target_deg, (int, float)):
+        angle_axis.axhline(target_deg, color="tab:green", ls="--", lw=1.0)
+        angle_axis.annotate(f"target Δψ = {target_deg:g}°", xy=(0.01, target_deg),
+                            xycoords=("axes fraction", "data"), xytext=(0, -12),
+                            textcoords="offset points", color="tab:green", fontsize=8.5)
     rate_axis.plot(t, rate_deg_per_s, color="black", lw=1.5, marker=".", markersize=4)
     rate_axis.set_ylabel("attitude rate [deg/s]")
     rate_axis.set_xlabel("time since the start of the correction [s]  (dots: integrator steps)")
@@ -235,7 +293,19 @@ def plot_correction(result, axes, correction):
     if "firing_time_s" in corrections and "coast_time_s" in corrections:
         timing = (f":  $t_1$ = {corrections['firing_time_s'][row]:.3f} s, "
                   f"$t_d$ = {corrections['coast_time_s'][row]:.3f} s")
-    pressure_axis.set_title(f"correction {correction} of {count} in time{timing}")
+    failed = "regulated" in corrections and int(corrections["regulated"][row]) == 0
+    if failed:  # the regulator did not hold p_0b through both jets: the correction fell short
+        reached = (f", ψ reached {corrections['achieved_angle_deg'][row]:.4g}°"
+                   if "achieved_angle_deg" in corrections else "")
+        pressure_axis.set_title(f"correction {correction} of {count} in time{timing}\n"
+                                f"FAILED: the regulator did not hold $p_{{0b}}$ through both "
+                                f"jets{reached}", color=FAILED_COLOR, fontweight="bold")
+        for axis in axes:
+            for spine in axis.spines.values():
+                spine.set_edgecolor(FAILED_COLOR)
+                spine.set_linewidth(1.6)
+    else:
+        pressure_axis.set_title(f"correction {correction} of {count} in time{timing}")
     rate_axis.legend(handles=[Patch(color=PHASES[p][1], label=PHASES[p][0])
                               for p in sorted(shown_phases)],
                      loc="lower center", ncol=len(shown_phases), fontsize=9)
@@ -251,6 +321,15 @@ def main(argv=None):
     parser.add_argument("--log", action="store_true", help="logarithmic pressure axis")
     parser.add_argument("--no-timeseries", action="store_true",
                         help="draw the pressure decay only (for a file without /timeseries)")
+    parser.add_argument("--days", action="store_true",
+                        help="the pressure decay against days from the start of life "
+                             "(default: against the correction number)")
+    parser.add_argument("--difference", choices=["auto", "percent", "bar"], default="auto",
+                        help="the replay-minus-closed-form panel in per cent of the closed form "
+                             "or in bar (auto: per cent for the report's physics, bar when "
+                             "the replay's physics departs from it)")
+    parser.add_argument("--describe", action="store_true",
+                        help="print what the figure shows (labels, legend, texts) before its path")
     args = parser.parse_args(argv)
     if args.no_timeseries and args.correction is not None:
         parser.error("--correction draws one correction from /timeseries: drop --no-timeseries")
@@ -271,13 +350,13 @@ def plot(args, output):
         left, right = (figure.subfigures(1, 2, width_ratios=[1.0, 1.0]) if with_series
                        else (figure, None))
         decay_axes = left.subplots(2, 1, sharex=True, height_ratios=[3.0, 1.0])
-        plot_decay(result, *decay_axes, args.log)
+        plot_decay(result, *decay_axes, args.log, args.days, args.difference)
         if with_series:
             count = result["corrections"]["start_time_s"].shape[0]
-            plot_correction(result, right.subplots(3, 1, sharex=True),
+            plot_correction(result, right.subplots(4, 1, sharex=True),
                             count if args.correction is None else args.correction)
         save_figure(figure, output, DPI)
-    return output
+    return (output, figure_description(figure)) if args.describe else output
 
 
 if __name__ == "__main__":

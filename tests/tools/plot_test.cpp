@@ -49,6 +49,38 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
+/// The lines of `text` that contain `part`.
+std::vector<std::string> LinesWith(const std::string& text, const std::string& part) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) {
+    if (line.find(part) != std::string::npos) lines.push_back(line);
+  }
+  return lines;
+}
+
+/// The number printed right after `label` in the first line of `text` that has it; NaN if none.
+double NumberAfter(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(text.c_str() + at + label.size(), nullptr);
+}
+
+/// "axes N [x0 y0 x1 y1]", where a --describe line's axes is drawn.
+std::string AxesOf(const std::string& line) { return line.substr(0, line.find(']') + 1); }
+
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // in figure fractions
+};
+Box BoxOf(const std::string& line) {
+  Box box;
+  const std::size_t at = line.find('[');
+  if (at != std::string::npos) {
+    std::sscanf(line.c_str() + at, "[%lf %lf %lf %lf]", &box.x0, &box.y0, &box.x1, &box.y1);
+  }
+  return box;
+}
+
 class PlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -151,6 +183,78 @@ TEST_F(PlotTest, PressureDecayWithoutTimeSeriesSaysHowToGetOne) {
       "plot_pressure_decay.py", fmt::format("'{}' --no-timeseries -o '{}'", result, File("p.png")));
   ASSERT_EQ(decay_only.status, 0) << decay_only.errors;
   ExpectPng(File("p.png"), 1100, 700);
+}
+
+// Issue 14, section 5: a decay against days, the failed correction marked as failed, pressure
+// and temperature on axes of their own. A design sized for 10 corrections replayed for 20: the
+// regulator drops out in correction 11 (the sizing puts p at p_f at the end of correction 10),
+// the correction interval is 730 d / 10 = 73 d.
+TEST_F(PlotTest, PressureDecayInDaysMarksTheFailedCorrection) {
+  const std::string result = File("failing.h5");
+  const Outcome simulate =
+      Shell(fmt::format("'{}' simulate '{}' --set mission.corrections=10 "
+                        "--set simulation.corrections=20 --set simulation.output=full -o '{}'",
+                        kColdgas, kScenario, result));
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+  const Outcome failed = Script(
+      "plot_pressure_decay.py",
+      fmt::format("'{}' --days --correction 11 --describe -o '{}'", result, File("c11.png")));
+  ASSERT_EQ(failed.status, 0) << failed.errors;
+  ExpectPng(File("c11.png"), 1600, 900);
+  const std::string& shown = failed.output;
+  EXPECT_TRUE(HasText(shown, "x label: days from the start of life"));
+  const std::vector<std::string> ranges = LinesWith(shown, "x range: ");
+  ASSERT_FALSE(ranges.empty()) << shown;
+  // The last correction starts on day 19 x 73 = 1387; matplotlib pads the axis by 5 % of the span.
+  EXPECT_NEAR(NumberAfter(ranges.front(), " to "), 1387.0 * 1.05, 1.0) << ranges.front();
+  EXPECT_TRUE(HasText(shown, "correction 11, day 730"));
+  EXPECT_TRUE(HasText(shown, "title: correction 11 of 20 in time"));
+  EXPECT_TRUE(HasText(shown, "FAILED: the regulator did not hold"));
+  const std::vector<std::string> pressure = LinesWith(shown, "y label: tank pressure [bar]");
+  const std::vector<std::string> temperature = LinesWith(shown, "y label: tank temperature [K]");
+  ASSERT_EQ(pressure.size(), 1u) << shown;
+  ASSERT_EQ(temperature.size(), 1u) << shown;
+  EXPECT_NE(AxesOf(pressure[0]), AxesOf(temperature[0]));
+  EXPECT_LT(BoxOf(temperature[0]).y1, BoxOf(pressure[0]).y0) << "one above the other, apart";
+
+  const Outcome held = Script("plot_pressure_decay.py", fmt::format("'{}' --correction 5 "
+                                                                    "--describe -o '{}'",
+                                                                    result, File("c5.png")));
+  ASSERT_EQ(held.status, 0) << held.errors;
+  EXPECT_TRUE(HasText(held.output, "title: correction 5 of 20 in time"));
+  EXPECT_EQ(held.output.find("FAILED"), std::string::npos) << held.output;
+  EXPECT_TRUE(HasText(held.output, "x label: correction number"));
+}
+
+// The replay-minus-closed-form panel: in per cent for the report's physics, in bar (with the
+// supported-correction count) when the replay's mass flow is the stagnation one on purpose.
+TEST_F(PlotTest, PressureDecayDifferenceInBarWhenThePhysicsDiffers) {
+  const std::string report = File("report.h5"), stagnation = File("stagnation.h5");
+  ASSERT_EQ(Simulate("corrections", report).status, 0);
+  const Outcome simulate = Shell(fmt::format(
+      "'{}' simulate '{}' --set simulation.corrections=20 --set simulation.mass_flow=stagnation "
+      "-o '{}'", kColdgas, kScenario, stagnation));
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+  const std::string options = "--no-timeseries --describe -o";
+  const Outcome percent = Script("plot_pressure_decay.py",
+                                 fmt::format("'{}' {} '{}'", report, options, File("r.png")));
+  ASSERT_EQ(percent.status, 0) << percent.errors;
+  EXPECT_TRUE(HasText(percent.output, "[% of closed form]"));
+  EXPECT_TRUE(HasText(percent.output, "the replay supports 20 corrections of the 20 replayed"));
+
+  const Outcome bar = Script("plot_pressure_decay.py",
+                             fmt::format("'{}' {} '{}'", stagnation, options, File("s.png")));
+  ASSERT_EQ(bar.status, 0) << bar.errors;
+  ExpectPng(File("s.png"), 1100, 700);
+  EXPECT_TRUE(HasText(bar.output, "replay − closed form\n[bar]"));
+  EXPECT_TRUE(HasText(bar.output, "the replay with mass_flow = \"stagnation\" supports 20"));
+  EXPECT_EQ(bar.output.find("[% of closed form]"), std::string::npos) << bar.output;
+
+  const Outcome asked = Script("plot_pressure_decay.py",
+                               fmt::format("'{}' --difference percent {} '{}'", stagnation,
+                                           options, File("s.png")));
+  ASSERT_EQ(asked.status, 0) << asked.errors;
+  EXPECT_TRUE(HasText(asked.output, "[% of closed form]"));
 }
 
 TEST_F(PlotTest, PressureDecayRejectsMissingAndNonHdf5Files) {
