@@ -340,6 +340,59 @@ TEST_F(PlotTest, SweepPlotSaysWhatEveryCriterionDoes) {
   EXPECT_TRUE(HasText(plot_line.output, "max_tank_diameter: "));
 }
 
+// Issue 14, section 5: the tank-state diagram (the report's fig. 2.5) on T-s and p-v axes. The
+// jets of a perfect gas's tank are an isentropic expansion of the gas left (eq. 2.17): their
+// entropy change, from the replay's p and T, is zero to 1e-6 J/(kg K) (the integrator's relative
+// tolerance 1e-12 on p and T, times c_p = 1039 J/(kg K), over some hundred steps, is at most
+// 1e-7; the re-warming of one correction is 0.29 J/(kg K), so the two are told apart by five
+// orders). The re-warming is isochoric: its entropy change equals c_v ln(T_1'/T_4) to 1e-9
+// relative (the replay keeps the gas mass and the tank volume at rest; the replay's p and T are
+// double precision, printed to 12 digits).
+TEST_F(PlotTest, TankStateDiagramOfAFullResultFile) {
+  const std::string result = File("full.h5");
+  const Outcome simulate = Simulate("full", result);
+  ASSERT_EQ(simulate.status, 0) << simulate.errors;
+  const Outcome plot = Script("plot_tank_state.py",
+                              fmt::format("'{}' --describe -o '{}'", result, File("ts.png")));
+  ASSERT_EQ(plot.status, 0) << plot.errors;
+  ExpectPng(File("ts.png"), 1400, 700);
+  const std::string& shown = plot.output;
+  EXPECT_TRUE(HasText(shown, "x label: specific entropy $s - s_i$ [J/(kg K)]"));
+  EXPECT_TRUE(HasText(shown, "y label: tank temperature $T$ [K]"));
+  EXPECT_TRUE(HasText(shown, "x label: specific volume $v = R T / p$ [m$^3$/kg]"));
+  EXPECT_TRUE(HasText(shown, "y label: tank pressure $p$ [bar]"));
+  EXPECT_TRUE(HasText(shown, "legend: first correction: jets"));
+  EXPECT_TRUE(HasText(shown, "legend: last correction: jets"));
+  EXPECT_TRUE(HasText(shown, "legend: coast (frozen: valves closed)"));
+  EXPECT_TRUE(HasText(shown, "legend: re-warming (isochoric)"));
+  for (const std::string correction : {"first correction 1", "last correction 20"}) {
+    const std::vector<std::string> jets = LinesWith(shown, correction + ": jets delta s = ");
+    ASSERT_EQ(jets.size(), 1u) << shown;
+    EXPECT_NEAR(NumberAfter(jets[0], "jets delta s = "), 0.0, 1e-6) << jets[0];
+    EXPECT_EQ(NumberAfter(jets[0], "coast delta s = "), 0.0) << "a frozen coast: " << jets[0];
+  }
+  const std::vector<std::string> rewarming = LinesWith(shown, "first correction 1: re-warming");
+  ASSERT_EQ(rewarming.size(), 1u) << shown;
+  const double replayed = NumberAfter(rewarming[0], "re-warming delta s = ");
+  const double isochore = NumberAfter(rewarming[0], "c_v ln(T_1'/T_4) = ");
+  EXPECT_GT(replayed, 0.1) << "the re-warming raises the entropy: " << rewarming[0];
+  EXPECT_NEAR(replayed, isochore, 1e-9 * isochore) << rewarming[0];
+}
+
+TEST_F(PlotTest, TankStateDiagramNeedsTheTimeSeries) {
+  const std::string result = File("corrections.h5");
+  ASSERT_EQ(Simulate("corrections", result).status, 0);
+  const Outcome plot =
+      Script("plot_tank_state.py", fmt::format("'{}' -o '{}'", result, File("ts.png")));
+  EXPECT_EQ(plot.status, 2);
+  EXPECT_TRUE(HasText(plot.errors, "no /timeseries in"));
+  EXPECT_TRUE(HasText(plot.errors, "--set simulation.output=full"));
+  EXPECT_FALSE(fs::exists(File("ts.png")));
+  const Outcome missing = Script("plot_tank_state.py", fmt::format("'{}'", File("none.h5")));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_TRUE(HasText(missing.errors, "no such file"));
+}
+
 TEST_F(PlotTest, BlowdownAgainstTheHaqueMeasurement) {
   const std::string scenario = kSource + "/scenarios/validation/haque1992_I1.toml";
   const Outcome wall = Shell(fmt::format("'{}' blowdown '{}' -o '{}'", kColdgas, scenario, File("wall.h5")));
