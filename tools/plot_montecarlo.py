@@ -8,9 +8,11 @@ marked) and the residual gas at the end of correction N_c (the nominal residual 
 title gives the probability that the as-built system supports N_c corrections and its 95 %
 (Wilson) interval.
 
-Exit status: 0 plotted, 2 bad input (no such file, not a Monte Carlo file).
+Exit status: 0 plotted, 2 bad input (no such file, not a Monte Carlo file, an -o that is not a
+regular file or is in a missing or read-only directory), 1 the image could not be written
+(tools/plot_common.py: the image is written under a temporary name and renamed into place).
 
-    tools/plot_montecarlo.py MC.h5 [-o FILE.png|.pdf|.svg]
+    tools/plot_montecarlo.py MC.h5 [-o FILE.png|.pdf|.svg] [--describe]
 """
 
 import argparse
@@ -20,34 +22,29 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from plot_common import (InputError, check_output, figure_description, open_hdf5,  # noqa: E402
+                         run, save_figure, text_attribute)
 
 DPI = 100
 FIGURE_SIZE_IN = (11.0, 5.5)  # 1100 x 550 px
 
 
-class InputError(Exception):
-    """Bad input: the message says what is wrong with which file. Exit status 2."""
-
-
 def scalar(attributes, name):
+    if name not in attributes:
+        raise InputError(f"the Monte Carlo file's /summary has no attribute {name}")
     value = attributes[name]
     return value.item() if hasattr(value, "item") else value
 
 
 def read(path):
-    if not pathlib.Path(path).is_file():
-        raise InputError(f"{path}: no such file")
-    try:
-        file = h5py.File(path, "r")
-    except OSError as error:
-        raise InputError(f"{path}: not an HDF5 file ({error})") from error
-    with file:
-        if "runs" not in file or "summary" not in file:
-            raise InputError(f"{path}: not a coldgas Monte Carlo file (no /runs/ and /summary/)")
+    with open_hdf5(path, "Monte Carlo", ("runs", "summary")) as file:
         runs, summary = file["runs"], file["summary"].attrs
+        for name in ("corrections_supported", "residual_gas_kg"):
+            if name not in runs:
+                raise InputError(f"{path} has no /runs/{name}")
         return {
             "supported": np.asarray(runs["corrections_supported"][...], dtype=float),
             "residual_kg": np.asarray(runs["residual_gas_kg"][...], dtype=float),
@@ -57,8 +54,7 @@ def read(path):
             "p": float(scalar(summary, "probability_supported")),
             "p_low": float(scalar(summary, "probability_supported_low")),
             "p_high": float(scalar(summary, "probability_supported_high")),
-            "title": str(file.attrs.get("title", b"").decode() if isinstance(file.attrs.get("title"), bytes)
-                         else file.attrs.get("title", "")),
+            "title": text_attribute(file, "title"),
         }
 
 
@@ -74,7 +70,8 @@ def bins_of(values, integer):
 
 
 def plot(data, output):
-    figure, (left, right) = plt.subplots(1, 2, figsize=FIGURE_SIZE_IN, dpi=DPI)
+    figure = plt.figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
+    left, right = figure.subplots(1, 2)
     left.hist(data["supported"], bins=bins_of(data["supported"], True), color="tab:blue", alpha=0.8)
     left.axvline(data["required"], color="tab:red", linestyle="--", label=f"N_c = {data['required']}")
     left.axvline(data["nominal_supported"], color="black", linestyle=":",
@@ -95,24 +92,26 @@ def plot(data, output):
     figure.suptitle(f"{data['title']}\nP(supports {data['required']} corrections) = {data['p']:.3f}, "
                     f"95 % interval [{data['p_low']:.3f}, {data['p_high']:.3f}] (Wilson), {runs} runs",
                     fontsize=10)
-    figure.tight_layout()
-    figure.savefig(output)
-    plt.close(figure)
+    save_figure(figure, output, DPI)
+    return figure
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("file", help="the Monte Carlo file of coldgas montecarlo -o")
     parser.add_argument("-o", "--output", help="the plot (.png, .pdf, .svg); default: FILE with .png")
-    args = parser.parse_args()
+    parser.add_argument("--describe", action="store_true",
+                        help="print what the figure shows (labels, legend, texts) before its path")
+    args = parser.parse_args(argv)
     output = args.output or str(pathlib.Path(args.file).with_suffix(".png"))
-    try:
-        plot(read(args.file), output)
-    except InputError as error:
-        print(f"plot_montecarlo.py: error: {error}", file=sys.stderr)
-        return 2
-    print(f"wrote {output}")
-    return 0
+
+    def draw():
+        data = read(args.file)
+        check_output(output)
+        figure = plot(data, output)
+        return (output, figure_description(figure)) if args.describe else output
+
+    return run("plot_montecarlo", draw)
 
 
 if __name__ == "__main__":

@@ -393,6 +393,29 @@ TEST_F(PlotTest, TankStateDiagramNeedsTheTimeSeries) {
   EXPECT_TRUE(HasText(missing.errors, "no such file"));
 }
 
+// plot_montecarlo.py on plot_common.py: the promised size, the common messages and statuses.
+TEST_F(PlotTest, MonteCarloPlotThroughTheCommonHelpers) {
+  const std::string file = File("mc.h5");
+  const Outcome runs = Shell(fmt::format(
+      "'{}' montecarlo '{}/scenarios/montecarlo.toml' --runs 6 --no-progress "
+      "--set simulation.corrections=20 -o '{}'", kColdgas, kSource, file));
+  ASSERT_EQ(runs.status, 0) << runs.errors;
+  const Outcome plot =
+      Script("plot_montecarlo.py", fmt::format("'{}' --describe -o '{}'", file, File("mc.png")));
+  ASSERT_EQ(plot.status, 0) << plot.errors;
+  ExpectPng(File("mc.png"), 1100, 550);
+  EXPECT_TRUE(HasText(plot.output, "legend: N_c = 20"));
+
+  ASSERT_EQ(Simulate("corrections", File("result.h5")).status, 0);
+  const Outcome result = Script("plot_montecarlo.py", fmt::format("'{}'", File("result.h5")));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_TRUE(HasText(result.errors, "is not a coldgas Monte Carlo file"));
+  const Outcome nowhere =
+      Script("plot_montecarlo.py", fmt::format("'{}' -o '{}/none/mc.png'", file, File("")));
+  EXPECT_EQ(nowhere.status, 2);
+  EXPECT_TRUE(HasText(nowhere.errors, "does not exist"));
+}
+
 TEST_F(PlotTest, BlowdownAgainstTheHaqueMeasurement) {
   const std::string scenario = kSource + "/scenarios/validation/haque1992_I1.toml";
   const Outcome wall = Shell(fmt::format("'{}' blowdown '{}' -o '{}'", kColdgas, scenario, File("wall.h5")));
