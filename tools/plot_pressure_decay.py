@@ -155,7 +155,8 @@ def plot_decay(result, axis, difference_axis, log_scale, in_days=False, differen
                      label=f"regulator limit $p_f$ = {final_bar:.3g} bar (eq. 4.11)")
     dropout = dropout_correction(result, number)
     if dropout is not None:
-        dropout_x = x[np.flatnonzero(number == dropout)[0]] if (number == dropout).any() else dropout
+        at = np.flatnonzero(number == dropout)
+        dropout_x = x[at[0]] if at.size else dropout
         for each_axis in (axis, difference_axis):
             each_axis.axvline(dropout_x, color="tab:purple", ls="-.", lw=1.2)
         when = f", day {dropout_x:.4g}" if in_days else ""
@@ -191,11 +192,11 @@ def plot_decay(result, axis, difference_axis, log_scale, in_days=False, differen
     difference_axis.plot(x, end_difference, color="tab:red", lw=1.0, label="end")
     difference_axis.axhline(0.0, color="black", lw=0.6)
     if "corrections_supported" in summary and "corrections_designed" in summary:
-        why = f" with {', '.join(departures)}" if departures else ""
+        why = f" ({', '.join(departures)})" if departures else ""
         difference_axis.set_title(
-            f"the replay{why} supports {summary['corrections_supported']} corrections of the "
-            f"{summary.get('corrections_simulated', number.size)} replayed; the design (closed "
-            f"form) {summary['corrections_designed']} ($N_c$)", fontsize=9)
+            f"corrections supported: {summary['corrections_supported']} of the "
+            f"{summary.get('corrections_simulated', number.size)} replayed{why}; "
+            f"the design's $N_c$ = {summary['corrections_designed']}", fontsize=9)
     # Scaled to the regulated corrections: after a dropout the closed form no longer applies.
     held = number < dropout if dropout is not None else np.full(number.size, True)
     shown = np.concatenate([start_difference[held], end_difference[held]])

@@ -123,7 +123,7 @@ class SweepFile:
         return f"{self.keys.get(name, name)} [{unit}]" if unit else self.keys.get(name, name)
 
     def status(self, criterion):
-        """(points passing, solved points, best margin) from pass_<criterion>, margin_<criterion>."""
+        """(points passing, solved points, best margin): pass_<criterion>, margin_<criterion>."""
         solved = self.flag("solved")
         passing = self.flag(f"pass_{criterion}") if f"pass_{criterion}" in self.columns else (
             self.number(f"margin_{criterion}") >= 0)

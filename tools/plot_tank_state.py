@@ -256,7 +256,8 @@ def plot(args, output):
         Line2D([], [], color="0.3", ls="--", label="re-warming (isochoric)"),
         Line2D([], [], marker="P", color="black", ls="none", label="start of life"),
         Line2D([], [], marker="X", color="black", ls="none", label="end of the replay"),
-        Line2D([], [], color="tab:green", ls=":", label=f"initial temperature $T_i$ = {path.T_i:.5g} K"),
+        Line2D([], [], color="tab:green", ls=":",
+               label=f"initial temperature $T_i$ = {path.T_i:.5g} K"),
     ]
     ts_axis.legend(handles=handles, loc="best", fontsize=8.5)
     for axis in (ts_axis, pv_axis):

@@ -240,14 +240,16 @@ TEST_F(PlotTest, PressureDecayDifferenceInBarWhenThePhysicsDiffers) {
                                  fmt::format("'{}' {} '{}'", report, options, File("r.png")));
   ASSERT_EQ(percent.status, 0) << percent.errors;
   EXPECT_TRUE(HasText(percent.output, "[% of closed form]"));
-  EXPECT_TRUE(HasText(percent.output, "the replay supports 20 corrections of the 20 replayed"));
+  EXPECT_TRUE(HasText(percent.output,
+                      "corrections supported: 20 of the 20 replayed; the design's $N_c$ = 1000"));
 
   const Outcome bar = Script("plot_pressure_decay.py",
                              fmt::format("'{}' {} '{}'", stagnation, options, File("s.png")));
   ASSERT_EQ(bar.status, 0) << bar.errors;
   ExpectPng(File("s.png"), 1100, 700);
   EXPECT_TRUE(HasText(bar.output, "replay − closed form\n[bar]"));
-  EXPECT_TRUE(HasText(bar.output, "the replay with mass_flow = \"stagnation\" supports 20"));
+  EXPECT_TRUE(HasText(bar.output,
+                      "corrections supported: 20 of the 20 replayed (mass_flow = \"stagnation\")"));
   EXPECT_EQ(bar.output.find("[% of closed form]"), std::string::npos) << bar.output;
 
   const Outcome asked = Script("plot_pressure_decay.py",
@@ -323,7 +325,8 @@ TEST_F(PlotTest, SweepPlotSaysWhatEveryCriterionDoes) {
   EXPECT_TRUE(HasText(shown, "legend: min_firing_time limit"));
   EXPECT_TRUE(HasText(shown, "max_diameter_to_thickness: fails everywhere, passes at 0 of 30"));
   EXPECT_TRUE(HasText(shown, "max_tank_diameter: passes everywhere, passes at 30 of 30"));
-  EXPECT_TRUE(HasText(shown, "throat_diameter: boundary drawn (min: boundary drawn, max: boundary drawn)"));
+  EXPECT_TRUE(HasText(shown, "throat_diameter: boundary drawn "
+                             "(min: boundary drawn, max: boundary drawn)"));
 
   // One varied key: the throat's bounds as two margins, the pressure in bar on the x axis.
   const std::string line = File("line.h5");
