@@ -17,7 +17,7 @@ target_compile_definitions(bench_sweep PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOU
 
 # The replay with the reference real gas and the isenthalpic regulator against the ideal gas (issue 9).
 add_executable(bench_real_gas real_gas_bench.cpp)
-target_link_libraries(bench_real_gas PRIVATE coldgas::io benchmark::benchmark)
+target_link_libraries(bench_real_gas PRIVATE coldgas::io coldgas::studies benchmark::benchmark)
 target_compile_definitions(bench_real_gas PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The replay in three axes against the single-axis one (issue 10: within 3x).

@@ -27,6 +27,7 @@
 
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
+#include "studies/assess.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace {
@@ -89,5 +90,15 @@ BENCHMARK(BM_ReplayDefaultMissionGas)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// coldgas assess of the default design (issue 9, "Performance": within 5 s): every departure's
+// replay and its root-finding on the load (studies/assess.hpp). Measured 1.0-1.2 s (CLI, shared
+// machine) when it was added.
+void BM_AssessDefault(benchmark::State& state) {
+  const Scenario scenario = LoadScenario(DefaultScenario());
+  const SizingResult design = SizeDesign(scenario);
+  for (auto _ : state) benchmark::DoNotOptimize(coldgas::studies::Assess(scenario, design));
+}
+BENCHMARK(BM_AssessDefault)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 BENCHMARK_MAIN();

@@ -114,7 +114,9 @@ TEST(Assess, TheCommandPrintsTheTableAsJson) {
     EXPECT_EQ(json["rows"][i]["required_initial_gas_mass_kg"].get<double>(), a.assessment.rows[i].required_initial_gas_mass_kg);
   }
   EXPECT_EQ(json["corrections_designed"], 1000);
-  EXPECT_LT(json["wall_time_s"].get<double>(), 5.0);  // the goal; ~1 s measured
+  // Its speed (the goal: within 5 s) is measured by bench_real_gas's BM_AssessDefault, not
+  // here: a timed test fails on a loaded machine or under the sanitizers for no fault of the code.
+  EXPECT_GT(json["wall_time_s"].get<double>(), 0.0);
 }
 
 }  // namespace

@@ -262,7 +262,7 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
       // that it falls with the tank from then on: say that, not "0.15 N -> 0.15 N" (issue 14).
       const double before = FieldValue(fields, "before_thrust_N", e), after = FieldValue(fields, "after_thrust_N", e);
       const std::string thrust =
-          e.kind == sim::EventKind::kRegulatorDropout && before == after
+          e.kind == sim::EventKind::kRegulatorDropout && std::abs(before - after) <= 1e-9 * std::abs(before)
               ? fmt::format("thrust {:.6g} N, from here falling with the tank pressure", before)
               : fmt::format("thrust {:.6g} N -> {:.6g} N", before, after);
       line(fmt::format("  {:<18} correction {:>6} {:<10} t = {:.9g} s (local {:.9f} s): p {:.6g} Pa, {}",
