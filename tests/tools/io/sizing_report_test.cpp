@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "models/fluids/fluid.hpp"
 #include "models/real_gas.hpp"
@@ -164,7 +165,8 @@ TEST(CriterionDriver, PassingCriteriaHaveNone) {
   const Scenario scenario = LoadScenario(kDefault);
   const SizingResult design = SizeDesign(scenario);
   for (const Criterion& c : design.criteria) EXPECT_EQ(CriterionDriver(scenario, design, c), "") << c.name;
-  for (const auto& c : SizingJson(scenario, design).at("criteria")) EXPECT_TRUE(c.at("driver").is_null());
+  const nlohmann::json json = SizingJson(scenario, design);  // kept alive while the loop reads it
+  for (const auto& c : json.at("criteria")) EXPECT_TRUE(c.at("driver").is_null());
 }
 
 }  // namespace
