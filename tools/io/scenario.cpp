@@ -1045,62 +1045,56 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
 
 }  // namespace
 
-Scenario ParseScenario(const std::string& toml_text, const std::string& path,
-                       const std::vector<std::string>& overrides) {
-  toml::table root;
+namespace {
+
+/// The TOML of `toml_text`, or a ScenarioError at the syntax error's file:line:column.
+toml::table ParseToml(const std::string& toml_text, const std::string& path) {
   try {
-    root = toml::parse(toml_text, path);
+    return toml::parse(toml_text, path);
   } catch (const toml::parse_error& error) {
     const toml::source_region& where = error.source();
     throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", path.empty() ? "<scenario>" : path,
                                     where.begin.line, where.begin.column, error.description()));
   }
+}
+
+/// The text of a scenario file, or a ScenarioError saying why it cannot be read.
+std::string ReadScenarioFile(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", path));
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw ScenarioError(fmt::format(
+        "{}: cannot read the scenario file ({})", path,
+        std::filesystem::exists(path, error) ? "permission denied" : "no such file"));
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& toml_text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
+  toml::table root = ParseToml(toml_text, path);
   return ReadScenario(toml_text, root, path, overrides);
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", path));
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw ScenarioError(fmt::format(
-        "{}: cannot read the scenario file ({})", path,
-        std::filesystem::exists(path, error) ? "permission denied" : "no such file"));
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseScenario(text.str(), path, overrides);
+  return ParseScenario(ReadScenarioFile(path), path, overrides);
 }
 
 Scenario ParseBlowdownScenario(const std::string& toml_text, const std::string& path,
                                const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, path);
-  } catch (const toml::parse_error& error) {
-    const toml::source_region& where = error.source();
-    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", path.empty() ? "<scenario>" : path,
-                                    where.begin.line, where.begin.column, error.description()));
-  }
+  toml::table root = ParseToml(toml_text, path);
   return ReadScenario(toml_text, root, path, overrides, true);
 }
 
 Scenario LoadBlowdownScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", path));
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw ScenarioError(fmt::format(
-        "{}: cannot read the scenario file ({})", path,
-        std::filesystem::exists(path, error) ? "permission denied" : "no such file"));
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseBlowdownScenario(text.str(), path, overrides);
+  return ParseBlowdownScenario(ReadScenarioFile(path), path, overrides);
 }
 
 }  // namespace coldgas
