@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -39,6 +40,13 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 constexpr double kPhaseEndUlps = 4.0;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
+/// Closed loop: the coast and the second jet end by the control; these fractions of the
+/// correction interval cap them (a turn the second jet has not stopped by its cap is not supported).
+constexpr double kCoastCap = 0.5;
+constexpr double kSecondJetCap = 0.9;
+/// Closed loop: at most this many braking replays locate the braking start (Replay::CoastUntilBraking;
+/// 2 to 4 are measured).
+constexpr int kBrakingSearchIterations = 60;
 
 /// The constant plant the replay integrates: the blocks, derived once from the scenario and the
 /// sizing, never changed during the replay. Gas is the tank's equation of state.
@@ -173,12 +181,12 @@ StateLayout MakeLayout(const SimulationParams& simulation) {
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
 /// handler sets the feed from then on. Simultaneous events are taken in this order.
 enum WitnessIndex : int { kRegulatorDropout = 0, kMassFloor = 1, kThrustCutoff = 2, kWitnessCount = 3 };
-/// simulation.control = "closed_loop" adds two witnesses that end a phase (declared after the
+/// simulation.control = "closed_loop" adds a witness that ends the second jet (declared after the
 /// feed's, so a simultaneous feed event is handled first):
-///   braking_start  (coast)       (angle to go - omega^2 / (2 alpha)) / delta psi falling, alpha the
-///                                angular acceleration the second jet would give at this instant
 ///   turn_stopped   (second jet)  omega about the axis / its scale, falling through zero
-enum ControlWitness : int { kBrakingStart = 3, kTurnStopped = 4, kControlWitnessCount = 5 };
+/// (The coast's end, the braking start, is located by Replay::CoastUntilBraking: its witness costs
+/// a replay of the braking.)
+enum ControlWitness : int { kTurnStopped = 3, kControlWitnessCount = 4 };
 struct JetEvent {
   const char* name;
   int direction;    // -1: falling
@@ -199,8 +207,7 @@ class MissionSystem final : public OdeSystem {
 
   void SetMode(const Mode& mode) {
     mode_ = mode;
-    watched_ = {false, false, false, false, false};
-    if (closed_loop_ && mode.phase == Phase::kCoast) watched_[kBrakingStart] = true;
+    watched_ = {false, false, false, false};
     if (mode.phase != Phase::kFirstJet && mode.phase != Phase::kSecondJet) return;
     if (closed_loop_ && mode.phase == Phase::kSecondJet) watched_[kTurnStopped] = true;
     if (mode.feed == Feed::kRegulated) watched_[kRegulatorDropout] = true, watched_[kMassFloor] = true;
@@ -208,10 +215,9 @@ class MissionSystem final : public OdeSystem {
   }
   /// Only the feed's witnesses (the control's still end their phase).
   void DisableWitnesses() { watched_[kRegulatorDropout] = watched_[kMassFloor] = watched_[kThrustCutoff] = false; }
-  /// simulation.control = "closed_loop": the target angle about the axis and the rate scale.
-  void SetClosedLoop(double target_rad, double rate_scale_rad_per_s) {
+  /// simulation.control = "closed_loop": the rate scale of the turn_stopped witness.
+  void SetClosedLoop(double rate_scale_rad_per_s) {
     closed_loop_ = true;
-    target_rad_ = target_rad;
     rate_scale_rad_per_s_ = rate_scale_rad_per_s;
   }
   int witness_count() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
@@ -225,17 +231,6 @@ class MissionSystem final : public OdeSystem {
     const Quaternion q = RelativeRotation(correction_start_, Attitude(y));
     return {DecomposeSwingTwist(q, plant_.correction_axis).twist_rad,
             Eigen::Vector3d(y + x_.body_rate).dot(plant_.correction_axis)};
-  }
-  /// The magnitude of the angular acceleration about the axis the second jet gives from state y
-  /// (the feed the tank gives now): N_b/2 F R_a / I, or in three axes (I^-1 torque) . a.
-  double BrakingAcceleration(const double* y) const {
-    const Feed feed = FeedFor(plant_.feed, Pressure(y), y[x_.gas_mass] <= plant_.exhausted_mass_kg, plant_.cutoff_pressure_Pa);
-    const double thrust_N = JetFlow(feed, y).thrust_N;
-    if (!plant_.three_axis) return plant_.nozzles_per_jet * thrust_N * plant_.arm_m / plant_.axis.inertia_kgm2;
-    const Eigen::Vector3d torque_Nm = plant_.explicit_layout ? Eigen::Vector3d(thrust_N * plant_.jet_torque_per_N[1])
-                                                             : Eigen::Vector3d(-plant_.nozzles_per_jet * thrust_N * plant_.arm_m *
-                                                                               plant_.correction_axis);
-    return std::abs((plant_.body.inverse_inertia_per_kgm2 * torque_Nm).dot(plant_.correction_axis));
   }
   const Mode& mode() const { return mode_; }
 
@@ -362,6 +357,7 @@ class MissionSystem final : public OdeSystem {
     return QuaternionProduct(phase_attitude_, QuaternionOfRotationVector(Eigen::Vector3d(y + x_.rotation)));
   }
   void SetPhaseAttitude(const Quaternion& q) { phase_attitude_ = q; }
+  const Quaternion& phase_attitude() const { return phase_attitude_; }
   /// The net force of the running jet in the body frame ("explicit"; 0 otherwise).
   Eigen::Vector3d NetForce(const double* y) const {
     if (!plant_.explicit_layout || (mode_.phase != Phase::kFirstJet && mode_.phase != Phase::kSecondJet)) {
@@ -402,12 +398,6 @@ class MissionSystem final : public OdeSystem {
         return RegulatorMargin(plant_.feed, Pressure(y));
       case kMassFloor:
         return (y[x_.gas_mass] - plant_.exhausted_mass_kg) / plant_.initial_gas_mass_kg;
-      case kBrakingStart: {
-        const auto [angle_rad, rate_rad_per_s] = AxisState(y);
-        const double alpha = BrakingAcceleration(y);
-        const double braking_rad = alpha > 0.0 ? rate_rad_per_s * rate_rad_per_s / (2.0 * alpha) : 0.0;
-        return (target_rad_ - angle_rad - braking_rad) / target_rad_;
-      }
       case kTurnStopped:
         return AxisState(y).second / rate_scale_rad_per_s_;
       case kThrustCutoff:
@@ -421,13 +411,12 @@ class MissionSystem final : public OdeSystem {
   Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};
   StateLayout x_;
   Mode mode_;
-  std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
+  std::array<bool, kControlWitnessCount> watched_{false, false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   std::string invalid_state_;  // why the last right-hand side was refused
   bool closed_loop_ = false;
   bool free_rest_ = false;
   bool relaxing_ = true;
-  double target_rad_ = 0.0;
   double rate_scale_rad_per_s_ = 1.0;
   Quaternion correction_start_{1.0, 0.0, 0.0, 0.0};
 };
@@ -490,7 +479,6 @@ std::vector<WitnessDeclaration> DeclareWitnesses(const SimulationParams& simulat
   std::vector<WitnessDeclaration> witnesses;
   for (const JetEvent& event : kJetEvents) witnesses.push_back({event.name, event.direction});
   if (simulation.control == ControlMode::kClosedLoop) {
-    witnesses.push_back({"braking_start", -1});
     witnesses.push_back({"turn_stopped", -1});
   }
   return witnesses;
@@ -501,7 +489,7 @@ template <TankEquationOfState Gas>
 class Replay {
  public:
   Replay(const Gas& gas, const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
-         MissionRecorder& recorder, const ReplayOptions& options)
+         MissionRecorder& recorder, const ReplayOptions& options, bool braking_shadow = false)
       : params_(params),
         simulation_(simulation),
         design_(design),
@@ -523,8 +511,15 @@ class Replay {
     result_.initial = Tank(y_);
     if (simulation.rest_attitude == RestAttitude::kFree) system_.SetFreeRest();
     if (simulation.control == ControlMode::kClosedLoop) {
-      system_.SetClosedLoop(params.mission.correction_angle_rad,
-                            params.mission.correction_angle_rad / (design.firing_time_s + design.coast_time_s));
+      system_.SetClosedLoop(params.mission.correction_angle_rad / (design.firing_time_s + design.coast_time_s));
+      if (!braking_shadow) {
+        // The braking is predicted by a shadow of this replay that runs second jets only (no
+        // samples, nothing recorded; it never coasts, so it has no shadow of its own).
+        shadow_simulation_ = simulation;
+        shadow_simulation_.output = OutputLevel::kCorrections;
+        braking_shadow_ = std::make_unique<Replay>(plant_.gas, params, shadow_simulation_, design, shadow_recorder_,
+                                                   options, true);
+      }
     }
     integrator_.Reinit(0.0, y_);
   }
@@ -614,7 +609,11 @@ class Replay {
       const Eigen::Vector3d force_N = system_.NetForce(y.data());
       for (std::size_t i = 0; i < 3; ++i) sample.net_force_N[i] = force_N[static_cast<Eigen::Index>(i)];
     }
-    recorder_.OnSample(sample);
+    if (held_samples_ != nullptr) {
+      held_samples_->push_back(sample);
+    } else {
+      recorder_.OnSample(sample);
+    }
   }
 
   void CopyState(std::vector<double>& y) const {
@@ -643,6 +642,21 @@ class Replay {
     }
   }
 
+  /// Closed loop: where the turn ends if the second jet starts at (t, y) of the coast: that jet
+  /// replayed ahead by the shadow, with the same phase code, feed events, cap and tolerances as
+  /// the jet that then follows from the same state (so the prediction is the outcome, to the
+  /// last bit). It anticipates the thrust's decay after the regulator's dropout; while the thrust
+  /// holds it is psi + omega^2 / (2 alpha), the disturbance aside.
+  struct BrakingPrediction {
+    double end_angle_rad = 0.0;  // the angle about the axis from the correction's start (at the cap if not stopped)
+    bool stopped = false;        // the rate about the axis crossed zero before the cap
+  };
+  BrakingPrediction PredictBraking(double t, const std::vector<double>& y);
+  void CoastUntilBraking(double t_begin, double t_cap, std::vector<double>& y);
+  double AxisRate(const std::vector<double>& y) const {
+    return plant_.three_axis ? Motion(y).axis_rate_rad_per_s : y[At(layout_.rate)];
+  }
+
   /// One phase from t_begin to its scheduled end t_end, with its events. Returns false when the
   /// feed was not regulated throughout (a jet only).
   bool RunPhase(Phase phase, double t_begin, double t_end, std::vector<double>& y);
@@ -651,7 +665,7 @@ class Replay {
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
   void FreeRest(double t_begin, double t_end, std::vector<double>& y);
-  Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool regulated);
+  Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool supported);
 
   const SystemParams& params_;
   const SimulationParams& simulation_;
@@ -674,6 +688,10 @@ class Replay {
   double dropout_local_s_ = 0.0;   // the local time of the last regulator dropout found inside a jet
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
+  SimulationParams shadow_simulation_;      // closed loop: the shadow's (no samples)
+  NullRecorder shadow_recorder_;            // closed loop: the shadow records nothing
+  std::vector<Sample>* held_samples_ = nullptr;  // closed loop: a trial coast's samples, kept or dropped
+  std::unique_ptr<Replay> braking_shadow_;  // closed loop: replays the second jet ahead (PredictBraking)
 };
 
 template <TankEquationOfState Gas>
@@ -715,12 +733,10 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     // constant: its solution changes on that scale.
     const double rest_of_phase = phase == Phase::kRest ? std::min(t_end - t, plant_.rewarming_time_constant_s) : t_end - t;
     Rebase(y);
-    // Closed loop: the coast and the second jet end by an event, their scheduled end is only a cap
-    // (half the interval). Their steps are held to the planned correction, t_1 + t_d: the twist
-    // wraps at +-180 deg, and one step over the cap could turn the axis past a full revolution
-    // and hide the braking event's sign change.
-    const bool open_ended = simulation_.control == ControlMode::kClosedLoop &&
-                            (phase == Phase::kCoast || phase == Phase::kSecondJet);
+    // Closed loop: the second jet ends by the control, its scheduled end is only a cap. Its steps
+    // are held to the planned correction, t_1 + t_d, so that one step over the cap cannot cross
+    // the turn's stop twice. (The coast's trials end where CoastUntilBraking puts them.)
+    const bool open_ended = simulation_.control == ControlMode::kClosedLoop && phase == Phase::kSecondJet;
     const double max_step = open_ended ? design_.firing_time_s + design_.coast_time_s : 0.0;
     integrator_.Reinit(t, y, open_ended ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
@@ -729,7 +745,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
     const int witness = outcome.root;
-    if (witness >= kBrakingStart) {  // closed loop: the braking starts, or the turn has stopped
+    if (witness == kTurnStopped) {  // closed loop: the turn has stopped
       control_event_ = true;
       break;
     }
@@ -747,6 +763,100 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   if (jet) jet_feed_ = system_.mode().feed;
   phase_end_s_ = t;
   return regulated;
+}
+
+template <TankEquationOfState Gas>
+typename Replay<Gas>::BrakingPrediction Replay<Gas>::PredictBraking(double t, const std::vector<double>& y) {
+  Replay& shadow = *braking_shadow_;
+  shadow.correction_ = correction_;
+  shadow.correction_start_s_ = correction_start_s_;
+  shadow.correction_start_attitude_ = correction_start_attitude_;
+  shadow.jet_feed_ = jet_feed_;
+  shadow.system_.SetPhaseAttitude(system_.phase_attitude());
+  shadow.system_.SetCorrectionStart(correction_start_attitude_);
+  std::vector<double>& state = shadow.y_;
+  state = y;
+  shadow.control_event_ = false;
+  shadow.RunPhase(Phase::kSecondJet, t, kSecondJetCap * interval_s_, state);
+  const double end_angle_rad = plant_.three_axis ? shadow.Motion(state).twist_rad : state[At(layout_.angle)];
+  return {end_angle_rad, shadow.control_event_};
+}
+
+/// Closed loop: the coast until the braking starts, where the angle at which the turn stops if
+/// the second jet starts now (PredictBraking) reaches delta psi. The witness, that angle minus
+/// delta psi, costs a replay of the braking, so it is located here rather than by the
+/// integrator's root finder (~30 evaluations a correction): a Newton step on the rate about the
+/// axis (the witness grows at that rate; the braking angle changes only through the disturbance),
+/// then regula falsi (Illinois), each trial a coast integrated forward from the last point short
+/// of the start. One trial lands it where the witness is linear (one axis, no disturbance), 2-4
+/// otherwise; it ends within a few ulps of delta psi. Braking at once when that already ends at
+/// or past delta psi, or cannot stop the turn (the best left; the correction is not supported).
+/// Sets phase_end_s_ and control_event_ (false: the coast reached its cap short of the start).
+template <TankEquationOfState Gas>
+void Replay<Gas>::CoastUntilBraking(double t_begin, double t_cap, std::vector<double>& y) {
+  const double target_rad = params_.mission.correction_angle_rad;
+  const double tolerance_rad = 4.0 * std::numeric_limits<double>::epsilon() * target_rad;
+  phase_end_s_ = t_begin;
+  control_event_ = true;
+  const BrakingPrediction at_once = PredictBraking(t_begin, y);
+  double short_rad = at_once.end_angle_rad - target_rad;  // < 0: braking now stops short
+  if (!at_once.stopped || short_rad >= -tolerance_rad) return;
+  double t_short = t_begin, t_past = t_cap, past_rad = 0.0;
+  bool bracketed = false;
+  int kept_side = 0;  // Illinois: the side kept twice in a row has its value halved
+  std::vector<double> y_short = y, y_trial;
+  // output = "full": the samples of the trials kept (short of the start, and the last), in order.
+  std::vector<Sample> kept, trial_samples;
+  struct Release {
+    std::vector<Sample>*& held;
+    ~Release() { held = nullptr; }
+  } release{held_samples_};
+  if (full_output_) held_samples_ = &trial_samples;
+  const auto flush = [&] {
+    held_samples_ = nullptr;
+    for (const Sample& sample : kept) recorder_.OnSample(sample);
+  };
+  for (int iteration = 0; iteration < kBrakingSearchIterations; ++iteration) {
+    // The trial starts where the last one short of the start ended (re-based there: a rejected
+    // trial re-based the phase attitude at that point too).
+    Rebase(y_short);
+    double t_trial;
+    if (!bracketed) {
+      const double rate_rad_per_s = AxisRate(y_short);
+      t_trial = rate_rad_per_s > 0.0 ? std::min(t_cap, t_short - short_rad / rate_rad_per_s) : t_cap;
+    } else {
+      t_trial = t_short + (t_past - t_short) * short_rad / (short_rad - past_rad);
+    }
+    if (!(t_trial > t_short)) t_trial = std::nextafter(t_short, t_cap);
+    y_trial = y_short;
+    trial_samples.clear();
+    RunPhase(Phase::kCoast, t_short, t_trial, y_trial);
+    const BrakingPrediction trial = PredictBraking(t_trial, y_trial);
+    const double trial_rad = trial.stopped ? trial.end_angle_rad - target_rad : std::numeric_limits<double>::infinity();
+    if (std::abs(trial_rad) <= tolerance_rad || (t_trial >= t_cap && trial_rad < 0.0)) {
+      y = y_trial;
+      phase_end_s_ = t_trial;
+      control_event_ = trial_rad >= -tolerance_rad;
+      kept.insert(kept.end(), trial_samples.begin(), trial_samples.end());
+      flush();
+      return;
+    }
+    if (trial_rad < 0.0) {
+      t_short = t_trial, short_rad = trial_rad, y_short = y_trial;
+      kept.insert(kept.end(), trial_samples.begin(), trial_samples.end());
+      if (kept_side == -1) past_rad *= 0.5;
+      kept_side = -1;
+    } else {
+      t_past = t_trial, past_rad = std::isfinite(trial_rad) ? trial_rad : -short_rad, bracketed = true;
+      if (kept_side == 1) short_rad *= 0.5;
+      kept_side = 1;
+    }
+    if (bracketed && t_past - t_short <= kPhaseEndUlps * std::numeric_limits<double>::epsilon() * t_past) break;
+  }
+  // The start resolved to a few ulps of time (or the iterations spent): brake from the last point short of it.
+  y = y_short;
+  phase_end_s_ = t_short;
+  flush();
 }
 
 template <TankEquationOfState Gas>
@@ -844,21 +954,23 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
 
 /// Why the replay stops after correction n, with its message.
 template <TankEquationOfState Gas>
-Termination Replay<Gas>::Terminate(int n, int scheduled, int cap, bool until_depleted, bool regulated) {
+Termination Replay<Gas>::Terminate(int n, int scheduled, int cap, bool until_depleted, bool supported) {
   if (!until_depleted) {
     result_.termination_message = fmt::format("schedule completed: {} corrections replayed", n);
     return Termination::kScheduleCompleted;
   }
-  if (!regulated) {
+  const bool closed_loop = simulation_.control == ControlMode::kClosedLoop;
+  if (!supported) {
     result_.termination_message = fmt::format(
-        "design failed: correction {} was not regulated through both jets ({} scheduled, continued until depleted)", n,
+        "design failed: correction {} {} ({} scheduled, continued until depleted)", n,
+        closed_loop ? "did not stop the turn on its angle (closed loop)" : "was not regulated through both jets",
         scheduled);
     return Termination::kDesignFailed;
   }
   result_.termination_message = fmt::format(
-      "correction cap reached: {} corrections (the larger of the schedule and 100 N_c = {}), every one regulated; "
+      "correction cap reached: {} corrections (the larger of the schedule and 100 N_c = {}), every one {}; "
       "the design may support more",
-      cap, 100 * params_.mission.corrections);
+      cap, 100 * params_.mission.corrections, closed_loop ? "stopped on its angle" : "regulated");
   return Termination::kCorrectionCap;
 }
 
@@ -912,14 +1024,14 @@ MissionResult Replay<Gas>::Run() {
     bool stopped = true;
     double correction_end_s = correction_s;
     if (simulation_.control == ControlMode::kClosedLoop) {
-      // The coast until the braking angle at this instant's thrust equals the angle to go, then the
-      // second jet until the rate about the axis is zero; either may run at most to its cap
-      // (half the interval, then 0.9 of it): the turn was then not stopped.
-      control_event_ = false;
-      RunPhase(Phase::kCoast, firing_s, 0.5 * interval_s_, y);
+      // The coast until braking from that instant ends the turn on delta psi (CoastUntilBraking),
+      // then the second jet until the rate about the axis is zero; either may run at most to its
+      // cap (kCoastCap, kSecondJetCap of the interval): the turn was then not stopped.
+      CoastUntilBraking(firing_s, kCoastCap * interval_s_, y);
+      row.coast_time_s = phase_end_s_ - firing_s;
       control_event_ = false;
       dropout_local_s_ = -std::numeric_limits<double>::infinity();
-      const bool second_regulated = RunPhase(Phase::kSecondJet, phase_end_s_, 0.9 * interval_s_, y);
+      const bool second_regulated = RunPhase(Phase::kSecondJet, phase_end_s_, kSecondJetCap * interval_s_, y);
       stopped = control_event_;
       correction_end_s = phase_end_s_;
       // A dropout within kSimultaneousEventTime_s of the turn's stop is simultaneous with the
@@ -961,12 +1073,12 @@ MissionResult Replay<Gas>::Run() {
     recorder_.OnCorrection(row);
 
     result_.corrections_simulated = n;
-    all_supported = all_supported && regulated;
+    all_supported = all_supported && row.supported;
     if (all_supported) result_.corrections_supported = n;
     const double achieved_deg = row.achieved_angle_rad * kDegreesPerRadian;
     const double error_deg = std::abs(achieved_deg - target_deg);
     result_.max_correction_error_deg = std::max(result_.max_correction_error_deg, error_deg);
-    if (regulated && all_supported) {
+    if (all_supported) {
       result_.max_supported_correction_error_deg = std::max(result_.max_supported_correction_error_deg, error_deg);
     }
     result_.final_angle_deg = achieved_deg;
@@ -980,13 +1092,21 @@ MissionResult Replay<Gas>::Run() {
     }
 
     // Past the schedule only while "until depleted" and the corrections still hold.
-    if (n >= scheduled && !(until_depleted && regulated && n < cap)) {
-      result_.termination = Terminate(n, scheduled, cap, until_depleted, regulated);
+    if (n >= scheduled && !(until_depleted && row.supported && n < cap)) {
+      result_.termination = Terminate(n, scheduled, cap, until_depleted, row.supported);
       break;
     }
     Rest(correction_end_s, interval_s_, y);
   }
   result_.counters = integrator_.counters();
+  if (braking_shadow_) {
+    // Closed loop: the braking replays are part of the work.
+    const IntegratorCounters shadow = braking_shadow_->integrator_.counters();
+    result_.counters.steps += shadow.steps;
+    result_.counters.rhs_evaluations += shadow.rhs_evaluations;
+    result_.counters.root_evaluations += shadow.root_evaluations;
+    result_.counters.reinitialisations += shadow.reinitialisations;
+  }
   return result_;
 }
 

@@ -227,8 +227,10 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line("REPLAY");
   line(fmt::format("  corrections simulated          {}", result.corrections_simulated));
   line(fmt::format("  ended                          {}", result.termination_message));
-  line(fmt::format("  corrections supported          {} (regulator holding p_0b through both jets; designed N_c = {})",
-                   result.corrections_supported, designed));
+  const bool closed_loop = scenario.simulation.control == ControlMode::kClosedLoop;
+  line(fmt::format("  corrections supported          {} ({}; designed N_c = {})", result.corrections_supported,
+                   closed_loop ? "closed loop: each turn stopped on its angle" : "regulator holding p_0b through both jets",
+                   designed));
   line(result.regulator_dropout_time_s
            ? fmt::format("  regulator dropout              t = {:.9g} s (day {:.3f})", *result.regulator_dropout_time_s,
                          *result.regulator_dropout_time_s / 86400.0)
