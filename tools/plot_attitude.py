@@ -64,6 +64,11 @@ def plot(args, output):
             axes[1].grid(True, alpha=0.3)
             if np.all(cross == 0.0):
                 axes[1].text(0.5, 0.5, "0 at every correction", transform=axes[1].transAxes, ha="center")
+            else:
+                # From 0, in plain numbers: a nearly constant error (a tilted nozzle tips the axis
+                # the same every correction) would otherwise be drawn as a 1e-14 offset.
+                axes[1].set_ylim(0.0, 1.1 * float(np.nanmax(cross)))
+                axes[1].ticklabel_format(axis="y", useOffset=False)
         axes[-1].set_xlabel("correction")
         save_figure(figure, output, DPI)
     return output

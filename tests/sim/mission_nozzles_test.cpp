@@ -153,5 +153,21 @@ TEST(MissionNozzles, TiltedNozzleCrossAxisErrorMatchesTheSmallAngleClosedForm) {
   EXPECT_LT(std::abs(case8), 2e-5);
 }
 
+// scenarios/examples/three_axis_tilted.toml does what its header says (20 of its corrections: each
+// is the same to the tank's slow decay). Bounds: the measured figures +-1 % (a regression check of
+// the example's description; the physics of each part is checked above and in the closed-loop test).
+TEST(MissionNozzles, TheThreeAxisExampleDoesWhatItsHeaderSays) {
+  const std::string path = std::string(COLDGAS_SOURCE_DIR) + "/scenarios/examples/three_axis_tilted.toml";
+  const Scenario scenario = LoadScenario(path, {"simulation.corrections=20"});
+  const SizingResult design = SizeDesign(scenario);
+  Rows rows;
+  const MissionResult result = ReplayMission(scenario, scenario.simulation, design, rows);
+  EXPECT_EQ(result.corrections_supported, 20);
+  EXPECT_LT(result.max_correction_error_deg, 1e-9);  // closed loop: on its angle
+  EXPECT_NEAR(result.max_cross_axis_error_deg, 0.02195, 0.01 * 0.02195);
+  ASSERT_TRUE(result.max_delta_v_m_per_s.has_value());
+  EXPECT_NEAR(*result.max_delta_v_m_per_s, 4.170e-5, 0.01 * 4.170e-5);
+}
+
 }  // namespace
 }  // namespace coldgas::sim
