@@ -93,9 +93,7 @@ void WriteBlowdownHdf5(const BlowdownFileContents& contents, const std::string& 
   TemporaryFile temporary(path);
   {
     Hdf5File file(temporary.path());
-    WriteRootAttributes(file.get(), scenario.text, kResultSchemaVersion);
-    WriteStringAttribute(file.get(), "scenario_path", scenario.path);
-    WriteStringAttribute(file.get(), "title", scenario.title);
+    WriteScenarioAttributes(file.get(), scenario.text, scenario.path, scenario.title, kResultSchemaVersion);
     WriteStringAttribute(file.get(), "gas", std::string(FluidOf(params.gas).name));
     WriteStringAttribute(file.get(), "gas_model", GasModelName(params.gas_model));
     WriteStringAttribute(file.get(), "heat_transfer", HeatTransferName(params.heat_transfer));

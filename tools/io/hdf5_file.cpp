@@ -136,4 +136,11 @@ void WriteRootAttributes(hid_t file, const std::string& scenario_text, int schem
   WriteIntAttribute(file, "schema_version", schema_version);
 }
 
+void WriteScenarioAttributes(hid_t file, const std::string& scenario_text, const std::string& scenario_path,
+                             const std::string& title, int schema_version) {
+  WriteRootAttributes(file, scenario_text, schema_version);
+  WriteStringAttribute(file, "scenario_path", scenario_path);
+  WriteStringAttribute(file, "title", title);
+}
+
 }  // namespace coldgas

@@ -88,5 +88,9 @@ std::string NowUtc();
 
 /// The root attributes of both files: coldgas_version, scenario_text, created_utc, schema_version.
 void WriteRootAttributes(hid_t file, const std::string& scenario_text, int schema_version);
+/// The root attributes and the scenario's `scenario_path` and `title` (the simulate, Monte Carlo
+/// and blowdown files).
+void WriteScenarioAttributes(hid_t file, const std::string& scenario_text, const std::string& scenario_path,
+                             const std::string& title, int schema_version);
 
 }  // namespace coldgas

@@ -52,9 +52,7 @@ void WriteMonteCarloHdf5(const MonteCarloFileContents& contents, const std::stri
   TemporaryFile temporary(path);
   {
     Hdf5File file(temporary.path());
-    WriteRootAttributes(file.get(), scenario.text, kResultSchemaVersion);
-    WriteStringAttribute(file.get(), "scenario_path", scenario.path);
-    WriteStringAttribute(file.get(), "title", scenario.title);
+    WriteScenarioAttributes(file.get(), scenario.text, scenario.path, scenario.title, kResultSchemaVersion);
     WriteStringAttribute(file.get(), "seed", std::to_string(contents.seed));  // a 64-bit unsigned, exactly
     WriteIntAttribute(file.get(), "runs", static_cast<std::int64_t>(runs.size()));
     {

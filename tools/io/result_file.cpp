@@ -342,9 +342,7 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
   m.initial_temperature_K = scenario.satellite.temperature_K;
   m.k = scenario.gas.heat_capacity_ratio;
   Hdf5File& file = *m.file;
-  WriteRootAttributes(file.get(), scenario.text, kResultSchemaVersion);
-  WriteStringAttribute(file.get(), "scenario_path", scenario.path);
-  WriteStringAttribute(file.get(), "title", scenario.title);
+  WriteScenarioAttributes(file.get(), scenario.text, scenario.path, scenario.title, kResultSchemaVersion);
   {
     Handle sizing = MakeGroup(file.get(), "sizing");
     WriteJsonGroup(file, sizing.get(), sizing_json, "");

@@ -452,8 +452,11 @@ class Reader {
         if (missing.section != first.section) continue;
         needed += fmt::format("{}'{}'", needed.empty() ? "" : ", ", Dotted(missing.section, missing.key));
       }
-      throw ScenarioError(
-          fmt::format("{}: missing required section [{}] with {}", path_, first.section, needed));
+      // A ground-test file ([blowdown] and nothing of a mission) given to a mission command.
+      const std::string_view blowdown_hint =
+          root_.contains("blowdown") ? " (this file is a ground-test blowdown: run it with `coldgas blowdown`)" : "";
+      throw ScenarioError(fmt::format("{}: missing required section [{}] with {}{}", path_, first.section, needed,
+                                      blowdown_hint));
     }
     throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}",
                                     Where(first.section, table), Dotted(first.section, first.key),

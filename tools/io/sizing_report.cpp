@@ -83,11 +83,11 @@ nlohmann::json StationsJson(const SizingResult& r) {
 }
 
 /// The reference fluid of a gas name, if coldgas has one (models/fluids/fluid.hpp).
+/// The reference equation of state of the scenario's gas (nitrogen, helium, argon, by any of the
+/// names the loader accepts: "N2", "Nitrogen", ...), or null.
 const Fluid* ReferenceFluid(const std::string& gas_name) {
-  if (gas_name == "nitrogen") return &Nitrogen();
-  if (gas_name == "helium") return &Helium();
-  if (gas_name == "argon") return &Argon();
-  return nullptr;
+  const std::optional<Gas> gas = GasFromName(gas_name);
+  return gas ? &FluidOf(*gas) : nullptr;
 }
 
 std::string Percent(double fraction) { return fmt::format("{:.2f} %", fraction * 100.0); }
@@ -111,12 +111,13 @@ std::vector<std::string> SizingWarnings(const Scenario& scenario, const SizingRe
       }
     }
   }
-  if (scenario.gas.name == "nitrogen" && r.exit.temperature_K < Nitrogen().minimum_temperature_K) {
+  if (fluid != nullptr && r.exit.temperature_K < fluid->minimum_temperature_K) {
     warnings.push_back(fmt::format(
-        "nozzle exit static temperature {:.1f} K is below the triple point of nitrogen ({:.2f} K): the ideal-gas "
-        "expansion to M_s = {:.2f} is not physical (exit pressure {:.3g} Pa); the angular-acceleration optimum is "
-        "flat, a shorter nozzle loses little thrust",
-        r.exit.temperature_K, Nitrogen().minimum_temperature_K, r.exit_mach, r.exit.pressure_Pa));
+        "nozzle exit static temperature {:.1f} K is below the lowest temperature of {}'s reference equation "
+        "({:.2f} K, its {}): the ideal-gas expansion to M_s = {:.2f} is not physical (exit pressure {:.3g} "
+        "Pa); the angular-acceleration optimum is flat, a shorter nozzle loses little thrust",
+        r.exit.temperature_K, fluid->name, fluid->minimum_temperature_K, fluid->minimum_temperature_name, r.exit_mach,
+        r.exit.pressure_Pa));
   }
   // The ideal gas of the sizing against the real one, at the loaded tank's state.
   if (fluid != nullptr && !CheckPressureTemperature(*fluid, r.initial_pressure_Pa, t_i)) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <iterator>
 #include <numbers>
 #include <string>
@@ -187,6 +188,18 @@ TEST(ScenarioRejects, MissingRequiredSection) {
   EXPECT_EQ(ErrorOf(text),
             kPath + ": missing required section [costs] with 'costs.gas_per_kg', 'costs.tank_fixed', "
                     "'costs.tank_per_kg'");
+}
+
+// A ground-test blowdown file given to a mission command: the missing sections, and which command
+// the file is for.
+TEST(ScenarioRejects, ABlowdownFileNamesItsCommand) {
+  std::ifstream file(COLDGAS_SOURCE_DIR "/scenarios/validation/haque1992_I1.toml");
+  std::ostringstream text;
+  text << file.rdbuf();
+  ASSERT_FALSE(text.str().empty());
+  EXPECT_EQ(ErrorOf(text.str()), kPath + ": missing required section [gas] with 'gas.heat_capacity_ratio', "
+                                         "'gas.gas_constant_J_per_kgK' (this file is a ground-test blowdown: run it "
+                                         "with `coldgas blowdown`)");
 }
 
 TEST(ScenarioRejects, WrongTypeStringForNumber) {

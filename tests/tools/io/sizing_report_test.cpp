@@ -93,6 +93,19 @@ TEST(SizingWarnings, IdealGasNoteFromTheActualGasAndState) {
   EXPECT_NE(notes[0].find("less gas"), std::string::npos) << notes[0];
 }
 
+// The gas is found by any name the loader accepts ("N2", "Nitrogen": models/fluids GasFromName),
+// not only "nitrogen": the same warnings for the same gas.
+TEST(SizingWarnings, TheGasIsFoundByAnyOfItsNames) {
+  const std::vector<std::string> cold = {"satellite.temperature_K=20"};
+  const auto by_name = WarningsFor(kDefault, cold);
+  for (const char* name : {"N2", "Nitrogen"}) {
+    std::vector<std::string> overrides = cold;
+    overrides.push_back(std::string("gas.name=") + name);
+    EXPECT_EQ(WarningsFor(kDefault, overrides), by_name) << name;
+  }
+  EXPECT_EQ(Matching(by_name, "below the triple point (63.151 K)").size(), 2u);
+}
+
 TEST(SizingWarnings, GasBelowTheTriplePointAndThickWallsAreNamed) {
   const auto cold = WarningsFor(kDefault, {"satellite.temperature_K=20"});
   EXPECT_EQ(Matching(cold, "the loaded tank (p_i, T_i) is not a gas state").size(), 1u);
