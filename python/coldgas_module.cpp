@@ -23,6 +23,7 @@
 #include "sim/records.hpp"
 #include "sim/recorder.hpp"
 #include "studies/sweep.hpp"
+#include "tools/cli/blowdown_command.hpp"
 #include "tools/cli/export_command.hpp"
 #include "tools/cli/simulate_json.hpp"
 #include "tools/cli/sweep_summary.hpp"
@@ -103,16 +104,26 @@ std::vector<std::string> Overrides(const py::object& set) {
 
 /// A path (str or os.PathLike) is loaded from its file; a str that is not a file and holds a
 /// line break or a '=' is TOML text.
-Scenario ReadScenario(const py::object& scenario, const std::vector<std::string>& overrides) {
+/// `blowdown`: the same for a ground-test file ([blowdown], coldgas blowdown's loader).
+Scenario ReadScenario(const py::object& scenario, const std::vector<std::string>& overrides, bool blowdown = false) {
+  const auto load = blowdown ? &LoadBlowdownScenario : &LoadScenario;
   if (!py::isinstance<py::str>(scenario)) {
     const std::string path = py::str(py::module_::import("os").attr("fspath")(scenario)).cast<std::string>();
-    return LoadScenario(path, overrides);
+    return load(path, overrides);
   }
   const std::string text = scenario.cast<std::string>();
   const bool toml = text.find('\n') != std::string::npos || text.find('=') != std::string::npos;
   std::error_code error;
-  if (toml && !std::filesystem::is_regular_file(text, error)) return ParseScenario(text, kTextScenarioName, overrides);
-  return LoadScenario(text, overrides);
+  if (toml && !std::filesystem::is_regular_file(text, error)) {
+    return blowdown ? ParseBlowdownScenario(text, kTextScenarioName, overrides)
+                    : ParseScenario(text, kTextScenarioName, overrides);
+  }
+  return load(text, overrides);
+}
+
+/// A path argument (str or os.PathLike) as a string; "" for None.
+std::string PathOf(const py::object& path) {
+  return path.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
 }
 
 template <typename Record>
@@ -158,6 +169,38 @@ class CollectingRecorder final : public sim::MissionRecorder {
  private:
   sim::MissionRecorder* file_;
 };
+
+py::dict Blowdown(const py::object& scenario_arg, const py::object& set, const py::object& calibrate_arg,
+                  const py::object& path_arg) {
+  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set), true);
+  const std::string calibrate_path = PathOf(calibrate_arg);
+  const std::string output_path = PathOf(path_arg);
+  CheckOutputPath(output_path);
+  BlowdownRun run;
+  {
+    py::gil_scoped_release release;  // the runs touch no Python object
+    run = RunScenarioBlowdown(scenario, calibrate_path);
+  }
+  if (!output_path.empty()) WriteBlowdownHdf5({&scenario, &run.params, &run.result, run.calibration}, output_path);
+  py::dict dict = ToPython(BlowdownJson(scenario, run, output_path));
+  // The /timeseries/ datasets of the blowdown file, by the same names.
+  const auto& samples = run.result.samples;
+  const auto column = [&](double sim::BlowdownSample::*member) {
+    py::array_t<double> array(static_cast<py::ssize_t>(samples.size()));
+    auto out = array.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < samples.size(); ++i) out(static_cast<py::ssize_t>(i)) = samples[i].*member;
+    return array;
+  };
+  py::dict timeseries;
+  timeseries["time_s"] = column(&sim::BlowdownSample::time_s);
+  timeseries["pressure_Pa"] = column(&sim::BlowdownSample::pressure_Pa);
+  timeseries["gas_temperature_K"] = column(&sim::BlowdownSample::gas_temperature_K);
+  timeseries["wall_temperature_K"] = column(&sim::BlowdownSample::wall_temperature_K);
+  timeseries["gas_mass_kg"] = column(&sim::BlowdownSample::gas_mass_kg);
+  timeseries["mass_flow_kg_per_s"] = column(&sim::BlowdownSample::mass_flow_kg_per_s);
+  dict["timeseries"] = timeseries;
+  return dict;
+}
 
 py::dict Size(const py::object& scenario_arg, const py::object& set) {
   const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
@@ -381,6 +424,12 @@ PYBIND11_MODULE(coldgas, m) {
     }
   });
 
+  m.def("blowdown", &Blowdown, py::arg("scenario"), py::arg("set") = py::none(), py::arg("calibrate") = py::none(),
+        py::arg("path") = py::none(),
+        "A ground-test blowdown ([blowdown] scenario) as `coldgas blowdown --json` does; calibrate= a\n"
+        "measured pressure series (CSV time_s,pressure_Pa) to fit the discharge coefficient to first.\n"
+        "Returns the blowdown JSON object as a dict, plus 'timeseries': numpy arrays named as the\n"
+        "/timeseries/ datasets of the blowdown file, written only when path= is given.");
   m.def("size", &Size, py::arg("scenario"), py::arg("set") = py::none(),
         "Size a scenario (a path, or TOML text) as `coldgas size --json` does; set= a dict of\n"
         "--set overrides, {'design.thrust_N': 1.2}. Returns the size JSON object as a dict.");

@@ -36,62 +36,75 @@ nlohmann::json SampleJson(const sim::BlowdownSample& s) {
 
 }  // namespace
 
-int RunBlowdownCommand(const BlowdownArgs& args) {
-  const Scenario scenario = LoadBlowdownScenario(args.scenario.path, args.scenario.overrides);
-  BlowdownParams params = ResolveBlowdown(scenario);
-
-  std::optional<BlowdownCalibrationRecord> calibration;
-  if (!args.calibrate_path.empty()) {
-    const PressureSeries measured = ReadPressureSeries(args.calibrate_path);
-    const sim::Calibration fit = sim::CalibrateDischargeCoefficient(params, measured.time_s, measured.pressure_Pa);
-    params.discharge_coefficient = fit.discharge_coefficient;
+BlowdownRun RunScenarioBlowdown(const Scenario& scenario, const std::string& calibrate_path) {
+  BlowdownRun run;
+  run.params = ResolveBlowdown(scenario);
+  if (!calibrate_path.empty()) {
+    const PressureSeries measured = ReadPressureSeries(calibrate_path);
+    const sim::Calibration fit = sim::CalibrateDischargeCoefficient(run.params, measured.time_s, measured.pressure_Pa);
+    run.params.discharge_coefficient = fit.discharge_coefficient;
     BlowdownCalibrationRecord record;
-    record.measured_path = args.calibrate_path;
+    record.measured_path = calibrate_path;
     record.discharge_coefficient = fit.discharge_coefficient;
     record.rms_relative_error = fit.rms_relative_error;
     record.runs = fit.runs;
-    record.points = sim::FitPressure(params, measured.time_s, measured.pressure_Pa).points;
-    calibration = record;
+    record.points = sim::FitPressure(run.params, measured.time_s, measured.pressure_Pa).points;
+    run.calibration = record;
   }
+  run.result = sim::RunBlowdown(run.params, sim::UniformSampleTimes(run.params.end_time_s, run.params.output_interval_s));
+  return run;
+}
 
-  const sim::BlowdownResult result =
-      sim::RunBlowdown(params, sim::UniformSampleTimes(params.end_time_s, params.output_interval_s));
+nlohmann::json BlowdownJson(const Scenario& scenario, const BlowdownRun& run, const std::string& output_path) {
+  const BlowdownParams& params = run.params;
+  const sim::BlowdownResult& result = run.result;
+  const auto coldest = std::min_element(result.samples.begin(), result.samples.end(),
+                                        [](const auto& a, const auto& b) { return a.gas_temperature_K < b.gas_temperature_K; });
+  nlohmann::json json{{"title", scenario.title},
+                      {"gas", std::string(FluidOf(params.gas).name)},
+                      {"gas_model", GasModelName(params.gas_model)},
+                      {"heat_transfer", HeatTransferName(params.heat_transfer)},
+                      {"vessel", VesselName(scenario.blowdown.vessel)},
+                      {"vessel_volume_m3", params.vessel.volume_m3},
+                      {"wall_mass_kg", WallOf(params).mass_kg},
+                      {"orifice_diameter_m", params.orifice_diameter_m},
+                      {"discharge_coefficient", params.discharge_coefficient},
+                      {"back_pressure_Pa", params.back_pressure_Pa},
+                      {"initial", SampleJson(result.initial)},
+                      {"final", SampleJson(result.samples.back())},
+                      {"min_gas_temperature_K", coldest->gas_temperature_K},
+                      {"min_gas_temperature_time_s", coldest->time_s},
+                      {"termination", sim::BlowdownEndName(result.end)},
+                      {"end_time_s", result.end_time_s},
+                      {"samples", result.samples.size()},
+                      {"steps", result.counters.steps},
+                      {"rhs_evaluations", result.counters.rhs_evaluations},
+                      {"output", output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(output_path)},
+                      {"calibration", nullptr}};
+  if (run.calibration) {
+    const BlowdownCalibrationRecord& calibration = *run.calibration;
+    json["calibration"] = {{"measured_file", calibration.measured_path},
+                           {"discharge_coefficient", calibration.discharge_coefficient},
+                           {"rms_relative_error", calibration.rms_relative_error},
+                           {"runs", calibration.runs},
+                           {"points", calibration.points}};
+  }
+  return json;
+}
+
+int RunBlowdownCommand(const BlowdownArgs& args) {
+  const Scenario scenario = LoadBlowdownScenario(args.scenario.path, args.scenario.overrides);
+  const BlowdownRun run = RunScenarioBlowdown(scenario, args.calibrate_path);
+  const BlowdownParams& params = run.params;
+  const sim::BlowdownResult& result = run.result;
+  const std::optional<BlowdownCalibrationRecord>& calibration = run.calibration;
   const auto coldest = std::min_element(result.samples.begin(), result.samples.end(),
                                         [](const auto& a, const auto& b) { return a.gas_temperature_K < b.gas_temperature_K; });
   if (!args.output_path.empty()) {
     WriteBlowdownHdf5({&scenario, &params, &result, calibration}, args.output_path);
   }
-
   if (args.scenario.json) {
-    nlohmann::json json{{"title", scenario.title},
-                        {"gas", std::string(FluidOf(params.gas).name)},
-                        {"gas_model", GasModelName(params.gas_model)},
-                        {"heat_transfer", HeatTransferName(params.heat_transfer)},
-                        {"vessel", VesselName(scenario.blowdown.vessel)},
-                        {"vessel_volume_m3", params.vessel.volume_m3},
-                        {"wall_mass_kg", WallOf(params).mass_kg},
-                        {"orifice_diameter_m", params.orifice_diameter_m},
-                        {"discharge_coefficient", params.discharge_coefficient},
-                        {"back_pressure_Pa", params.back_pressure_Pa},
-                        {"initial", SampleJson(result.initial)},
-                        {"final", SampleJson(result.samples.back())},
-                        {"min_gas_temperature_K", coldest->gas_temperature_K},
-                        {"min_gas_temperature_time_s", coldest->time_s},
-                        {"termination", sim::BlowdownEndName(result.end)},
-                        {"end_time_s", result.end_time_s},
-                        {"samples", result.samples.size()},
-                        {"steps", result.counters.steps},
-                        {"rhs_evaluations", result.counters.rhs_evaluations},
-                        {"output", args.output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.output_path)},
-                        {"calibration", nullptr}};
-    if (calibration) {
-      json["calibration"] = {{"measured_file", calibration->measured_path},
-                             {"discharge_coefficient", calibration->discharge_coefficient},
-                             {"rms_relative_error", calibration->rms_relative_error},
-                             {"runs", calibration->runs},
-                             {"points", calibration->points}};
-    }
-    std::cout << json.dump(2) << "\n";
+    std::cout << BlowdownJson(scenario, run, args.output_path).dump(2) << "\n";
     return 0;
   }
   std::cout << fmt::format("coldgas blowdown: {}\n", scenario.title);
