@@ -64,6 +64,12 @@ coldgas_test(test_cli coldgas::cli
   tools/plot_test.cpp
   tools/plot_attitude_test.cpp  # tools/plot_attitude.py: angle and cross-axis error per correction
 )
+# coldgas report (issue 14 sec. 6): the SVG plot writer, and the command end to end with a
+# headless chromium render (a suite of its own, so that it builds without the other CLI suites).
+coldgas_test(test_report coldgas::cli
+  tools/io/svg_plot_test.cpp
+  tools/cli/report_command_test.cpp
+)
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
 coldgas_test(test_studies coldgas::cli
   studies/optimize_test.cpp

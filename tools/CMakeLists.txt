@@ -26,6 +26,8 @@ add_library(coldgas_io
   io/sizing_report.cpp  # the size JSON object and the readable sizing report
   io/sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
   io/blowdown_file.cpp  # coldgas blowdown: the measured pressure CSV in, the HDF5 file out
+  io/svg_plot.cpp       # inline SVG line plots (axes, ticks, legend) for the HTML report
+  io/html_report.cpp    # coldgas report: the design report as one self-contained HTML page
 )
 add_library(coldgas::io ALIAS coldgas_io)
 target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
@@ -46,6 +48,7 @@ add_library(coldgas_cli
   cli/assess_command.cpp    # coldgas assess (studies/assess.hpp): what each of the report's assumptions costs
   cli/blowdown_command.cpp  # coldgas blowdown: a vessel through an orifice, --calibrate C_d
   cli/properties_command.cpp  # coldgas properties: the reference equations of state at (p, T)
+  cli/report_command.cpp    # coldgas report: the design report, one self-contained HTML file
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies spdlog::spdlog Threads::Threads)

@@ -18,6 +18,8 @@ packages=(
   clang libclang-rt-14-dev  # the libFuzzer harnesses of fuzz/ (COLDGAS_FUZZ)
   pybind11-dev python3-pybind11 python3-dev python3-pytest
   libopenmpi-dev openmpi-bin  # coldgas montecarlo across processes (COLDGAS_MPI, mpirun)
+  chromium  # the report's browser test: renders coldgas report's HTML headless (--screenshot); PIL,
+            # which decodes the PNG, comes with python3-matplotlib
 )
 
 missing=()

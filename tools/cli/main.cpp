@@ -26,6 +26,7 @@
 #include "tools/cli/export_command.hpp"
 #include "tools/cli/montecarlo_command.hpp"
 #include "tools/cli/properties_command.hpp"
+#include "tools/cli/report_command.hpp"
 #include "tools/cli/optimize_command.hpp"
 #include "tools/io/output_file.hpp"
 #include "tools/io/scenario.hpp"
@@ -317,6 +318,35 @@ Examples:
 u, h and s are those of each equation's reference state, which the output names (only their
 differences have a meaning). A state outside the equation's validity is no solution (exit 3).)");
 
+  coldgas::ReportArgs report_args;
+  CLI::App* report = app.add_subcommand(
+      "report", "Write the design report of one scenario: one self-contained HTML file (sizing, criteria, replay, plots, studies)");
+  report->add_option("scenario", report_args.scenario.path, "The scenario file (TOML)")->type_name("FILE")->required();
+  report->add_option("-o,--output", report_args.output_path,
+                     "Write the report here (default: NAME_report.html in the current directory, NAME the scenario "
+                     "file's name without .toml)")
+      ->type_name("REPORT.html");
+  report->add_option("--runs", report_args.runs,
+                     "Monte Carlo runs when the scenario has [[dispersion]] entries (default 200; 0: none)")
+      ->type_name("N");
+  report->add_option("--seed", report_args.seed, "The Monte Carlo's seed")->type_name("S")->check(CLI::NonNegativeNumber);
+  report->add_option("--threads", report_args.threads, "Worker threads (0: all cores)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 4096));
+  bool no_studies = false;
+  report->add_flag("--no-studies", no_studies,
+                   "Leave out the assessment, the optimum and the Monte Carlo (each section then names its command)");
+  AddOverrideOption(*report, report_args.scenario.overrides);
+  report->footer(R"(
+The page: the given data, the sizing and its station table, the criteria with their margins and drivers,
+the warnings, the replay's verdict, the pressure-decay, one-correction and tank-state plots (inline SVG),
+what each of the report's assumptions costs (coldgas assess), the optimum of the default box (coldgas
+optimize) and, with [[dispersion]] entries, a Monte Carlo summary. Nothing in it refers outside the file.
+Examples:
+  coldgas report scenarios/default.toml                       # writes default_report.html
+  coldgas report scenarios/montecarlo.toml -o mc_report.html --runs 500
+  coldgas report scenarios/default.toml -o quick.html --no-studies)");
+
   app.footer(kExamples);
 
   try {
@@ -344,6 +374,10 @@ differences have a meaning). A state outside the equation's validity is no solut
       return coldgas::RunExport(export_args);
     }
     if (properties->parsed()) return coldgas::RunProperties(properties_args);
+    if (report->parsed()) {
+      report_args.studies = !no_studies;
+      return coldgas::RunReport(report_args);
+    }
     if (blowdown->parsed()) {
       coldgas::CheckOutputPath(blowdown_args.output_path);
       return coldgas::RunBlowdownCommand(blowdown_args);
