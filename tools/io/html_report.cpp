@@ -36,6 +36,22 @@ std::string Fixed(double value, int decimals) {
   return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : std::string("&#8212;");
 }
 
+/// Escaped text with each `command` in a <code> element.
+std::string WithCode(std::string_view text) {
+  std::string html = E(text), out;
+  bool open = false;
+  for (const char c : html) {
+    if (c == '`') {
+      out += open ? "</code>" : "<code>";
+      open = !open;
+    } else {
+      out += c;
+    }
+  }
+  if (open) out += "</code>";
+  return out;
+}
+
 std::string Cell(const std::string& html, const char* cls = "") {
   return *cls ? fmt::format("<td class=\"{}\">{}</td>", cls, html) : fmt::format("<td>{}</td>", html);
 }
@@ -230,7 +246,7 @@ std::string SizingNote(const SizingResult& r, std::string_view field) {
   if (field == "exit_mach" && r.exit_mach_optimised) return "optimal (eq. 4.1)";
   if (field == "firing_time_s" && r.firing_time_optimised) return "optimal (eq. 4.46)";
   if (field == "residual_fraction") {
-    if (r.residual_fraction_optimised) return "optimal (eq. 4.17, m_s and t_1 held fixed)";
+    if (r.residual_fraction_optimised) return "optimal (eq. 4.17)";
     if (r.residual_fraction_from_initial_pressure) return "from the given p_i (eq. 4.18)";
     return "given";
   }
@@ -387,7 +403,7 @@ std::string PressureSection(const Scenario& s, const SizingResult& r, const Repo
   plot.title = "Tank pressure at the end of each correction";
   plot.x_label = "correction";
   plot.y_label = "tank pressure [bar]";
-  plot.width_px = 1000;
+  plot.width_px = 620;
   plot.height_px = 380;
   plot.y_from_zero = true;
   plot.series.push_back(Thinned(
@@ -406,14 +422,33 @@ std::string PressureSection(const Scenario& s, const SizingResult& r, const Repo
     p_f.x = {double(rows.front().index), double(rows.back().index)};
     p_f.y = {r.final_pressure_Pa / kBar, r.final_pressure_Pa / kBar};
     plot.series.push_back(p_f);
-    PlotSeries n_c = Line("N_c", "#2e7d32", true, 1.0);
-    n_c.x = {double(s.mission.corrections), double(s.mission.corrections)};
-    n_c.y = {0.0, r.initial_pressure_Pa / kBar};
-    plot.series.push_back(n_c);
+    if (rows.back().index != s.mission.corrections) {
+      PlotSeries n_c = Line("N_c", "#2e7d32", true, 1.0);
+      n_c.x = {double(s.mission.corrections), double(s.mission.corrections)};
+      n_c.y = {0.0, r.initial_pressure_Pa / kBar};
+      plot.series.push_back(n_c);
+    }
   }
-  std::string html = SvgLinePlot(plot);
+  // The replay minus the closed form, in bar: what the eye cannot see on the first plot.
+  LinePlot difference;
+  difference.title = "Replay minus closed form";
+  difference.x_label = "correction";
+  difference.y_label = "difference [bar]";
+  difference.width_px = 370;
+  difference.height_px = 380;
+  difference.series.push_back(Thinned(
+      rows.size(),
+      [&](std::size_t i) {
+        const sim::ClosedFormRecord c =
+            sim::ClosedFormRow(rows[i].index, r.initial_gas_mass_kg, r.gas_per_correction_kg, r.initial_pressure_Pa, T_i, k);
+        return std::pair{double(rows[i].index),
+                         c.defined ? (rows[i].end.pressure_Pa - c.tank.end_pressure_Pa) / kBar : std::nan("")};
+      },
+      Line("", kReplayColor, false, 1.6)));
+  std::string html = "<div class=\"plots\">\n" + SvgLinePlot(plot) + SvgLinePlot(difference) + "</div>\n";
   html += fmt::format("<p class=\"caption\">The replay's tank pressure after the second jet of each correction against "
-                      "the closed form the sizing assumes; {} corrections replayed, one every {:.3f} days.</p>\n",
+                      "the closed form the sizing assumes (eq. 2.37), and their difference; {} corrections replayed, "
+                      "one every {:.3f} days.</p>\n",
                       rows.size(), replay.result.correction_interval_s / 86400.0);
   return Section("pressure-decay", "6. Pressure decay over the mission", html);
 }
@@ -448,7 +483,28 @@ std::string CorrectionSection(const Scenario& s, const ReportReplay& replay) {
   const std::string which = fmt::format("correction {}{}", n, supported ? "" : " (FAILED: the regulator did not hold)");
   LinePlot thrust{.title = "Thrust per nozzle, " + which, .x_label = "time from the start of the correction [s]",
                   .y_label = "thrust [N]", .series = {}, .notes = {}, .width_px = 330, .height_px = 300, .y_from_zero = true};
-  thrust.series.push_back(series("", kReplayColor, [](const sim::Sample& x) { return x.thrust_N; }));
+  {
+    // The valves switch: a step at each phase change (a sample's thrust holds until the next).
+    const PlotSeries points = series("", kReplayColor, [](const sim::Sample& x) { return x.thrust_N; });
+    PlotSeries steps = Line("", kReplayColor, false, 2.0);
+    if (!points.x.empty()) {  // the first jet's start: the valves open
+      steps.x.push_back(points.x.front());
+      steps.y.push_back(0.0);
+    }
+    for (std::size_t i = 0; i < points.x.size(); ++i) {
+      if (i > 0 && points.y[i] != points.y[i - 1]) {
+        steps.x.push_back(points.x[i]);
+        steps.y.push_back(points.y[i - 1]);
+      }
+      steps.x.push_back(points.x[i]);
+      steps.y.push_back(points.y[i]);
+    }
+    if (!steps.y.empty() && steps.y.back() != 0.0) {  // the second jet's end: the valves shut
+      steps.x.push_back(steps.x.back());
+      steps.y.push_back(0.0);
+    }
+    thrust.series.push_back(steps);
+  }
   LinePlot angle{.title = "Angle", .x_label = "time [s]", .y_label = "angle [deg]", .series = {}, .notes = {},
                  .width_px = 330, .height_px = 300, .y_from_zero = true};
   angle.series.push_back(series("replay", kReplayColor, [](const sim::Sample& x) { return x.attitude_angle_rad * kDegPerRad; }));
@@ -487,11 +543,9 @@ std::string TankStateSection(const Scenario& s, const ReportReplay& replay) {
   PlotSeries grey_pv = grey_ts;
   for (std::size_t i = 0; i < rows.size(); i += stride) {
     const sim::CorrectionRecord& row = rows[i];
-    const double T4 = row.end.temperature_K, v = R * T4 / row.end.pressure_Pa;
+    const double T4 = row.end.temperature_K;
     grey_ts.x.insert(grey_ts.x.end(), {entropy(row.start.pressure_Pa, row.start.temperature_K), entropy(row.end.pressure_Pa, T4)});
     grey_ts.y.insert(grey_ts.y.end(), {row.start.temperature_K, T4});
-    grey_pv.x.insert(grey_pv.x.end(), {R * row.start.temperature_K / row.start.pressure_Pa, v});
-    grey_pv.y.insert(grey_pv.y.end(), {row.start.pressure_Pa / kBar, row.end.pressure_Pa / kBar});
     if (i + 1 < rows.size()) {
       const double T1 = rows[i + 1].start.temperature_K;
       for (int j = 1; j <= 8; ++j) {
@@ -499,17 +553,24 @@ std::string TankStateSection(const Scenario& s, const ReportReplay& replay) {
         grey_ts.x.push_back(entropy(row.end.pressure_Pa, T4) + c_v * std::log(T / T4));
         grey_ts.y.push_back(T);
       }
-      grey_pv.x.push_back(v);
-      grey_pv.y.push_back(R * T1 / v / kBar);
     }
     grey_ts.x.push_back(std::nan(""));
     grey_ts.y.push_back(std::nan(""));
-    grey_pv.x.push_back(std::nan(""));
-    grey_pv.y.push_back(std::nan(""));
   }
+  // On p-v the whole path, correction after correction (jet 1 -> 4, re-warming to 1').
+  const std::size_t pv_stride = std::max<std::size_t>(1, rows.size() / (kMaxPlotPoints / 2));
+  for (std::size_t i = 0; i < rows.size(); i += pv_stride) {
+    const sim::CorrectionRecord& row = rows[i];
+    grey_pv.x.insert(grey_pv.x.end(), {R * row.start.temperature_K / row.start.pressure_Pa,
+                                       R * row.end.temperature_K / row.end.pressure_Pa});
+    grey_pv.y.insert(grey_pv.y.end(), {row.start.pressure_Pa / kBar, row.end.pressure_Pa / kBar});
+  }
+  grey_pv.label = "every correction, start and end";
+  grey_pv.width_px = 1.4;
   ts.series.push_back(grey_ts);
   pv.series.push_back(grey_pv);
-  const auto highlight = [&](const std::vector<sim::Sample>& samples, const char* color, const char* label) {
+  const auto highlight = [&](const std::vector<sim::Sample>& samples, const char* color, const char* label,
+                             bool numbered) {
     if (samples.empty()) return;
     PlotSeries a = Line(fmt::format("{} (correction {})", label, samples.front().correction), color, false, 2.4);
     PlotSeries b = a;
@@ -530,18 +591,18 @@ std::string TankStateSection(const Scenario& s, const ReportReplay& replay) {
       if (phase == sim::Phase::kSecondJet && state[2] == nullptr) state[2] = &samples[i];
       if (phase == sim::Phase::kSecondJet) state[3] = &samples[i];
     }
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; numbered && j < 4; ++j) {
       if (state[j] == nullptr || j == 2) continue;  // 3 = 2: the coast is frozen
       const sim::Sample& x = *state[j];
       const std::string text = j == 1 ? "2, 3" : std::to_string(j + 1);
       ts.notes.push_back({entropy(x.tank.pressure_Pa, x.tank.temperature_K), x.tank.temperature_K, text, color});
     }
   };
-  highlight(replay.first_correction, kFirstColor, "first");
-  if (!replay.last_correction.empty() &&
-      (replay.first_correction.empty() || replay.last_correction.front().correction != replay.first_correction.front().correction)) {
-    highlight(replay.last_correction, kLastColor, "last");
-  }
+  const bool distinct_last = !replay.last_correction.empty() &&
+                             (replay.first_correction.empty() ||
+                              replay.last_correction.front().correction != replay.first_correction.front().correction);
+  highlight(replay.first_correction, kFirstColor, "first", !distinct_last);
+  if (distinct_last) highlight(replay.last_correction, kLastColor, "last", true);
   std::string html = "<div class=\"plots\">\n" + SvgLinePlot(ts) + SvgLinePlot(pv) + "</div>\n";
   html += "<p class=\"caption\">The report's fig. 2.5: the jets expand the gas left in the tank isentropically (s "
           "constant: 1 &rarr; 2 and 3 &rarr; 4), the coast freezes it (2 = 3), and between corrections it re-warms at "
@@ -556,7 +617,7 @@ std::string AssessmentSection(const ReportInputs& in) {
   std::string html;
   const auto& study = in.assessment;
   if (!study.result) {
-    html = fmt::format("<p class=\"absent\">{}</p>\n", E(study.note));
+    html = fmt::format("<p class=\"absent\">{}</p>\n", WithCode(study.note));
     return Section("assessment", "9. What each of the report's assumptions costs", html);
   }
   const studies::Assessment& a = *study.result;
@@ -574,14 +635,14 @@ std::string AssessmentSection(const ReportInputs& in) {
                         Cell(Fixed(row.required_initial_gas_mass_kg, 6), "num"), Cell(Fixed(row.required_over_sized, 6), "num"));
   }
   html += "</table>\n";
-  if (!study.note.empty()) html += fmt::format("<p class=\"small\">{}</p>\n", E(study.note));
+  if (!study.note.empty()) html += fmt::format("<p class=\"small\">{}</p>\n", WithCode(study.note));
   return Section("assessment", "9. What each of the report's assumptions costs", html);
 }
 
 std::string MonteCarloSection(const Scenario& s, const ReportStudy<ReportMonteCarlo>& study) {
   std::string html;
   if (!study.result) {
-    html = fmt::format("<p class=\"absent\">{}</p>\n", E(study.note));
+    html = fmt::format("<p class=\"absent\">{}</p>\n", WithCode(study.note));
     return Section("montecarlo", "10. Monte Carlo of the as-built system", html);
   }
   const ReportMonteCarlo& mc = *study.result;
@@ -610,14 +671,15 @@ std::string MonteCarloSection(const Scenario& s, const ReportStudy<ReportMonteCa
                         Cell(g(o.p01), "num"), Cell(g(o.p05), "num"), Cell(g(o.p50), "num"), Cell(g(o.p95), "num"));
   }
   html += "</table>\n";
-  html += fmt::format("<p class=\"small\">{} runs, seed {}, {:.2f} s. {}</p>\n", mc.runs, mc.seed, mc.wall_time_s, E(study.note));
+  html += fmt::format("<p class=\"small\">{} runs, seed {}, {:.2f} s. {}</p>\n", mc.runs, mc.seed, mc.wall_time_s,
+                      WithCode(study.note));
   return Section("montecarlo", "10. Monte Carlo of the as-built system", html);
 }
 
 std::string OptimumSection(const ReportStudy<ReportOptimum>& study) {
   std::string html;
   if (!study.result) {
-    html = fmt::format("<p class=\"absent\">{}</p>\n", E(study.note));
+    html = fmt::format("<p class=\"absent\">{}</p>\n", WithCode(study.note));
     return Section("optimum", "11. The optimum of the design box", html);
   }
   const ReportOptimum& o = *study.result;
@@ -646,7 +708,7 @@ std::string OptimumSection(const ReportStudy<ReportOptimum>& study) {
     }
     html += "</table>\n";
   }
-  if (!study.note.empty()) html += fmt::format("<p class=\"small\">{}</p>\n", E(study.note));
+  if (!study.note.empty()) html += fmt::format("<p class=\"small\">{}</p>\n", WithCode(study.note));
   return Section("optimum", "11. The optimum of the design box", html);
 }
 
@@ -672,7 +734,7 @@ table { border-collapse: collapse; margin: 6px 0 10px 0; font-size: 12.5px; }
 th, td { border: 1px solid #cfd5dc; padding: 3px 8px; vertical-align: top; }
 th { background: #edf1f6; text-align: left; font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-td.note { color: #56606c; font-size: 11.5px; }
+td.note { color: #56606c; font-size: 11px; max-width: 150px; }
 td.driver { font-size: 11.5px; max-width: 430px; }
 tr.bad td { background: #fdf1f1; }
 .pass { color: #1b6b2c; font-weight: bold; }
@@ -681,7 +743,7 @@ code { font-family: "DejaVu Sans Mono", monospace; font-size: 11.5px; }
 pre { background: #f5f7fa; border: 1px solid #d8dde3; padding: 8px; font-size: 11px; max-height: 420px; overflow: auto; }
 details { margin: 6px 0; }
 summary { cursor: pointer; color: #2a5db0; }
-.columns { display: flex; gap: 24px; align-items: flex-start; flex-wrap: wrap; }
+.columns { display: flex; gap: 18px; align-items: flex-start; flex-wrap: wrap; }
 .plots { display: flex; gap: 8px; flex-wrap: wrap; }
 svg.plot { border: 1px solid #dde1e6; }
 ul.warnings li { margin-bottom: 4px; }

@@ -106,11 +106,11 @@ TEST_F(ReportTest, HasEverySection) {
     EXPECT_NE(html.find(fmt::format("<section id=\"{}\">", id)), std::string::npos) << id;
   }
   ASSERT_EQ(coldgas::ReportSectionIds().size(), 11u);
-  // The three plots are inline SVG with curves in them: the pressure decay (1), one correction
-  // (3: thrust, angle, rate), the tank state (2: T-s, p-v).
+  // The three plots are inline SVG: the pressure decay (2: the pressure, replay minus closed
+  // form), one correction (3: thrust, angle, rate), the tank state (2: T-s, p-v).
   std::size_t svgs = 0;
   for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
-  EXPECT_EQ(svgs, 6u);
+  EXPECT_EQ(svgs, 7u);
   // The criteria and their margins, the replay's verdict, the assessment's rows, the optimum.
   for (const char* part : {"max_initial_pressure", "max_diameter_to_thickness", "margin", "The design supports",
                            "corrections</b> (designed for N<sub>c</sub> = 1000)", "all together", "reference gas",
@@ -239,7 +239,7 @@ std::string RenderAndMeasure(const ReportTest& test, const std::string& page, co
   const std::string command = fmt::format(
       "HOME='{0}' XDG_CONFIG_HOME='{0}' XDG_CACHE_HOME='{0}' timeout -k 5 60 '{1}' --headless --no-sandbox "
       "--disable-gpu --no-first-run --disable-extensions --disable-background-networking --user-data-dir='{0}/profile' "
-      "--window-size=1200,3000 --hide-scrollbars --screenshot='{2}' 'file://{3}' >'{0}/chromium.log' 2>&1",
+      "--window-size=1200,5000 --hide-scrollbars --screenshot='{2}' 'file://{3}' >'{0}/chromium.log' 2>&1",
       dir, kChromium, png, page);
   const int raw = std::system(command.c_str());
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -278,16 +278,17 @@ TEST_F(ReportTest, ChromiumRendersItNotBlank) {
   std::cout << fmt::format("chromium: {:.2f} s; {}x{} px, {:.1f} % non-background, {} colours, {} plot-blue pixels\n",
                            seconds, width, height, non_background * 100.0, colours, blue);
   EXPECT_EQ(width, 1200);
-  EXPECT_EQ(height, 3000);
-  // A blank page (or one whose body failed to render) is one colour: 0 % non-background and one
-  // colour. The report's first 3000 px (header, inputs, sizing, criteria, the start of the
-  // replay and the plots) cover about 16 % of the shot (measured 2026-12-15) with text, table
-  // rules and the grey margins beside the page; 5 % leaves room for other fonts and still fails
-  // a page of a few lines. Antialiased text alone gives hundreds of colours; 64 fails a page of
-  // flat boxes. The plots' blue curves (2.2 px wide over about 900 px, and the rate and angle
-  // curves) give thousands of pixels of #1f4e8c; 300 fails a page whose SVG did not render.
+  EXPECT_EQ(height, 5000);
+  // Thresholds, from shots of this window (measured 2026-12-15, chromium 156): the report gives
+  // 19.6 % non-background pixels (text, table rules, the plots, the grey margins beside the
+  // page), 3604 distinct colours and 3480 pixels of the plots' replay blue #1f4e8c; a page with
+  // the one letter "x" gives 0.001 %, 42 colours and no blue; a page with only an <h1> title
+  // 0.04 %, 210 colours (antialiased text) and no blue. So: more than 5 % non-background (a
+  // quarter of the report's, far above a page of a few lines), more than 500 colours (over twice
+  // a title's), and more than 300 blue pixels (a tenth of the report's: the SVG curves rendered;
+  // nothing else on the page is drawn in that blue).
   EXPECT_GT(non_background, 0.05);
-  EXPECT_GT(colours, 64);
+  EXPECT_GT(colours, 500);
   EXPECT_GT(blue, 300);
 }
 
