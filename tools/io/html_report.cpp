@@ -481,7 +481,7 @@ std::string CorrectionSection(const Scenario& s, const ReportReplay& replay) {
     return p;
   };
   const std::string which = fmt::format("correction {}{}", n, supported ? "" : " (FAILED: the regulator did not hold)");
-  LinePlot thrust{.title = "Thrust per nozzle, " + which, .x_label = "time from the start of the correction [s]",
+  LinePlot thrust{.title = "Thrust per nozzle", .x_label = "time from the start of the correction [s]",
                   .y_label = "thrust [N]", .series = {}, .notes = {}, .width_px = 330, .height_px = 300, .y_from_zero = true};
   {
     // The valves switch: a step at each phase change (a sample's thrust holds until the next).
@@ -517,7 +517,10 @@ std::string CorrectionSection(const Scenario& s, const ReportReplay& replay) {
   LinePlot rate{.title = "Rate", .x_label = "time [s]", .y_label = "rate [deg/s]", .series = {}, .notes = {},
                 .width_px = 330, .height_px = 300, .y_from_zero = true};
   rate.series.push_back(series("", kReplayColor, [](const sim::Sample& x) { return x.attitude_rate_rad_per_s * kDegPerRad; }));
-  std::string html = "<div class=\"plots\">\n" + SvgLinePlot(thrust) + SvgLinePlot(angle) + SvgLinePlot(rate) + "</div>\n";
+  std::string html = fmt::format("<h3>Correction {}{}</h3>\n", n,
+                                 supported ? "" : ": <span class=\"fail\">FAILED</span>, the regulator did not hold "
+                                                  "p_0b through both jets");
+  html += "<div class=\"plots\">\n" + SvgLinePlot(thrust) + SvgLinePlot(angle) + SvgLinePlot(rate) + "</div>\n";
   html += fmt::format("<p class=\"caption\">The last correction replayed ({}): the first jet, the coast, the opposite "
                       "jet; every integrator step.</p>\n",
                       E(which));

@@ -194,6 +194,43 @@ TEST_F(ReportTest, EscapesTheScenariosText) {
   EXPECT_NE(html.find("coldgas optimize hostile.toml"), std::string::npos);
 }
 
+/// The text of the section `id` of a report.
+std::string SectionOf(const std::string& html, const std::string& id) {
+  const std::size_t start = html.find(fmt::format("<section id=\"{}\">", id));
+  if (start == std::string::npos) return "";
+  return html.substr(start, html.find("</section>", start) - start);
+}
+
+TEST_F(ReportTest, MonteCarloWhenTheScenarioDispersesKeys) {
+  // scenarios/montecarlo.toml has [as_built] and five [[dispersion]] entries; 20 runs of a
+  // 100-correction mission keep it quick.
+  const Outcome o = Shell(fmt::format("'{}' report '{}/scenarios/montecarlo.toml' -q --runs 20 --seed 3 "
+                                      "--set mission.corrections=100 -o mc.html",
+                                      kColdgas, kSource));
+  ASSERT_EQ(o.status, 0) << o.errors;
+  const std::string mc = SectionOf(ReadAll(File("mc.html")), "montecarlo");
+  EXPECT_NE(mc.find("Probability that the as-built system supports 100 corrections"), std::string::npos) << mc;
+  EXPECT_NE(mc.find("of 20 runs"), std::string::npos) << mc;
+  EXPECT_NE(mc.find("as_built.regulated_pressure_scale"), std::string::npos) << mc;
+  EXPECT_NE(mc.find("20 runs, seed 3"), std::string::npos) << mc;
+}
+
+TEST_F(ReportTest, AFailedCorrectionAndFailingCriteriaAreMarked) {
+  // The new user's first design (scenarios/examples/microsat60.toml) fails three criteria;
+  // replayed until depleted, its last correction is the one the regulator could not hold.
+  const Outcome o = Shell(fmt::format("'{}' report '{}/scenarios/examples/microsat60.toml' -q --no-studies "
+                                      "--set simulation.continue_until_depleted=true -o ms.html",
+                                      kColdgas, kSource));
+  ASSERT_EQ(o.status, 0) << o.errors;
+  const std::string html = ReadAll(File("ms.html"));
+  EXPECT_NE(SectionOf(html, "correction").find("FAILED"), std::string::npos);
+  const std::string criteria = SectionOf(html, "criteria");
+  EXPECT_NE(criteria.find("FAIL"), std::string::npos);
+  // The driver of D_r/e_p names the minimum storage pressure it amounts to (sizing_report.cpp).
+  EXPECT_NE(criteria.find("minimum storage pressure"), std::string::npos);
+  EXPECT_NE(html.find("Sizing:</b> fails max_initial_pressure"), std::string::npos);
+}
+
 TEST_F(ReportTest, DefaultNameBesideTheCurrentDirectory) {
   fs::copy_file(kScenario, File("mine.toml"));
   const Outcome o = Shell(fmt::format("'{}' report mine.toml -q --no-studies --set simulation.corrections=5", kColdgas));
