@@ -46,6 +46,7 @@ Examples:
   coldgas select scenarios/inpe3638/case*.toml
   coldgas simulate scenarios/default.toml -o run.h5
   coldgas sweep scenarios/default.toml --vary design.thrust_N=0.4:2.0:33 --vary design.stagnation_pressure_Pa=2e5:8e5:25 -o sweep.h5
+  coldgas report scenarios/default.toml -o default_report.html
 
 Exit status: 0 success (also when a design fails a criterion), 2 bad input (also an -o that is
 not a regular file, or in a missing or read-only directory), 3 no solution of the model for the

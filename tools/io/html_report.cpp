@@ -52,6 +52,13 @@ std::string WithCode(std::string_view text) {
   return out;
 }
 
+/// A symbol of the report as HTML: what follows its first '_' as a subscript ("p_0b": p<sub>0b</sub>).
+std::string Symbol(std::string_view symbol) {
+  const std::size_t at = symbol.find('_');
+  if (at == std::string_view::npos) return std::string(symbol);
+  return fmt::format("{}<sub>{}</sub>", symbol.substr(0, at), symbol.substr(at + 1));
+}
+
 std::string Cell(const std::string& html, const char* cls = "") {
   return *cls ? fmt::format("<td class=\"{}\">{}</td>", cls, html) : fmt::format("<td>{}</td>", html);
 }
@@ -182,7 +189,7 @@ std::string GivenSection(const Scenario& s) {
     const bool given = KeyValue(s, *key).has_value();
     if (!given && std::string_view(in.key).starts_with("design.")) continue;  // a nozzle variable the sizing computes
     html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
-                        in.symbol, E(in.key), KeyValueText(s, in.key), E(key->unit == "1" ? "" : key->unit),
+                        Symbol(in.symbol), E(in.key), KeyValueText(s, in.key), E(key->unit == "1" ? "" : key->unit),
                         E(key->meaning));
   }
   html += "</table>\n";
@@ -290,7 +297,7 @@ std::string SizingSection(const SizingResult& r) {
   for (const SizingRow& row : kSizingRows) {
     html += fmt::format(
         "<tr><td>{}</td><td>{}</td><td class=\"num\" data-field=\"{}\">{}</td><td>{}</td><td class=\"note\">{}</td></tr>\n",
-        row.symbol, row.meaning, row.field, Fixed(FieldOf(r, row.field) * row.scale, row.decimals), row.unit,
+        Symbol(row.symbol), row.meaning, row.field, Fixed(FieldOf(r, row.field) * row.scale, row.decimals), row.unit,
         E(SizingNote(r, row.field)));
   }
   html += "</table>\n<div>\n<h3>Stations at end of life</h3>\n<p class=\"small\">R tank, SR tank outlet, E nozzle "
@@ -299,7 +306,7 @@ std::string SizingSection(const SizingResult& r) {
   for (const StationColumn& c : kStationColumns) html += fmt::format("<th title=\"{}\">{}</th>", c.place, c.letter);
   html += "</tr>\n";
   for (const StationRow& q : kStationRows) {
-    html += fmt::format("<tr><th>{}{}</th>", q.symbol, *q.unit ? fmt::format(" [{}]", q.unit) : "");
+    html += fmt::format("<tr><th>{}{}</th>", Symbol(q.symbol), *q.unit ? fmt::format(" [{}]", q.unit) : "");
     for (const StationColumn& c : kStationColumns) {
       html += Cell(Fixed((r.*c.member).*q.member * q.scale, q.decimals), "num");
     }
@@ -310,8 +317,10 @@ std::string SizingSection(const SizingResult& r) {
 }
 
 std::string CriteriaSection(const Scenario& s, const SizingResult& r) {
-  std::string html = "<table class=\"criteria\"><tr><th>criterion</th><th>value</th><th>limit</th><th>verdict</th>"
-                     "<th>margin</th><th>what drives it</th></tr>\n";
+  const bool failing = !r.passes_all();
+  std::string html = fmt::format("<table class=\"criteria\"><tr><th>criterion</th><th>value</th><th>limit</th>"
+                                 "<th>verdict</th><th>margin</th>{}</tr>\n",
+                                 failing ? "<th>what drives it</th>" : "");
   for (const Criterion& c : r.criteria) {
     // In the units the report states its limits in, as the text report does.
     const bool pressure = c.name == "max_initial_pressure", time = c.name.ends_with("_time");
@@ -323,9 +332,10 @@ std::string CriteriaSection(const Scenario& s, const SizingResult& r) {
                              : fmt::format("{} {:.4g} {}", c.name.starts_with("min") ? "&ge;" : "&le;", c.limit * scale, unit);
     const std::string driver = c.pass ? "" : CriterionDriver(s, r, c);
     html += fmt::format("<tr class=\"{}\"><td><code>{}</code></td><td class=\"num\">{} {}</td><td class=\"num\">{}</td>"
-                        "<td>{}</td><td class=\"num\">{:+.1f} %</td><td class=\"driver\">{}</td></tr>\n",
+                        "<td>{}</td><td class=\"num\">{:+.1f} %</td>{}</tr>\n",
                         c.pass ? "ok" : "bad", E(c.name), Fixed(c.value * scale, 4), unit, limit, Verdict(c.pass),
-                        c.margin * 100.0, E(driver));
+                        c.margin * 100.0,
+                        failing ? fmt::format("<td class=\"driver\">{}</td>", E(driver)) : std::string());
   }
   html += "</table>\n";
   html += fmt::format("<p>{}</p>\n", r.passes_all() ? fmt::format("All {} criteria pass.", r.criteria.size())
