@@ -7,13 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -94,9 +94,26 @@ const std::string& DefaultReport() {
 
 /// The text of the element with data-field="FIELD" (the sizing table's cells).
 std::string FieldCell(const std::string& html, const std::string& field) {
-  const std::regex cell("data-field=\"" + field + "\">([^<]*)<");
-  std::smatch match;
-  return std::regex_search(html, match, cell) ? match[1].str() : std::string();
+  const std::string tag = "data-field=\"" + field + "\">";
+  const std::size_t at = html.find(tag);
+  if (at == std::string::npos) return "";
+  const std::size_t start = at + tag.size();
+  return html.substr(start, html.find('<', start) - start);
+}
+
+/// Every value of `attribute` (as "src=", "url(") in `html`, ignoring case: the text after it, an
+/// opening quote skipped, up to a quote, a space, '>' or ')'.
+std::vector<std::string> ValuesAfter(const std::string& html, const std::string& attribute) {
+  std::string lower = html;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<std::string> values;
+  for (std::size_t at = lower.find(attribute); at != std::string::npos; at = lower.find(attribute, at + 1)) {
+    std::size_t start = at + attribute.size();
+    while (start < html.size() && (html[start] == ' ' || html[start] == '"' || html[start] == '\'')) ++start;
+    const std::size_t end = html.find_first_of("\"' >)", start);
+    values.push_back(html.substr(start, end - start));
+  }
+  return values;
 }
 
 TEST_F(ReportTest, HasEverySection) {
@@ -160,26 +177,26 @@ TEST_F(ReportTest, RefersToNothingOutsideItself) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("<link"), std::string::npos);
   // src= and href= only to data: URIs or the page's own anchors; url( only of data:.
-  const std::regex reference(R"((src|href)\s*=\s*["']?([^"'\s>]*))", std::regex::icase);
   int anchors = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), reference); it != std::sregex_iterator(); ++it) {
-    const std::string target = (*it)[2];
-    EXPECT_TRUE(target.starts_with("#") || target.starts_with("data:")) << (*it)[0];
-    ++anchors;
+  for (const char* attribute : {"src=", "href=", "src =", "href ="}) {
+    for (const std::string& target : ValuesAfter(html, attribute)) {
+      EXPECT_TRUE(target.starts_with("#") || target.starts_with("data:")) << attribute << target;
+      ++anchors;
+    }
   }
   EXPECT_GE(anchors, 11);  // the table of contents: one link per section
-  const std::regex url(R"(url\(\s*["']?([^"')\s]*))", std::regex::icase);
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), url); it != std::sregex_iterator(); ++it) {
-    EXPECT_TRUE(std::string((*it)[1]).starts_with("data:")) << (*it)[0];
+  for (const std::string& target : ValuesAfter(html, "url(")) {
+    EXPECT_TRUE(target.starts_with("data:")) << "url(" << target;
   }
 }
 
 TEST_F(ReportTest, EscapesTheScenariosText) {
   // The default scenario with a title full of markup.
   std::string text = ReadAll(kScenario);
-  const std::regex title(R"(^title\s*=.*$)", std::regex::multiline);
+  const std::size_t title = text.starts_with("title") ? 0 : text.find("\ntitle") + 1;
+  ASSERT_NE(title, std::string::npos + 1) << "no title line in " << kScenario;
   const std::string hostile = R"(title = "<script>alert('x')</script> & <b>bold</b>")";
-  text = std::regex_replace(text, title, hostile, std::regex_constants::format_first_only);
+  text.replace(title, text.find('\n', title) - title, hostile);
   ASSERT_NE(text.find("<script>"), std::string::npos);
   std::ofstream(File("hostile.toml")) << text;
   const Outcome o =

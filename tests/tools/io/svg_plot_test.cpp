@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
+#include <sstream>
 #include <string>
 
 namespace coldgas {
@@ -53,15 +53,19 @@ TEST(SvgLinePlot, PointsInsideTheFrameAndABreakAtNaN) {
   EXPECT_NE(svg.find("p &lt;bar&gt; &amp; T"), std::string::npos);
   EXPECT_EQ(svg.find("<bar>"), std::string::npos);
   // Every polyline point lies in the frame: x in [72, 560 - 18], y in [top, 340 - 46].
-  const std::regex point(R"((\d+\.\d+),(\d+\.\d+))");
   int points = 0;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), point); it != std::sregex_iterator(); ++it) {
-    const double x = std::stod((*it)[1]), y = std::stod((*it)[2]);
-    EXPECT_GE(x, 72.0 - 1e-9);
-    EXPECT_LE(x, 560.0 - 18.0 + 1e-9);
-    EXPECT_LE(y, 340.0 - 46.0 + 1e-9);
-    EXPECT_GE(y, 0.0);
-    ++points;
+  for (std::size_t at = svg.find("points=\""); at != std::string::npos; at = svg.find("points=\"", at + 1)) {
+    std::istringstream list(svg.substr(at + 8, svg.find('"', at + 8) - at - 8));
+    for (std::string pair; list >> pair;) {
+      const std::size_t comma = pair.find(',');
+      ASSERT_NE(comma, std::string::npos) << pair;
+      const double x = std::stod(pair.substr(0, comma)), y = std::stod(pair.substr(comma + 1));
+      EXPECT_GE(x, 72.0 - 1e-9);
+      EXPECT_LE(x, 560.0 - 18.0 + 1e-9);
+      EXPECT_LE(y, 340.0 - 46.0 + 1e-9);
+      EXPECT_GE(y, 0.0);
+      ++points;
+    }
   }
   EXPECT_EQ(points, 4);
   // Nothing outside the element: no namespace URL, no link, no url() reference.
