@@ -281,6 +281,26 @@ TEST_F(ReportTest, BadInputExitsTwoAndLeavesNoFile) {
   EXPECT_NE(o.errors.find("design.thrust_N"), std::string::npos) << o.errors;
 }
 
+TEST_F(ReportTest, AWriteThatFailsLeavesNoFile) {
+  // A file-size limit of 20 KB (the report is over 100 KB), SIGXFSZ ignored so that write() fails
+  // with EFBIG instead of killing the process: exit 1, no report and no temporary left, an
+  // older report untouched.
+  std::ofstream(File("r.html")) << "the old report";
+  const Outcome o = Shell(fmt::format("trap '' XFSZ; ulimit -f 20; '{}' report '{}' -q --no-studies -o r.html", kColdgas,
+                                      kScenario));
+  EXPECT_EQ(o.status, 1) << o.errors;
+  EXPECT_NE(o.errors.find("cannot write"), std::string::npos) << o.errors;
+  EXPECT_EQ(ReadAll(File("r.html")), "the old report");
+  EXPECT_EQ(Files(), std::vector<std::string>{"r.html"});
+}
+
+TEST_F(ReportTest, HelpNamesTheDefaultFileAndGivesExamples) {
+  const Outcome o = Shell(fmt::format("'{}' report --help", kColdgas));
+  EXPECT_EQ(o.status, 0);
+  EXPECT_NE(o.output.find("NAME_report.html"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("Examples:\n  coldgas report"), std::string::npos) << o.output;
+}
+
 /// Renders the page in Debian's chromium, headless, into a PNG; returns what the decoder says:
 /// "WIDTH HEIGHT NONBACKGROUND_FRACTION DISTINCT_COLOURS PLOT_BLUE_PIXELS", or "" on failure.
 std::string RenderAndMeasure(const ReportTest& test, const std::string& page, const std::string& png, double& seconds) {
