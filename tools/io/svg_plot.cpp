@@ -30,7 +30,13 @@ std::string TickText(double value, double step) {
   if (std::abs(value) < step * 1e-9) value = 0.0;
   const double magnitude = std::max(std::abs(value), step);
   if (magnitude >= 1e6 || step < 1e-4) return fmt::format("{:.3g}", value);
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  // The fewest decimals that show the step exactly (0.25: two, 0.5: one, 50: none).
+  int decimals = 0;
+  while (decimals < 6) {
+    const double scaled = step * std::pow(10.0, decimals);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * scaled) break;
+    ++decimals;
+  }
   return fmt::format("{:.{}f}", value, decimals);
 }
 
@@ -43,7 +49,13 @@ std::vector<double> AxisTicks(Range r, bool from_zero) {
     r.low -= pad;
     r.high += pad;
   }
-  return NiceTicks(r.low, r.high, 6);
+  // Of 5 to 8 ticks, those that waste the least of the axis beyond the data (then the fewest).
+  std::vector<double> best;
+  for (int target = 5; target <= 8; ++target) {
+    std::vector<double> ticks = NiceTicks(r.low, r.high, target);
+    if (best.empty() || ticks.back() - ticks.front() < (best.back() - best.front()) * (1.0 - 1e-9)) best = std::move(ticks);
+  }
+  return best;
 }
 
 struct LegendEntry {

@@ -74,6 +74,21 @@ TEST(SvgLinePlot, PointsInsideTheFrameAndABreakAtNaN) {
   EXPECT_EQ(svg.find("url("), std::string::npos);
 }
 
+TEST(SvgLinePlot, TickLabelsShowTheStepExactly) {
+  // 0 to 1 in steps of 0.25 (of 5 to 8 ticks, the one that ends at the data): 0.25 and 0.75
+  // need two decimals, not one ("0.2", "0.8" would label the wrong values).
+  LinePlot plot;
+  PlotSeries s;
+  s.x = {0.0, 1.0};
+  s.y = {0.0, 1.0};
+  plot.series.push_back(s);
+  const std::string svg = SvgLinePlot(plot);
+  for (const char* label : {">0.00<", ">0.25<", ">0.50<", ">0.75<", ">1.00<"}) {
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+  }
+  EXPECT_EQ(svg.find(">0.2<"), std::string::npos);
+}
+
 TEST(SvgLinePlot, NoDataSaysSo) {
   LinePlot plot;
   plot.title = "empty";
