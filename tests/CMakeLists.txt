@@ -70,6 +70,7 @@ coldgas_test(test_report coldgas::cli
   tools/io/svg_plot_test.cpp
   tools/cli/report_command_test.cpp
 )
+add_dependencies(test_report coldgas)  # it runs the binary
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.
 coldgas_test(test_studies coldgas::cli
   studies/optimize_test.cpp
