@@ -331,28 +331,45 @@ IntegratorCounters OdeIntegrator::counters() const {
 }
 
 void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_step, double max_step) {
-  AccumulateCounters();
   ++done_.reinitialisations;
   t_ = t0;
   std::copy(y0.begin(), y0.end(), y_.begin());
-  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(Vector(vector_)));
+  std::copy(y0.begin(), y0.end(), NV_DATA_S(Vector(vector_)));
   last_error_.clear();
   if (arkode_) {
-    // ERKStepReset: a one-step method has no history to rebuild; it keeps every option and the
-    // root functions, and costs less than ERKStepReInit (which also reallocates nothing here).
+    // ERKStepReset: a one-step method has no history to rebuild; it keeps every option, the
+    // root functions and the step and RHS counters (so counters() reads them as they are), and
+    // costs less than ERKStepReInit (which also reallocates nothing here).
     Check(ERKStepReset(arkode_, t0, Vector(vector_)), "ERKStepReset");
     Check(ERKStepSetInitStep(arkode_, first_step), "ERKStepSetInitStep");
-    Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");
+    if (max_step != max_step_) Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");  // kept by the reset
+    first_step_ = first_step;
+    max_step_ = max_step;
+    fresh_ = true;
+    stop_deferred_ = false;
   } else {
+    AccumulateCounters();  // CVodeReInit zeroes CVODE's counters
     Check(CVodeReInit(cvode_, t0, Vector(vector_)), "CVodeReInit");
+    base_ = SolverCounters(cvode_, arkode_);
   }
-  base_ = SolverCounters(cvode_, arkode_);
 }
 
+// ARKODE 6.4 returns at a stop time by interpolating there (arkGetDky from its Hermite dense
+// output, one more RHS for the degree-5 interpolant), even when the step ended on it exactly:
+// ~860 instructions a phase, a tenth of the replay. When the first step after Reinit lands on
+// the stop time exactly (t0 + first_step == t_stop in a double, no step limit), ARKODE is not
+// told: that step is taken as it would be with the stop time (the stop time does not clip it),
+// and returns at t_stop with ARKODE's own step result, which the interpolant reproduces there
+// bitwise (bench/mission_bench.cpp). If the step falls short (rejected and retried smaller, or a
+// root), the stop time is given to ARKODE before the next step, which it clips as it always
+// does. An older stop time ARKODE still holds (a phase that ended at a root) is replaced as before.
 void OdeIntegrator::SetStopTime(double t_stop) {
   t_stop_ = t_stop;
   if (arkode_) {
+    stop_deferred_ = fresh_ && !arkode_stop_set_ && max_step_ == 0.0 && first_step_ > 0.0 && t_ + first_step_ == t_stop;
+    if (stop_deferred_) return;
     Check(ERKStepSetStopTime(arkode_, t_stop), "ERKStepSetStopTime");
+    arkode_stop_set_ = true;
   } else {
     Check(CVodeSetStopTime(cvode_, t_stop), "CVodeSetStopTime");
   }
@@ -363,6 +380,12 @@ void OdeIntegrator::Interpolate(double t, std::span<double> y) {
   Check(arkode_ ? ERKStepGetDky(arkode_, t, 0, out) : CVodeGetDky(cvode_, t, 0, out),
         arkode_ ? "ERKStepGetDky" : "CVodeGetDky");
   std::copy_n(NV_DATA_S(out), y.size(), y.begin());
+}
+
+void OdeIntegrator::GiveStopTime() {
+  stop_deferred_ = false;
+  Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
+  arkode_stop_set_ = true;
 }
 
 StepOutcome OdeIntegrator::IntegrateTo(double tout) { return Advance(tout, false); }
@@ -380,6 +403,8 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
     y_good = y_;
     int flag = ARK_SUCCESS;
     long steps = 0;
+    if (stop_deferred_ && !(fresh_ && tout >= t_stop_)) GiveStopTime();
+    fresh_ = false;
     for (int retries = 0;;) {
       if (++steps > options_.max_steps) {  // ERKStepSetMaxNumSteps counts per call: one step here
         last_error_ = fmt::format("more than {} steps towards t = {:.17g} s", options_.max_steps, tout);
@@ -394,10 +419,21 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
         std::copy(y_good.begin(), y_good.end(), N_VGetArrayPointer(y));
         Check(ERKStepReset(arkode_, t_good, y), "ERKStepReset");
         Check(ERKStepSetInitStep(arkode_, 0.25 * h), "ERKStepSetInitStep");
+        stop_deferred_ = false;
         Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
+        arkode_stop_set_ = true;
         continue;
       }
       if (flag < 0) Check(flag, "ERKStepEvolve");  // y_, t_ still hold the last good state: it goes in the message
+      if (stop_deferred_) {
+        if (flag == ARK_SUCCESS && t == t_stop_) {
+          flag = ARK_TSTOP_RETURN;  // on the stop time, as ARKODE would return there
+          stop_deferred_ = false;
+        } else {
+          GiveStopTime();  // short of it: ARKODE clips the next step to it
+        }
+      }
+      if (flag == ARK_TSTOP_RETURN) arkode_stop_set_ = false;  // ARKODE clears its stop time there
       retries = 0;
       t_good = t;
       std::copy_n(N_VGetArrayPointer(y), size, y_good.begin());

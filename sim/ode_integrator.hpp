@@ -92,7 +92,8 @@ class OdeIntegrator {
   /// at order 1 with its own first step. ARKODE ERK takes `first_step` as its first step and
   /// `max_step` as its largest (0: its own estimate / no limit); CVODE ignores both.
   void Reinit(double t0, std::span<const double> y0, double first_step = 0.0, double max_step = 0.0);
-  /// The phase end: the integrator never steps past it and returns exactly there.
+  /// The phase end: the integrator never steps past it and returns exactly there. (ARKODE ERK:
+  /// when the first step after Reinit lands on it exactly, ARKODE is not told, see the .cpp.)
   void SetStopTime(double t_stop);
 
   /// Integrates to the stop time (or tout); returns at the stop time or at the first root.
@@ -111,6 +112,7 @@ class OdeIntegrator {
   StepOutcome Advance(double tout, bool one_step);
   void Check(int flag, const char* function) const;
   void AccumulateCounters();
+  void GiveStopTime();  // ERK: the deferred stop time to ARKODE
   void Release();
 
   OdeSystem& system_;
@@ -134,6 +136,11 @@ class OdeIntegrator {
   IntegratorCounters base_{};  // the solver's own counters at the last (re)initialisation
   std::int64_t root_evaluations_ = 0;  // witness calls, counted by the callback
   double t_stop_ = 0.0;        // the last SetStopTime (ERK retries restore it)
+  double first_step_ = 0.0;    // ERK: the first step of the last Reinit
+  double max_step_ = 0.0;      // ERK: the largest step ARKODE was given (0: no limit, its default)
+  bool fresh_ = false;         // ERK: no step taken since the last Reinit
+  bool stop_deferred_ = false; // ERK: t_stop_ not given to ARKODE (the first step lands on it)
+  bool arkode_stop_set_ = false;  // ERK: ARKODE holds a stop time it has not returned at yet
   std::string last_error_;     // SUNDIALS' own message for the last failure
   friend struct SundialsCallbacks;
 };
