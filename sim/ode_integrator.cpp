@@ -57,12 +57,10 @@ int FixedLinearCombination(int nvec, const realtype* c, N_Vector* X, realtype* z
   return 0;
 }
 
-/// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
-int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+/// z = sum_i c_i X_i for any length (the loops stay out of the 4-element path below).
+[[gnu::noinline]] int AnyLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
-  if (nvec < 1) return -1;
   realtype* zd = NV_DATA_S(z);
-  if (n == 4) return FixedLinearCombination<4>(nvec, c, X, zd);  // the replay's state
   if (n > kShortVector) {
     for (sunindextype j = 0; j < n; ++j) {
       realtype sum = c[0] * NV_DATA_S(X[0])[j];
@@ -83,11 +81,23 @@ int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
   return 0;
 }
 
+/// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
+int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (NV_LENGTH_S(z) == 4) return FixedLinearCombination<4>(nvec, c, X, NV_DATA_S(z));  // the replay's state
+  return AnyLinearCombination(nvec, c, X, z);
+}
+
 /// z = c x (c = 1 is the copy, c = -1 the negation: both exact, as the library's cases).
 void ShortScale(realtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   const realtype* xd = NV_DATA_S(x);
   realtype* zd = NV_DATA_S(z);
+  if (n == 4) {  // the replay's state, unrolled: every load before the stores (z may be x)
+    const realtype z0 = c * xd[0], z1 = c * xd[1], z2 = c * xd[2], z3 = c * xd[3];
+    zd[0] = z0, zd[1] = z1, zd[2] = z2, zd[3] = z3;
+    return;
+  }
   for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
 }
 
@@ -187,7 +197,6 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
       witnesses_(std::move(witnesses)),
       options_(options),
       y_(states_.size(), 0.0),
-      y_good_(states_.size(), 0.0),
       found_(witnesses_.size(), 0) {
   const auto size = static_cast<sunindextype>(states_.size());
   if (size < 1) throw NumericalError("integrator: the system declares no state");
@@ -397,10 +406,7 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
   const auto size = y_.size();
   bool root = false, stop = false;
   if (arkode_) {
-    // Step by step, so that the last accepted step is at hand when a trial stage is refused.
-    double t_good = t_;
-    std::vector<double>& y_good = y_good_;
-    y_good = y_;
+    // Step by step, so that the last accepted step (t_, y_) is at hand when a trial stage is refused.
     int flag = ARK_SUCCESS;
     long steps = 0;
     if (stop_deferred_ && !(fresh_ && tout >= t_stop_)) GiveStopTime();
@@ -416,8 +422,8 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
         ++retries;
         realtype h = 0.0;
         ERKStepGetCurrentStep(arkode_, &h);
-        std::copy(y_good.begin(), y_good.end(), N_VGetArrayPointer(y));
-        Check(ERKStepReset(arkode_, t_good, y), "ERKStepReset");
+        std::copy(y_.begin(), y_.end(), NV_DATA_S(y));
+        Check(ERKStepReset(arkode_, t_, y), "ERKStepReset");
         Check(ERKStepSetInitStep(arkode_, 0.25 * h), "ERKStepSetInitStep");
         stop_deferred_ = false;
         Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
@@ -435,17 +441,15 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
       }
       if (flag == ARK_TSTOP_RETURN) arkode_stop_set_ = false;  // ARKODE clears its stop time there
       retries = 0;
-      t_good = t;
-      std::copy_n(N_VGetArrayPointer(y), size, y_good.begin());
       t_ = t;
-      y_ = y_good;
+      std::copy_n(NV_DATA_S(y), size, y_.begin());
       if (one_step || flag != ARK_SUCCESS) break;
       if (t >= tout) {  // (forward in time) at or past tout with no stop time there: as ARK_NORMAL
         if (t > tout) {
           Check(ERKStepGetDky(arkode_, tout, 0, y), "ERKStepGetDky");
           t = tout;
           t_ = t;
-          std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
+          std::copy_n(NV_DATA_S(y), size, y_.begin());
         }
         break;
       }
@@ -459,9 +463,9 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
     root = flag == CV_ROOT_RETURN;
     stop = flag == CV_TSTOP_RETURN || (!one_step && flag == CV_SUCCESS);
     if (root) Check(CVodeGetRootInfo(cvode_, found_.data()), "CVodeGetRootInfo");
+    t_ = t;
+    std::copy_n(NV_DATA_S(y), size, y_.begin());
   }
-  t_ = t;
-  std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
   StepOutcome outcome;
   outcome.t = t;
   if (root) {

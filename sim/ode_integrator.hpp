@@ -128,8 +128,7 @@ class OdeIntegrator {
   void* linear_ = nullptr;    // SUNLinearSolver (BDF only)
   void* cvode_ = nullptr;      // CVODE memory (Adams, BDF)
   void* arkode_ = nullptr;     // ARKODE ERKStep memory
-  std::vector<double> y_;      // the state at t_
-  std::vector<double> y_good_; // ERK: the last accepted state (retries restart from it)
+  std::vector<double> y_;      // the state at t_ (ERK: the last accepted step, retries restart from it)
   std::vector<int> found_;     // the solver's root flags, one per witness
   double t_ = 0.0;
   IntegratorCounters done_{};  // counters of the finished (reinitialised) segments
