@@ -26,7 +26,10 @@ namespace {
 
 constexpr hsize_t kCorrectionChunkRows = 4096;  // at most; see CorrectionChunkRows
 constexpr hsize_t kTimeseriesChunkRows = 16384;
-constexpr unsigned kDeflateLevel = 4;
+// zlib's fastest level: on the per-correction tables (shuffled float64) it compresses to 18.7 % of
+// the raw size against 17.8 % at level 4, for half the instructions (4.9 k a correction instead
+// of 9.7 k, callgrind, simulate -o of the default mission; bench/mission_bench.cpp).
+constexpr unsigned kDeflateLevel = 1;
 
 template <typename T>
 void WriteScalar(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
