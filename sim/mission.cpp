@@ -206,6 +206,8 @@ class MissionSystem final : public OdeSystem {
     if (mode.feed == Feed::kRegulated) watched_[kRegulatorDropout] = true, watched_[kMassFloor] = true;
     if (mode.feed == Feed::kUnregulated) watched_[kMassFloor] = true, watched_[kThrustCutoff] = plant_.cutoff_pressure_Pa > 0.0;
   }
+  /// Whether any witness is watched in this mode (the integrator skips root finding otherwise).
+  bool WatchesAny() const { return std::find(watched_.begin(), watched_.end(), true) != watched_.end(); }
   /// Only the feed's witnesses (the control's still end their phase).
   void DisableWitnesses() { watched_[kRegulatorDropout] = watched_[kMassFloor] = watched_[kThrustCutoff] = false; }
   /// simulation.control = "closed_loop": the target angle about the axis and the rate scale.
@@ -722,6 +724,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     const bool open_ended = simulation_.control == ControlMode::kClosedLoop &&
                             (phase == Phase::kCoast || phase == Phase::kSecondJet);
     const double max_step = open_ended ? design_.firing_time_s + design_.coast_time_s : 0.0;
+    integrator_.WatchWitnesses(system_.WatchesAny());
     integrator_.Reinit(t, y, open_ended ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
     integrator_.SetStopTime(t_end);
     const StepOutcome outcome = Integrate(t_begin, t_end);

@@ -225,21 +225,28 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
   const int root_count = static_cast<int>(witnesses_.size());
   try {
     if (options.method == IntegratorMethod::kArkodeErk) {
-      arkode_ = ERKStepCreate(&SundialsCallbacks::Rhs, 0.0, y, context);
-      if (!arkode_) throw NumericalError("ARKODE: out of memory creating the integrator");
-      Check(ERKStepSetErrHandlerFn(arkode_, &SundialsCallbacks::Error, this), "ERKStepSetErrHandlerFn");
-      Check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
-      Check(ERKStepSVtolerances(arkode_, options.relative_tolerance, atol), "ERKStepSVtolerances");
-      // The default Hermite dense output (degree 5) for root location: a cubic would save one RHS
-      // a step but puts the dropout ~1e-8 s off (Events.RegulatorDropoutAtItsExactTime: 1e-9 s).
-      Check(ERKStepSetTableNum(arkode_, kErkTable), "ERKStepSetTableNum");
-      Check(ERKStepSetMaxNumSteps(arkode_, options.max_steps), "ERKStepSetMaxNumSteps");
-      // The witnesses, once: the registration survives every reset.
-      if (root_count > 0) {
-        Check(ERKStepRootInit(arkode_, root_count, &SundialsCallbacks::Roots), "ERKStepRootInit");
-        Check(ERKStepSetRootDirection(arkode_, directions.data()), "ERKStepSetRootDirection");
-        Check(ERKStepSetNoInactiveRootWarn(arkode_), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
+      // Two ERKSteps with the same options, the first with the witnesses' root functions (their
+      // registration survives every reset), the second without, for the phases that watch none:
+      // root finding is ~800 instructions a phase (a witness evaluation at the start and after
+      // each step, ARKODE's checks), a coast's share of the replay (bench/mission_bench.cpp).
+      for (int i = 0; i < (root_count > 0 ? 2 : 1); ++i) {
+        void* erk = ERKStepCreate(&SundialsCallbacks::Rhs, 0.0, y, context);
+        if (!erk) throw NumericalError("ARKODE: out of memory creating the integrator");
+        erk_[i].memory = erk;
+        Check(ERKStepSetErrHandlerFn(erk, &SundialsCallbacks::Error, this), "ERKStepSetErrHandlerFn");
+        Check(ERKStepSetUserData(erk, this), "ERKStepSetUserData");
+        Check(ERKStepSVtolerances(erk, options.relative_tolerance, atol), "ERKStepSVtolerances");
+        // The default Hermite dense output (degree 5) for root location: a cubic would save one RHS
+        // a step but puts the dropout ~1e-8 s off (Events.RegulatorDropoutAtItsExactTime: 1e-9 s).
+        Check(ERKStepSetTableNum(erk, kErkTable), "ERKStepSetTableNum");
+        Check(ERKStepSetMaxNumSteps(erk, options.max_steps), "ERKStepSetMaxNumSteps");
+        if (i == 0 && root_count > 0) {
+          Check(ERKStepRootInit(erk, root_count, &SundialsCallbacks::Roots), "ERKStepRootInit");
+          Check(ERKStepSetRootDirection(erk, directions.data()), "ERKStepSetRootDirection");
+          Check(ERKStepSetNoInactiveRootWarn(erk), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
+        }
       }
+      arkode_ = erk_[0].memory;
       return;
     }
     const bool adams = options.method == IntegratorMethod::kCvodeAdams;
@@ -280,7 +287,9 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
 OdeIntegrator::~OdeIntegrator() { Release(); }
 
 void OdeIntegrator::Release() {
-  if (arkode_) ERKStepFree(&arkode_);
+  for (ErkMemory& erk : erk_) {
+    if (erk.memory) ERKStepFree(&erk.memory);
+  }
   if (cvode_) CVodeFree(&cvode_);
   if (solver_) SUNNonlinSolFree(static_cast<SUNNonlinearSolver>(solver_));
   if (linear_) SUNLinSolFree(static_cast<SUNLinearSolver>(linear_));
@@ -292,6 +301,7 @@ void OdeIntegrator::Release() {
     SUNContext context = Context(context_);
     SUNContext_Free(&context);
   }
+  erk_active_ = &erk_[0];
   arkode_ = cvode_ = solver_ = linear_ = matrix_ = atol_ = vector_ = dense_ = context_ = nullptr;
 }
 
@@ -311,28 +321,39 @@ void OdeIntegrator::Check(int flag, const char* function) const {
 
 namespace {
 /// The solver's own step and RHS counters (since its last CVodeReInit; ERKStepReset keeps them).
-IntegratorCounters SolverCounters(void* cvode, void* arkode) {
+void AddSolverCounters(void* cvode, void* arkode, IntegratorCounters& counters) {
   long steps = 0, rhs = 0;
   if (arkode) {
     ERKStepGetNumSteps(arkode, &steps);
     ERKStepGetNumRhsEvals(arkode, &rhs);
-  } else {
+  } else if (cvode) {
     CVodeGetNumSteps(cvode, &steps);
     CVodeGetNumRhsEvals(cvode, &rhs);
   }
-  return {steps, rhs, 0, 0};
+  counters.steps += steps;
+  counters.rhs_evaluations += rhs;
 }
 }  // namespace
 
+IntegratorCounters OdeIntegrator::SolverCounters() const {
+  IntegratorCounters counters;
+  if (arkode_) {
+    for (const ErkMemory& erk : erk_) AddSolverCounters(nullptr, erk.memory, counters);
+  } else {
+    AddSolverCounters(cvode_, nullptr, counters);
+  }
+  return counters;
+}
+
 void OdeIntegrator::AccumulateCounters() {
-  const IntegratorCounters now = SolverCounters(cvode_, arkode_);
+  const IntegratorCounters now = SolverCounters();
   done_.steps += now.steps - base_.steps;
   done_.rhs_evaluations += now.rhs_evaluations - base_.rhs_evaluations;
 }
 
 IntegratorCounters OdeIntegrator::counters() const {
   IntegratorCounters total = done_;
-  const IntegratorCounters now = SolverCounters(cvode_, arkode_);
+  const IntegratorCounters now = SolverCounters();
   total.steps += now.steps - base_.steps;
   total.rhs_evaluations += now.rhs_evaluations - base_.rhs_evaluations;
   total.root_evaluations = root_evaluations_;  // counted here: ERKStepReset restarts ARKODE's own count
@@ -346,20 +367,22 @@ void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_s
   std::copy(y0.begin(), y0.end(), NV_DATA_S(Vector(vector_)));
   last_error_.clear();
   if (arkode_) {
+    erk_active_ = &erk_[watch_ || !erk_[1].memory ? 0 : 1];
+    arkode_ = erk_active_->memory;
     // ERKStepReset: a one-step method has no history to rebuild; it keeps every option, the
     // root functions and the step and RHS counters (so counters() reads them as they are), and
     // costs less than ERKStepReInit (which also reallocates nothing here).
     Check(ERKStepReset(arkode_, t0, Vector(vector_)), "ERKStepReset");
     Check(ERKStepSetInitStep(arkode_, first_step), "ERKStepSetInitStep");
-    if (max_step != max_step_) Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");  // kept by the reset
+    if (max_step != erk_active_->max_step) Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");  // kept by the reset
     first_step_ = first_step;
-    max_step_ = max_step;
+    erk_active_->max_step = max_step;
     fresh_ = true;
     stop_deferred_ = false;
   } else {
     AccumulateCounters();  // CVodeReInit zeroes CVODE's counters
     Check(CVodeReInit(cvode_, t0, Vector(vector_)), "CVodeReInit");
-    base_ = SolverCounters(cvode_, arkode_);
+    base_ = SolverCounters();
   }
 }
 
@@ -375,10 +398,10 @@ void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_s
 void OdeIntegrator::SetStopTime(double t_stop) {
   t_stop_ = t_stop;
   if (arkode_) {
-    stop_deferred_ = fresh_ && !arkode_stop_set_ && max_step_ == 0.0 && first_step_ > 0.0 && t_ + first_step_ == t_stop;
+    stop_deferred_ = fresh_ && !erk_active_->stop_set && erk_active_->max_step == 0.0 && first_step_ > 0.0 && t_ + first_step_ == t_stop;
     if (stop_deferred_) return;
     Check(ERKStepSetStopTime(arkode_, t_stop), "ERKStepSetStopTime");
-    arkode_stop_set_ = true;
+    erk_active_->stop_set = true;
   } else {
     Check(CVodeSetStopTime(cvode_, t_stop), "CVodeSetStopTime");
   }
@@ -394,7 +417,7 @@ void OdeIntegrator::Interpolate(double t, std::span<double> y) {
 void OdeIntegrator::GiveStopTime() {
   stop_deferred_ = false;
   Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
-  arkode_stop_set_ = true;
+  erk_active_->stop_set = true;
 }
 
 StepOutcome OdeIntegrator::IntegrateTo(double tout) { return Advance(tout, false); }
@@ -427,7 +450,7 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
         Check(ERKStepSetInitStep(arkode_, 0.25 * h), "ERKStepSetInitStep");
         stop_deferred_ = false;
         Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
-        arkode_stop_set_ = true;
+        erk_active_->stop_set = true;
         continue;
       }
       if (flag < 0) Check(flag, "ERKStepEvolve");  // y_, t_ still hold the last good state: it goes in the message
@@ -439,7 +462,7 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
           GiveStopTime();  // short of it: ARKODE clips the next step to it
         }
       }
-      if (flag == ARK_TSTOP_RETURN) arkode_stop_set_ = false;  // ARKODE clears its stop time there
+      if (flag == ARK_TSTOP_RETURN) erk_active_->stop_set = false;  // ARKODE clears its stop time there
       retries = 0;
       t_ = t;
       std::copy_n(NV_DATA_S(y), size, y_.begin());

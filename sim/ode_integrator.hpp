@@ -92,6 +92,10 @@ class OdeIntegrator {
   /// at order 1 with its own first step. ARKODE ERK takes `first_step` as its first step and
   /// `max_step` as its largest (0: its own estimate / no limit); CVODE ignores both.
   void Reinit(double t0, std::span<const double> y0, double first_step = 0.0, double max_step = 0.0);
+  /// Whether the phases from the next Reinit on watch any witness (default: yes). ARKODE ERK: a
+  /// phase that watches none (every witness constant) is integrated without root finding, by a
+  /// second ERKStep with the same options (the same steps bit for bit; CVODE ignores it).
+  void WatchWitnesses(bool watch) { watch_ = watch; }
   /// The phase end: the integrator never steps past it and returns exactly there. (ARKODE ERK:
   /// when the first step after Reinit lands on it exactly, ARKODE is not told, see the .cpp.)
   void SetStopTime(double t_stop);
@@ -112,6 +116,7 @@ class OdeIntegrator {
   StepOutcome Advance(double tout, bool one_step);
   void Check(int flag, const char* function) const;
   void AccumulateCounters();
+  IntegratorCounters SolverCounters() const;  // steps and RHS of the solver (ERK: both memories)
   void GiveStopTime();  // ERK: the deferred stop time to ARKODE
   void Release();
 
@@ -127,7 +132,15 @@ class OdeIntegrator {
   void* matrix_ = nullptr;    // SUNMatrix (BDF only)
   void* linear_ = nullptr;    // SUNLinearSolver (BDF only)
   void* cvode_ = nullptr;      // CVODE memory (Adams, BDF)
-  void* arkode_ = nullptr;     // ARKODE ERKStep memory
+  void* arkode_ = nullptr;     // ARKODE ERKStep memory in use: erk_[0] or erk_[1]
+  struct ErkMemory {
+    void* memory = nullptr;
+    double max_step = 0.0;     // the largest step it was given (0: no limit, its default)
+    bool stop_set = false;     // it holds a stop time it has not returned at yet
+  };
+  ErkMemory erk_[2];           // [0] with the witnesses' root functions, [1] without (none watched)
+  ErkMemory* erk_active_ = &erk_[0];
+  bool watch_ = true;          // WatchWitnesses, for the next Reinit
   std::vector<double> y_;      // the state at t_ (ERK: the last accepted step, retries restart from it)
   std::vector<int> found_;     // the solver's root flags, one per witness
   double t_ = 0.0;
@@ -136,10 +149,8 @@ class OdeIntegrator {
   std::int64_t root_evaluations_ = 0;  // witness calls, counted by the callback
   double t_stop_ = 0.0;        // the last SetStopTime (ERK retries restore it)
   double first_step_ = 0.0;    // ERK: the first step of the last Reinit
-  double max_step_ = 0.0;      // ERK: the largest step ARKODE was given (0: no limit, its default)
   bool fresh_ = false;         // ERK: no step taken since the last Reinit
   bool stop_deferred_ = false; // ERK: t_stop_ not given to ARKODE (the first step lands on it)
-  bool arkode_stop_set_ = false;  // ERK: ARKODE holds a stop time it has not returned at yet
   std::string last_error_;     // SUNDIALS' own message for the last failure
   friend struct SundialsCallbacks;
 };
