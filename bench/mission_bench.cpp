@@ -40,6 +40,66 @@
 //   6.4: its first stage reuses f(t_n) of the last step, so a mode change without a reset fails
 //   the error test (measured: a jump in the RHS at a stop time without ERKStepReset fails with
 //   ARK_ERR_FAILURE).
+// - Issue 15, second session (callgrind instructions per correction, simulate --json of the
+//   default mission, startup removed by differencing 1000 and 11000 corrections; wall and CPU
+//   times on this shared 2-core machine move by 30 % from run to run, instructions by < 0.1 %).
+//   Every step gives bitwise the same corrections, closed form, events and samples on 14 variants
+//   (rewarming, mass flow, closed loop, three axes, free rest, full output, real gas with the
+//   isenthalpic regulator, one correction, the report's cases, CVODE); only the counters move.
+//                                                     replay    simulate -o
+//     before (this session's main)                    27.3 k    40.6 k
+//     1. no interpolation at the stop time the first
+//        step lands on exactly (ARKODE 6.4 returns at a
+//        stop time by arkGetDky from its Hermite dense
+//        output, one RHS and ~860 instructions a phase,
+//        even when the step ended there; it is now told
+//        the stop time only if the step falls short);
+//        the counters read once (ERKStepReset keeps
+//        them), the max step set only when it changes  23.8 k    -        (24 -> 21 RHS)
+//     2. the 4-element scale unrolled, the linear
+//        combination's general path out of line, one
+//        copy of the state per step instead of three   22.3 k    35.6 k
+//     3. the HDF5 ledger deflated at level 1, not 4
+//        (18.7 % of the raw size instead of 17.8 %;
+//        tools/io/result_file.cpp)                               30.8 k  (zlib 9.7 k -> 4.9 k)
+//     4. phases that watch no witness (the coast, a
+//        relaxing rest) on a second ERKStep without
+//        root finding (6 -> 4 witness evaluations)     21.6 k    30.1 k
+//   In all: replay -21 %, simulate -o -26 %. Without compression the ledger would cost 23.6 k
+//   (-o), but the file is 4.6x larger (2.3 MB for 11000 corrections instead of 0.5 MB): not done.
+//   CPU time, medians of 3 (BM_* at 10^5 corrections, machine loaded, load average ~6):
+//     odeint reference (BM_OdeintReference)      0.29 us a correction
+//     arkode-erk replay (BM_ReplayScaling)        1.9 us (6.6x odeint; before 3.02 us, 8.4x)
+//     replay + HDF5 file (BM_ReplayToResultFile)  3.1-3.9 us (two runs of 3; before 4.48 us)
+//     cvode-adams (BM_ReplayScalingAdams)        12.1 us (24 steps, 38 RHS, 27 witness evaluations;
+//                                                123 k instructions, 5.7x ERK)
+//     cvode-bdf (BM_ReplayScalingBdf)            64 us   (58 steps, 71 RHS, 61 witness evaluations;
+//                                                486 k instructions, 22x ERK)
+//   simulate at 10^5 corrections, CPU time (user + sys), minimum of 7: --json 2.8 -> 2.4 us,
+//   -o 4.2 -> 3.4 us (steps 1-3; 10 ms resolution). ERK stays the default (Adams 5.7x, BDF 22x).
+//   The floor, callgrind profile of the replay after step 4 (21.6 k instructions a correction):
+//     ARKODE's own code                        12.5 k  57.6 %  erkStep_TakeStep 4.3 k (19.7 %),
+//                                                              erkStep_ComputeSolutions 2.0 k (9.2 %),
+//                                                              arkEvolve 0.9 k, arkAdapt 0.7 k,
+//                                                              arkInitialSetup 0.6 k (3 resets),
+//                                                              root finding 1.2 k, FullRHS 0.4 k,
+//                                                              arkCompleteStep 0.4 k
+//     SUNDIALS' N_V* dispatch, SUNRpowerR       1.6 k   7.5 %
+//     pow (ARKODE's step controller)            0.7 k   3.1 %
+//     the vector kernels ARKODE asks for        3.4 k  15.6 %  linear combination 2.2 k (10 %)
+//     right-hand side and witnesses             2.0 k   9.3 %  21 RHS, 4 witness evaluations
+//     the wrapper (sim/ode_integrator.cpp)      0.7 k   3.3 %
+//     the replay (phases, the row)              0.6 k   3.0 %
+//   ARKODE and what it calls of SUNDIALS and libm is 14.8 k, 68 %, with 3 steps and 3 resets a
+//   correction that the schedule needs: at the 9-11 G instructions/s this machine runs the
+//   replay at, 1.35-1.6 us a correction by itself, above the goal of ~1 us (3x odeint) even if
+//   the right-hand side, the vector arithmetic and the replay cost nothing. The goal is not
+//   reachable with ARKODE 6.4 as the integrator; the replay is now 1.46x that floor. The HDF5
+//   ledger adds 8.5 k (zlib 4.9 k, HDF5's chunk buffers and memset 1.5 k, HDF5 1.0 k, the
+//   closed-form row 0.4 k, the columns 0.6 k): simulate -o at 30.1 k (~3 us) against the goal of
+//   1.5 us, which the replay alone exceeds. Left: releases after 6.4 can stop at a stop time
+//   without interpolating and clear a stop time (ERKStepSetInterpolateStopTime,
+//   ERKStepClearStopTime), which would make step 1 an option; Debian 12 has 6.4.1.
 #include <benchmark/benchmark.h>
 #include <boost/numeric/odeint.hpp>
 
