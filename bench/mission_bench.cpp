@@ -67,16 +67,17 @@
 //        root finding (6 -> 4 witness evaluations)     21.6 k    30.1 k
 //   In all: replay -21 %, simulate -o -26 %. Without compression the ledger would cost 23.6 k
 //   (-o), but the file is 4.6x larger (2.3 MB for 11000 corrections instead of 0.5 MB): not done.
-//   CPU time, medians of 3 (BM_* at 10^5 corrections, machine loaded, load average ~6):
-//     odeint reference (BM_OdeintReference)      0.29 us a correction
-//     arkode-erk replay (BM_ReplayScaling)        1.9 us (6.6x odeint; before 3.02 us, 8.4x)
-//     replay + HDF5 file (BM_ReplayToResultFile)  3.1-3.9 us (two runs of 3; before 4.48 us)
+//   CPU time, medians of 5 (3 for CVODE) at 10^5 corrections, machine loaded (load average ~5.5):
+//     odeint reference (BM_OdeintReference)      0.30 us a correction
+//     arkode-erk replay (BM_ReplayScaling)        1.95 us (6.6x odeint; before 3.02 us, 8.4x)
+//     replay + HDF5 file (BM_ReplayToResultFile)  2.85 us (a run of 3: 3.9 us; before 4.48 us)
 //     cvode-adams (BM_ReplayScalingAdams)        12.1 us (24 steps, 38 RHS, 27 witness evaluations;
 //                                                123 k instructions, 5.7x ERK)
 //     cvode-bdf (BM_ReplayScalingBdf)            64 us   (58 steps, 71 RHS, 61 witness evaluations;
 //                                                486 k instructions, 22x ERK)
-//   simulate at 10^5 corrections, CPU time (user + sys), minimum of 7: --json 2.8 -> 2.4 us,
-//   -o 4.2 -> 3.4 us (steps 1-3; 10 ms resolution). ERK stays the default (Adams 5.7x, BDF 22x).
+//   simulate at 10^5 corrections, the whole process, CPU time (user + sys), minimum of 5, before
+//   and after interleaved: --json 2.8 -> 2.1 us, -o 4.0 -> 3.2 us (0.1 us resolution). ERK stays
+//   the default (Adams 5.7x, BDF 22x its instructions).
 //   The floor, callgrind profile of the replay after step 4 (21.6 k instructions a correction):
 //     ARKODE's own code                        12.5 k  57.6 %  erkStep_TakeStep 4.3 k (19.7 %),
 //                                                              erkStep_ComputeSolutions 2.0 k (9.2 %),
