@@ -57,12 +57,10 @@ int FixedLinearCombination(int nvec, const realtype* c, N_Vector* X, realtype* z
   return 0;
 }
 
-/// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
-int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+/// z = sum_i c_i X_i for any length (the loops stay out of the 4-element path below).
+[[gnu::noinline]] int AnyLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
-  if (nvec < 1) return -1;
   realtype* zd = NV_DATA_S(z);
-  if (n == 4) return FixedLinearCombination<4>(nvec, c, X, zd);  // the replay's state
   if (n > kShortVector) {
     for (sunindextype j = 0; j < n; ++j) {
       realtype sum = c[0] * NV_DATA_S(X[0])[j];
@@ -83,11 +81,23 @@ int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
   return 0;
 }
 
+/// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
+int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (NV_LENGTH_S(z) == 4) return FixedLinearCombination<4>(nvec, c, X, NV_DATA_S(z));  // the replay's state
+  return AnyLinearCombination(nvec, c, X, z);
+}
+
 /// z = c x (c = 1 is the copy, c = -1 the negation: both exact, as the library's cases).
 void ShortScale(realtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   const realtype* xd = NV_DATA_S(x);
   realtype* zd = NV_DATA_S(z);
+  if (n == 4) {  // the replay's state, unrolled: every load before the stores (z may be x)
+    const realtype z0 = c * xd[0], z1 = c * xd[1], z2 = c * xd[2], z3 = c * xd[3];
+    zd[0] = z0, zd[1] = z1, zd[2] = z2, zd[3] = z3;
+    return;
+  }
   for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
 }
 
@@ -187,7 +197,6 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
       witnesses_(std::move(witnesses)),
       options_(options),
       y_(states_.size(), 0.0),
-      y_good_(states_.size(), 0.0),
       found_(witnesses_.size(), 0) {
   const auto size = static_cast<sunindextype>(states_.size());
   if (size < 1) throw NumericalError("integrator: the system declares no state");
@@ -216,21 +225,28 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
   const int root_count = static_cast<int>(witnesses_.size());
   try {
     if (options.method == IntegratorMethod::kArkodeErk) {
-      arkode_ = ERKStepCreate(&SundialsCallbacks::Rhs, 0.0, y, context);
-      if (!arkode_) throw NumericalError("ARKODE: out of memory creating the integrator");
-      Check(ERKStepSetErrHandlerFn(arkode_, &SundialsCallbacks::Error, this), "ERKStepSetErrHandlerFn");
-      Check(ERKStepSetUserData(arkode_, this), "ERKStepSetUserData");
-      Check(ERKStepSVtolerances(arkode_, options.relative_tolerance, atol), "ERKStepSVtolerances");
-      // The default Hermite dense output (degree 5) for root location: a cubic would save one RHS
-      // a step but puts the dropout ~1e-8 s off (Events.RegulatorDropoutAtItsExactTime: 1e-9 s).
-      Check(ERKStepSetTableNum(arkode_, kErkTable), "ERKStepSetTableNum");
-      Check(ERKStepSetMaxNumSteps(arkode_, options.max_steps), "ERKStepSetMaxNumSteps");
-      // The witnesses, once: the registration survives every reset.
-      if (root_count > 0) {
-        Check(ERKStepRootInit(arkode_, root_count, &SundialsCallbacks::Roots), "ERKStepRootInit");
-        Check(ERKStepSetRootDirection(arkode_, directions.data()), "ERKStepSetRootDirection");
-        Check(ERKStepSetNoInactiveRootWarn(arkode_), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
+      // Two ERKSteps with the same options, the first with the witnesses' root functions (their
+      // registration survives every reset), the second without, for the phases that watch none:
+      // root finding is ~800 instructions a phase (a witness evaluation at the start and after
+      // each step, ARKODE's checks), a coast's share of the replay (bench/mission_bench.cpp).
+      for (int i = 0; i < (root_count > 0 ? 2 : 1); ++i) {
+        void* erk = ERKStepCreate(&SundialsCallbacks::Rhs, 0.0, y, context);
+        if (!erk) throw NumericalError("ARKODE: out of memory creating the integrator");
+        erk_[i].memory = erk;
+        Check(ERKStepSetErrHandlerFn(erk, &SundialsCallbacks::Error, this), "ERKStepSetErrHandlerFn");
+        Check(ERKStepSetUserData(erk, this), "ERKStepSetUserData");
+        Check(ERKStepSVtolerances(erk, options.relative_tolerance, atol), "ERKStepSVtolerances");
+        // The default Hermite dense output (degree 5) for root location: a cubic would save one RHS
+        // a step but puts the dropout ~1e-8 s off (Events.RegulatorDropoutAtItsExactTime: 1e-9 s).
+        Check(ERKStepSetTableNum(erk, kErkTable), "ERKStepSetTableNum");
+        Check(ERKStepSetMaxNumSteps(erk, options.max_steps), "ERKStepSetMaxNumSteps");
+        if (i == 0 && root_count > 0) {
+          Check(ERKStepRootInit(erk, root_count, &SundialsCallbacks::Roots), "ERKStepRootInit");
+          Check(ERKStepSetRootDirection(erk, directions.data()), "ERKStepSetRootDirection");
+          Check(ERKStepSetNoInactiveRootWarn(erk), "ERKStepSetNoInactiveRootWarn");  // needs the root memory
+        }
       }
+      arkode_ = erk_[0].memory;
       return;
     }
     const bool adams = options.method == IntegratorMethod::kCvodeAdams;
@@ -271,7 +287,9 @@ OdeIntegrator::OdeIntegrator(OdeSystem& system, std::vector<StateVariable> state
 OdeIntegrator::~OdeIntegrator() { Release(); }
 
 void OdeIntegrator::Release() {
-  if (arkode_) ERKStepFree(&arkode_);
+  for (ErkMemory& erk : erk_) {
+    if (erk.memory) ERKStepFree(&erk.memory);
+  }
   if (cvode_) CVodeFree(&cvode_);
   if (solver_) SUNNonlinSolFree(static_cast<SUNNonlinearSolver>(solver_));
   if (linear_) SUNLinSolFree(static_cast<SUNLinearSolver>(linear_));
@@ -283,6 +301,7 @@ void OdeIntegrator::Release() {
     SUNContext context = Context(context_);
     SUNContext_Free(&context);
   }
+  erk_active_ = &erk_[0];
   arkode_ = cvode_ = solver_ = linear_ = matrix_ = atol_ = vector_ = dense_ = context_ = nullptr;
 }
 
@@ -302,28 +321,39 @@ void OdeIntegrator::Check(int flag, const char* function) const {
 
 namespace {
 /// The solver's own step and RHS counters (since its last CVodeReInit; ERKStepReset keeps them).
-IntegratorCounters SolverCounters(void* cvode, void* arkode) {
+void AddSolverCounters(void* cvode, void* arkode, IntegratorCounters& counters) {
   long steps = 0, rhs = 0;
   if (arkode) {
     ERKStepGetNumSteps(arkode, &steps);
     ERKStepGetNumRhsEvals(arkode, &rhs);
-  } else {
+  } else if (cvode) {
     CVodeGetNumSteps(cvode, &steps);
     CVodeGetNumRhsEvals(cvode, &rhs);
   }
-  return {steps, rhs, 0, 0};
+  counters.steps += steps;
+  counters.rhs_evaluations += rhs;
 }
 }  // namespace
 
+IntegratorCounters OdeIntegrator::SolverCounters() const {
+  IntegratorCounters counters;
+  if (arkode_) {
+    for (const ErkMemory& erk : erk_) AddSolverCounters(nullptr, erk.memory, counters);
+  } else {
+    AddSolverCounters(cvode_, nullptr, counters);
+  }
+  return counters;
+}
+
 void OdeIntegrator::AccumulateCounters() {
-  const IntegratorCounters now = SolverCounters(cvode_, arkode_);
+  const IntegratorCounters now = SolverCounters();
   done_.steps += now.steps - base_.steps;
   done_.rhs_evaluations += now.rhs_evaluations - base_.rhs_evaluations;
 }
 
 IntegratorCounters OdeIntegrator::counters() const {
   IntegratorCounters total = done_;
-  const IntegratorCounters now = SolverCounters(cvode_, arkode_);
+  const IntegratorCounters now = SolverCounters();
   total.steps += now.steps - base_.steps;
   total.rhs_evaluations += now.rhs_evaluations - base_.rhs_evaluations;
   total.root_evaluations = root_evaluations_;  // counted here: ERKStepReset restarts ARKODE's own count
@@ -331,28 +361,47 @@ IntegratorCounters OdeIntegrator::counters() const {
 }
 
 void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_step, double max_step) {
-  AccumulateCounters();
   ++done_.reinitialisations;
   t_ = t0;
   std::copy(y0.begin(), y0.end(), y_.begin());
-  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(Vector(vector_)));
+  std::copy(y0.begin(), y0.end(), NV_DATA_S(Vector(vector_)));
   last_error_.clear();
   if (arkode_) {
-    // ERKStepReset: a one-step method has no history to rebuild; it keeps every option and the
-    // root functions, and costs less than ERKStepReInit (which also reallocates nothing here).
+    erk_active_ = &erk_[watch_ || !erk_[1].memory ? 0 : 1];
+    arkode_ = erk_active_->memory;
+    // ERKStepReset: a one-step method has no history to rebuild; it keeps every option, the
+    // root functions and the step and RHS counters (so counters() reads them as they are), and
+    // costs less than ERKStepReInit (which also reallocates nothing here).
     Check(ERKStepReset(arkode_, t0, Vector(vector_)), "ERKStepReset");
     Check(ERKStepSetInitStep(arkode_, first_step), "ERKStepSetInitStep");
-    Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");
+    if (max_step != erk_active_->max_step) Check(ERKStepSetMaxStep(arkode_, max_step), "ERKStepSetMaxStep");  // kept by the reset
+    first_step_ = first_step;
+    erk_active_->max_step = max_step;
+    fresh_ = true;
+    stop_deferred_ = false;
   } else {
+    AccumulateCounters();  // CVodeReInit zeroes CVODE's counters
     Check(CVodeReInit(cvode_, t0, Vector(vector_)), "CVodeReInit");
+    base_ = SolverCounters();
   }
-  base_ = SolverCounters(cvode_, arkode_);
 }
 
+// ARKODE 6.4 returns at a stop time by interpolating there (arkGetDky from its Hermite dense
+// output, one more RHS for the degree-5 interpolant), even when the step ended on it exactly:
+// ~860 instructions a phase, a tenth of the replay. When the first step after Reinit lands on
+// the stop time exactly (t0 + first_step == t_stop in a double, no step limit), ARKODE is not
+// told: that step is taken as it would be with the stop time (the stop time does not clip it),
+// and returns at t_stop with ARKODE's own step result, which the interpolant reproduces there
+// bitwise (bench/mission_bench.cpp). If the step falls short (rejected and retried smaller, or a
+// root), the stop time is given to ARKODE before the next step, which it clips as it always
+// does. An older stop time ARKODE still holds (a phase that ended at a root) is replaced as before.
 void OdeIntegrator::SetStopTime(double t_stop) {
   t_stop_ = t_stop;
   if (arkode_) {
+    stop_deferred_ = fresh_ && !erk_active_->stop_set && erk_active_->max_step == 0.0 && first_step_ > 0.0 && t_ + first_step_ == t_stop;
+    if (stop_deferred_) return;
     Check(ERKStepSetStopTime(arkode_, t_stop), "ERKStepSetStopTime");
+    erk_active_->stop_set = true;
   } else {
     Check(CVodeSetStopTime(cvode_, t_stop), "CVodeSetStopTime");
   }
@@ -365,6 +414,12 @@ void OdeIntegrator::Interpolate(double t, std::span<double> y) {
   std::copy_n(NV_DATA_S(out), y.size(), y.begin());
 }
 
+void OdeIntegrator::GiveStopTime() {
+  stop_deferred_ = false;
+  Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
+  erk_active_->stop_set = true;
+}
+
 StepOutcome OdeIntegrator::IntegrateTo(double tout) { return Advance(tout, false); }
 StepOutcome OdeIntegrator::Step(double tout) { return Advance(tout, true); }
 
@@ -374,12 +429,11 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
   const auto size = y_.size();
   bool root = false, stop = false;
   if (arkode_) {
-    // Step by step, so that the last accepted step is at hand when a trial stage is refused.
-    double t_good = t_;
-    std::vector<double>& y_good = y_good_;
-    y_good = y_;
+    // Step by step, so that the last accepted step (t_, y_) is at hand when a trial stage is refused.
     int flag = ARK_SUCCESS;
     long steps = 0;
+    if (stop_deferred_ && !(fresh_ && tout >= t_stop_)) GiveStopTime();
+    fresh_ = false;
     for (int retries = 0;;) {
       if (++steps > options_.max_steps) {  // ERKStepSetMaxNumSteps counts per call: one step here
         last_error_ = fmt::format("more than {} steps towards t = {:.17g} s", options_.max_steps, tout);
@@ -391,25 +445,34 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
         ++retries;
         realtype h = 0.0;
         ERKStepGetCurrentStep(arkode_, &h);
-        std::copy(y_good.begin(), y_good.end(), N_VGetArrayPointer(y));
-        Check(ERKStepReset(arkode_, t_good, y), "ERKStepReset");
+        std::copy(y_.begin(), y_.end(), NV_DATA_S(y));
+        Check(ERKStepReset(arkode_, t_, y), "ERKStepReset");
         Check(ERKStepSetInitStep(arkode_, 0.25 * h), "ERKStepSetInitStep");
+        stop_deferred_ = false;
         Check(ERKStepSetStopTime(arkode_, t_stop_), "ERKStepSetStopTime");
+        erk_active_->stop_set = true;
         continue;
       }
       if (flag < 0) Check(flag, "ERKStepEvolve");  // y_, t_ still hold the last good state: it goes in the message
+      if (stop_deferred_) {
+        if (flag == ARK_SUCCESS && t == t_stop_) {
+          flag = ARK_TSTOP_RETURN;  // on the stop time, as ARKODE would return there
+          stop_deferred_ = false;
+        } else {
+          GiveStopTime();  // short of it: ARKODE clips the next step to it
+        }
+      }
+      if (flag == ARK_TSTOP_RETURN) erk_active_->stop_set = false;  // ARKODE clears its stop time there
       retries = 0;
-      t_good = t;
-      std::copy_n(N_VGetArrayPointer(y), size, y_good.begin());
       t_ = t;
-      y_ = y_good;
+      std::copy_n(NV_DATA_S(y), size, y_.begin());
       if (one_step || flag != ARK_SUCCESS) break;
       if (t >= tout) {  // (forward in time) at or past tout with no stop time there: as ARK_NORMAL
         if (t > tout) {
           Check(ERKStepGetDky(arkode_, tout, 0, y), "ERKStepGetDky");
           t = tout;
           t_ = t;
-          std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
+          std::copy_n(NV_DATA_S(y), size, y_.begin());
         }
         break;
       }
@@ -423,9 +486,9 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
     root = flag == CV_ROOT_RETURN;
     stop = flag == CV_TSTOP_RETURN || (!one_step && flag == CV_SUCCESS);
     if (root) Check(CVodeGetRootInfo(cvode_, found_.data()), "CVodeGetRootInfo");
+    t_ = t;
+    std::copy_n(NV_DATA_S(y), size, y_.begin());
   }
-  t_ = t;
-  std::copy_n(N_VGetArrayPointer(y), size, y_.begin());
   StepOutcome outcome;
   outcome.t = t;
   if (root) {
