@@ -52,15 +52,18 @@ struct Mission {
   SizingResult design;
 };
 
-// range(0): 0 ideal, 1 reference + isothermal, 2 reference + isenthalpic; range(1): 0 design, 1 stagnation.
+// range(0): 0 ideal, 1 reference + isothermal, 2 reference + isenthalpic, 3 reference + isenthalpic
+// + wall (tank.heat_transfer = "wall": the rests integrated, the film's properties every RHS),
+// 4 ideal + wall; range(1): 0 design, 1 stagnation.
 const Mission& MissionFor(int physics, int stagnation) {
   static std::map<std::pair<int, int>, Mission> cache;
   const auto key = std::pair{physics, stagnation};
   auto it = cache.find(key);
   if (it == cache.end()) {
     std::vector<std::string> overrides;
-    if (physics >= 1) overrides.push_back("gas.model=reference");
-    if (physics == 2) overrides.push_back("feed_line.regulator=isenthalpic");
+    if (physics >= 1 && physics <= 3) overrides.push_back("gas.model=reference");
+    if (physics == 2 || physics == 3) overrides.push_back("feed_line.regulator=isenthalpic");
+    if (physics >= 3) overrides.push_back("tank.heat_transfer=wall");
     if (stagnation == 1) overrides.push_back("simulation.mass_flow=stagnation");
     Scenario scenario = LoadScenario(DefaultScenario(), overrides);
     SizingResult design = SizeDesign(scenario);
@@ -81,11 +84,12 @@ void BM_ReplayDefaultMissionGas(benchmark::State& state) {
   state.counters["steps_per_correction"] = static_cast<double>(result.counters.steps) * per;
   state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
   state.counters["supported"] = result.corrections_supported;
-  static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic"};
+  static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic",
+                                   "reference, isenthalpic, wall", "ideal, wall"};
   state.SetLabel(std::string(kPhysics[state.range(0)]) + (state.range(1) ? ", stagnation flow" : ", design flow"));
 }
 BENCHMARK(BM_ReplayDefaultMissionGas)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

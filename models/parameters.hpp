@@ -18,6 +18,9 @@ enum class GasModel { kIdeal, kReference };
 enum class RegulatorModel { kIsothermal, kIsenthalpic };
 /// How the replay's tank is filled (tank.fill): the sized m_i, or the sized p_i at T_i.
 enum class TankFill { kMass, kPressure };
+/// The replay's tank heat (tank.heat_transfer): none during jets (the report), or a lumped wall
+/// exchanging heat with the gas (natural convection) and with the structure at T_i (sim/mission.hpp).
+enum class TankHeatTransfer { kAdiabatic, kWall };
 
 struct GasParams {
   std::string name = "nitrogen";
@@ -55,6 +58,10 @@ struct TankParams {
   double youngs_modulus_Pa = 1.894e11; // E
   double safety_factor = 1.4;          // s; sigma_ad = sigma_e / s
   TankFill fill = TankFill::kMass;     // the replay's initial load
+  TankHeatTransfer heat_transfer = TankHeatTransfer::kAdiabatic;  // the replay's tank heat
+  double wall_specific_heat_J_per_kgK = 500.0;  // c_w of the shell (AISI 302, "wall")
+  double wall_to_structure_W_per_K = 0.5;       // G from the wall to the structure at T_i ("wall")
+  double inner_coefficient_scale = 1.0;         // times the natural-convection coefficient ("wall")
 };
 
 struct MissionParams {

@@ -59,6 +59,14 @@ double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double tempe
   return energy_per_mass_out * mass_rate_kg_per_s / (mass_kg * s.cv_J_per_kgK) + wall_heating_K_per_s;
 }
 
+TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
+  const double density = mass_kg / volume_m3;
+  if (!(density > 0.0) || !(temperature_K > 0.0)) return {kNaN, kNaN, kNaN};
+  const FluidState& s = TankState(gas, density, temperature_K);
+  if (!Valid(*gas.fluid, density, temperature_K, s.pressure_Pa)) return {kNaN, kNaN, kNaN};
+  return {mass_kg * s.cv_J_per_kgK, mass_kg * s.internal_energy_J_per_kg, s.enthalpy_J_per_kg};
+}
+
 double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double temperature_K, double volume_m3) {
   return volume_m3 * DensityFromPressureTemperature(*gas.fluid, pressure_Pa, temperature_K, DensityRoot::kGas);
 }

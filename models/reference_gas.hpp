@@ -51,6 +51,17 @@ double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_
 double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
                            double mass_rate_kg_per_s, double wall_heating_K_per_s);
 
+/// The tank's gas energy terms the wall heat exchange needs (tank.heat_transfer = "wall"), from
+/// the same evaluation at (rho, T) as TankTemperatureRate: its heat capacity m c_v [J/K] (the
+/// heating q = Q_wall/(m c_v)), its internal energy m u [J] and specific enthalpy h [J/kg] (the
+/// energy ledger; u and h in the fluid's reference state). NaN outside validity.
+struct TankEnergy {
+  double heat_capacity_J_per_K = 0.0;
+  double internal_energy_J = 0.0;
+  double enthalpy_J_per_kg = 0.0;
+};
+TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3);
+
 /// The tank's mass at p and T in V: V rho(p, T) (the gas root). Throws NoSolutionError naming
 /// the state when (p, T) is not a valid gas state.
 double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double temperature_K, double volume_m3);
@@ -88,6 +99,11 @@ std::optional<std::string> OutletStateProblem(const ReferenceGas& gas, double ma
 /// isenthalpic is isothermal (T_0 = T); the mass at p is p V/(R T); every state is valid.
 inline double TankMassAtPressure(const IdealGas& gas, double pressure_Pa, double temperature_K, double volume_m3) {
   return pressure_Pa * volume_m3 / (gas.gas_constant_J_per_kgK * temperature_K);  // eq. 4.53 read for m
+}
+/// The perfect gas: m c_v, m c_v T and c_p T, c_v = R/(k-1), c_p = k R/(k-1) (u = 0 at 0 K).
+inline TankEnergy TankEnergyTerms(const IdealGas& gas, double mass_kg, double temperature_K, double) {
+  const double cv = gas.gas_constant_J_per_kgK / (gas.heat_capacity_ratio - 1.0);
+  return {mass_kg * cv, mass_kg * cv * temperature_K, gas.heat_capacity_ratio * cv * temperature_K};
 }
 inline std::optional<std::string> TankStateProblem(const IdealGas&, double, double, double) { return std::nullopt; }
 inline double IsenthalpicOutletTemperature(const IdealGas&, double, double temperature_K, double, double,

@@ -22,6 +22,7 @@
 #include "models/nozzle.hpp"
 #include "models/reference_gas.hpp"
 #include "models/tank.hpp"
+#include "models/wall_heat.hpp"
 
 namespace coldgas::sim {
 
@@ -36,6 +37,15 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 /// A root this many ulps of the phase end short of it is at the phase end (the solvers refuse to
 /// start on an interval shorter than 2 ulps of t).
 constexpr double kPhaseEndUlps = 4.0;
+/// The relative tolerance of a rest with the wall (tank.heat_transfer = "wall"), when the
+/// scenario's is tighter: a rest of ~1e4-1e5 s is ~20-60 of the gas-wall and wall-structure time
+/// constants, a smooth decay which at rtol 1e-12 costs ~200 steps (the jets take ~2). At 1e-9 the
+/// temperatures that start the next correction are held to ~1e-9 relative, far below what the
+/// correlation knows (~20 %). The energy ledger is exact whatever the tolerance for the perfect gas
+/// (m c_v T + C_w T_w - Q_structure is linear in the state at constant m, which a Runge-Kutta step
+/// conserves to rounding); for the reference gas u(rho, T) is not linear in T, and the ledger
+/// closes to about this tolerance per rest (tests/sim/wall_heat_mission_test.cpp).
+constexpr double kWallRestRelativeTolerance = 1e-9;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
 
@@ -64,7 +74,28 @@ struct Plant {
   double rewarming_time_constant_s = 0.0;
   // Regulator: T_0 = T_tank, or T(p_0, h_tank) (feed_line.regulator = "isenthalpic")
   bool isenthalpic = false;
+  // Wall (tank.heat_transfer = "wall", mission.hpp)
+  bool wall = false;
+  double wall_heat_capacity_J_per_K = 0.0;  // m_r c_w
+  double inner_area_m2 = 0.0;               // pi D_r^2
+  double convection_length_m = 0.0;         // D_r
+  double inner_coefficient_scale = 1.0;     // s_h
+  double wall_to_structure_W_per_K = 0.0;   // G
+  const Fluid* transport = nullptr;         // nitrogen: the film's mu and k
+  double perfect_gas_cp_J_per_kgK = 0.0;    // k R/(k-1), the perfect gas's film
 };
+
+/// The film at (p, T_film) (models/wall_heat.hpp): the reference equation's, or the perfect gas's
+/// with nitrogen's transport correlations.
+FilmProperties TankFilm(const ReferenceGas& gas, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  (void)perfect_gas_cp_J_per_kgK;
+  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K);
+}
+FilmProperties TankFilm(const IdealGas&, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  return PerfectGasFilm(FluidOf(coldgas::Gas::kNitrogen), pressure_Pa, film_temperature_K, perfect_gas_cp_J_per_kgK);
+}
 
 /// The gas loaded at t = 0 (tank.fill): the sized m_i, or the gas the equation of state puts in V
 /// at the sized p_i and the start temperature. A fill state outside the equation's validity is a
@@ -104,6 +135,17 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   plant.isenthalpic = params.feed_line.regulator == RegulatorModel::kIsenthalpic;
+  plant.wall = params.tank.heat_transfer == TankHeatTransfer::kWall;
+  if (plant.wall) {
+    const double diameter_m = std::cbrt(6.0 * design.tank_volume_m3 / std::numbers::pi);  // V = pi D_r^3 / 6
+    plant.wall_heat_capacity_J_per_K = design.tank_mass_kg * params.tank.wall_specific_heat_J_per_kgK;
+    plant.inner_area_m2 = std::numbers::pi * diameter_m * diameter_m;
+    plant.convection_length_m = diameter_m;
+    plant.inner_coefficient_scale = params.tank.inner_coefficient_scale;
+    plant.wall_to_structure_W_per_K = params.tank.wall_to_structure_W_per_K;
+    plant.perfect_gas_cp_J_per_kgK =
+        params.gas.heat_capacity_ratio * params.gas.gas_constant_J_per_kgK / (params.gas.heat_capacity_ratio - 1.0);
+  }
   return plant;
 }
 
@@ -114,7 +156,23 @@ struct StateLayout {
   int angle = 2;            // psi, attitude angle from the correction's start [rad]
   int rate = 3;             // omega, attitude rate [rad/s]
   int size = 4;
+  // tank.heat_transfer = "wall" only (-1 otherwise): the wall and the energy ledger
+  int wall_temperature = -1;     // T_w [K]
+  int structure_heat = -1;       // heat from the structure into the wall since t = 0 [J]
+  int enthalpy_out = -1;         // enthalpy carried out by the jets since t = 0 [J]
+  int heat_to_gas = -1;          // heat from the wall into the gas since t = 0 [J]
 };
+
+StateLayout MakeLayout(bool wall) {
+  StateLayout layout;
+  if (!wall) return layout;
+  layout.wall_temperature = 4;
+  layout.structure_heat = 5;
+  layout.enthalpy_out = 6;
+  layout.heat_to_gas = 7;
+  layout.size = 8;
+  return layout;
+}
 
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
 /// handler sets the feed from then on. Simultaneous events are taken in this order.
@@ -189,8 +247,11 @@ class MissionSystem final : public OdeSystem {
       case Phase::kSecondJet: {
         if (!(mass_kg > 0.0) || !(temperature_K > 0.0)) return 1;  // a trial step too far: retry smaller
         const NozzleFlow flow = JetFlow(mode_.feed, y, &outlet_guess_);
+        const double outflow_kg_per_s = plant_.nozzles_per_jet * flow.mass_flow_kg_per_s;
+        const double heating = plant_.wall ? WallTerms(y, outflow_kg_per_s, ydot) : 0.0;  // adiabatic: 0
+        if (!std::isfinite(heating)) return Refuse(y);
         const TankRates tank = TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K,
-                                           plant_.nozzles_per_jet * flow.mass_flow_kg_per_s, 0.0);  // adiabatic jet
+                                           outflow_kg_per_s, heating);
         if (!std::isfinite(tank.temperature_K_per_s)) return Refuse(y);  // outside the equation of state
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
@@ -209,6 +270,7 @@ class MissionSystem final : public OdeSystem {
         ydot[x_.gas_temperature] = 0.0;
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
+        if (plant_.wall) return WallRest(y, ydot);
         return 0;
       }
       case Phase::kRest: {
@@ -218,6 +280,7 @@ class MissionSystem final : public OdeSystem {
         ydot[x_.gas_temperature] = 0.0;
         ydot[x_.angle] = 0.0;
         ydot[x_.rate] = 0.0;
+        if (plant_.wall) return WallRest(y, ydot);
         if (plant_.relaxation) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
@@ -236,6 +299,44 @@ class MissionSystem final : public OdeSystem {
   }
 
  private:
+  /// The wall's rates into ydot (T_w and the ledger, outflow the jets' total mass flow) and the
+  /// heating the wall gives the gas, q = Q_wall/(m c_v) [K/s]; NaN outside validity. Never throws.
+  double WallTerms(const double* y, double outflow_kg_per_s, double* ydot) const {
+    const double mass_kg = y[x_.gas_mass], temperature_K = y[x_.gas_temperature];
+    const double wall_K = y[x_.wall_temperature];
+    const TankEnergy energy = TankEnergyTerms(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3);
+    if (!(energy.heat_capacity_J_per_K > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    double to_gas_W = 0.0;  // Q_wall
+    if (plant_.inner_coefficient_scale > 0.0 && wall_K != temperature_K) {
+      try {
+        const FilmProperties film = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                                             0.5 * (wall_K + temperature_K));
+        const NaturalConvection inner = InnerNaturalConvection(film, wall_K, temperature_K, plant_.convection_length_m);
+        to_gas_W = WallToGasHeat_W(plant_.inner_coefficient_scale * inner.coefficient_W_per_m2K, plant_.inner_area_m2,
+                                   wall_K, temperature_K);
+      } catch (...) {
+        return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
+      }
+    }
+    const double from_structure_W = plant_.wall_to_structure_W_per_K * (plant_.initial_temperature_K - wall_K);
+    ydot[x_.wall_temperature] = (from_structure_W - to_gas_W) / plant_.wall_heat_capacity_J_per_K;
+    ydot[x_.structure_heat] = from_structure_W;
+    ydot[x_.enthalpy_out] = energy.enthalpy_J_per_kg * outflow_kg_per_s;
+    ydot[x_.heat_to_gas] = to_gas_W;
+    return to_gas_W / energy.heat_capacity_J_per_K;
+  }
+
+  /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
+  int WallRest(const double* y, double* ydot) {
+    if (!(y[x_.gas_mass] > 0.0) || !(y[x_.gas_temperature] > 0.0)) return 1;
+    const double heating = WallTerms(y, 0.0, ydot);
+    if (!std::isfinite(heating)) return Refuse(y);
+    ydot[x_.gas_temperature] = TankBalance(plant_.gas, plant_.tank_volume_m3, y[x_.gas_mass], y[x_.gas_temperature],
+                                           0.0, heating).temperature_K_per_s;
+    if (!std::isfinite(ydot[x_.gas_temperature])) return Refuse(y);
+    return 0;
+  }
+
   /// A state outside the equation of state's validity: say which (for the error the integrator
   /// will end with if no smaller step avoids it) and ask for a smaller step. Never throws.
   int Refuse(const double* y) {
@@ -312,6 +413,14 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   states[static_cast<std::size_t>(layout.gas_temperature)] = {"T", factor * params.satellite.temperature_K};
   states[static_cast<std::size_t>(layout.angle)] = {"psi", factor * angle_scale_rad};
   states[static_cast<std::size_t>(layout.rate)] = {"omega", factor * rate_scale_rad_per_s};
+  if (layout.wall_temperature >= 0) {
+    // The ledger's scale: the energy of the load, m_i c_p T_i.
+    const double energy_scale_J = design.initial_gas_mass_kg * params.gas.cp_J_per_kgK * params.satellite.temperature_K;
+    states[static_cast<std::size_t>(layout.wall_temperature)] = {"T_w", factor * params.satellite.temperature_K};
+    states[static_cast<std::size_t>(layout.structure_heat)] = {"Q_structure", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.enthalpy_out)] = {"H_out", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.heat_to_gas)] = {"Q_wall", factor * energy_scale_J};
+  }
   return states;
 }
 
@@ -331,6 +440,7 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
+        layout_(MakeLayout(params.tank.heat_transfer == TankHeatTransfer::kWall)),
         plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(),
@@ -340,6 +450,8 @@ class Replay {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
+    // The wall starts at the gas's start temperature (both loaded together); the ledger at 0.
+    if (plant_.wall) y_[At(layout_.wall_temperature)] = StartTemperature(params, options);
     if (auto problem = TankStateProblem(plant_.gas, y_[At(layout_.gas_mass)], y_[At(layout_.gas_temperature)],
                                         plant_.tank_volume_m3)) {
       throw NumericalError("the tank at t = 0: " + *problem);
@@ -369,7 +481,9 @@ class Replay {
   }
 
   TankState Tank(const std::vector<double>& y) const {
-    return {system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    TankState tank{system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    if (plant_.wall) tank.wall_temperature_K = y[At(layout_.wall_temperature)];
+    return tank;
   }
 
   EventState Observe(const std::vector<double>& y, Feed feed, Phase phase) const {
@@ -544,6 +658,15 @@ void Replay<Gas>::RecordEvent(EventKind kind, Phase phase, double t, const std::
 
 template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
+  if (plant_.wall) {
+    // The wall re-warms the gas by its physics over the whole rest (simulation.rewarming unused),
+    // at the rest's own tolerance (kWallRestRelativeTolerance).
+    const double tolerance = std::max(simulation_.relative_tolerance, kWallRestRelativeTolerance);
+    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(tolerance);
+    RunPhase(Phase::kRest, t_begin, t_end, y);
+    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(simulation_.relative_tolerance);
+    return;
+  }
   if (plant_.relaxation) {
     // Newton re-warming, integrated for at most kRelaxedTimeConstants time constants: past them
     // T - T_i has decayed by e^-40 = 4e-18, below the resolution of T_i in a double, so T is T_i.
@@ -646,6 +769,13 @@ MissionResult Replay<Gas>::Run() {
     Rest(correction_s, interval_s_, y);
   }
   result_.counters = integrator_.counters();
+  if (plant_.wall) {
+    result_.wall.wall_heat_capacity_J_per_K = plant_.wall_heat_capacity_J_per_K;
+    result_.wall.heat_from_structure_J = y[At(layout_.structure_heat)];
+    result_.wall.enthalpy_out_J = y[At(layout_.enthalpy_out)];
+    result_.wall.heat_to_gas_J = y[At(layout_.heat_to_gas)];
+    result_.wall.final_state = Tank(y);
+  }
   return result_;
 }
 
@@ -663,6 +793,11 @@ int ScheduledCorrections(const SystemParams& params, const SimulationParams& sim
 MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
                             MissionRecorder& recorder, const ReplayOptions& options) {
   CheckDesign(params, design, CorrectionInterval(params, simulation));
+  if (params.tank.heat_transfer == TankHeatTransfer::kWall && GasFromName(params.gas.name) != coldgas::Gas::kNitrogen) {
+    throw NoSolutionError("tank.heat_transfer", fmt::format("the wall's inner convection needs nitrogen's transport "
+                                                            "properties; the gas is '{}'",
+                                                            params.gas.name));
+  }
   // The tank's equation of state: the report's perfect gas, or the reference equation of the gas
   // (gas.model = "reference"; ReplayOptions::reference_fluid overrides which).
   if (options.reference_fluid != nullptr || params.gas.model == GasModel::kReference) {

@@ -12,6 +12,17 @@
 ///   coast:                        only the attitude moves (tau_d/I)
 ///   rest:                         "equilibrium": T back to T_i at the end of the rest (a reset);
 ///                                 "relaxation": dT/dt = (T_i - T)/tau, integrated
+/// tank.heat_transfer = "wall" (issue 9 sec. 3): a lumped wall, one more state T_w, exchanges heat
+/// with the gas in every phase (jets, coasts, rests) and with the structure held at T_i:
+///   Q_wall = s_h h A_in (T_w - T)     h: natural convection inside, models/wall_heat.hpp (Geankoplis
+///                                     Nu = C Ra^n, L = D_r of the sphere, the film at (p, (T_w + T)/2)),
+///                                     A_in = pi D_r^2, s_h = tank.inner_coefficient_scale
+///   m c_v dT/dt = (h - u - rho (du/drho)_T) dm/dt + Q_wall          (models/equation_of_state.hpp)
+///   m_r c_w dT_w/dt = G (T_i - T_w) - Q_wall                       (G = tank.wall_to_structure_W_per_K)
+/// m_r is the sized shell (SizingResult::tank_mass_kg), D_r = (6 V / pi)^(1/3). The rests are
+/// integrated (the wall re-warms the gas), instead of simulation.rewarming's prescription. With
+/// gas.model = "ideal" the film's transport properties are nitrogen's (Lemmon and Jacobsen 2004)
+/// at the perfect gas's density p/(R T_film), beta = 1/T_film, c_p = k R/(k-1) (the wall needs nitrogen).
 /// State events, found by the integrator's root finding during a jet:
 ///   regulator dropout  p - p_f falling: the nozzles are then fed straight from the tank,
 ///                      p_0b = p_tank / (p_f/p_0b of the feed line);
@@ -43,6 +54,17 @@ enum class Termination {
   kCorrectionCap = 2,      // "until depleted": still regulated at the cap of max(scheduled, 100 N_c) corrections
 };
 
+/// The energy ledger of tank.heat_transfer = "wall" (the tests' conservation check): over the
+/// replay, the gas's m u + the wall's C_w T_w + the enthalpy carried out by the jets - the heat
+/// taken from the structure is constant.
+struct WallLedger {
+  double wall_heat_capacity_J_per_K = 0.0;  // C_w = m_r c_w
+  double heat_from_structure_J = 0.0;       // integral of G (T_i - T_w) dt
+  double enthalpy_out_J = 0.0;              // integral of h (N_b/2) mdot dt over the jets
+  double heat_to_gas_J = 0.0;               // integral of Q_wall dt (wall to gas)
+  TankState final_state;                    // the tank (and wall) when the replay ends
+};
+
 struct MissionResult {
   Termination termination = Termination::kScheduleCompleted;
   std::string termination_message;  // one line: why, and after how many corrections
@@ -59,6 +81,7 @@ struct MissionResult {
   double correction_interval_s = 0.0;
   int events = 0;
   IntegratorCounters counters;
+  WallLedger wall;                 // tank.heat_transfer = "wall" only (zeros otherwise)
 };
 
 /// Knobs that are not part of the scenario: for benchmarks and method comparisons.

@@ -29,6 +29,10 @@ constexpr RecordField<C> kCorrectionFields[] = {
      "1 while the regulator held p_0b through both jets"},
     {"end_rate_deg_per_s", "deg/s", ColumnType::kReal, [](const C& r) { return r.end_rate_rad_per_s * kDegreesPerRadian; }},
     {"gas_used_kg", "kg", ColumnType::kReal, [](const C& r) { return r.gas_used_kg; }},
+    {"start_wall_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.start.wall_temperature_K; }, nullptr,
+     "the tank wall at the start (tank.heat_transfer = \"wall\"; NaN without a wall)"},
+    {"end_wall_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.end.wall_temperature_K; }, nullptr,
+     "the tank wall at the end of the second jet (NaN without a wall)"},
 };
 
 using F = ClosedFormRecord;
@@ -53,6 +57,8 @@ constexpr RecordField<S> kSampleFields[] = {
     {"thrust_N", "N", ColumnType::kReal, [](const S& r) { return r.thrust_N; }},
     {"phase", "1", ColumnType::kInt8, [](const S& r) { return double(static_cast<int>(r.phase)); }, kPhaseCodes},
     {"correction", "1", ColumnType::kInt32, [](const S& r) { return double(r.correction); }},
+    {"wall_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.wall_temperature_K; }, nullptr,
+     "the tank wall (tank.heat_transfer = \"wall\"; NaN without a wall)"},
 };
 
 using E = EventRecord;

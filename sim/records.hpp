@@ -11,6 +11,7 @@
 /// correction, where they are exact) in local_time_s.
 
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "models/tank.hpp"
@@ -23,6 +24,7 @@ struct TankState {
   double pressure_Pa = 0.0;
   double temperature_K = 0.0;
   double gas_mass_kg = 0.0;
+  double wall_temperature_K = std::numeric_limits<double>::quiet_NaN();  // tank.heat_transfer = "wall"; NaN without a wall
 };
 
 /// One correction: the tank at its start (after the previous re-warming) and at the end of its

@@ -24,6 +24,11 @@ void Report(Scenario&) {}
 void ReferenceGasOn(Scenario& s) { s.gas.model = GasModel::kReference; }
 void IsenthalpicOn(Scenario& s) { s.feed_line.regulator = RegulatorModel::kIsenthalpic; }
 void StagnationOn(Scenario& s) { s.simulation.mass_flow = MassFlowModel::kStagnation; }
+// The wall replaces the rests' prescribed re-warming (a "relaxation" scenario is assessed with the wall's physics).
+void WallHeatOn(Scenario& s) {
+  s.tank.heat_transfer = TankHeatTransfer::kWall;
+  s.simulation.rewarming = RewarmingModel::kEquilibrium;
+}
 void ReferenceStagnationOn(Scenario& s) {
   ReferenceGasOn(s);
   StagnationOn(s);
@@ -32,7 +37,7 @@ void AllOn(Scenario& s) {
   ReferenceGasOn(s);
   IsenthalpicOn(s);
   StagnationOn(s);
-  // kWallHeatDeparture: tank.heat_transfer = "wall" goes here too.
+  WallHeatOn(s);
 }
 
 /// The design with its load scaled by s in a tank scaled by s (the same density, so the same p_i
@@ -41,6 +46,10 @@ SizingResult ScaledLoad(const SizingResult& design, double scale) {
   SizingResult scaled = design;
   scaled.initial_gas_mass_kg = scale * design.initial_gas_mass_kg;
   scaled.tank_volume_m3 = scale * design.tank_volume_m3;
+  // The shell at the same p_i: D_r ~ V^(1/3), e_p ~ D_r (eq. 4.55), m_r ~ D_r^2 e_p ~ V (the wall row).
+  scaled.tank_mass_kg = scale * design.tank_mass_kg;
+  scaled.tank_diameter_m = std::cbrt(scale) * design.tank_diameter_m;
+  scaled.tank_wall_thickness_m = std::cbrt(scale) * design.tank_wall_thickness_m;
   return scaled;
 }
 
@@ -60,12 +69,14 @@ const std::vector<Departure>& AssessedDepartures() {
       {"report", "", Report},
       {"reference gas", "gas.model = \"reference\"", ReferenceGasOn},
       {"isenthalpic regulator", "feed_line.regulator = \"isenthalpic\"", IsenthalpicOn},
-      // kWallHeatDeparture: {"wall heat exchange", "tank.heat_transfer = \"wall\"", WallHeatOn},
+      {"wall heat exchange", "tank.heat_transfer = \"wall\"", WallHeatOn},
       {"stagnation mass flow", "simulation.mass_flow = \"stagnation\"", StagnationOn},
       {"reference gas, stagnation flow", "gas.model = \"reference\", simulation.mass_flow = \"stagnation\"",
        ReferenceStagnationOn},
       {"all together",
-       "gas.model = \"reference\", feed_line.regulator = \"isenthalpic\", simulation.mass_flow = \"stagnation\"", AllOn},
+       "gas.model = \"reference\", feed_line.regulator = \"isenthalpic\", simulation.mass_flow = \"stagnation\", "
+       "tank.heat_transfer = \"wall\"",
+       AllOn},
   };
   return departures;
 }
@@ -123,6 +134,11 @@ Assessment Assess(const Scenario& scenario, const SizingResult& design) {
   if (!GasFromName(scenario.gas.name)) {
     throw ScenarioError(fmt::format("{}: key 'gas.name' = \"{}\": coldgas assess replays the reference gas and "
                                     "needs \"nitrogen\", \"helium\" or \"argon\"",
+                                    scenario.path, scenario.gas.name));
+  }
+  if (GasFromName(scenario.gas.name) != Gas::kNitrogen) {
+    throw ScenarioError(fmt::format("{}: key 'gas.name' = \"{}\": coldgas assess's wall heat exchange row needs "
+                                    "nitrogen (its viscosity and conductivity in the inner convection)",
                                     scenario.path, scenario.gas.name));
   }
   Assessment assessment;

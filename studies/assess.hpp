@@ -14,8 +14,10 @@
 /// perfect gas's h = c_p T: throttling is isothermal) and only where the nozzle's T_0 is read
 /// (the stagnation mass flow), so alone it is the report; the row "reference gas, stagnation flow"
 /// is everything but the regulator, so its difference to "all together" is the regulator's cost.
-/// The wall heat exchange (tank.heat_transfer = "wall", models/wall_heat.*) is built on another
-/// branch: kWallHeatDeparture below is where its row goes.
+/// The wall heat exchange (tank.heat_transfer = "wall", sim/mission.hpp) with the scenario's wall
+/// keys (tank.wall_specific_heat_J_per_kgK, tank.wall_to_structure_W_per_K,
+/// tank.inner_coefficient_scale): the perfect gas's film with nitrogen's transport alone, the
+/// reference gas's in "all together"; the rests then re-warm by the wall (simulation.rewarming unused).
 /// The nominal design is replayed ([as_built] is not applied).
 
 #include <string>
@@ -36,10 +38,9 @@ struct Departure {
 /// The rows, in order: the report, each departure alone, "reference gas, stagnation flow", all together.
 const std::vector<Departure>& AssessedDepartures();
 
-/// Hook for the wall heat exchange (issue 9 sec. 3): when tank.heat_transfer exists, a row
-/// {"wall heat exchange", "tank.heat_transfer = \"wall\"", ...} goes after the isenthalpic
-/// regulator in AssessedDepartures(), and "all together" sets it too.
-inline constexpr bool kWallHeatDeparture = false;
+/// The wall heat exchange's row (issue 9 sec. 3) is in AssessedDepartures(), after the isenthalpic
+/// regulator, and "all together" sets it too.
+inline constexpr bool kWallHeatDeparture = true;
 
 struct AssessRow {
   std::string physics;

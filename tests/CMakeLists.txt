@@ -34,6 +34,7 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_test.cpp
   sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
   sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
+  sim/wall_heat_mission_test.cpp  # tank.heat_transfer = "wall": energy, the limits (issue 9 sec. 3)
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -45,6 +46,7 @@ coldgas_test(test_io coldgas::io
   tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
   tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
   tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
+  tools/io/wall_heat_input_test.cpp   # tank.heat_transfer and the wall's keys (issue 9 sec. 3)
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp

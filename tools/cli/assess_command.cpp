@@ -17,10 +17,17 @@
 namespace coldgas {
 namespace {
 
-constexpr const char* kWallHeatNote =
-    "wall heat exchange (tank.heat_transfer = \"wall\"): not on this branch; its row goes after the regulator's";
+/// The wall of the wall heat exchange's rows, in one line.
+std::string WallHeatNote(const Scenario& scenario, const SizingResult& design) {
+  return fmt::format("wall heat exchange (tank.heat_transfer = \"wall\"): the sized shell m_r = {:.4f} kg, c_w = {:g} "
+                     "J/(kg K), G = {:g} W/K to the structure at T_i, natural convection inside at 1 g x {:g} "
+                     "(Geankoplis); the rests re-warm by the wall",
+                     design.tank_mass_kg, scenario.tank.wall_specific_heat_J_per_kgK,
+                     scenario.tank.wall_to_structure_W_per_K, scenario.tank.inner_coefficient_scale);
+}
 
-nlohmann::json AssessJson(const Scenario& scenario, const studies::Assessment& a, double wall_time_s) {
+nlohmann::json AssessJson(const Scenario& scenario, const SizingResult& design, const studies::Assessment& a,
+                          double wall_time_s) {
   nlohmann::json rows = nlohmann::json::array();
   for (const studies::AssessRow& row : a.rows) {
     rows.push_back({{"physics", row.physics},
@@ -39,11 +46,12 @@ nlohmann::json AssessJson(const Scenario& scenario, const studies::Assessment& a
           {"sized_initial_pressure_Pa", a.sized_initial_pressure_Pa},
           {"final_pressure_Pa", a.final_pressure_Pa},
           {"rows", rows},
-          {"wall_heat", kWallHeatNote},
+          {"wall_heat", WallHeatNote(scenario, design)},
           {"wall_time_s", wall_time_s}};
 }
 
-std::string AssessReport(const Scenario& scenario, const studies::Assessment& a, double wall_time_s) {
+std::string AssessReport(const Scenario& scenario, const SizingResult& design, const studies::Assessment& a,
+                         double wall_time_s) {
   std::string out;
   const auto line = [&out](const std::string& text) { out += text + "\n"; };
   line(fmt::format("coldgas assess: {}", scenario.title));
@@ -66,7 +74,7 @@ std::string AssessReport(const Scenario& scenario, const studies::Assessment& a,
   line("  tank at the same p_i, V = m_i R T_i / p_i) whose replay leaves p_f at that instant (eq. 4.18).");
   line("  The isenthalpic regulator alone is the report (a perfect gas throttles isothermally); its cost is");
   line("  \"all together\" against \"reference gas, stagnation flow\".");
-  line(fmt::format("  {}", kWallHeatNote));
+  line(fmt::format("  {}", WallHeatNote(scenario, design)));
   line(fmt::format("  wall time {:.3f} s", wall_time_s));
   return out;
 }
@@ -82,9 +90,9 @@ int RunAssess(const ScenarioArgs& args) {
   const studies::Assessment assessment = studies::Assess(scenario, design);
   const double wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (args.json) {
-    std::cout << AssessJson(scenario, assessment, wall_time_s).dump(2) << "\n";
+    std::cout << AssessJson(scenario, design, assessment, wall_time_s).dump(2) << "\n";
   } else {
-    std::cout << AssessReport(scenario, assessment, wall_time_s);
+    std::cout << AssessReport(scenario, design, assessment, wall_time_s);
   }
   return 0;
 }

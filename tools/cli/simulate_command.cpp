@@ -150,6 +150,7 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
       {"gas_model", GasModelName(scenario.gas.model)},
       {"regulator", RegulatorName(scenario.feed_line.regulator)},
       {"tank_fill", FillName(scenario.tank.fill)},
+      {"heat_transfer", scenario.tank.heat_transfer == TankHeatTransfer::kWall ? "wall" : "adiabatic"},
       {"initial",
        {{"pressure_Pa", result.initial.pressure_Pa},
         {"temperature_K", result.initial.temperature_K},
@@ -210,7 +211,9 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line(fmt::format("coldgas simulate: {}", scenario.title));
   line(fmt::format("  scenario {}", scenario.path));
   line(fmt::format("  mass flow \"{}\", re-warming \"{}\", one correction every {:.1f} s ({:.3f} days)",
-                   MassFlowName(scenario.simulation.mass_flow), RewarmingName(scenario.simulation.rewarming),
+                   MassFlowName(scenario.simulation.mass_flow),
+                   scenario.tank.heat_transfer == TankHeatTransfer::kWall ? "by the tank wall"
+                                                                          : RewarmingName(scenario.simulation.rewarming),
                    result.correction_interval_s, result.correction_interval_s / 86400.0));
   line(fmt::format("  t_1 = {:.4f} s, t_d = {:.4f} s, p_i = {:.4f} bar, p_f = {:.4f} bar, m_i = {:.5f} kg",
                    design.firing_time_s, design.coast_time_s, design.initial_pressure_Pa / 1e5,

@@ -476,6 +476,25 @@ void CheckReferenceGas(Reader& reader, const Section& gas, const Scenario& scena
   }
 }
 
+/// tank.heat_transfer = "wall" (the same rules as CheckScenarioRules in tools/io/scenario_schema.cpp):
+/// nitrogen (the convection needs its transport correlations), and the rests re-warm by the wall's
+/// physics, so the prescribed Newton relaxation is refused (the default "equilibrium" is replaced).
+void CheckTankHeat(const Reader& reader, const Scenario& scenario) {
+  if (scenario.tank.heat_transfer != TankHeatTransfer::kWall) return;
+  if (GasFromName(scenario.gas.name) != Gas::kNitrogen) {
+    reader.FailAt("tank.heat_transfer", reader.NodeOf("tank", "heat_transfer"),
+                  fmt::format("key 'tank.heat_transfer' = \"wall\" needs nitrogen (the inner convection uses its "
+                              "viscosity and conductivity, Lemmon and Jacobsen 2004): 'gas.name' = \"{}\"",
+                              scenario.gas.name));
+  }
+  if (scenario.simulation.rewarming == RewarmingModel::kRelaxation) {
+    reader.FailAt("simulation.rewarming", reader.NodeOf("simulation", "rewarming"),
+                  "key 'simulation.rewarming' = \"relaxation\" with 'tank.heat_transfer' = \"wall\": the wall "
+                  "re-warms the rests by its own physics; leave simulation.rewarming out (or \"equilibrium\", "
+                  "which the wall replaces) or set tank.heat_transfer = \"adiabatic\"");
+  }
+}
+
 void CheckThrusters(Reader& reader, const Section& thrusters, const Scenario& scenario) {
   // Half of them fire each way, as couples (report fig. 2.1), so the count is even.
   if (scenario.thrusters.count % 2 != 0) {
@@ -816,6 +835,9 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
     if (std::string_view(name) == "tank") {
       scenario.tank.fill =
           section.Choice("fill", {{"mass", TankFill::kMass}, {"pressure", TankFill::kPressure}}, scenario.tank.fill);
+      scenario.tank.heat_transfer = section.Choice(
+          "heat_transfer", {{"adiabatic", TankHeatTransfer::kAdiabatic}, {"wall", TankHeatTransfer::kWall}},
+          scenario.tank.heat_transfer);
     }
   }
   const Section design(reader, "design");
@@ -832,6 +854,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
 
   reader.Finish();
   CheckReferenceGas(reader, gas, scenario);
+  CheckTankHeat(reader, scenario);
   CheckDesign(reader, design, scenario, given);
   CheckLimits(reader, limits, scenario.limits);
   if (blowdown_only) CheckBlowdown(reader, blowdown, scenario, given);

@@ -133,6 +133,17 @@ const ScenarioKey kKeys[] = {
      "s: the allowed stress is sigma_e / s", {}, COLDGAS_NUMBER(tank.safety_factor)},
     {"tank.fill", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"mass\"",
      "the replay's load: the sized m_i in V, or V filled to the sized p_i at T_i", "mass, pressure"},
+    {"tank.heat_transfer", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"adiabatic\"",
+     "the replay's tank heat: none in the jets (the report), or a lumped wall (nitrogen)", "adiabatic, wall"},
+    {"tank.wall_specific_heat_J_per_kgK", K::kNumber, P::kDefault, "J/(kg K)", 1.0, Closed(1.0, 1e5), "500",
+     "c_w of the shell (heat_transfer = \"wall\"; its mass is the sized m_r)", {},
+     COLDGAS_NUMBER(tank.wall_specific_heat_J_per_kgK)},
+    {"tank.wall_to_structure_W_per_K", K::kNumber, P::kDefault, "W/K", 1.0, Closed(0.0, 1e9), "0.5",
+     "G from the wall to the structure held at T_i (heat_transfer = \"wall\")", {},
+     COLDGAS_NUMBER(tank.wall_to_structure_W_per_K)},
+    {"tank.inner_coefficient_scale", K::kNumber, P::kDefault, "1", 1.0, Closed(0.0, 1e9), "1",
+     "times the inner natural-convection coefficient (heat_transfer = \"wall\")", {},
+     COLDGAS_NUMBER(tank.inner_coefficient_scale)},
 
     // [mission]
     {"mission.corrections", K::kInteger, P::kRequired, "1", 1.0, Closed(1.0, 1.0e6), "",
@@ -412,6 +423,18 @@ std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
       return fmt::format("key 'gas.gas_constant_J_per_kgK' = {}: expected a number within 1 % of {}'s R = {:.6g} "
                          "J/(kg K) (gas.model = \"reference\")",
                          scenario.gas.gas_constant_J_per_kgK, fluid.name, r);
+    }
+  }
+  // tank.heat_transfer = "wall": nitrogen, and no prescribed relaxation (tools/io/scenario.cpp, CheckTankHeat).
+  if (scenario.tank.heat_transfer == TankHeatTransfer::kWall) {
+    if (GasFromName(scenario.gas.name) != Gas::kNitrogen) {
+      return fmt::format("key 'tank.heat_transfer' = \"wall\" needs nitrogen (the inner convection uses its "
+                         "viscosity and conductivity, Lemmon and Jacobsen 2004): 'gas.name' = \"{}\"",
+                         scenario.gas.name);
+    }
+    if (scenario.simulation.rewarming == RewarmingModel::kRelaxation) {
+      return "key 'simulation.rewarming' = \"relaxation\" with 'tank.heat_transfer' = \"wall\": the wall re-warms "
+             "the rests by its own physics";
     }
   }
   return std::nullopt;

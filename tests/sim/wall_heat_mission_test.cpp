@@ -1,0 +1,176 @@
+// The replay with the tank wall (tank.heat_transfer = "wall", issue 9 sec. 3): the energy of gas,
+// wall and structure is conserved; a wall pinned to the structure with a huge inner coefficient
+// re-warms the rests to the report's equilibrium; a wall that exchanges nothing is the adiabatic
+// replay (jets isentropic, rests without re-warming).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "models/real_gas.hpp"
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+
+class MemoryRecorder final : public MissionRecorder {
+ public:
+  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
+  void OnEvent(const EventRecord& event) override { events.push_back(event); }
+  void OnSample(const Sample& sample) override { samples.push_back(sample); }
+  std::vector<CorrectionRecord> rows;
+  std::vector<EventRecord> events;
+  std::vector<Sample> samples;
+};
+
+struct Replayed {
+  Scenario scenario;
+  SizingResult design;
+  MemoryRecorder recorder;
+  MissionResult result;
+};
+
+Replayed Replay(const std::vector<std::string>& overrides) {
+  Replayed r;
+  r.scenario = LoadScenario(ScenarioPath("default.toml"), overrides);
+  r.design = SizeDesign(r.scenario);
+  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder);
+  return r;
+}
+
+double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
+
+/// m u of the tank's gas: the perfect gas's c_v T, or the reference equation's u(rho, T).
+double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
+  if (r.scenario.gas.model == GasModel::kIdeal) {
+    const double cv = r.scenario.gas.gas_constant_J_per_kgK / (r.scenario.gas.heat_capacity_ratio - 1.0);
+    return tank.gas_mass_kg * cv * tank.temperature_K;
+  }
+  const FluidState s = StateFromDensityTemperature(FluidOf(Gas::kNitrogen), tank.gas_mass_kg / r.design.tank_volume_m3,
+                                                   tank.temperature_K);
+  return tank.gas_mass_kg * s.internal_energy_J_per_kg;
+}
+
+// Energy conservation over the whole default mission (1000 corrections, two years): the gas's
+// m u + the wall's C_w T_w + the enthalpy the jets carried out - the heat the structure gave is
+// what it was at t = 0. The ledger states are integrated with the rest (rtol 1e-12 per step);
+// over the ~1e5 steps of the mission the accumulated error stays well below 1e-9 of the energy
+// scale (the load's m_i c_p T_i plus the wall's C_w T_i). 1e-9 is the issue's bound; a missing
+// term (Q_wall not in the gas, or a wrong c_v in q = Q/(m c_v)) breaks it by orders of magnitude
+// since the wall gives the gas ~10 % of its energy over the mission (checked below).
+void ExpectEnergyConserved(const std::vector<std::string>& overrides) {
+  const Replayed r = Replay(overrides);
+  const WallLedger& w = r.result.wall;
+  ASSERT_GT(w.wall_heat_capacity_J_per_K, 0.0);
+  const TankState& start = r.result.initial;
+  const TankState& end = w.final_state;
+  const double initial_J = GasInternalEnergy_J(r, start) + w.wall_heat_capacity_J_per_K * start.temperature_K;
+  const double final_J = GasInternalEnergy_J(r, end) + w.wall_heat_capacity_J_per_K * end.wall_temperature_K +
+                         w.enthalpy_out_J - w.heat_from_structure_J;
+  const double scale_J = r.design.initial_gas_mass_kg * r.scenario.gas.cp_J_per_kgK * start.temperature_K +
+                         w.wall_heat_capacity_J_per_K * start.temperature_K;
+  const double imbalance = std::abs(final_J - initial_J) / scale_J;
+  std::printf("energy imbalance %.3e of %.6g J; heat wall->gas %.6g J, structure->wall %.6g J, enthalpy out %.6g J\n",
+              imbalance, scale_J, w.heat_to_gas_J, w.heat_from_structure_J, w.enthalpy_out_J);
+  EXPECT_LT(imbalance, 1e-9);
+  EXPECT_GT(w.heat_to_gas_J, 0.01 * scale_J);  // the wall does matter
+  EXPECT_EQ(r.recorder.rows.size(), 1000u);
+}
+
+TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedIdealGas) {
+  ExpectEnergyConserved({"tank.heat_transfer=\"wall\""});
+}
+
+TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedReferenceGasIsenthalpic) {
+  ExpectEnergyConserved({"tank.heat_transfer=\"wall\"", "gas.model=\"reference\"", "feed_line.regulator=\"isenthalpic\"",
+                         "simulation.mass_flow=\"stagnation\""});
+}
+
+// A wall pinned to the structure (G = 1e6 W/K: C_w/G ~ 1 ms) and an inner coefficient 1e4 times
+// the correlation's (the gas's m c_v/(h A) from ~1e3 s to ~0.1 s) re-warm every rest of 63072 s
+// to T_i: every correction starts at T_i as in the report's "equilibrium", to 1e-9 relative
+// (e^-(rest/tau) is nil; what is left is the integrator's tolerance, BDF for the stiff system).
+// With the default wall (G = 0.5 W/K) the rest does not get there: the gas starts ~1.6e-7 below
+// T_i (measured), so the check (> 1e-8) tells the two apart.
+TEST(WallHeatReplay, PinnedWallWithHugeInnerCoefficientRewarmsToTheEquilibrium) {
+  const std::vector<std::string> common = {"tank.heat_transfer=\"wall\"", "simulation.corrections=5",
+                                           "simulation.integrator=\"cvode-bdf\""};
+  std::vector<std::string> pinned = common;
+  pinned.push_back("tank.wall_to_structure_W_per_K=1e6");
+  pinned.push_back("tank.inner_coefficient_scale=1e4");
+  const Replayed r = Replay(pinned);
+  const Replayed equilibrium = Replay({"simulation.corrections=5", "simulation.integrator=\"cvode-bdf\""});
+  ASSERT_EQ(r.recorder.rows.size(), 5u);
+  const double t_i = r.scenario.satellite.temperature_K;
+  for (const CorrectionRecord& row : r.recorder.rows) {
+    EXPECT_LT(Relative(row.start.temperature_K, t_i), 1e-9) << row.index;
+    EXPECT_LT(Relative(row.start.wall_temperature_K, t_i), 1e-9) << row.index;
+  }
+  // The same rest start as the equilibrium model: the start pressure of correction n is that of
+  // the gas left at T_i (the jets differ: with this coefficient they are nearly isothermal).
+  for (std::size_t i = 0; i < r.recorder.rows.size(); ++i) {
+    const TankState& s = r.recorder.rows[i].start;
+    const TankState& e = equilibrium.recorder.rows[i].start;
+    EXPECT_LT(Relative(s.pressure_Pa / s.gas_mass_kg, e.pressure_Pa / e.gas_mass_kg), 1e-9) << i;
+  }
+  const Replayed loose = Replay(common);
+  EXPECT_GT(Relative(loose.recorder.rows.back().start.temperature_K, t_i), 1e-8);
+}
+
+// No exchange at all (G = 0, inner coefficient x 0): the jets are the adiabatic replay's, the
+// rests change nothing, the wall stays at T_i.
+// - correction 1 equals the adiabatic replay's to 1e-12 relative (the same right-hand side for the
+//   gas and attitude, bit for bit; the integrator's error norm now counts eight states instead
+//   of four, so its steps may differ at the tolerance, rtol 1e-12);
+// - each rest is exact: T at the start of n+1 is T at the end of n, bit for bit (zero rates);
+// - the perfect gas without re-warming expands isentropically over the whole mission:
+//   T_n = T_i (m_n/m_i)^(k-1) (eq. 2.38 with the rests removed), to 1e-10 relative (the
+//   integrator's 1e-12 per step over ~2000 jets).
+TEST(WallHeatReplay, NoExchangeIsTheAdiabaticReplayWithoutRewarming) {
+  const Replayed wall =
+      Replay({"tank.heat_transfer=\"wall\"", "tank.wall_to_structure_W_per_K=0", "tank.inner_coefficient_scale=0"});
+  const Replayed adiabatic = Replay({});
+  const CorrectionRecord& a = adiabatic.recorder.rows.front();
+  const CorrectionRecord& w = wall.recorder.rows.front();
+  EXPECT_LT(Relative(w.end.temperature_K, a.end.temperature_K), 1e-12);
+  EXPECT_LT(Relative(w.end.gas_mass_kg, a.end.gas_mass_kg), 1e-12);
+  EXPECT_LT(Relative(w.end.pressure_Pa, a.end.pressure_Pa), 1e-12);
+  EXPECT_LT(Relative(w.achieved_angle_rad, a.achieved_angle_rad), 1e-12);
+  EXPECT_TRUE(std::isnan(a.end.wall_temperature_K));
+  const double t_i = wall.scenario.satellite.temperature_K;
+  const double k = wall.scenario.gas.heat_capacity_ratio;
+  const double m_i = wall.result.initial.gas_mass_kg;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < wall.recorder.rows.size(); ++i) {
+    const CorrectionRecord& row = wall.recorder.rows[i];
+    EXPECT_EQ(row.start.wall_temperature_K, t_i);
+    EXPECT_EQ(row.end.wall_temperature_K, t_i);
+    if (i > 0) {
+      EXPECT_EQ(row.start.temperature_K, wall.recorder.rows[i - 1].end.temperature_K);
+    }
+    if (!row.regulated) break;
+    worst = std::max(worst, Relative(row.end.temperature_K, t_i * std::pow(row.end.gas_mass_kg / m_i, k - 1.0)));
+  }
+  std::printf("worst departure from the isentrope: %.3e\n", worst);
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_EQ(wall.result.wall.heat_to_gas_J, 0.0);
+  EXPECT_EQ(wall.result.wall.heat_from_structure_J, 0.0);
+}
+
+// The records carry the wall: full output's samples and the correction rows.
+TEST(WallHeatReplay, WallTemperatureIsRecorded) {
+  const Replayed r = Replay({"tank.heat_transfer=\"wall\"", "simulation.corrections=3", "simulation.output=\"full\""});
+  ASSERT_FALSE(r.recorder.samples.empty());
+  for (const Sample& s : r.recorder.samples) EXPECT_TRUE(std::isfinite(s.tank.wall_temperature_K));
+  // The gas cools in the jets, the wall gives it heat: below T_i at the end of the first correction.
+  EXPECT_LT(r.recorder.rows.front().end.wall_temperature_K, r.scenario.satellite.temperature_K);
+  EXPECT_GT(r.recorder.rows.front().end.wall_temperature_K, r.recorder.rows.front().end.temperature_K);
+}
+
+}  // namespace
+}  // namespace coldgas::sim
