@@ -39,13 +39,23 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 constexpr double kPhaseEndUlps = 4.0;
 /// The relative tolerance of a rest with the wall (tank.heat_transfer = "wall"), when the
 /// scenario's is tighter: a rest of ~1e4-1e5 s is ~20-60 of the gas-wall and wall-structure time
-/// constants, a smooth decay which at rtol 1e-12 costs ~200 steps (the jets take ~2). At 1e-9 the
-/// temperatures that start the next correction are held to ~1e-9 relative, far below what the
-/// correlation knows (~20 %). The energy ledger is exact whatever the tolerance for the perfect gas
-/// (m c_v T + C_w T_w - Q_structure is linear in the state at constant m, which a Runge-Kutta step
-/// conserves to rounding); for the reference gas u(rho, T) is not linear in T, and the ledger
-/// closes to about this tolerance per rest (tests/sim/wall_heat_mission_test.cpp).
-constexpr double kWallRestRelativeTolerance = 1e-9;
+/// constants, a smooth decay which at rtol 1e-12 costs ~220 steps a correction (the jets take
+/// ~2); at 1e-9, 97; at 1e-8, ~75; at 1e-7, 55 (default mission, measured). At 1e-8 the
+/// temperatures that start the next correction are held to ~1e-8 relative (3e-6 K), far below
+/// what the correlation knows (~20 %). The energy ledger is exact whatever the tolerance for the
+/// perfect gas (m c_v T + C_w T_w - Q_structure is linear in the state at constant m, which a
+/// Runge-Kutta step conserves to rounding: 3e-15 measured over the mission); for the reference gas
+/// u(rho, T) is not linear in T and the ledger closes to ~1e-10 of the energy at 1e-8 (8e-10 at
+/// 1e-7, too near the test's 1e-9; tests/sim/wall_heat_mission_test.cpp).
+constexpr double kWallRestRelativeTolerance = 1e-8;
+/// The conduction limit of the gas in the sphere: with the wall at a fixed temperature the mean
+/// temperature of a gas sphere of radius R at rest decays at last as exp(-pi^2 alpha t / R^2) (the
+/// first mode of transient conduction in a sphere, Carslaw and Jaeger, "Conduction of Heat in
+/// Solids", 2nd ed. 1959, sec. 9.3), i.e. as a wall coefficient h = pi^2 k V / (R^2 A) = pi^2 k /(3 R):
+/// Nu_D = h D / k = 2 pi^2 / 3. Below it the Geankoplis correlation (Ra -> 0, Nu ~ Ra^(1/5) -> 0)
+/// would say the gas stops exchanging heat with its wall as T_w - T -> 0, which no gas does; the
+/// replay takes h = max(correlation, this). It is also the whole exchange in orbit, without buoyancy.
+constexpr double kConductionNusselt = 2.0 * std::numbers::pi * std::numbers::pi / 3.0;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
 
@@ -312,7 +322,11 @@ class MissionSystem final : public OdeSystem {
         const FilmProperties film = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
                                              0.5 * (wall_K + temperature_K));
         const NaturalConvection inner = InnerNaturalConvection(film, wall_K, temperature_K, plant_.convection_length_m);
-        to_gas_W = WallToGasHeat_W(plant_.inner_coefficient_scale * inner.coefficient_W_per_m2K, plant_.inner_area_m2,
+        // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
+        const double conduction_W_per_m2K =
+            kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
+        const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
+        to_gas_W = WallToGasHeat_W(plant_.inner_coefficient_scale * coefficient_W_per_m2K, plant_.inner_area_m2,
                                    wall_K, temperature_K);
       } catch (...) {
         return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range

@@ -58,9 +58,10 @@ double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
 
 // Energy conservation over the whole default mission (1000 corrections, two years): the gas's
 // m u + the wall's C_w T_w + the enthalpy the jets carried out - the heat the structure gave is
-// what it was at t = 0. The ledger states are integrated with the rest (rtol 1e-12 per step);
-// over the ~1e5 steps of the mission the accumulated error stays well below 1e-9 of the energy
-// scale (the load's m_i c_p T_i plus the wall's C_w T_i). 1e-9 is the bound; a missing
+// what it was at t = 0, to 1e-9 of the energy scale (the load's m_i c_p T_i plus the wall's
+// C_w T_i; the bound). The ledger states are integrated with the others. The perfect gas's
+// ledger is a linear invariant in the rests (measured 2e-14); the reference gas's is not, and its
+// rests run at rtol 1e-8 (sim/mission.cpp, kWallRestRelativeTolerance): measured 1.2e-10. A missing
 // term (Q_wall not in the gas, or a wrong c_v in q = Q/(m c_v)) breaks it by orders of magnitude
 // since the wall gives the gas ~10 % of its energy over the mission (checked below).
 void ExpectEnergyConserved(const std::vector<std::string>& overrides) {
