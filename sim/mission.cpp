@@ -48,6 +48,10 @@ constexpr double kPhaseEndUlps = 4.0;
 /// u(rho, T) is not linear in T and the ledger closes to ~1e-10 of the energy at 1e-8 (8e-10 at
 /// 1e-7, too near the test's 1e-9; tests/sim/wall_heat_mission_test.cpp).
 constexpr double kWallRestRelativeTolerance = 1e-8;
+/// A wall rest longer than this many gas time constants is stiff for an explicit method; its gas
+/// is integrated for kGasWallTimeConstants of them, then rides with the wall (Replay::Rest).
+constexpr double kStiffRestRatio = 1e4;
+constexpr double kGasWallTimeConstants = 40.0;
 /// The conduction limit of the gas in the sphere: with the wall at a fixed temperature the mean
 /// temperature of a gas sphere of radius R at rest decays at last as exp(-pi^2 alpha t / R^2) (the
 /// first mode of transient conduction in a sphere, Carslaw and Jaeger, "Conduction of Heat in
@@ -306,6 +310,15 @@ class MissionSystem final : public OdeSystem {
   int Witnesses(double, const double* y, double* g) override {
     for (int i = 0; i < kWitnessCount; ++i) g[i] = watched_[static_cast<std::size_t>(i)] ? Value(i, y) : 1.0;
     return 0;
+  }
+
+  /// The gas's thermal time constant against its wall, m c_v / (s_h h A), at the state y with the
+  /// wall 1 K warmer (h at that difference); +inf without exchange, NaN outside validity.
+  double GasWallTimeConstant_s(const double* y) const {
+    std::vector<double> probe(y, y + x_.size), rates(static_cast<std::size_t>(x_.size), 0.0);
+    probe[static_cast<std::size_t>(x_.wall_temperature)] = probe[static_cast<std::size_t>(x_.gas_temperature)] + 1.0;
+    const double heating_K_per_s = WallTerms(probe.data(), 0.0, rates.data());
+    return heating_K_per_s > 0.0 ? 1.0 / heating_K_per_s : std::numeric_limits<double>::infinity();
   }
 
  private:
@@ -674,11 +687,34 @@ template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   if (plant_.wall) {
     // The wall re-warms the gas by its physics over the whole rest (simulation.rewarming unused),
-    // at the rest's own tolerance (kWallRestRelativeTolerance).
+    // at the rest's own tolerance (kWallRestRelativeTolerance). A nearly empty tank (grams left)
+    // has a gas time constant tau_g far below the rest: after kGasWallTimeConstants tau_g the gas
+    // is at the wall's temperature (e^-40), and from there gas and wall, one capacity
+    // C = C_w + m c_v, relax to T_i through G in closed form (an explicit method would crawl at
+    // its stability limit, ~rest/tau_g steps).
+    const double tau_g_s = system_.GasWallTimeConstant_s(y.data());
+    const bool stiff = (t_end - t_begin) > kStiffRestRatio * tau_g_s;
+    const double integrated_until = stiff ? t_begin + kGasWallTimeConstants * tau_g_s : t_end;
     const double tolerance = std::max(simulation_.relative_tolerance, kWallRestRelativeTolerance);
     if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(tolerance);
-    RunPhase(Phase::kRest, t_begin, t_end, y);
+    RunPhase(Phase::kRest, t_begin, integrated_until, y);
     if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(simulation_.relative_tolerance);
+    if (stiff) {
+      const double gas_capacity_J_per_K = TankEnergyTerms(plant_.gas, y[At(layout_.gas_mass)],
+                                                          y[At(layout_.gas_temperature)], plant_.tank_volume_m3)
+                                              .heat_capacity_J_per_K;
+      const double capacity_J_per_K = plant_.wall_heat_capacity_J_per_K + gas_capacity_J_per_K;
+      const double gas_K = y[At(layout_.gas_temperature)], wall_K = y[At(layout_.wall_temperature)];
+      const double end_K = plant_.initial_temperature_K + (wall_K - plant_.initial_temperature_K) *
+                                                              std::exp(-plant_.wall_to_structure_W_per_K *
+                                                                       (t_end - integrated_until) / capacity_J_per_K);
+      y[At(layout_.gas_temperature)] = end_K;
+      y[At(layout_.wall_temperature)] = end_K;
+      y[At(layout_.heat_to_gas)] += gas_capacity_J_per_K * (end_K - gas_K);
+      y[At(layout_.structure_heat)] +=
+          gas_capacity_J_per_K * (end_K - gas_K) + plant_.wall_heat_capacity_J_per_K * (end_K - wall_K);
+      if (full_output_) RecordSample(t_end, y);
+    }
     return;
   }
   if (plant_.relaxation) {
