@@ -312,6 +312,14 @@ class MissionSystem final : public OdeSystem {
     return 0;
   }
 
+  /// Holds the film's properties at the state y for the right-hand sides until ThawFilm (a rest:
+  /// see Replay::Rest); throws NoSolutionError outside the equations' range.
+  void FreezeFilm(const double* y) {
+    frozen_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                            0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
+  }
+  void ThawFilm() { frozen_film_.reset(); }
+
   /// The gas's thermal time constant against its wall, m c_v / (s_h h A), at the state y with the
   /// wall 1 K warmer (h at that difference); +inf without exchange, NaN outside validity.
   double GasWallTimeConstant_s(const double* y) const {
@@ -332,8 +340,9 @@ class MissionSystem final : public OdeSystem {
     double to_gas_W = 0.0;  // Q_wall
     if (plant_.inner_coefficient_scale > 0.0 && wall_K != temperature_K) {
       try {
-        const FilmProperties film = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
-                                             0.5 * (wall_K + temperature_K));
+        const FilmProperties film = frozen_film_ ? *frozen_film_
+                                                 : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                                                            0.5 * (wall_K + temperature_K));
         const NaturalConvection inner = InnerNaturalConvection(film, wall_K, temperature_K, plant_.convection_length_m);
         // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
         const double conduction_W_per_m2K =
@@ -402,6 +411,7 @@ class MissionSystem final : public OdeSystem {
   Mode mode_;
   std::array<bool, kWitnessCount> watched_{false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
+  std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
   std::string invalid_state_;  // why the last right-hand side was refused
 };
 
@@ -697,7 +707,17 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
     const double integrated_until = stiff ? t_begin + kGasWallTimeConstants * tau_g_s : t_end;
     const double tolerance = std::max(simulation_.relative_tolerance, kWallRestRelativeTolerance);
     if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(tolerance);
+    // The film's properties (rho, c_p, mu, k, beta) are held at the rest's start: over a rest the
+    // gas's temperature moves by ~0.1 K, which moves them by ~1e-4 relative, nothing against the
+    // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
+    // (Evaluating nitrogen's transport correlations at every right-hand side was ~90 % of a rest.)
+    try {
+      system_.FreezeFilm(y.data());
+    } catch (const NoSolutionError& error) {
+      throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+    }
     RunPhase(Phase::kRest, t_begin, integrated_until, y);
+    system_.ThawFilm();
     if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(simulation_.relative_tolerance);
     if (stiff) {
       const double gas_capacity_J_per_K = TankEnergyTerms(plant_.gas, y[At(layout_.gas_mass)],
