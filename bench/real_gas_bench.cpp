@@ -16,6 +16,15 @@
 //   reference, isothermal, stagnation flow           7.26 ms  (24.0)   2.7x
 //   reference, isenthalpic, stagnation flow         19.4 ms   (26.1)   7.2x the ideal stagnation replay,
 //                                                                      7.5x the default (goal: within 10x)
+// With tank.heat_transfer = "wall" (issue 9 sec. 3; measured with `coldgas simulate` on the same
+// machine, wall time printed, best of 3; the rests are now integrated, ~70 steps a correction):
+//   ideal, design flow                                 2.9 ms
+//   ideal, wall, design flow                         161 ms    (55x)
+//   reference, isenthalpic, design flow                7.4 ms
+//   reference, isenthalpic, wall, design flow        360-400 ms (~130x the ideal replay: the goal of 10x is NOT met)
+//   reference, isenthalpic, wall, stagnation flow    550 ms    (~130x the ideal stagnation replay, 4.3 ms)
+// The cost is the rests' steps (a decay over 20-60 gas-wall time constants, at rtol 1e-8), not the
+// right-hand side (~0.7 us with the film held over the rest).
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
 // side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
 // law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).
