@@ -64,7 +64,7 @@ double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
 // rests run at rtol 1e-8 (sim/mission.cpp, kWallRestRelativeTolerance): measured 1.2e-10. A missing
 // term (Q_wall not in the gas, or a wrong c_v in q = Q/(m c_v)) breaks it by orders of magnitude
 // since the wall gives the gas ~10 % of its energy over the mission (checked below).
-void ExpectEnergyConserved(const std::vector<std::string>& overrides) {
+void ExpectEnergyConserved(const std::vector<std::string>& overrides, std::size_t corrections = 1000) {
   const Replayed r = Replay(overrides);
   const WallLedger& w = r.result.wall;
   ASSERT_GT(w.wall_heat_capacity_J_per_K, 0.0);
@@ -80,7 +80,7 @@ void ExpectEnergyConserved(const std::vector<std::string>& overrides) {
               imbalance, scale_J, w.heat_to_gas_J, w.heat_from_structure_J, w.enthalpy_out_J);
   EXPECT_LT(imbalance, 1e-9);
   EXPECT_GT(w.heat_to_gas_J, 0.01 * scale_J);  // the wall does matter
-  EXPECT_EQ(r.recorder.rows.size(), 1000u);
+  EXPECT_EQ(r.recorder.rows.size(), corrections);
 }
 
 TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedIdealGas) {
@@ -90,6 +90,14 @@ TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedIdealGas) {
 TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedReferenceGasIsenthalpic) {
   ExpectEnergyConserved({"tank.heat_transfer=\"wall\"", "gas.model=\"reference\"", "feed_line.regulator=\"isenthalpic\"",
                          "simulation.mass_flow=\"stagnation\""});
+}
+
+// Past the end of life (1400 corrections scheduled) the tank blows down unregulated to grams, whose
+// time constant against the wall falls below 1e-4 of the rest: those rests ride the gas with the
+// wall in closed form (sim/mission.cpp, Replay::Rest), and the ledger must still close (for the
+// perfect gas the closed form moves the same energy the ledger books, to rounding).
+TEST(WallHeatReplay, EnergyIsConservedPastTheEndOfLifeWhereTheRestsRideWithTheWall) {
+  ExpectEnergyConserved({"tank.heat_transfer=\"wall\"", "simulation.corrections=1400"}, 1400);
 }
 
 // A wall pinned to the structure (G = 1e6 W/K: C_w/G ~ 1 ms) and an inner coefficient 1e4 times
