@@ -23,6 +23,7 @@
 #include "models/nozzle.hpp"
 #include "models/reference_gas.hpp"
 #include "models/tank.hpp"
+#include "models/wall_heat.hpp"
 
 namespace coldgas::sim {
 
@@ -37,6 +38,29 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 /// A root this many ulps of the phase end short of it is at the phase end (the solvers refuse to
 /// start on an interval shorter than 2 ulps of t).
 constexpr double kPhaseEndUlps = 4.0;
+/// The relative tolerance of a rest with the wall (tank.heat_transfer = "wall"), when the
+/// scenario's is tighter: a rest of ~1e4-1e5 s is ~20-60 of the gas-wall and wall-structure time
+/// constants, a smooth decay which at rtol 1e-12 costs ~220 steps a correction (the jets take
+/// ~2); at 1e-9, 97; at 1e-8, ~75; at 1e-7, 55 (default mission, measured). At 1e-8 the
+/// temperatures that start the next correction are held to ~1e-8 relative (3e-6 K), far below
+/// what the correlation knows (~20 %). The energy ledger is exact whatever the tolerance for the
+/// perfect gas (m c_v T + C_w T_w - Q_structure is linear in the state at constant m, which a
+/// Runge-Kutta step conserves to rounding: 3e-15 measured over the mission); for the reference gas
+/// u(rho, T) is not linear in T and the ledger closes to ~1e-10 of the energy at 1e-8 (8e-10 at
+/// 1e-7, too near the test's 1e-9; tests/sim/wall_heat_mission_test.cpp).
+constexpr double kWallRestRelativeTolerance = 1e-8;
+/// A wall rest longer than this many gas time constants is stiff for an explicit method; its gas
+/// is integrated for kGasWallTimeConstants of them, then rides with the wall (Replay::Rest).
+constexpr double kStiffRestRatio = 1e4;
+constexpr double kGasWallTimeConstants = 40.0;
+/// The conduction limit of the gas in the sphere: with the wall at a fixed temperature the mean
+/// temperature of a gas sphere of radius R at rest decays at last as exp(-pi^2 alpha t / R^2) (the
+/// first mode of transient conduction in a sphere, Carslaw and Jaeger, "Conduction of Heat in
+/// Solids", 2nd ed. 1959, sec. 9.3), i.e. as a wall coefficient h = pi^2 k V / (R^2 A) = pi^2 k /(3 R):
+/// Nu_D = h D / k = 2 pi^2 / 3. Below it the Geankoplis correlation (Ra -> 0, Nu ~ Ra^(1/5) -> 0)
+/// would say the gas stops exchanging heat with its wall as T_w - T -> 0, which no gas does; the
+/// replay takes h = max(correlation, this). It is also the whole exchange in orbit, without buoyancy.
+constexpr double kConductionNusselt = 2.0 * std::numbers::pi * std::numbers::pi / 3.0;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
 
@@ -76,7 +100,28 @@ struct Plant {
   double rewarming_time_constant_s = 0.0;
   // Regulator: T_0 = T_tank, or T(p_0, h_tank) (feed_line.regulator = "isenthalpic")
   bool isenthalpic = false;
+  // Wall (tank.heat_transfer = "wall", mission.hpp)
+  bool wall = false;
+  double wall_heat_capacity_J_per_K = 0.0;  // m_r c_w
+  double inner_area_m2 = 0.0;               // pi D_r^2
+  double convection_length_m = 0.0;         // D_r
+  double inner_coefficient_scale = 1.0;     // s_h
+  double wall_to_structure_W_per_K = 0.0;   // G
+  const Fluid* transport = nullptr;         // nitrogen: the film's mu and k
+  double perfect_gas_cp_J_per_kgK = 0.0;    // k R/(k-1), the perfect gas's film
 };
+
+/// The film at (p, T_film) (models/wall_heat.hpp): the reference equation's, or the perfect gas's
+/// with nitrogen's transport correlations.
+FilmProperties TankFilm(const ReferenceGas& gas, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  (void)perfect_gas_cp_J_per_kgK;
+  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K);
+}
+FilmProperties TankFilm(const IdealGas&, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  return PerfectGasFilm(FluidOf(coldgas::Gas::kNitrogen), pressure_Pa, film_temperature_K, perfect_gas_cp_J_per_kgK);
+}
 
 /// The gas loaded at t = 0 (tank.fill): the sized m_i, or the gas the equation of state puts in V
 /// at the sized p_i and the start temperature. A fill state outside the equation's validity is a
@@ -137,6 +182,17 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   plant.isenthalpic = params.feed_line.regulator == RegulatorModel::kIsenthalpic;
+  plant.wall = params.tank.heat_transfer == TankHeatTransfer::kWall;
+  if (plant.wall) {
+    const double diameter_m = std::cbrt(6.0 * design.tank_volume_m3 / std::numbers::pi);  // V = pi D_r^3 / 6
+    plant.wall_heat_capacity_J_per_K = design.tank_mass_kg * params.tank.wall_specific_heat_J_per_kgK;
+    plant.inner_area_m2 = std::numbers::pi * diameter_m * diameter_m;
+    plant.convection_length_m = diameter_m;
+    plant.inner_coefficient_scale = params.tank.inner_coefficient_scale;
+    plant.wall_to_structure_W_per_K = params.tank.wall_to_structure_W_per_K;
+    plant.perfect_gas_cp_J_per_kgK =
+        params.gas.heat_capacity_ratio * params.gas.gas_constant_J_per_kgK / (params.gas.heat_capacity_ratio - 1.0);
+  }
   return plant;
 }
 
@@ -150,6 +206,11 @@ struct StateLayout {
   int body_rate = -1;       // omega, 3 states, body frame [rad/s] (three axes)
   int size = 4;
   int impulse = -1;         // J, 3 states: the net impulse since the correction started, inertial frame [N s] ("explicit")
+  // tank.heat_transfer = "wall" only (-1 otherwise), after the attitude's: the wall and the energy ledger
+  int wall_temperature = -1;     // T_w [K]
+  int structure_heat = -1;       // heat from the structure into the wall since t = 0 [J]
+  int enthalpy_out = -1;         // enthalpy carried out by the jets since t = 0 [J]
+  int heat_to_gas = -1;          // heat from the wall into the gas since t = 0 [J]
 };
 
 /// The layout of the attitude model: single axis as above; three axes: m, T, phi (3), omega (3).
@@ -168,6 +229,18 @@ StateLayout MakeLayout(const SimulationParams& simulation) {
   if (simulation.attitude != AttitudeModel::kThreeAxis) return {};
   if (simulation.layout == ThrusterLayout::kExplicit) return {0, 1, -1, -1, 2, 5, 11, 8};
   return {0, 1, -1, -1, 2, 5, 8};
+}
+
+/// The attitude's layout, then (tank.heat_transfer = "wall") the wall and its ledger after it.
+StateLayout MakeLayout(const SimulationParams& simulation, bool wall) {
+  StateLayout layout = MakeLayout(simulation);
+  if (!wall) return layout;
+  layout.wall_temperature = layout.size;
+  layout.structure_heat = layout.size + 1;
+  layout.enthalpy_out = layout.size + 2;
+  layout.heat_to_gas = layout.size + 3;
+  layout.size += 4;
+  return layout;
 }
 
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
@@ -281,8 +354,11 @@ class MissionSystem final : public OdeSystem {
       case Phase::kSecondJet: {
         if (!(mass_kg > 0.0) || !(temperature_K > 0.0)) return 1;  // a trial step too far: retry smaller
         const NozzleFlow flow = JetFlow(mode_.feed, y, &outlet_guess_);
+        const double outflow_kg_per_s = plant_.nozzles_per_jet * flow.mass_flow_kg_per_s;
+        const double heating = plant_.wall ? WallTerms(y, outflow_kg_per_s, ydot) : 0.0;  // adiabatic: 0
+        if (!std::isfinite(heating)) return Refuse(y);
         const TankRates tank = TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K,
-                                           plant_.nozzles_per_jet * flow.mass_flow_kg_per_s, 0.0);  // adiabatic jet
+                                           outflow_kg_per_s, heating);
         if (!std::isfinite(tank.temperature_K_per_s)) return Refuse(y);  // outside the equation of state
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
@@ -316,11 +392,12 @@ class MissionSystem final : public OdeSystem {
         if (plant_.three_axis) {
           RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
           if (plant_.explicit_layout) for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = 0.0;
-          return 0;
+          return plant_.wall ? WallRest(y, ydot) : 0;
         }
         const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
+        if (plant_.wall) return WallRest(y, ydot);
         return 0;
       }
       case Phase::kRest: {
@@ -334,6 +411,7 @@ class MissionSystem final : public OdeSystem {
           ydot[x_.angle] = attitude.angle_rad_per_s;
           ydot[x_.rate] = attitude.rate_rad_per_s2;
         }
+        if (plant_.wall) return WallRest(y, ydot);
         if (plant_.relaxation && relaxing_) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
@@ -375,7 +453,67 @@ class MissionSystem final : public OdeSystem {
     return 0;
   }
 
+  /// Holds the film's properties at the state y for the right-hand sides until ThawFilm (a rest:
+  /// see Replay::Rest); throws NoSolutionError outside the equations' range.
+  void FreezeFilm(const double* y) {
+    frozen_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                            0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
+  }
+  void ThawFilm() { frozen_film_.reset(); }
+
+  /// The gas's thermal time constant against its wall, m c_v / (s_h h A), at the state y with the
+  /// wall 1 K warmer (h at that difference); +inf without exchange, NaN outside validity.
+  double GasWallTimeConstant_s(const double* y) const {
+    std::vector<double> probe(y, y + x_.size), rates(static_cast<std::size_t>(x_.size), 0.0);
+    probe[static_cast<std::size_t>(x_.wall_temperature)] = probe[static_cast<std::size_t>(x_.gas_temperature)] + 1.0;
+    const double heating_K_per_s = WallTerms(probe.data(), 0.0, rates.data());
+    return heating_K_per_s > 0.0 ? 1.0 / heating_K_per_s : std::numeric_limits<double>::infinity();
+  }
+
  private:
+  /// The wall's rates into ydot (T_w and the ledger, outflow the jets' total mass flow) and the
+  /// heating the wall gives the gas, q = Q_wall/(m c_v) [K/s]; NaN outside validity. Never throws.
+  double WallTerms(const double* y, double outflow_kg_per_s, double* ydot) const {
+    const double mass_kg = y[x_.gas_mass], temperature_K = y[x_.gas_temperature];
+    const double wall_K = y[x_.wall_temperature];
+    const TankEnergy energy = TankEnergyTerms(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3);
+    if (!(energy.heat_capacity_J_per_K > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    double to_gas_W = 0.0;  // Q_wall
+    if (plant_.inner_coefficient_scale > 0.0 && wall_K != temperature_K) {
+      try {
+        const FilmProperties film = frozen_film_ ? *frozen_film_
+                                                 : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                                                            0.5 * (wall_K + temperature_K));
+        const NaturalConvection inner = InnerNaturalConvection(film, wall_K, temperature_K, plant_.convection_length_m);
+        // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
+        const double conduction_W_per_m2K =
+            kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
+        const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
+        to_gas_W = WallToGasHeat_W(plant_.inner_coefficient_scale * coefficient_W_per_m2K, plant_.inner_area_m2,
+                                   wall_K, temperature_K);
+      } catch (...) {
+        return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
+      }
+    }
+    const double from_structure_W = plant_.wall_to_structure_W_per_K * (plant_.initial_temperature_K - wall_K);
+    ydot[x_.wall_temperature] = (from_structure_W - to_gas_W) / plant_.wall_heat_capacity_J_per_K;
+    ydot[x_.structure_heat] = from_structure_W;
+    ydot[x_.enthalpy_out] = energy.enthalpy_J_per_kg * outflow_kg_per_s;
+    ydot[x_.heat_to_gas] = to_gas_W;
+    return to_gas_W / energy.heat_capacity_J_per_K;
+  }
+
+  /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
+  int WallRest(const double* y, double* ydot) {
+    if (!(y[x_.gas_mass] > 0.0) || !(y[x_.gas_temperature] > 0.0)) return 1;
+    const double heating = WallTerms(y, 0.0, ydot);
+    if (!std::isfinite(heating)) return Refuse(y);
+    ydot[x_.gas_temperature] = TankBalance(plant_.gas, plant_.tank_volume_m3, y[x_.gas_mass], y[x_.gas_temperature],
+                                           0.0, heating).temperature_K_per_s;
+    if (!std::isfinite(ydot[x_.gas_temperature])) return Refuse(y);
+    return 0;
+  }
+
   /// A state outside the equation of state's validity: say which (for the error the integrator
   /// will end with if no smaller step avoids it) and ask for a smaller step. Never throws.
   int Refuse(const double* y) {
@@ -423,6 +561,7 @@ class MissionSystem final : public OdeSystem {
   Mode mode_;
   std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
+  std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
   std::string invalid_state_;  // why the last right-hand side was refused
   bool closed_loop_ = false;
   bool free_rest_ = false;
@@ -465,6 +604,14 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   std::vector<StateVariable> states(static_cast<std::size_t>(layout.size));
   states[static_cast<std::size_t>(layout.gas_mass)] = {"m", factor * design.initial_gas_mass_kg};
   states[static_cast<std::size_t>(layout.gas_temperature)] = {"T", factor * params.satellite.temperature_K};
+  if (layout.wall_temperature >= 0) {
+    // The ledger's scale: the energy of the load, m_i c_p T_i.
+    const double energy_scale_J = design.initial_gas_mass_kg * params.gas.cp_J_per_kgK * params.satellite.temperature_K;
+    states[static_cast<std::size_t>(layout.wall_temperature)] = {"T_w", factor * params.satellite.temperature_K};
+    states[static_cast<std::size_t>(layout.structure_heat)] = {"Q_structure", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.enthalpy_out)] = {"H_out", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.heat_to_gas)] = {"Q_wall", factor * energy_scale_J};
+  }
   if (layout.rotation >= 0) {
     // Three axes: phi scales as the correction angle, the body rates as omega.
     const char* phi_names[] = {"phi_x", "phi_y", "phi_z"};
@@ -506,7 +653,7 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
-        layout_(MakeLayout(simulation)),
+        layout_(MakeLayout(simulation, params.tank.heat_transfer == TankHeatTransfer::kWall)),
         plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
@@ -516,6 +663,8 @@ class Replay {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
+    // The wall starts at the gas's start temperature (both loaded together); the ledger at 0.
+    if (plant_.wall) y_[At(layout_.wall_temperature)] = StartTemperature(params, options);
     if (auto problem = TankStateProblem(plant_.gas, y_[At(layout_.gas_mass)], y_[At(layout_.gas_temperature)],
                                         plant_.tank_volume_m3)) {
       throw NumericalError("the tank at t = 0: " + *problem);
@@ -550,7 +699,9 @@ class Replay {
   }
 
   TankState Tank(const std::vector<double>& y) const {
-    return {system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    TankState tank{system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    if (plant_.wall) tank.wall_temperature_K = y[At(layout_.wall_temperature)];
+    return tank;
   }
 
   EventState Observe(const std::vector<double>& y, Feed feed, Phase phase) const {
@@ -785,6 +936,48 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
     FreeRest(t_begin, t_end, y);
     return;
   }
+  if (plant_.wall) {
+    // The wall re-warms the gas by its physics over the whole rest (simulation.rewarming unused),
+    // at the rest's own tolerance (kWallRestRelativeTolerance). A nearly empty tank (grams left)
+    // has a gas time constant tau_g far below the rest: after kGasWallTimeConstants tau_g the gas
+    // is at the wall's temperature (e^-40), and from there gas and wall, one capacity
+    // C = C_w + m c_v, relax to T_i through G in closed form (an explicit method would crawl at
+    // its stability limit, ~rest/tau_g steps).
+    const double tau_g_s = system_.GasWallTimeConstant_s(y.data());
+    const bool stiff = (t_end - t_begin) > kStiffRestRatio * tau_g_s;
+    const double integrated_until = stiff ? t_begin + kGasWallTimeConstants * tau_g_s : t_end;
+    const double tolerance = std::max(simulation_.relative_tolerance, kWallRestRelativeTolerance);
+    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(tolerance);
+    // The film's properties (rho, c_p, mu, k, beta) are held at the rest's start: over a rest the
+    // gas's temperature moves by ~0.1 K, which moves them by ~1e-4 relative, nothing against the
+    // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
+    // (Evaluating nitrogen's transport correlations at every right-hand side was ~90 % of a rest.)
+    try {
+      system_.FreezeFilm(y.data());
+    } catch (const NoSolutionError& error) {
+      throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+    }
+    RunPhase(Phase::kRest, t_begin, integrated_until, y);
+    system_.ThawFilm();
+    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(simulation_.relative_tolerance);
+    if (stiff) {
+      const double gas_capacity_J_per_K = TankEnergyTerms(plant_.gas, y[At(layout_.gas_mass)],
+                                                          y[At(layout_.gas_temperature)], plant_.tank_volume_m3)
+                                              .heat_capacity_J_per_K;
+      const double capacity_J_per_K = plant_.wall_heat_capacity_J_per_K + gas_capacity_J_per_K;
+      const double gas_K = y[At(layout_.gas_temperature)], wall_K = y[At(layout_.wall_temperature)];
+      const double end_K = plant_.initial_temperature_K + (wall_K - plant_.initial_temperature_K) *
+                                                              std::exp(-plant_.wall_to_structure_W_per_K *
+                                                                       (t_end - integrated_until) / capacity_J_per_K);
+      y[At(layout_.gas_temperature)] = end_K;
+      y[At(layout_.wall_temperature)] = end_K;
+      y[At(layout_.heat_to_gas)] += gas_capacity_J_per_K * (end_K - gas_K);
+      y[At(layout_.structure_heat)] +=
+          gas_capacity_J_per_K * (end_K - gas_K) + plant_.wall_heat_capacity_J_per_K * (end_K - wall_K);
+      if (full_output_) RecordSample(t_end, y);
+    }
+    return;
+  }
   if (plant_.relaxation) {
     // Newton re-warming, integrated for at most kRelaxedTimeConstants time constants: past them
     // T - T_i has decayed by e^-40 = 4e-18, below the resolution of T_i in a double, so T is T_i.
@@ -814,15 +1007,16 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
 template <TankEquationOfState Gas>
 void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y) {
   double relaxed_until = t_begin;
-  if (plant_.relaxation) {
+  if (plant_.relaxation && !plant_.wall) {
     relaxed_until = std::min(t_end, t_begin + kRelaxedTimeConstants * plant_.rewarming_time_constant_s);
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(plant_.body.inertia_kgm2);
   const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
   const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
   system_.SetRelaxing(true);
+  if (plant_.wall) system_.FreezeFilm(y.data());  // the film held over the rest, as in Rest()
   for (double t = t_begin; t < t_end;) {
-    if (t >= relaxed_until && plant_.relaxation) {
+    if (t >= relaxed_until && plant_.relaxation && !plant_.wall) {
       y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
       system_.SetRelaxing(false);
     }
@@ -839,6 +1033,8 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
     t = t_next;
   }
   system_.SetRelaxing(true);
+  system_.ThawFilm();
+  if (plant_.wall) return;  // the wall re-warmed the gas (Rest(); simulation.rewarming unused)
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;  // "equilibrium", or past the relaxation
 }
 
@@ -893,7 +1089,8 @@ MissionResult Replay<Gas>::Run() {
         y[At(layout_.angle)] = 0.0;
       }
     } else if (plant_.three_axis) {
-      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
+      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.body_rate + 3, 0.0);  // phi, omega = 0
+      if (layout_.impulse >= 0) std::fill(y.begin() + layout_.impulse, y.begin() + layout_.impulse + 3, 0.0);  // J
       correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
       system_.SetPhaseAttitude(correction_start_attitude_);
       system_.SetCorrectionStart(correction_start_attitude_);
@@ -987,6 +1184,13 @@ MissionResult Replay<Gas>::Run() {
     Rest(correction_end_s, interval_s_, y);
   }
   result_.counters = integrator_.counters();
+  if (plant_.wall) {
+    result_.wall.wall_heat_capacity_J_per_K = plant_.wall_heat_capacity_J_per_K;
+    result_.wall.heat_from_structure_J = y[At(layout_.structure_heat)];
+    result_.wall.enthalpy_out_J = y[At(layout_.enthalpy_out)];
+    result_.wall.heat_to_gas_J = y[At(layout_.heat_to_gas)];
+    result_.wall.final_state = Tank(y);
+  }
   return result_;
 }
 
@@ -1004,6 +1208,11 @@ int ScheduledCorrections(const SystemParams& params, const SimulationParams& sim
 MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
                             MissionRecorder& recorder, const ReplayOptions& options) {
   CheckDesign(params, design, CorrectionInterval(params, simulation));
+  if (params.tank.heat_transfer == TankHeatTransfer::kWall && GasFromName(params.gas.name) != coldgas::Gas::kNitrogen) {
+    throw NoSolutionError("tank.heat_transfer", fmt::format("the wall's inner convection needs nitrogen's transport "
+                                                            "properties; the gas is '{}'",
+                                                            params.gas.name));
+  }
   // The tank's equation of state: the report's perfect gas, or the reference equation of the gas
   // (gas.model = "reference"; ReplayOptions::reference_fluid overrides which).
   if (options.reference_fluid != nullptr || params.gas.model == GasModel::kReference) {
