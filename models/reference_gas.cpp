@@ -67,6 +67,14 @@ TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double tempe
   return {mass_kg * s.cv_J_per_kgK, mass_kg * s.internal_energy_J_per_kg, s.enthalpy_J_per_kg};
 }
 
+double TankTemperatureAfterHeat(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
+                                double heat_J, double guess_K) {
+  if (heat_J == 0.0) return temperature_K;
+  const double density = mass_kg / volume_m3;
+  const double energy_J_per_kg = TankState(gas, density, temperature_K).internal_energy_J_per_kg + heat_J / mass_kg;
+  return TemperatureFromDensityEnergy(*gas.fluid, density, energy_J_per_kg, guess_K);
+}
+
 double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double temperature_K, double volume_m3) {
   return volume_m3 * DensityFromPressureTemperature(*gas.fluid, pressure_Pa, temperature_K, DensityRoot::kGas);
 }

@@ -62,6 +62,12 @@ struct TankEnergy {
 };
 TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3);
 
+/// The gas's temperature after it took the heat Q at constant volume (a closed rest): T' with
+/// m u(rho, T') = m u(rho, T) + Q, rho = m/V (the reference equation's inversion, from guess_K);
+/// T itself for Q = 0. Throws NoSolutionError when no such state is valid.
+double TankTemperatureAfterHeat(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
+                                double heat_J, double guess_K);
+
 /// The tank's mass at p and T in V: V rho(p, T) (the gas root). Throws NoSolutionError naming
 /// the state when (p, T) is not a valid gas state.
 double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double temperature_K, double volume_m3);
@@ -104,6 +110,11 @@ inline double TankMassAtPressure(const IdealGas& gas, double pressure_Pa, double
 inline TankEnergy TankEnergyTerms(const IdealGas& gas, double mass_kg, double temperature_K, double) {
   const double cv = gas.gas_constant_J_per_kgK / (gas.heat_capacity_ratio - 1.0);
   return {mass_kg * cv, mass_kg * cv * temperature_K, gas.heat_capacity_ratio * cv * temperature_K};
+}
+/// The perfect gas: T + Q/(m c_v).
+inline double TankTemperatureAfterHeat(const IdealGas& gas, double mass_kg, double temperature_K, double, double heat_J,
+                                       double) {
+  return temperature_K + heat_J / (mass_kg * gas.gas_constant_J_per_kgK / (gas.heat_capacity_ratio - 1.0));
 }
 inline std::optional<std::string> TankStateProblem(const IdealGas&, double, double, double) { return std::nullopt; }
 inline double IsenthalpicOutletTemperature(const IdealGas&, double, double temperature_K, double, double,

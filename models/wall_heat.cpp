@@ -71,4 +71,40 @@ double WallTemperatureRate_K_per_s(const LumpedWall& wall, double wall_temperatu
   return (AmbientToWallHeat_W(wall, wall_temperature_K) - wall_to_gas_W) / (wall.mass_kg * wall.specific_heat_J_per_kgK);
 }
 
+WallRelaxation RelaxGasAndWall(double gas_heat_capacity_J_per_K, double wall_heat_capacity_J_per_K,
+                               double gas_to_wall_W_per_K, double wall_to_structure_W_per_K,
+                               double structure_temperature_K, double gas_temperature_K, double wall_temperature_K,
+                               double time_s) {
+  // A = [[-a, a], [b, -(b + c)]], a = H/C_g, b = H/C_w, c = G/C_w.
+  const double a = gas_to_wall_W_per_K / gas_heat_capacity_J_per_K;
+  const double b = gas_to_wall_W_per_K / wall_heat_capacity_J_per_K;
+  const double c = wall_to_structure_W_per_K / wall_heat_capacity_J_per_K;
+  const double gas0_K = gas_temperature_K - structure_temperature_K;
+  const double wall0_K = wall_temperature_K - structure_temperature_K;
+  const double mu = -0.5 * (a + b + c);
+  // delta^2 = mu^2 - det = ((a - b - c)/2)^2 + a b, a sum of squares (no cancellation).
+  const double half_difference = 0.5 * (a - b - c);
+  const double delta = std::sqrt(half_difference * half_difference + a * b);
+  // The eigenvalues: lambda_2 = mu - delta directly, lambda_1 = det/lambda_2 (mu + delta cancels
+  // when det << mu^2); det = a c.
+  const double lambda2 = mu - delta;
+  const double lambda1 = lambda2 < 0.0 ? a * c / lambda2 : 0.0;
+  const double e1 = std::exp(lambda1 * time_s), e2 = std::exp(lambda2 * time_s);
+  const double cosh_term = 0.5 * (e1 + e2);  // e^(mu t) cosh(delta t)
+  // e^(mu t) sinh(delta t)/delta, by its series where the difference would cancel.
+  const double x = delta * time_s;
+  const double sinh_term = x > 1e-2 ? (e1 - e2) / (2.0 * delta)
+                                    : std::exp(mu * time_s) * time_s * (1.0 + x * x / 6.0 + x * x * x * x / 120.0);
+  // e^(A t) x0 = cosh_term x0 + sinh_term (A - mu I) x0.
+  // (A - mu I) = [[-(a - b - c)/2, a], [b, (a - b - c)/2]].
+  const double gas_K = cosh_term * gas0_K + sinh_term * (-half_difference * gas0_K + a * wall0_K);
+  const double wall_K = cosh_term * wall0_K + sinh_term * (b * gas0_K + half_difference * wall0_K);
+  WallRelaxation result;
+  result.gas_temperature_K = structure_temperature_K + gas_K;
+  result.wall_temperature_K = structure_temperature_K + wall_K;
+  result.heat_to_gas_J = gas_heat_capacity_J_per_K * (gas_K - gas0_K);
+  result.heat_from_structure_J = wall_heat_capacity_J_per_K * (wall_K - wall0_K) + result.heat_to_gas_J;
+  return result;
+}
+
 }  // namespace coldgas

@@ -76,4 +76,28 @@ double AmbientToWallHeat_W(const LumpedWall& wall, double wall_temperature_K);
 /// dT_w/dt = (Q_ambient - Q_gas) / (m_w c_w).
 double WallTemperatureRate_K_per_s(const LumpedWall& wall, double wall_temperature_K, double wall_to_gas_W);
 
+/// A closed tank at rest (no flow, constant volume): the gas (heat capacity C_g = m c_v) and its
+/// wall (C_w) exchange heat through a constant conductance H = h A_in, the wall with a structure
+/// held at T_s through G:
+///   C_g dT/dt   = H (T_w - T)
+///   C_w dT_w/dt = G (T_s - T_w) - H (T_w - T)
+/// a linear system x' = A x in x = (T - T_s, T_w - T_s) whose solution after t is x(t) = e^(A t) x(0).
+/// A is similar to a symmetric matrix (scale the rows by sqrt(C)), so its eigenvalues are real and
+/// <= 0: lambda = mu +- delta, mu = tr(A)/2, delta = sqrt(mu^2 - det A); by Cayley-Hamilton
+///   e^(A t) = e^(mu t) [cosh(delta t) I + sinh(delta t)/delta (A - mu I)]
+/// (Moler and Van Loan, "Nineteen dubious ways to compute the exponential of a matrix, twenty-five
+/// years later", SIAM Review 45 (2003), sec. 3, the 2 x 2 case). The heats over t follow from the
+/// capacities exactly: the gas took C_g (T(t) - T(0)) from the wall, the structure gave
+/// C_w (T_w(t) - T_w(0)) + C_g (T(t) - T(0)) (each the integral of its flow, the system's own first law).
+struct WallRelaxation {
+  double gas_temperature_K = 0.0;
+  double wall_temperature_K = 0.0;
+  double heat_to_gas_J = 0.0;          // integral of H (T_w - T) dt
+  double heat_from_structure_J = 0.0;  // integral of G (T_s - T_w) dt
+};
+WallRelaxation RelaxGasAndWall(double gas_heat_capacity_J_per_K, double wall_heat_capacity_J_per_K,
+                               double gas_to_wall_W_per_K, double wall_to_structure_W_per_K,
+                               double structure_temperature_K, double gas_temperature_K, double wall_temperature_K,
+                               double time_s);
+
 }  // namespace coldgas

@@ -38,21 +38,6 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 /// A root this many ulps of the phase end short of it is at the phase end (the solvers refuse to
 /// start on an interval shorter than 2 ulps of t).
 constexpr double kPhaseEndUlps = 4.0;
-/// The relative tolerance of a rest with the wall (tank.heat_transfer = "wall"), when the
-/// scenario's is tighter: a rest of ~1e4-1e5 s is ~20-60 of the gas-wall and wall-structure time
-/// constants, a smooth decay which at rtol 1e-12 costs ~220 steps a correction (the jets take
-/// ~2); at 1e-9, 97; at 1e-8, ~75; at 1e-7, 55 (default mission, measured). At 1e-8 the
-/// temperatures that start the next correction are held to ~1e-8 relative (3e-6 K), far below
-/// what the correlation knows (~20 %). The energy ledger is exact whatever the tolerance for the
-/// perfect gas (m c_v T + C_w T_w - Q_structure is linear in the state at constant m, which a
-/// Runge-Kutta step conserves to rounding: 3e-15 measured over the mission); for the reference gas
-/// u(rho, T) is not linear in T and the ledger closes to ~1e-10 of the energy at 1e-8 (8e-10 at
-/// 1e-7, too near the test's 1e-9; tests/sim/wall_heat_mission_test.cpp).
-constexpr double kWallRestRelativeTolerance = 1e-8;
-/// A wall rest longer than this many gas time constants is stiff for an explicit method; its gas
-/// is integrated for kGasWallTimeConstants of them, then rides with the wall (Replay::Rest).
-constexpr double kStiffRestRatio = 1e4;
-constexpr double kGasWallTimeConstants = 40.0;
 /// The conduction limit of the gas in the sphere: with the wall at a fixed temperature the mean
 /// temperature of a gas sphere of radius R at rest decays at last as exp(-pi^2 alpha t / R^2) (the
 /// first mode of transient conduction in a sphere, Carslaw and Jaeger, "Conduction of Heat in
@@ -61,6 +46,17 @@ constexpr double kGasWallTimeConstants = 40.0;
 /// would say the gas stops exchanging heat with its wall as T_w - T -> 0, which no gas does; the
 /// replay takes h = max(correlation, this). It is also the whole exchange in orbit, without buoyancy.
 constexpr double kConductionNusselt = 2.0 * std::numbers::pi * std::numbers::pi / 3.0;
+/// A wall rest in closed form (Replay::ClosedFormWallRest) is cut into pieces over each of which the
+/// gas-wall conductance H = s_h h A, which follows |T_w - T| through the correlation's Grashof
+/// number (h ~ dT^(1/3) turbulent, ^(1/4) laminar), is held at the mean of its values at the piece's
+/// two ends; a piece is accepted when those differ by at most this fraction (the rest's error is
+/// then ~this squared of each piece's exchange: measured against the integrated rest in
+/// tests/sim/wall_heat_mission_test.cpp). Where h is at the conduction floor (constant) one piece
+/// takes the remainder of the rest.
+constexpr double kWallRestConductanceChange = 0.1;
+/// A piece shorter than this fraction of the rest is accepted whatever its change (the
+/// correlation's jumps at Ra = 1e4 and 1e9 would otherwise shrink it without end).
+constexpr double kWallRestShortestPiece = 1e-9;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
 
@@ -411,7 +407,7 @@ class MissionSystem final : public OdeSystem {
           ydot[x_.angle] = attitude.angle_rad_per_s;
           ydot[x_.rate] = attitude.rate_rad_per_s2;
         }
-        if (plant_.wall) return WallRest(y, ydot);
+        if (plant_.wall) return hold_tank_ ? 0 : WallRest(y, ydot);
         if (plant_.relaxation && relaxing_) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
@@ -460,15 +456,16 @@ class MissionSystem final : public OdeSystem {
                             0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
   }
   void ThawFilm() { frozen_film_.reset(); }
-
-  /// The gas's thermal time constant against its wall, m c_v / (s_h h A), at the state y with the
-  /// wall 1 K warmer (h at that difference); +inf without exchange, NaN outside validity.
-  double GasWallTimeConstant_s(const double* y) const {
-    std::vector<double> probe(y, y + x_.size), rates(static_cast<std::size_t>(x_.size), 0.0);
-    probe[static_cast<std::size_t>(x_.wall_temperature)] = probe[static_cast<std::size_t>(x_.gas_temperature)] + 1.0;
-    const double heating_K_per_s = WallTerms(probe.data(), 0.0, rates.data());
-    return heating_K_per_s > 0.0 ? 1.0 / heating_K_per_s : std::numeric_limits<double>::infinity();
+  /// Rest with the wall in closed form: the tank's and the wall's states are held by the
+  /// right-hand side (Replay::ClosedFormWallRest moves them), only the attitude is integrated.
+  void SetHoldTank(bool hold) { hold_tank_ = hold; }
+  /// H = s_h h A_in [W/K] for the wall at T_w and the gas at T, with the film held (FreezeFilm):
+  /// the correlation's h at |T_w - T|, never below the conduction floor. Throws NoSolutionError
+  /// outside the equations' range.
+  double InnerConductance_W_per_K(double wall_K, double gas_K) const {
+    return InnerConductance_W_per_K(*frozen_film_, wall_K, gas_K);
   }
+
 
  private:
   /// The wall's rates into ydot (T_w and the ledger, outflow the jets' total mass flow) and the
@@ -484,13 +481,7 @@ class MissionSystem final : public OdeSystem {
         const FilmProperties film = frozen_film_ ? *frozen_film_
                                                  : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
                                                             0.5 * (wall_K + temperature_K));
-        const NaturalConvection inner = InnerNaturalConvection(film, wall_K, temperature_K, plant_.convection_length_m);
-        // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
-        const double conduction_W_per_m2K =
-            kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
-        const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
-        to_gas_W = WallToGasHeat_W(plant_.inner_coefficient_scale * coefficient_W_per_m2K, plant_.inner_area_m2,
-                                   wall_K, temperature_K);
+        to_gas_W = InnerConductance_W_per_K(film, wall_K, temperature_K) * (wall_K - temperature_K);
       } catch (...) {
         return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
       }
@@ -501,6 +492,15 @@ class MissionSystem final : public OdeSystem {
     ydot[x_.enthalpy_out] = energy.enthalpy_J_per_kg * outflow_kg_per_s;
     ydot[x_.heat_to_gas] = to_gas_W;
     return to_gas_W / energy.heat_capacity_J_per_K;
+  }
+
+  double InnerConductance_W_per_K(const FilmProperties& film, double wall_K, double gas_K) const {
+    const NaturalConvection inner = InnerNaturalConvection(film, wall_K, gas_K, plant_.convection_length_m);
+    // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
+    const double conduction_W_per_m2K =
+        kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
+    const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
+    return plant_.inner_coefficient_scale * coefficient_W_per_m2K * plant_.inner_area_m2;  // Q = H (T_w - T)
   }
 
   /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
@@ -562,6 +562,7 @@ class MissionSystem final : public OdeSystem {
   std::array<bool, kControlWitnessCount> watched_{false, false, false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
+  bool hold_tank_ = false;                     // a closed-form wall rest: the tank and wall states held
   std::string invalid_state_;  // why the last right-hand side was refused
   bool closed_loop_ = false;
   bool free_rest_ = false;
@@ -659,7 +660,8 @@ class Replay {
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
                     MakeIntegratorOptions(simulation, options)),
         full_output_(simulation.output == OutputLevel::kFull),
-        interval_s_(CorrectionInterval(params, simulation)) {
+        interval_s_(CorrectionInterval(params, simulation)),
+        integrate_wall_rests_(options.integrate_wall_rests) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
@@ -746,8 +748,9 @@ class Replay {
     return {split.twist_rad, split.swing_rad, omega.dot(plant_.correction_axis), omega.norm()};
   }
 
-  void RecordSample(double local_time_s, const std::vector<double>& y) {
+  void RecordSample(double local_time_s, const std::vector<double>& state) {
     const Mode& mode = system_.mode();
+    const std::vector<double>& y = wall_rest_.empty() ? state : WallRestState(local_time_s, state);
     const EventState observed = Observe(y, mode.feed, mode.phase);
     Sample sample;
     sample.time_s = correction_start_s_ + local_time_s;
@@ -801,6 +804,9 @@ class Replay {
   void HandleEvent(int witness, double t, const std::vector<double>& y);
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
+  void ClosedFormWallRest(double t_begin, double t_end, std::vector<double>& y);
+  WallRelaxation PlanWallRest(double t_begin, double t_end, const std::vector<double>& y);
+  const std::vector<double>& WallRestState(double local_time_s, const std::vector<double>& y);
   void FreeRest(double t_begin, double t_end, std::vector<double>& y);
   Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool regulated);
 
@@ -814,6 +820,7 @@ class Replay {
   OdeIntegrator integrator_;
   bool full_output_;
   double interval_s_;
+  bool integrate_wall_rests_;      // ReplayOptions::integrate_wall_rests
   std::vector<double> y_;          // the state between phases
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
@@ -825,6 +832,16 @@ class Replay {
   double dropout_local_s_ = 0.0;   // the local time of the last regulator dropout found inside a jet
   double correction_start_s_ = 0;  // its global start time
   MissionResult result_;
+  // A closed-form wall rest (ClosedFormWallRest): its pieces, each with H held, and the gas's m c_v.
+  struct WallRestPiece {
+    double start_s = 0.0;  // local time
+    double gas_K = 0.0;
+    double wall_K = 0.0;
+    double conductance_W_per_K = 0.0;
+  };
+  std::vector<WallRestPiece> wall_rest_;  // empty outside such a rest
+  double wall_rest_gas_capacity_J_per_K_ = 0.0;
+  std::vector<double> wall_rest_sample_;  // scratch: the state at a sample inside the rest
 };
 
 template <TankEquationOfState Gas>
@@ -932,50 +949,24 @@ void Replay<Gas>::RecordEvent(EventKind kind, Phase phase, double t, const std::
 
 template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
+  if (plant_.wall && !integrate_wall_rests_) {
+    ClosedFormWallRest(t_begin, t_end, y);
+    return;
+  }
   if (simulation_.rest_attitude == RestAttitude::kFree) {
     FreeRest(t_begin, t_end, y);
     return;
   }
   if (plant_.wall) {
-    // The wall re-warms the gas by its physics over the whole rest (simulation.rewarming unused),
-    // at the rest's own tolerance (kWallRestRelativeTolerance). A nearly empty tank (grams left)
-    // has a gas time constant tau_g far below the rest: after kGasWallTimeConstants tau_g the gas
-    // is at the wall's temperature (e^-40), and from there gas and wall, one capacity
-    // C = C_w + m c_v, relax to T_i through G in closed form (an explicit method would crawl at
-    // its stability limit, ~rest/tau_g steps).
-    const double tau_g_s = system_.GasWallTimeConstant_s(y.data());
-    const bool stiff = (t_end - t_begin) > kStiffRestRatio * tau_g_s;
-    const double integrated_until = stiff ? t_begin + kGasWallTimeConstants * tau_g_s : t_end;
-    const double tolerance = std::max(simulation_.relative_tolerance, kWallRestRelativeTolerance);
-    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(tolerance);
-    // The film's properties (rho, c_p, mu, k, beta) are held at the rest's start: over a rest the
-    // gas's temperature moves by ~0.1 K, which moves them by ~1e-4 relative, nothing against the
-    // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
-    // (Evaluating nitrogen's transport correlations at every right-hand side was ~90 % of a rest.)
+    // ReplayOptions::integrate_wall_rests (the closed form's reference, ClosedFormWallRest): the
+    // rest integrated at the scenario's tolerance, the film held at the rest's start as there.
     try {
       system_.FreezeFilm(y.data());
     } catch (const NoSolutionError& error) {
       throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
     }
-    RunPhase(Phase::kRest, t_begin, integrated_until, y);
+    RunPhase(Phase::kRest, t_begin, t_end, y);
     system_.ThawFilm();
-    if (tolerance != simulation_.relative_tolerance) integrator_.SetRelativeTolerance(simulation_.relative_tolerance);
-    if (stiff) {
-      const double gas_capacity_J_per_K = TankEnergyTerms(plant_.gas, y[At(layout_.gas_mass)],
-                                                          y[At(layout_.gas_temperature)], plant_.tank_volume_m3)
-                                              .heat_capacity_J_per_K;
-      const double capacity_J_per_K = plant_.wall_heat_capacity_J_per_K + gas_capacity_J_per_K;
-      const double gas_K = y[At(layout_.gas_temperature)], wall_K = y[At(layout_.wall_temperature)];
-      const double end_K = plant_.initial_temperature_K + (wall_K - plant_.initial_temperature_K) *
-                                                              std::exp(-plant_.wall_to_structure_W_per_K *
-                                                                       (t_end - integrated_until) / capacity_J_per_K);
-      y[At(layout_.gas_temperature)] = end_K;
-      y[At(layout_.wall_temperature)] = end_K;
-      y[At(layout_.heat_to_gas)] += gas_capacity_J_per_K * (end_K - gas_K);
-      y[At(layout_.structure_heat)] +=
-          gas_capacity_J_per_K * (end_K - gas_K) + plant_.wall_heat_capacity_J_per_K * (end_K - wall_K);
-      if (full_output_) RecordSample(t_end, y);
-    }
     return;
   }
   if (plant_.relaxation) {
@@ -996,6 +987,120 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   if (full_output_) RecordSample(t_begin, y);
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
   if (full_output_) RecordSample(t_end, y);
+}
+
+/// A rest with the wall (tank.heat_transfer = "wall") in closed form: the valves are shut, so gas
+/// and wall exchange heat at constant volume, a linear system once the film's properties are held
+/// at the rest's start (as the integrated rest holds them) and with them the gas's m c_v (for the
+/// reference gas c_v(rho, T) moves by ~1e-4 relative over the rest's ~0.1 K: the heat flows'
+/// history carries that, the gas's end state does not, below). models/wall_heat.hpp's
+/// RelaxGasAndWall solves it exactly for a constant conductance H; H follows |T_w - T| through the
+/// correlation, so the rest is cut into pieces (kWallRestConductanceChange), a handful to a few
+/// tens per rest instead of the integrator's ~70 steps. The heats are the closed form's, summed
+/// over the pieces, and the gas's end state is the one with the heat it took: T from
+/// m u(rho, T_end) = m u(rho, T_start) + Q (the reference equation's inversion; for the perfect
+/// gas the closed form's own T), so the energy ledger closes to rounding. The attitude: held
+/// ("reset"), or integrated with the tank held (rest_attitude = "free"). Samples (output = "full")
+/// at the rest's eighths, or the free rest's steps, evaluate the closed form at their time.
+/// ReplayOptions::integrate_wall_rests integrates the rests instead (the tests' reference).
+template <TankEquationOfState Gas>
+void Replay<Gas>::ClosedFormWallRest(double t_begin, double t_end, std::vector<double>& y) {
+  const WallRelaxation rest = PlanWallRest(t_begin, t_end, y);
+  if (simulation_.rest_attitude == RestAttitude::kFree) {
+    system_.SetHoldTank(true);
+    FreeRest(t_begin, t_end, y);
+    system_.SetHoldTank(false);
+  } else {
+    system_.SetMode(Mode{Phase::kRest, Feed::kRegulated});
+    if (full_output_) {
+      for (int i = 0; i < kFullOutputSamplesPerPhase; ++i) {
+        RecordSample(t_begin + i * (t_end - t_begin) / kFullOutputSamplesPerPhase, y);
+      }
+    }
+  }
+  wall_rest_.clear();
+  const double mass_kg = y[At(layout_.gas_mass)];
+  try {
+    y[At(layout_.gas_temperature)] = TankTemperatureAfterHeat(plant_.gas, mass_kg, y[At(layout_.gas_temperature)],
+                                                              plant_.tank_volume_m3, rest.heat_to_gas_J,
+                                                              rest.gas_temperature_K);
+  } catch (const NoSolutionError& error) {
+    throw NumericalError(fmt::format("correction {}, rest: the gas after the wall's heat: {}", correction_, error.what()));
+  }
+  y[At(layout_.wall_temperature)] = rest.wall_temperature_K;
+  y[At(layout_.heat_to_gas)] += rest.heat_to_gas_J;
+  y[At(layout_.structure_heat)] += rest.heat_from_structure_J;
+  if (full_output_ && simulation_.rest_attitude != RestAttitude::kFree) RecordSample(t_end, y);
+}
+
+/// The closed-form rest's pieces into wall_rest_, and the rest's end (temperatures of the closed
+/// form, heats summed over the pieces).
+template <TankEquationOfState Gas>
+WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std::vector<double>& y) {
+  const double mass_kg = y[At(layout_.gas_mass)];
+  WallRelaxation end;
+  end.gas_temperature_K = y[At(layout_.gas_temperature)];
+  end.wall_temperature_K = y[At(layout_.wall_temperature)];
+  const double capacity_J_per_K =
+      TankEnergyTerms(plant_.gas, mass_kg, end.gas_temperature_K, plant_.tank_volume_m3).heat_capacity_J_per_K;
+  if (!(capacity_J_per_K > 0.0)) {
+    throw NumericalError(fmt::format("correction {}, rest: no heat capacity for the gas at m = {} kg, T = {} K",
+                                     correction_, mass_kg, end.gas_temperature_K));
+  }
+  wall_rest_gas_capacity_J_per_K_ = capacity_J_per_K;
+  wall_rest_.clear();
+  const auto relax = [&](double conductance_W_per_K, double time_s) {
+    return RelaxGasAndWall(capacity_J_per_K, plant_.wall_heat_capacity_J_per_K, conductance_W_per_K,
+                           plant_.wall_to_structure_W_per_K, plant_.initial_temperature_K, end.gas_temperature_K,
+                           end.wall_temperature_K, time_s);
+  };
+  try {
+    system_.FreezeFilm(y.data());
+    double t = t_begin, piece_s = 0.0;
+    while (t < t_end) {
+      const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
+      if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
+      piece_s = std::min(piece_s, t_end - t);
+      const WallRelaxation trial = relax(h0, piece_s);
+      const double h1 = system_.InnerConductance_W_per_K(trial.wall_temperature_K, trial.gas_temperature_K);
+      const double change = h0 == h1 ? 0.0 : std::abs(h1 - h0) / std::max(h0, h1);
+      if (change > kWallRestConductanceChange && piece_s > kWallRestShortestPiece * (t_end - t_begin)) {
+        piece_s *= std::max(0.1, 0.8 * kWallRestConductanceChange / change);  // H ~ linear in a short piece
+        continue;
+      }
+      const double conductance_W_per_K = 0.5 * (h0 + h1);
+      const WallRelaxation piece = relax(conductance_W_per_K, piece_s);
+      wall_rest_.push_back({t, end.gas_temperature_K, end.wall_temperature_K, conductance_W_per_K});
+      end.gas_temperature_K = piece.gas_temperature_K;
+      end.wall_temperature_K = piece.wall_temperature_K;
+      end.heat_to_gas_J += piece.heat_to_gas_J;
+      end.heat_from_structure_J += piece.heat_from_structure_J;
+      t = piece_s >= t_end - t ? t_end : t + piece_s;
+      piece_s *= change > 0.0 ? std::min(4.0, 0.8 * kWallRestConductanceChange / change) : 4.0;
+    }
+    system_.ThawFilm();
+  } catch (const NoSolutionError& error) {
+    system_.ThawFilm();
+    throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+  }
+  result_.wall.rest_pieces += static_cast<long>(wall_rest_.size());
+  return end;
+}
+
+/// The state y with the tank's gas and wall temperatures of the closed-form rest at local time t.
+template <TankEquationOfState Gas>
+const std::vector<double>& Replay<Gas>::WallRestState(double local_time_s, const std::vector<double>& y) {
+  auto piece = std::upper_bound(wall_rest_.begin(), wall_rest_.end(), local_time_s,
+                                [](double t, const WallRestPiece& p) { return t < p.start_s; });
+  if (piece != wall_rest_.begin()) --piece;
+  const WallRelaxation at = RelaxGasAndWall(wall_rest_gas_capacity_J_per_K_, plant_.wall_heat_capacity_J_per_K,
+                                            piece->conductance_W_per_K, plant_.wall_to_structure_W_per_K,
+                                            plant_.initial_temperature_K, piece->gas_K, piece->wall_K,
+                                            std::max(0.0, local_time_s - piece->start_s));
+  wall_rest_sample_ = y;
+  wall_rest_sample_[At(layout_.gas_temperature)] = at.gas_temperature_K;
+  wall_rest_sample_[At(layout_.wall_temperature)] = at.wall_temperature_K;
+  return wall_rest_sample_;
 }
 
 /// simulation.rest_attitude = "free": the whole rest integrated, the attitude under the disturbance

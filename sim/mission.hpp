@@ -63,6 +63,7 @@ struct WallLedger {
   double enthalpy_out_J = 0.0;              // integral of h (N_b/2) mdot dt over the jets
   double heat_to_gas_J = 0.0;               // integral of Q_wall dt (wall to gas)
   TankState final_state;                    // the tank (and wall) when the replay ends
+  long rest_pieces = 0;                     // the closed-form rests' pieces, all rests (H held over each)
 };
 
 struct MissionResult {
@@ -93,6 +94,9 @@ struct ReplayOptions {
   /// The tank's gas as this reference fluid's energy balance whatever gas.model says (tests: an
   /// ideal gas written as a Helmholtz fluid against the IdealGas replay).
   const Fluid* reference_fluid = nullptr;
+  /// tank.heat_transfer = "wall": the rests integrated by the ODE solver at the scenario's tolerance,
+  /// instead of in closed form (tests: the closed form's reference).
+  bool integrate_wall_rests = false;
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

@@ -330,14 +330,6 @@ IntegratorCounters OdeIntegrator::counters() const {
   return total;
 }
 
-void OdeIntegrator::SetRelativeTolerance(double relative_tolerance) {
-  if (arkode_) {
-    Check(ERKStepSVtolerances(arkode_, relative_tolerance, Vector(atol_)), "ERKStepSVtolerances");
-  } else {
-    Check(CVodeSVtolerances(cvode_, relative_tolerance, Vector(atol_)), "CVodeSVtolerances");
-  }
-}
-
 void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_step, double max_step) {
   AccumulateCounters();
   ++done_.reinitialisations;

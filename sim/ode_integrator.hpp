@@ -94,8 +94,6 @@ class OdeIntegrator {
   void Reinit(double t0, std::span<const double> y0, double first_step = 0.0, double max_step = 0.0);
   /// The phase end: the integrator never steps past it and returns exactly there.
   void SetStopTime(double t_stop);
-  /// The relative tolerance from now on (the absolute ones as declared), until set again.
-  void SetRelativeTolerance(double relative_tolerance);
 
   /// Integrates to the stop time (or tout); returns at the stop time or at the first root.
   StepOutcome IntegrateTo(double tout);

@@ -104,5 +104,85 @@ TEST(WallHeat, LumpedWallRates) {
   EXPECT_NEAR(WallTemperatureRate_K_per_s(wall, 285.0, q_gas), (27.0 - 11900.0) / 155000.0, 1e-16);
 }
 
+// RelaxGasAndWall, the closed-form rest of gas and wall (constant H), against exact solutions and
+// a fine Runge-Kutta integration. Numbers of the default tank's order: C_g ~ 3.7 kJ/K, C_w ~ 7 kJ/K,
+// H ~ 7 W/K, G = 0.5 W/K, the gas 0.1 K below the wall, 0.05 K below T_s = 300 K.
+constexpr double kGasC = 3700.0, kWallC = 7200.0, kH = 7.0, kG = 0.5, kTs = 300.0;
+
+// G = 0: gas and wall alone keep C_g T + C_w T_w, and their difference decays exactly as
+// exp(-H (1/C_g + 1/C_w) t). Tolerances: the temperatures near 300 K carry an ulp of 5.7e-14 K,
+// so their difference (0.1 K decayed to 2.9e-3 K) is known to ~4e-11 relative: 1e-10; the energy
+// to a few ulps of C_g 300 K over C_g 0.1 K: 1e-11.
+TEST(WallHeat, RestWithoutStructureKeepsTheEnergyAndDecaysExactly) {
+  const double gas = 299.85, wall = 299.95, t = 1234.5;
+  const WallRelaxation r = RelaxGasAndWall(kGasC, kWallC, kH, 0.0, kTs, gas, wall, t);
+  const double energy = kGasC * gas + kWallC * wall;
+  EXPECT_NEAR((kGasC * r.gas_temperature_K + kWallC * r.wall_temperature_K - energy) / (kGasC * 0.1), 0.0, 1e-11);
+  const double decay = std::exp(-kH * (1.0 / kGasC + 1.0 / kWallC) * t);
+  EXPECT_NEAR((r.wall_temperature_K - r.gas_temperature_K) / ((wall - gas) * decay), 1.0, 1e-10);
+  EXPECT_NEAR(r.heat_to_gas_J / (kGasC * (r.gas_temperature_K - gas)), 1.0, 1e-10);
+  EXPECT_NEAR(r.heat_from_structure_J / (kGasC * 0.1), 0.0, 1e-11);
+}
+
+// H = 0: the gas is left alone; the wall relaxes to T_s as exp(-G t/C_w) (no eigenvector of the
+// general case is degenerate there: one eigenvalue is 0).
+TEST(WallHeat, RestWithoutInnerExchangeRelaxesOnlyTheWall) {
+  const double gas = 299.85, wall = 299.95, t = 5000.0;
+  const WallRelaxation r = RelaxGasAndWall(kGasC, kWallC, 0.0, kG, kTs, gas, wall, t);
+  EXPECT_NEAR(r.gas_temperature_K, gas, 1e-13);  // rounding of the general formula
+  EXPECT_NEAR((r.wall_temperature_K - kTs) / ((wall - kTs) * std::exp(-kG * t / kWallC)), 1.0, 1e-12);
+  EXPECT_EQ(r.heat_to_gas_J, 0.0);
+  // No exchange at all: nothing moves.
+  const WallRelaxation still = RelaxGasAndWall(kGasC, kWallC, 0.0, 0.0, kTs, gas, wall, t);
+  EXPECT_EQ(still.gas_temperature_K, gas);
+  EXPECT_EQ(still.wall_temperature_K, wall);
+}
+
+// The general case against classical RK4 with 2e5 steps over 20000 s on the deviations from T_s
+// (h = 0.1 s against time constants >= 340 s: its truncation error ~(h/tau)^4/120 per step is
+// nil), to 3e-13 K (5 ulps of 300 K, the closed form's rounding of T = T_s + x); and the semigroup
+// property e^(A(t1+t2)) = e^(A t2) e^(A t1) (rounding). The structure's heat is the integral of
+// G (T_s - T_w), integrated alongside, to 1e-10 of C_g 0.1 K.
+TEST(WallHeat, RestAgainstRungeKuttaAndComposition) {
+  const double gas = 299.85, wall = 299.95, t = 20000.0;
+  const auto rates = [](double tg, double tw, double& dg, double& dw, double& dq) {
+    dg = kH * (tw - tg) / kGasC;
+    dw = (-kG * tw - kH * (tw - tg)) / kWallC;
+    dq = -kG * tw;
+  };
+  double tg = gas - kTs, tw = wall - kTs, q = 0.0;  // deviations from T_s
+  const int steps = 200000;
+  const double h = t / steps;
+  for (int i = 0; i < steps; ++i) {
+    double g1, w1, q1, g2, w2, q2, g3, w3, q3, g4, w4, q4;
+    rates(tg, tw, g1, w1, q1);
+    rates(tg + 0.5 * h * g1, tw + 0.5 * h * w1, g2, w2, q2);
+    rates(tg + 0.5 * h * g2, tw + 0.5 * h * w2, g3, w3, q3);
+    rates(tg + h * g3, tw + h * w3, g4, w4, q4);
+    tg += h / 6.0 * (g1 + 2 * g2 + 2 * g3 + g4);
+    tw += h / 6.0 * (w1 + 2 * w2 + 2 * w3 + w4);
+    q += h / 6.0 * (q1 + 2 * q2 + 2 * q3 + q4);
+  }
+  const WallRelaxation r = RelaxGasAndWall(kGasC, kWallC, kH, kG, kTs, gas, wall, t);
+  EXPECT_NEAR(r.gas_temperature_K - kTs, tg, 3e-13);
+  EXPECT_NEAR(r.wall_temperature_K - kTs, tw, 3e-13);
+  EXPECT_NEAR(r.heat_from_structure_J, q, 1e-10 * kGasC * 0.1);
+  const WallRelaxation first = RelaxGasAndWall(kGasC, kWallC, kH, kG, kTs, gas, wall, 7000.0);
+  const WallRelaxation second =
+      RelaxGasAndWall(kGasC, kWallC, kH, kG, kTs, first.gas_temperature_K, first.wall_temperature_K, t - 7000.0);
+  EXPECT_NEAR(second.gas_temperature_K - kTs, r.gas_temperature_K - kTs, 3e-13);
+  EXPECT_NEAR(first.heat_to_gas_J + second.heat_to_gas_J, r.heat_to_gas_J, 1e-9);
+}
+
+// A nearly empty tank (C_g = 1e-9 of C_w: grams of gas) is stiff for an integrator, not for the
+// closed form: after 1 s the gas is at the wall's temperature (its time constant is 5e-7 s), the
+// wall hardly moved, no NaN.
+TEST(WallHeat, RestOfANearlyEmptyTankIsStableAndTheGasRidesWithTheWall) {
+  const WallRelaxation r = RelaxGasAndWall(kWallC * 1e-9, kWallC, kH, kG, kTs, 250.0, 299.95, 1.0);
+  ASSERT_TRUE(std::isfinite(r.gas_temperature_K));
+  EXPECT_NEAR(r.gas_temperature_K, r.wall_temperature_K, 1e-9);
+  EXPECT_NEAR(r.wall_temperature_K, 299.95, 1e-4);
+}
+
 }  // namespace
 }  // namespace coldgas

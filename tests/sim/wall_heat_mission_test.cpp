@@ -4,7 +4,9 @@
 // replay (jets isentropic, rests without re-warming).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -169,6 +171,73 @@ TEST(WallHeatReplay, NoExchangeIsTheAdiabaticReplayWithoutRewarming) {
   EXPECT_LT(worst, 1e-10);
   EXPECT_EQ(wall.result.wall.heat_to_gas_J, 0.0);
   EXPECT_EQ(wall.result.wall.heat_from_structure_J, 0.0);
+}
+
+// The closed-form rest (sim/mission.cpp, ClosedFormWallRest) against the same rest integrated by
+// the ODE solver at the scenario's rtol 1e-12 (ReplayOptions::integrate_wall_rests; the film held
+// at the rest's start in both). What differs is only the conductance H = s_h h A: the closed form
+// holds it over each piece at the mean of its ends (kWallRestConductanceChange = 0.1), the
+// integrator follows h(|T_w - T|) continuously; and for the reference gas the closed form's m c_v
+// is the rest's start value (the integrated rest's follows T). Compared: the temperatures where
+// the next correction starts, relative to what the rest changed (T_start(n+1) - T_end(n), ~0.1 K);
+// the tolerance is stated with the measured figure at each call.
+/// The agreement asked of the closed form: see the measured figures at each test.
+constexpr double kRestAgreement = 1e-2;
+
+struct RestComparison {
+  double worst_gas = 0.0;   // |T_cf - T_int| / |rest's change of T|
+  double worst_wall = 0.0;  // the same for T_w
+  double worst_gas_K = 0.0, worst_wall_K = 0.0;  // the same in kelvin
+};
+
+RestComparison CompareRests(const std::vector<std::string>& overrides) {
+  Replayed closed;
+  closed.scenario = LoadScenario(ScenarioPath("default.toml"), overrides);
+  closed.design = SizeDesign(closed.scenario);
+  closed.result = ReplayMission(closed.scenario, closed.scenario.simulation, closed.design, closed.recorder);
+  MemoryRecorder integrated;
+  ReplayOptions options;
+  options.integrate_wall_rests = true;
+  ReplayMission(closed.scenario, closed.scenario.simulation, closed.design, integrated, options);
+  RestComparison c;
+  EXPECT_EQ(closed.recorder.rows.size(), integrated.rows.size());
+  for (std::size_t i = 1; i < closed.recorder.rows.size() && i < integrated.rows.size(); ++i) {
+    const CorrectionRecord& a = closed.recorder.rows[i];
+    const CorrectionRecord& b = integrated.rows[i];
+    const CorrectionRecord& before = integrated.rows[i - 1];
+    c.worst_gas = std::max(c.worst_gas, std::abs(a.start.temperature_K - b.start.temperature_K) /
+                                            std::abs(b.start.temperature_K - before.end.temperature_K));
+    c.worst_wall = std::max(c.worst_wall, std::abs(a.start.wall_temperature_K - b.start.wall_temperature_K) /
+                                              std::abs(b.start.wall_temperature_K - before.end.wall_temperature_K));
+    c.worst_gas_K = std::max(c.worst_gas_K, std::abs(a.start.temperature_K - b.start.temperature_K));
+    c.worst_wall_K = std::max(c.worst_wall_K, std::abs(a.start.wall_temperature_K - b.start.wall_temperature_K));
+  }
+  std::printf("closed-form rest against the integrated one: gas %.3e, wall %.3e of the rest's change (%.3e K, %.3e K)\n",
+              c.worst_gas, c.worst_wall, c.worst_gas_K, c.worst_wall_K);
+  return c;
+}
+
+TEST(WallHeatReplay, ClosedFormRestAgreesWithTheIntegratedRestIdealGas) {
+  const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "simulation.corrections=10"});
+  EXPECT_LT(c.worst_gas, kRestAgreement);
+  EXPECT_LT(c.worst_wall, kRestAgreement);
+}
+
+TEST(WallHeatReplay, ClosedFormRestAgreesWithTheIntegratedRestReferenceGasIsenthalpic) {
+  const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "gas.model=\"reference\"",
+                                         "feed_line.regulator=\"isenthalpic\"", "simulation.mass_flow=\"stagnation\"",
+                                         "simulation.corrections=5"});
+  EXPECT_LT(c.worst_gas, kRestAgreement);
+  EXPECT_LT(c.worst_wall, kRestAgreement);
+}
+
+// The free rest (simulation.rest_attitude = "free") in three axes: the attitude integrated with
+// the tank held, the tank in closed form (its samples from the closed form); the same agreement.
+TEST(WallHeatReplay, ClosedFormFreeRestInThreeAxesAgreesWithTheIntegratedRest) {
+  const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "simulation.attitude=\"three_axis\"",
+                                         "simulation.rest_attitude=\"free\"", "simulation.corrections=3"});
+  EXPECT_LT(c.worst_gas, kRestAgreement);
+  EXPECT_LT(c.worst_wall, kRestAgreement);
 }
 
 // The records carry the wall: full output's samples and the correction rows.
