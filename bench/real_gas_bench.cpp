@@ -94,6 +94,7 @@ void BM_ReplayDefaultMissionGas(benchmark::State& state) {
   state.counters["steps_per_correction"] = static_cast<double>(result.counters.steps) * per;
   state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
   state.counters["supported"] = result.corrections_supported;
+  state.counters["rest_pieces_per_correction"] = static_cast<double>(result.wall.rest_pieces) * per;
   static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic",
                                    "reference, isenthalpic, wall", "ideal, wall"};
   state.SetLabel(std::string(kPhysics[state.range(0)]) + (state.range(1) ? ", stagnation flow" : ", design flow"));

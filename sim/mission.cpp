@@ -53,7 +53,7 @@ constexpr double kConductionNusselt = 2.0 * std::numbers::pi * std::numbers::pi 
 /// then ~this squared of each piece's exchange: measured against the integrated rest in
 /// tests/sim/wall_heat_mission_test.cpp). Where h is at the conduction floor (constant) one piece
 /// takes the remainder of the rest.
-constexpr double kWallRestConductanceChange = 0.1;
+constexpr double kWallRestConductanceChange = 0.3;
 /// A piece shorter than this fraction of the rest is accepted whatever its change (the
 /// correlation's jumps at Ra = 1e4 and 1e9 would otherwise shrink it without end).
 constexpr double kWallRestShortestPiece = 1e-9;
@@ -874,6 +874,19 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   }
   bool regulated = mode.feed == Feed::kRegulated;
   system_.SetMode(mode);
+  // The wall's film (tank.heat_transfer = "wall") held over each jet and coast at its start, as
+  // over a rest (Rest() and FreeRest() hold their own): over a jet of seconds the gas moves by
+  // ~0.1 K and ~1e-3 of its pressure, the film's properties by ~1e-4, nothing against the
+  // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
+  // (Nitrogen's transport correlations at every right-hand side were ~90 % of a wall replay.)
+  const bool hold_film = plant_.wall && phase != Phase::kRest;
+  if (hold_film) {
+    try {
+      system_.FreezeFilm(y.data());
+    } catch (const NoSolutionError& error) {
+      throw NumericalError(fmt::format("the tank wall's film at the phase's start: {}", error.what()));
+    }
+  }
   if (full_output_) RecordSample(t_begin, y);
   next_sample_ = 1;
   double t = t_begin;
@@ -912,6 +925,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     HandleEvent(witness, t, y);
     if (system_.mode().feed != Feed::kRegulated) regulated = false;
   }
+  if (hold_film) system_.ThawFilm();
   if (jet) jet_feed_ = system_.mode().feed;
   phase_end_s_ = t;
   return regulated;

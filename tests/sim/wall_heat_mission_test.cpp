@@ -61,9 +61,10 @@ double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
 // Energy conservation over the whole default mission (1000 corrections, two years): the gas's
 // m u + the wall's C_w T_w + the enthalpy the jets carried out - the heat the structure gave is
 // what it was at t = 0, to 1e-9 of the energy scale (the load's m_i c_p T_i plus the wall's
-// C_w T_i; the bound). The ledger states are integrated with the others. The perfect gas's
-// ledger is a linear invariant in the rests (measured 2e-14); the reference gas's is not, and its
-// rests run at rtol 1e-8 (sim/mission.cpp, kWallRestRelativeTolerance): measured 1.2e-10. A missing
+// C_w T_i; the bound). The ledger states are integrated with the others in the jets and
+// coasts, and summed from the closed form's heats in the rests, where the gas ends in the state
+// with the heat it took (sim/mission.cpp, ClosedFormWallRest): measured 2e-14 (perfect gas) and
+// 3e-15 (reference gas, isenthalpic, stagnation flow). A missing
 // term (Q_wall not in the gas, or a wrong c_v in q = Q/(m c_v)) breaks it by orders of magnitude
 // since the wall gives the gas ~10 % of its energy over the mission (checked below).
 void ExpectEnergyConserved(const std::vector<std::string>& overrides, std::size_t corrections = 1000) {
@@ -181,8 +182,15 @@ TEST(WallHeatReplay, NoExchangeIsTheAdiabaticReplayWithoutRewarming) {
 // is the rest's start value (the integrated rest's follows T). Compared: the temperatures where
 // the next correction starts, relative to what the rest changed (T_start(n+1) - T_end(n), ~0.1 K);
 // the tolerance is stated with the measured figure at each call.
-/// The agreement asked of the closed form: see the measured figures at each test.
-constexpr double kRestAgreement = 1e-2;
+/// The agreement asked of the closed form, relative to what the rest changed. Measured (10, 5 and
+/// 3 corrections below): the gas 2.7e-6 (perfect gas), 1.5e-5 (reference gas: its c_v held at the
+/// rest's start adds to the held H), 2.7e-6 (free rest), i.e. <= 2.4e-6 K of a ~0.1 K rest; the
+/// wall 7.0e-3, 5.6e-3, 7.0e-3 of its smaller change (the structure's heat and the gas's nearly
+/// cancel in it), <= 7.8e-7 K. The bounds are ~7x and ~4x those: a conductance held at the
+/// rest's start instead of per piece, or a wrong capacity, misses them by orders of magnitude.
+/// Both far below what the correlation knows (~20 % of h).
+constexpr double kGasRestAgreement = 1e-4;
+constexpr double kWallRestAgreement = 3e-2;
 
 struct RestComparison {
   double worst_gas = 0.0;   // |T_cf - T_int| / |rest's change of T|
@@ -219,16 +227,16 @@ RestComparison CompareRests(const std::vector<std::string>& overrides) {
 
 TEST(WallHeatReplay, ClosedFormRestAgreesWithTheIntegratedRestIdealGas) {
   const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "simulation.corrections=10"});
-  EXPECT_LT(c.worst_gas, kRestAgreement);
-  EXPECT_LT(c.worst_wall, kRestAgreement);
+  EXPECT_LT(c.worst_gas, kGasRestAgreement);
+  EXPECT_LT(c.worst_wall, kWallRestAgreement);
 }
 
 TEST(WallHeatReplay, ClosedFormRestAgreesWithTheIntegratedRestReferenceGasIsenthalpic) {
   const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "gas.model=\"reference\"",
                                          "feed_line.regulator=\"isenthalpic\"", "simulation.mass_flow=\"stagnation\"",
                                          "simulation.corrections=5"});
-  EXPECT_LT(c.worst_gas, kRestAgreement);
-  EXPECT_LT(c.worst_wall, kRestAgreement);
+  EXPECT_LT(c.worst_gas, kGasRestAgreement);
+  EXPECT_LT(c.worst_wall, kWallRestAgreement);
 }
 
 // The free rest (simulation.rest_attitude = "free") in three axes: the attitude integrated with
@@ -236,8 +244,8 @@ TEST(WallHeatReplay, ClosedFormRestAgreesWithTheIntegratedRestReferenceGasIsenth
 TEST(WallHeatReplay, ClosedFormFreeRestInThreeAxesAgreesWithTheIntegratedRest) {
   const RestComparison c = CompareRests({"tank.heat_transfer=\"wall\"", "simulation.attitude=\"three_axis\"",
                                          "simulation.rest_attitude=\"free\"", "simulation.corrections=3"});
-  EXPECT_LT(c.worst_gas, kRestAgreement);
-  EXPECT_LT(c.worst_wall, kRestAgreement);
+  EXPECT_LT(c.worst_gas, kGasRestAgreement);
+  EXPECT_LT(c.worst_wall, kWallRestAgreement);
 }
 
 // The records carry the wall: full output's samples and the correction rows.
