@@ -16,15 +16,25 @@
 //   reference, isothermal, stagnation flow           7.26 ms  (24.0)   2.7x
 //   reference, isenthalpic, stagnation flow         19.4 ms   (26.1)   7.2x the ideal stagnation replay,
 //                                                                      7.5x the default (goal: within 10x)
-// With tank.heat_transfer = "wall" (issue 9 sec. 3; measured with `coldgas simulate` on the same
-// machine, wall time printed, best of 3; the rests are now integrated, ~70 steps a correction):
+// With tank.heat_transfer = "wall" (issue 9 sec. 3), first with the rests integrated (~70 steps a
+// correction; `coldgas simulate` on the same machine, wall time printed, best of 3):
 //   ideal, design flow                                 2.9 ms
 //   ideal, wall, design flow                         161 ms    (55x)
 //   reference, isenthalpic, design flow                7.4 ms
 //   reference, isenthalpic, wall, design flow        360-400 ms (~130x the ideal replay: the goal of 10x is NOT met)
 //   reference, isenthalpic, wall, stagnation flow    550 ms    (~130x the ideal stagnation replay, 4.3 ms)
-// The cost is the rests' steps (a decay over 20-60 gas-wall time constants, at rtol 1e-8), not the
-// right-hand side (~0.7 us with the film held over the rest).
+// The cost was the rests' steps (a decay over 20-60 gas-wall time constants, at rtol 1e-8), not the
+// right-hand side (~0.7 us with the film held over the rest). Now (this benchmark, CPU time, the
+// same machine at load ~2-4; ideal design 2.5-3.6 ms in the same runs): the rests in closed form
+// (sim/mission.cpp ClosedFormWallRest: 17 pieces a rest, no integrator step) and the film held over
+// each jet and coast too:
+//   ideal, wall, design flow                          32-35 ms  (12.5 steps, 118 RHS a correction: 9-14x)
+//   reference, isenthalpic, wall, design flow         65-78 ms  (12.1 steps, 112 RHS: 21-26x, goal 10x NOT met)
+//   reference, isenthalpic, wall, stagnation flow    120-160 ms (12.3 steps, 113 RHS)
+// (before the film was held in the jets: 369 ms, the rests already in closed form). What is left is
+// the jets and coasts: 12 steps a correction instead of 3, their heat h(|T_w - T|) A (T_w - T) not
+// smooth (probably where the Geankoplis correlation jumps, Ra = 1e4 and 1e9, and where it
+// meets the conduction floor; not examined).
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
 // side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
 // law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).

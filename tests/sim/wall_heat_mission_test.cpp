@@ -96,11 +96,12 @@ TEST(WallHeatReplay, EnergyOfGasWallAndStructureIsConservedReferenceGasIsenthalp
 }
 
 // Past the end of life (1400 corrections scheduled) the tank blows down unregulated to grams, whose
-// time constant against the wall falls below 1e-4 of the rest: those rests ride the gas with the
-// wall in closed form (sim/mission.cpp, Replay::Rest), and the ledger must still close (for the
-// perfect gas the closed form moves the same energy the ledger books, to rounding).
-TEST(WallHeatReplay, EnergyIsConservedPastTheEndOfLifeWhereTheRestsRideWithTheWall) {
-  ExpectEnergyConserved({"tank.heat_transfer=\"wall\"", "simulation.corrections=1400"}, 1400);
+// time constant against the wall falls to milliseconds: stiff in the jets and coasts (the rests are
+// in closed form whatever the mass), so this replay runs with CVODE's BDF (with the explicit
+// default it took 2.1e6 steps, 7 s; BDF 0.4 s), and the ledger must still close.
+TEST(WallHeatReplay, EnergyIsConservedPastTheEndOfLifeDownToGrams) {
+  ExpectEnergyConserved({"tank.heat_transfer=\"wall\"", "simulation.corrections=1400", "simulation.integrator=\"cvode-bdf\""},
+                        1400);
 }
 
 // A wall pinned to the structure (G = 1e6 W/K: C_w/G ~ 1 ms) and an inner coefficient 1e4 times
