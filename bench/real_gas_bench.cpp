@@ -31,6 +31,9 @@
 //   ideal, wall, design flow                          32-35 ms  (12.5 steps, 118 RHS a correction: 9-14x)
 //   reference, isenthalpic, wall, design flow         65-78 ms  (12.1 steps, 112 RHS: 21-26x, goal 10x NOT met)
 //   reference, isenthalpic, wall, stagnation flow    120-160 ms (12.3 steps, 113 RHS)
+// Medians of 3 (the last run, load ~3): ideal 3.51 ms; reference, isenthalpic 8.72 ms; reference,
+// isenthalpic, wall 54.5 ms (15.5x); ideal, wall 32.1 ms; stagnation flow: ideal 3.68 ms, reference,
+// isenthalpic 28.7 ms, with the wall 158 ms; BM_AssessDefault 2.51 s CPU (3.7 s real).
 // (before the film was held in the jets: 369 ms, the rests already in closed form). What is left is
 // the jets and coasts: 12 steps a correction instead of 3, their heat h(|T_w - T|) A (T_w - T) not
 // smooth (probably where the Geankoplis correlation jumps, Ra = 1e4 and 1e9, and where it

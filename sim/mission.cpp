@@ -1073,6 +1073,10 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
     double t = t_begin, piece_s = 0.0;
     while (t < t_end) {
       const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
+      if (!(h0 >= 0.0) || !std::isfinite(h0)) {
+        throw NumericalError(fmt::format("correction {}, rest: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
+                                         correction_, h0, end.gas_temperature_K, end.wall_temperature_K));
+      }
       if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
       piece_s = std::min(piece_s, t_end - t);
       const WallRelaxation trial = relax(h0, piece_s);
