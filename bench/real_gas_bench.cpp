@@ -16,6 +16,28 @@
 //   reference, isothermal, stagnation flow           7.26 ms  (24.0)   2.7x
 //   reference, isenthalpic, stagnation flow         19.4 ms   (26.1)   7.2x the ideal stagnation replay,
 //                                                                      7.5x the default (goal: within 10x)
+// With tank.heat_transfer = "wall" (issue 9 sec. 3), first with the rests integrated (~70 steps a
+// correction; `coldgas simulate` on the same machine, wall time printed, best of 3):
+//   ideal, design flow                                 2.9 ms
+//   ideal, wall, design flow                         161 ms    (55x)
+//   reference, isenthalpic, design flow                7.4 ms
+//   reference, isenthalpic, wall, design flow        360-400 ms (~130x the ideal replay: the goal of 10x is NOT met)
+//   reference, isenthalpic, wall, stagnation flow    550 ms    (~130x the ideal stagnation replay, 4.3 ms)
+// The cost was the rests' steps (a decay over 20-60 gas-wall time constants, at rtol 1e-8), not the
+// right-hand side (~0.7 us with the film held over the rest). Now (this benchmark, CPU time, the
+// same machine at load ~2-4; ideal design 2.5-3.6 ms in the same runs): the rests in closed form
+// (sim/mission.cpp ClosedFormWallRest: 17 pieces a rest, no integrator step) and the film held over
+// each jet and coast too:
+//   ideal, wall, design flow                          32-35 ms  (12.5 steps, 118 RHS a correction: 9-14x)
+//   reference, isenthalpic, wall, design flow         65-78 ms  (12.1 steps, 112 RHS: 21-26x, goal 10x NOT met)
+//   reference, isenthalpic, wall, stagnation flow    120-160 ms (12.3 steps, 113 RHS)
+// Medians of 3 (the last run, load ~3): ideal 3.51 ms; reference, isenthalpic 8.72 ms; reference,
+// isenthalpic, wall 54.5 ms (15.5x); ideal, wall 32.1 ms; stagnation flow: ideal 3.68 ms, reference,
+// isenthalpic 28.7 ms, with the wall 158 ms; BM_AssessDefault 2.51 s CPU (3.7 s real).
+// (before the film was held in the jets: 369 ms, the rests already in closed form). What is left is
+// the jets and coasts: 12 steps a correction instead of 3, their heat h(|T_w - T|) A (T_w - T) not
+// smooth (probably where the Geankoplis correlation jumps, Ra = 1e4 and 1e9, and where it
+// meets the conduction floor; not examined).
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
 // side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
 // law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).
@@ -53,15 +75,18 @@ struct Mission {
   SizingResult design;
 };
 
-// range(0): 0 ideal, 1 reference + isothermal, 2 reference + isenthalpic; range(1): 0 design, 1 stagnation.
+// range(0): 0 ideal, 1 reference + isothermal, 2 reference + isenthalpic, 3 reference + isenthalpic
+// + wall (tank.heat_transfer = "wall": the rests integrated, the film's properties every RHS),
+// 4 ideal + wall; range(1): 0 design, 1 stagnation.
 const Mission& MissionFor(int physics, int stagnation) {
   static std::map<std::pair<int, int>, Mission> cache;
   const auto key = std::pair{physics, stagnation};
   auto it = cache.find(key);
   if (it == cache.end()) {
     std::vector<std::string> overrides;
-    if (physics >= 1) overrides.push_back("gas.model=reference");
-    if (physics == 2) overrides.push_back("feed_line.regulator=isenthalpic");
+    if (physics >= 1 && physics <= 3) overrides.push_back("gas.model=reference");
+    if (physics == 2 || physics == 3) overrides.push_back("feed_line.regulator=isenthalpic");
+    if (physics >= 3) overrides.push_back("tank.heat_transfer=wall");
     if (stagnation == 1) overrides.push_back("simulation.mass_flow=stagnation");
     Scenario scenario = LoadScenario(DefaultScenario(), overrides);
     SizingResult design = SizeDesign(scenario);
@@ -82,11 +107,13 @@ void BM_ReplayDefaultMissionGas(benchmark::State& state) {
   state.counters["steps_per_correction"] = static_cast<double>(result.counters.steps) * per;
   state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
   state.counters["supported"] = result.corrections_supported;
-  static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic"};
+  state.counters["rest_pieces_per_correction"] = static_cast<double>(result.wall.rest_pieces) * per;
+  static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic",
+                                   "reference, isenthalpic, wall", "ideal, wall"};
   state.SetLabel(std::string(kPhysics[state.range(0)]) + (state.range(1) ? ", stagnation flow" : ", design flow"));
 }
 BENCHMARK(BM_ReplayDefaultMissionGas)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "models/nozzle.hpp"
 #include "models/reference_gas.hpp"
 #include "models/tank.hpp"
+#include "models/wall_heat.hpp"
 
 namespace coldgas::sim {
 
@@ -38,6 +39,25 @@ constexpr int kFullOutputSamplesPerPhase = 8;
 /// A root this many ulps of the phase end short of it is at the phase end (the solvers refuse to
 /// start on an interval shorter than 2 ulps of t).
 constexpr double kPhaseEndUlps = 4.0;
+/// The conduction limit of the gas in the sphere: with the wall at a fixed temperature the mean
+/// temperature of a gas sphere of radius R at rest decays at last as exp(-pi^2 alpha t / R^2) (the
+/// first mode of transient conduction in a sphere, Carslaw and Jaeger, "Conduction of Heat in
+/// Solids", 2nd ed. 1959, sec. 9.3), i.e. as a wall coefficient h = pi^2 k V / (R^2 A) = pi^2 k /(3 R):
+/// Nu_D = h D / k = 2 pi^2 / 3. Below it the Geankoplis correlation (Ra -> 0, Nu ~ Ra^(1/5) -> 0)
+/// would say the gas stops exchanging heat with its wall as T_w - T -> 0, which no gas does; the
+/// replay takes h = max(correlation, this). It is also the whole exchange in orbit, without buoyancy.
+constexpr double kConductionNusselt = 2.0 * std::numbers::pi * std::numbers::pi / 3.0;
+/// A wall rest in closed form (Replay::ClosedFormWallRest) is cut into pieces over each of which the
+/// gas-wall conductance H = s_h h A, which follows |T_w - T| through the correlation's Grashof
+/// number (h ~ dT^(1/3) turbulent, ^(1/4) laminar), is held at the mean of its values at the piece's
+/// two ends; a piece is accepted when those differ by at most this fraction (the rest's error is
+/// then ~this squared of each piece's exchange: measured against the integrated rest in
+/// tests/sim/wall_heat_mission_test.cpp). Where h is at the conduction floor (constant) one piece
+/// takes the remainder of the rest.
+constexpr double kWallRestConductanceChange = 0.3;
+/// A piece shorter than this fraction of the rest is accepted whatever its change (the
+/// correlation's jumps at Ra = 1e4 and 1e9 would otherwise shrink it without end).
+constexpr double kWallRestShortestPiece = 1e-9;
 /// A relaxing rest is integrated for at most this many re-warming time constants (see Rest()).
 constexpr double kRelaxedTimeConstants = 40.0;
 /// Closed loop: the coast and the second jet end by the control; these fractions of the
@@ -84,7 +104,28 @@ struct Plant {
   double rewarming_time_constant_s = 0.0;
   // Regulator: T_0 = T_tank, or T(p_0, h_tank) (feed_line.regulator = "isenthalpic")
   bool isenthalpic = false;
+  // Wall (tank.heat_transfer = "wall", mission.hpp)
+  bool wall = false;
+  double wall_heat_capacity_J_per_K = 0.0;  // m_r c_w
+  double inner_area_m2 = 0.0;               // pi D_r^2
+  double convection_length_m = 0.0;         // D_r
+  double inner_coefficient_scale = 1.0;     // s_h
+  double wall_to_structure_W_per_K = 0.0;   // G
+  const Fluid* transport = nullptr;         // nitrogen: the film's mu and k
+  double perfect_gas_cp_J_per_kgK = 0.0;    // k R/(k-1), the perfect gas's film
 };
+
+/// The film at (p, T_film) (models/wall_heat.hpp): the reference equation's, or the perfect gas's
+/// with nitrogen's transport correlations.
+FilmProperties TankFilm(const ReferenceGas& gas, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  (void)perfect_gas_cp_J_per_kgK;
+  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K);
+}
+FilmProperties TankFilm(const IdealGas&, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
+                        double film_temperature_K) {
+  return PerfectGasFilm(FluidOf(coldgas::Gas::kNitrogen), pressure_Pa, film_temperature_K, perfect_gas_cp_J_per_kgK);
+}
 
 /// The gas loaded at t = 0 (tank.fill): the sized m_i, or the gas the equation of state puts in V
 /// at the sized p_i and the start temperature. A fill state outside the equation's validity is a
@@ -145,6 +186,17 @@ Plant<Gas> MakePlant(const Gas& gas, const SystemParams& params, const Simulatio
   plant.relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant.rewarming_time_constant_s = simulation.rewarming_time_constant_s;
   plant.isenthalpic = params.feed_line.regulator == RegulatorModel::kIsenthalpic;
+  plant.wall = params.tank.heat_transfer == TankHeatTransfer::kWall;
+  if (plant.wall) {
+    const double diameter_m = std::cbrt(6.0 * design.tank_volume_m3 / std::numbers::pi);  // V = pi D_r^3 / 6
+    plant.wall_heat_capacity_J_per_K = design.tank_mass_kg * params.tank.wall_specific_heat_J_per_kgK;
+    plant.inner_area_m2 = std::numbers::pi * diameter_m * diameter_m;
+    plant.convection_length_m = diameter_m;
+    plant.inner_coefficient_scale = params.tank.inner_coefficient_scale;
+    plant.wall_to_structure_W_per_K = params.tank.wall_to_structure_W_per_K;
+    plant.perfect_gas_cp_J_per_kgK =
+        params.gas.heat_capacity_ratio * params.gas.gas_constant_J_per_kgK / (params.gas.heat_capacity_ratio - 1.0);
+  }
   return plant;
 }
 
@@ -158,6 +210,11 @@ struct StateLayout {
   int body_rate = -1;       // omega, 3 states, body frame [rad/s] (three axes)
   int size = 4;
   int impulse = -1;         // J, 3 states: the net impulse since the correction started, inertial frame [N s] ("explicit")
+  // tank.heat_transfer = "wall" only (-1 otherwise), after the attitude's: the wall and the energy ledger
+  int wall_temperature = -1;     // T_w [K]
+  int structure_heat = -1;       // heat from the structure into the wall since t = 0 [J]
+  int enthalpy_out = -1;         // enthalpy carried out by the jets since t = 0 [J]
+  int heat_to_gas = -1;          // heat from the wall into the gas since t = 0 [J]
 };
 
 /// The layout of the attitude model: single axis as above; three axes: m, T, phi (3), omega (3).
@@ -176,6 +233,18 @@ StateLayout MakeLayout(const SimulationParams& simulation) {
   if (simulation.attitude != AttitudeModel::kThreeAxis) return {};
   if (simulation.layout == ThrusterLayout::kExplicit) return {0, 1, -1, -1, 2, 5, 11, 8};
   return {0, 1, -1, -1, 2, 5, 8};
+}
+
+/// The attitude's layout, then (tank.heat_transfer = "wall") the wall and its ledger after it.
+StateLayout MakeLayout(const SimulationParams& simulation, bool wall) {
+  StateLayout layout = MakeLayout(simulation);
+  if (!wall) return layout;
+  layout.wall_temperature = layout.size;
+  layout.structure_heat = layout.size + 1;
+  layout.enthalpy_out = layout.size + 2;
+  layout.heat_to_gas = layout.size + 3;
+  layout.size += 4;
+  return layout;
 }
 
 /// The state events of a jet, declared once: the witness falls through zero at the event; the
@@ -278,8 +347,11 @@ class MissionSystem final : public OdeSystem {
       case Phase::kSecondJet: {
         if (!(mass_kg > 0.0) || !(temperature_K > 0.0)) return 1;  // a trial step too far: retry smaller
         const NozzleFlow flow = JetFlow(mode_.feed, y, &outlet_guess_);
+        const double outflow_kg_per_s = plant_.nozzles_per_jet * flow.mass_flow_kg_per_s;
+        const double heating = plant_.wall ? WallTerms(y, outflow_kg_per_s, ydot) : 0.0;  // adiabatic: 0
+        if (!std::isfinite(heating)) return Refuse(y);
         const TankRates tank = TankBalance(plant_.gas, plant_.tank_volume_m3, mass_kg, temperature_K,
-                                           plant_.nozzles_per_jet * flow.mass_flow_kg_per_s, 0.0);  // adiabatic jet
+                                           outflow_kg_per_s, heating);
         if (!std::isfinite(tank.temperature_K_per_s)) return Refuse(y);  // outside the equation of state
         const double sign = mode_.phase == Phase::kFirstJet ? 1.0 : -1.0;
         const double torque =
@@ -313,11 +385,12 @@ class MissionSystem final : public OdeSystem {
         if (plant_.three_axis) {
           RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
           if (plant_.explicit_layout) for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = 0.0;
-          return 0;
+          return plant_.wall ? WallRest(y, ydot) : 0;
         }
         const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
+        if (plant_.wall) return WallRest(y, ydot);
         return 0;
       }
       case Phase::kRest: {
@@ -331,6 +404,7 @@ class MissionSystem final : public OdeSystem {
           ydot[x_.angle] = attitude.angle_rad_per_s;
           ydot[x_.rate] = attitude.rate_rad_per_s2;
         }
+        if (plant_.wall) return hold_tank_ ? 0 : WallRest(y, ydot);
         if (plant_.relaxation && relaxing_) {
           const double heating = NewtonWallHeating(plant_.initial_temperature_K, temperature_K, plant_.rewarming_time_constant_s);
           ydot[x_.gas_temperature] =
@@ -373,7 +447,71 @@ class MissionSystem final : public OdeSystem {
     return 0;
   }
 
+  /// Holds the film's properties at the state y for the right-hand sides until ThawFilm (a rest:
+  /// see Replay::Rest); throws NoSolutionError outside the equations' range.
+  void FreezeFilm(const double* y) {
+    frozen_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                            0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
+  }
+  void ThawFilm() { frozen_film_.reset(); }
+  /// Rest with the wall in closed form: the tank's and the wall's states are held by the
+  /// right-hand side (Replay::ClosedFormWallRest moves them), only the attitude is integrated.
+  void SetHoldTank(bool hold) { hold_tank_ = hold; }
+  /// H = s_h h A_in [W/K] for the wall at T_w and the gas at T, with the film held (FreezeFilm):
+  /// the correlation's h at |T_w - T|, never below the conduction floor. Throws NoSolutionError
+  /// outside the equations' range.
+  double InnerConductance_W_per_K(double wall_K, double gas_K) const {
+    return InnerConductance_W_per_K(*frozen_film_, wall_K, gas_K);
+  }
+
+
  private:
+  /// The wall's rates into ydot (T_w and the ledger, outflow the jets' total mass flow) and the
+  /// heating the wall gives the gas, q = Q_wall/(m c_v) [K/s]; NaN outside validity. Never throws.
+  double WallTerms(const double* y, double outflow_kg_per_s, double* ydot) const {
+    const double mass_kg = y[x_.gas_mass], temperature_K = y[x_.gas_temperature];
+    const double wall_K = y[x_.wall_temperature];
+    const TankEnergy energy = TankEnergyTerms(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3);
+    if (!(energy.heat_capacity_J_per_K > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    double to_gas_W = 0.0;  // Q_wall
+    if (plant_.inner_coefficient_scale > 0.0 && wall_K != temperature_K) {
+      try {
+        const FilmProperties film = frozen_film_ ? *frozen_film_
+                                                 : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                                                            0.5 * (wall_K + temperature_K));
+        to_gas_W = InnerConductance_W_per_K(film, wall_K, temperature_K) * (wall_K - temperature_K);
+      } catch (...) {
+        return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
+      }
+    }
+    const double from_structure_W = plant_.wall_to_structure_W_per_K * (plant_.initial_temperature_K - wall_K);
+    ydot[x_.wall_temperature] = (from_structure_W - to_gas_W) / plant_.wall_heat_capacity_J_per_K;
+    ydot[x_.structure_heat] = from_structure_W;
+    ydot[x_.enthalpy_out] = energy.enthalpy_J_per_kg * outflow_kg_per_s;
+    ydot[x_.heat_to_gas] = to_gas_W;
+    return to_gas_W / energy.heat_capacity_J_per_K;
+  }
+
+  double InnerConductance_W_per_K(const FilmProperties& film, double wall_K, double gas_K) const {
+    const NaturalConvection inner = InnerNaturalConvection(film, wall_K, gas_K, plant_.convection_length_m);
+    // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
+    const double conduction_W_per_m2K =
+        kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
+    const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
+    return plant_.inner_coefficient_scale * coefficient_W_per_m2K * plant_.inner_area_m2;  // Q = H (T_w - T)
+  }
+
+  /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
+  int WallRest(const double* y, double* ydot) {
+    if (!(y[x_.gas_mass] > 0.0) || !(y[x_.gas_temperature] > 0.0)) return 1;
+    const double heating = WallTerms(y, 0.0, ydot);
+    if (!std::isfinite(heating)) return Refuse(y);
+    ydot[x_.gas_temperature] = TankBalance(plant_.gas, plant_.tank_volume_m3, y[x_.gas_mass], y[x_.gas_temperature],
+                                           0.0, heating).temperature_K_per_s;
+    if (!std::isfinite(ydot[x_.gas_temperature])) return Refuse(y);
+    return 0;
+  }
+
   /// A state outside the equation of state's validity: say which (for the error the integrator
   /// will end with if no smaller step avoids it) and ask for a smaller step. Never throws.
   int Refuse(const double* y) {
@@ -415,6 +553,8 @@ class MissionSystem final : public OdeSystem {
   Mode mode_;
   std::array<bool, kControlWitnessCount> watched_{false, false, false, false};
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
+  std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
+  bool hold_tank_ = false;                     // a closed-form wall rest: the tank and wall states held
   std::string invalid_state_;  // why the last right-hand side was refused
   bool closed_loop_ = false;
   bool free_rest_ = false;
@@ -456,6 +596,14 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   std::vector<StateVariable> states(static_cast<std::size_t>(layout.size));
   states[static_cast<std::size_t>(layout.gas_mass)] = {"m", factor * design.initial_gas_mass_kg};
   states[static_cast<std::size_t>(layout.gas_temperature)] = {"T", factor * params.satellite.temperature_K};
+  if (layout.wall_temperature >= 0) {
+    // The ledger's scale: the energy of the load, m_i c_p T_i.
+    const double energy_scale_J = design.initial_gas_mass_kg * params.gas.cp_J_per_kgK * params.satellite.temperature_K;
+    states[static_cast<std::size_t>(layout.wall_temperature)] = {"T_w", factor * params.satellite.temperature_K};
+    states[static_cast<std::size_t>(layout.structure_heat)] = {"Q_structure", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.enthalpy_out)] = {"H_out", factor * energy_scale_J};
+    states[static_cast<std::size_t>(layout.heat_to_gas)] = {"Q_wall", factor * energy_scale_J};
+  }
   if (layout.rotation >= 0) {
     // Three axes: phi scales as the correction angle, the body rates as omega.
     const char* phi_names[] = {"phi_x", "phi_y", "phi_z"};
@@ -496,16 +644,19 @@ class Replay {
         simulation_(simulation),
         design_(design),
         recorder_(recorder),
-        layout_(MakeLayout(simulation)),
+        layout_(MakeLayout(simulation, params.tank.heat_transfer == TankHeatTransfer::kWall)),
         plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
         integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
                     MakeIntegratorOptions(simulation, options)),
         full_output_(simulation.output == OutputLevel::kFull),
-        interval_s_(CorrectionInterval(params, simulation)) {
+        interval_s_(CorrectionInterval(params, simulation)),
+        integrate_wall_rests_(options.integrate_wall_rests) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
+    // The wall starts at the gas's start temperature (both loaded together); the ledger at 0.
+    if (plant_.wall) y_[At(layout_.wall_temperature)] = StartTemperature(params, options);
     if (auto problem = TankStateProblem(plant_.gas, y_[At(layout_.gas_mass)], y_[At(layout_.gas_temperature)],
                                         plant_.tank_volume_m3)) {
       throw NumericalError("the tank at t = 0: " + *problem);
@@ -547,7 +698,9 @@ class Replay {
   }
 
   TankState Tank(const std::vector<double>& y) const {
-    return {system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    TankState tank{system_.Pressure(y.data()), y[At(layout_.gas_temperature)], y[At(layout_.gas_mass)]};
+    if (plant_.wall) tank.wall_temperature_K = y[At(layout_.wall_temperature)];
+    return tank;
   }
 
   EventState Observe(const std::vector<double>& y, Feed feed, Phase phase) const {
@@ -592,8 +745,9 @@ class Replay {
     return {split.twist_rad, split.swing_rad, omega.dot(plant_.correction_axis), omega.norm()};
   }
 
-  void RecordSample(double local_time_s, const std::vector<double>& y) {
+  void RecordSample(double local_time_s, const std::vector<double>& state) {
     const Mode& mode = system_.mode();
+    const std::vector<double>& y = wall_rest_.empty() ? state : WallRestState(local_time_s, state);
     const EventState observed = Observe(y, mode.feed, mode.phase);
     Sample sample;
     sample.time_s = correction_start_s_ + local_time_s;
@@ -666,6 +820,9 @@ class Replay {
   void HandleEvent(int witness, double t, const std::vector<double>& y);
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
+  void ClosedFormWallRest(double t_begin, double t_end, std::vector<double>& y);
+  WallRelaxation PlanWallRest(double t_begin, double t_end, const std::vector<double>& y);
+  const std::vector<double>& WallRestState(double local_time_s, const std::vector<double>& y);
   void FreeRest(double t_begin, double t_end, std::vector<double>& y);
   Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool supported);
 
@@ -679,6 +836,7 @@ class Replay {
   OdeIntegrator integrator_;
   bool full_output_;
   double interval_s_;
+  bool integrate_wall_rests_;      // ReplayOptions::integrate_wall_rests
   std::vector<double> y_;          // the state between phases
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
@@ -694,6 +852,16 @@ class Replay {
   NullRecorder shadow_recorder_;            // closed loop: the shadow records nothing
   std::vector<Sample>* held_samples_ = nullptr;  // closed loop: a trial coast's samples, kept or dropped
   std::unique_ptr<Replay> braking_shadow_;  // closed loop: replays the second jet ahead (PredictBraking)
+  // A closed-form wall rest (ClosedFormWallRest): its pieces, each with H held, and the gas's m c_v.
+  struct WallRestPiece {
+    double start_s = 0.0;  // local time
+    double gas_K = 0.0;
+    double wall_K = 0.0;
+    double conductance_W_per_K = 0.0;
+  };
+  std::vector<WallRestPiece> wall_rest_;  // empty outside such a rest
+  double wall_rest_gas_capacity_J_per_K_ = 0.0;
+  std::vector<double> wall_rest_sample_;  // scratch: the state at a sample inside the rest
 };
 
 template <TankEquationOfState Gas>
@@ -726,6 +894,19 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   }
   bool regulated = mode.feed == Feed::kRegulated;
   system_.SetMode(mode);
+  // The wall's film (tank.heat_transfer = "wall") held over each jet and coast at its start, as
+  // over a rest (Rest() and FreeRest() hold their own): over a jet of seconds the gas moves by
+  // ~0.1 K and ~1e-3 of its pressure, the film's properties by ~1e-4, nothing against the
+  // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
+  // (Nitrogen's transport correlations at every right-hand side were ~90 % of a wall replay.)
+  const bool hold_film = plant_.wall && phase != Phase::kRest;
+  if (hold_film) {
+    try {
+      system_.FreezeFilm(y.data());
+    } catch (const NoSolutionError& error) {
+      throw NumericalError(fmt::format("the tank wall's film at the phase's start: {}", error.what()));
+    }
+  }
   if (full_output_) RecordSample(t_begin, y);
   next_sample_ = 1;
   double t = t_begin;
@@ -763,6 +944,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     HandleEvent(witness, t, y);
     if (system_.mode().feed != Feed::kRegulated) regulated = false;
   }
+  if (hold_film) system_.ThawFilm();
   if (jet) jet_feed_ = system_.mode().feed;
   phase_end_s_ = t;
   return regulated;
@@ -894,8 +1076,24 @@ void Replay<Gas>::RecordEvent(EventKind kind, Phase phase, double t, const std::
 
 template <TankEquationOfState Gas>
 void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
+  if (plant_.wall && !integrate_wall_rests_) {
+    ClosedFormWallRest(t_begin, t_end, y);
+    return;
+  }
   if (simulation_.rest_attitude == RestAttitude::kFree) {
     FreeRest(t_begin, t_end, y);
+    return;
+  }
+  if (plant_.wall) {
+    // ReplayOptions::integrate_wall_rests (the closed form's reference, ClosedFormWallRest): the
+    // rest integrated at the scenario's tolerance, the film held at the rest's start as there.
+    try {
+      system_.FreezeFilm(y.data());
+    } catch (const NoSolutionError& error) {
+      throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+    }
+    RunPhase(Phase::kRest, t_begin, t_end, y);
+    system_.ThawFilm();
     return;
   }
   if (plant_.relaxation) {
@@ -918,6 +1116,124 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   if (full_output_) RecordSample(t_end, y);
 }
 
+/// A rest with the wall (tank.heat_transfer = "wall") in closed form: the valves are shut, so gas
+/// and wall exchange heat at constant volume, a linear system once the film's properties are held
+/// at the rest's start (as the integrated rest holds them) and with them the gas's m c_v (for the
+/// reference gas c_v(rho, T) moves by ~1e-4 relative over the rest's ~0.1 K: the heat flows'
+/// history carries that, the gas's end state does not, below). models/wall_heat.hpp's
+/// RelaxGasAndWall solves it exactly for a constant conductance H; H follows |T_w - T| through the
+/// correlation, so the rest is cut into pieces (kWallRestConductanceChange), a handful to a few
+/// tens per rest instead of the integrator's ~70 steps. The heats are the closed form's, summed
+/// over the pieces, and the gas's end state is the one with the heat it took: T from
+/// m u(rho, T_end) = m u(rho, T_start) + Q (the reference equation's inversion; for the perfect
+/// gas the closed form's own T), so the energy ledger closes to rounding. The attitude: held
+/// ("reset"), or integrated with the tank held (rest_attitude = "free"). Samples (output = "full")
+/// at the rest's eighths, or the free rest's steps, evaluate the closed form at their time.
+/// ReplayOptions::integrate_wall_rests integrates the rests instead (the tests' reference).
+template <TankEquationOfState Gas>
+void Replay<Gas>::ClosedFormWallRest(double t_begin, double t_end, std::vector<double>& y) {
+  const WallRelaxation rest = PlanWallRest(t_begin, t_end, y);
+  if (simulation_.rest_attitude == RestAttitude::kFree) {
+    system_.SetHoldTank(true);
+    FreeRest(t_begin, t_end, y);
+    system_.SetHoldTank(false);
+  } else {
+    system_.SetMode(Mode{Phase::kRest, Feed::kRegulated});
+    if (full_output_) {
+      for (int i = 0; i < kFullOutputSamplesPerPhase; ++i) {
+        RecordSample(t_begin + i * (t_end - t_begin) / kFullOutputSamplesPerPhase, y);
+      }
+    }
+  }
+  wall_rest_.clear();
+  const double mass_kg = y[At(layout_.gas_mass)];
+  try {
+    y[At(layout_.gas_temperature)] = TankTemperatureAfterHeat(plant_.gas, mass_kg, y[At(layout_.gas_temperature)],
+                                                              plant_.tank_volume_m3, rest.heat_to_gas_J,
+                                                              rest.gas_temperature_K);
+  } catch (const NoSolutionError& error) {
+    throw NumericalError(fmt::format("correction {}, rest: the gas after the wall's heat: {}", correction_, error.what()));
+  }
+  y[At(layout_.wall_temperature)] = rest.wall_temperature_K;
+  y[At(layout_.heat_to_gas)] += rest.heat_to_gas_J;
+  y[At(layout_.structure_heat)] += rest.heat_from_structure_J;
+  if (full_output_ && simulation_.rest_attitude != RestAttitude::kFree) RecordSample(t_end, y);
+}
+
+/// The closed-form rest's pieces into wall_rest_, and the rest's end (temperatures of the closed
+/// form, heats summed over the pieces).
+template <TankEquationOfState Gas>
+WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std::vector<double>& y) {
+  const double mass_kg = y[At(layout_.gas_mass)];
+  WallRelaxation end;
+  end.gas_temperature_K = y[At(layout_.gas_temperature)];
+  end.wall_temperature_K = y[At(layout_.wall_temperature)];
+  const double capacity_J_per_K =
+      TankEnergyTerms(plant_.gas, mass_kg, end.gas_temperature_K, plant_.tank_volume_m3).heat_capacity_J_per_K;
+  if (!(capacity_J_per_K > 0.0)) {
+    throw NumericalError(fmt::format("correction {}, rest: no heat capacity for the gas at m = {} kg, T = {} K",
+                                     correction_, mass_kg, end.gas_temperature_K));
+  }
+  wall_rest_gas_capacity_J_per_K_ = capacity_J_per_K;
+  wall_rest_.clear();
+  const auto relax = [&](double conductance_W_per_K, double time_s) {
+    return RelaxGasAndWall(capacity_J_per_K, plant_.wall_heat_capacity_J_per_K, conductance_W_per_K,
+                           plant_.wall_to_structure_W_per_K, plant_.initial_temperature_K, end.gas_temperature_K,
+                           end.wall_temperature_K, time_s);
+  };
+  try {
+    system_.FreezeFilm(y.data());
+    double t = t_begin, piece_s = 0.0;
+    while (t < t_end) {
+      const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
+      if (!(h0 >= 0.0) || !std::isfinite(h0)) {
+        throw NumericalError(fmt::format("correction {}, rest: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
+                                         correction_, h0, end.gas_temperature_K, end.wall_temperature_K));
+      }
+      if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
+      piece_s = std::min(piece_s, t_end - t);
+      const WallRelaxation trial = relax(h0, piece_s);
+      const double h1 = system_.InnerConductance_W_per_K(trial.wall_temperature_K, trial.gas_temperature_K);
+      const double change = h0 == h1 ? 0.0 : std::abs(h1 - h0) / std::max(h0, h1);
+      if (change > kWallRestConductanceChange && piece_s > kWallRestShortestPiece * (t_end - t_begin)) {
+        piece_s *= std::max(0.1, 0.8 * kWallRestConductanceChange / change);  // H ~ linear in a short piece
+        continue;
+      }
+      const double conductance_W_per_K = 0.5 * (h0 + h1);
+      const WallRelaxation piece = relax(conductance_W_per_K, piece_s);
+      wall_rest_.push_back({t, end.gas_temperature_K, end.wall_temperature_K, conductance_W_per_K});
+      end.gas_temperature_K = piece.gas_temperature_K;
+      end.wall_temperature_K = piece.wall_temperature_K;
+      end.heat_to_gas_J += piece.heat_to_gas_J;
+      end.heat_from_structure_J += piece.heat_from_structure_J;
+      t = piece_s >= t_end - t ? t_end : t + piece_s;
+      piece_s *= change > 0.0 ? std::min(4.0, 0.8 * kWallRestConductanceChange / change) : 4.0;
+    }
+    system_.ThawFilm();
+  } catch (const NoSolutionError& error) {
+    system_.ThawFilm();
+    throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+  }
+  result_.wall.rest_pieces += static_cast<long>(wall_rest_.size());
+  return end;
+}
+
+/// The state y with the tank's gas and wall temperatures of the closed-form rest at local time t.
+template <TankEquationOfState Gas>
+const std::vector<double>& Replay<Gas>::WallRestState(double local_time_s, const std::vector<double>& y) {
+  auto piece = std::upper_bound(wall_rest_.begin(), wall_rest_.end(), local_time_s,
+                                [](double t, const WallRestPiece& p) { return t < p.start_s; });
+  if (piece != wall_rest_.begin()) --piece;
+  const WallRelaxation at = RelaxGasAndWall(wall_rest_gas_capacity_J_per_K_, plant_.wall_heat_capacity_J_per_K,
+                                            piece->conductance_W_per_K, plant_.wall_to_structure_W_per_K,
+                                            plant_.initial_temperature_K, piece->gas_K, piece->wall_K,
+                                            std::max(0.0, local_time_s - piece->start_s));
+  wall_rest_sample_ = y;
+  wall_rest_sample_[At(layout_.gas_temperature)] = at.gas_temperature_K;
+  wall_rest_sample_[At(layout_.wall_temperature)] = at.wall_temperature_K;
+  return wall_rest_sample_;
+}
+
 /// simulation.rest_attitude = "free": the whole rest integrated, the attitude under the disturbance
 /// (and the re-warming as in the reset rest: "relaxation" for at most kRelaxedTimeConstants time
 /// constants, then T = T_i; "equilibrium": T = T_i at the end). In three axes the rest is cut into
@@ -927,15 +1243,16 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
 template <TankEquationOfState Gas>
 void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y) {
   double relaxed_until = t_begin;
-  if (plant_.relaxation) {
+  if (plant_.relaxation && !plant_.wall) {
     relaxed_until = std::min(t_end, t_begin + kRelaxedTimeConstants * plant_.rewarming_time_constant_s);
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(plant_.body.inertia_kgm2);
   const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
   const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
   system_.SetRelaxing(true);
+  if (plant_.wall) system_.FreezeFilm(y.data());  // the film held over the rest, as in Rest()
   for (double t = t_begin; t < t_end;) {
-    if (t >= relaxed_until && plant_.relaxation) {
+    if (t >= relaxed_until && plant_.relaxation && !plant_.wall) {
       y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
       system_.SetRelaxing(false);
     }
@@ -952,6 +1269,8 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
     t = t_next;
   }
   system_.SetRelaxing(true);
+  system_.ThawFilm();
+  if (plant_.wall) return;  // the wall re-warmed the gas (Rest(); simulation.rewarming unused)
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;  // "equilibrium", or past the relaxation
 }
 
@@ -1008,7 +1327,8 @@ MissionResult Replay<Gas>::Run() {
         y[At(layout_.angle)] = 0.0;
       }
     } else if (plant_.three_axis) {
-      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.size, 0.0);  // phi, omega (and J) = 0
+      std::fill(y.begin() + layout_.rotation, y.begin() + layout_.body_rate + 3, 0.0);  // phi, omega = 0
+      if (layout_.impulse >= 0) std::fill(y.begin() + layout_.impulse, y.begin() + layout_.impulse + 3, 0.0);  // J
       correction_start_attitude_ = Quaternion(1.0, 0.0, 0.0, 0.0);
       system_.SetPhaseAttitude(correction_start_attitude_);
       system_.SetCorrectionStart(correction_start_attitude_);
@@ -1110,6 +1430,13 @@ MissionResult Replay<Gas>::Run() {
     result_.counters.root_evaluations += shadow.root_evaluations;
     result_.counters.reinitialisations += shadow.reinitialisations;
   }
+  if (plant_.wall) {
+    result_.wall.wall_heat_capacity_J_per_K = plant_.wall_heat_capacity_J_per_K;
+    result_.wall.heat_from_structure_J = y[At(layout_.structure_heat)];
+    result_.wall.enthalpy_out_J = y[At(layout_.enthalpy_out)];
+    result_.wall.heat_to_gas_J = y[At(layout_.heat_to_gas)];
+    result_.wall.final_state = Tank(y);
+  }
   return result_;
 }
 
@@ -1127,6 +1454,11 @@ int ScheduledCorrections(const SystemParams& params, const SimulationParams& sim
 MissionResult ReplayMission(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
                             MissionRecorder& recorder, const ReplayOptions& options) {
   CheckDesign(params, design, CorrectionInterval(params, simulation));
+  if (params.tank.heat_transfer == TankHeatTransfer::kWall && GasFromName(params.gas.name) != coldgas::Gas::kNitrogen) {
+    throw NoSolutionError("tank.heat_transfer", fmt::format("the wall's inner convection needs nitrogen's transport "
+                                                            "properties; the gas is '{}'",
+                                                            params.gas.name));
+  }
   // The tank's equation of state: the report's perfect gas, or the reference equation of the gas
   // (gas.model = "reference"; ReplayOptions::reference_fluid overrides which).
   if (options.reference_fluid != nullptr || params.gas.model == GasModel::kReference) {

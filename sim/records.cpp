@@ -39,6 +39,10 @@ constexpr RecordField<C> kCorrectionFields[] = {
      "|net impulse| / satellite.mass_kg; NaN without satellite.mass_kg"},
     {"supported", "1", ColumnType::kInt8, [](const C& r) { return r.supported ? 1.0 : 0.0; }, nullptr,
      "open loop: 1 while the regulator held p_0b through both jets"},
+    {"start_wall_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.start.wall_temperature_K; }, nullptr,
+     "the tank wall at the start (tank.heat_transfer = \"wall\"; NaN without a wall)"},
+    {"end_wall_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.end.wall_temperature_K; }, nullptr,
+     "the tank wall at the end of the second jet (NaN without a wall)"},
 };
 
 using F = ClosedFormRecord;
@@ -63,6 +67,8 @@ constexpr RecordField<S> kSampleFields[] = {
     {"thrust_N", "N", ColumnType::kReal, [](const S& r) { return r.thrust_N; }},
     {"phase", "1", ColumnType::kInt8, [](const S& r) { return double(static_cast<int>(r.phase)); }, kPhaseCodes},
     {"correction", "1", ColumnType::kInt32, [](const S& r) { return double(r.correction); }},
+    {"wall_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.wall_temperature_K; }, nullptr,
+     "the tank wall (tank.heat_transfer = \"wall\"; NaN without a wall)"},
 };
 
 constexpr RecordVectorField<S> kSampleVectorFields[] = {

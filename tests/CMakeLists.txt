@@ -39,6 +39,7 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
   sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
   sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
+  sim/wall_heat_mission_test.cpp  # tank.heat_transfer = "wall": energy, the limits (issue 9 sec. 3)
 )
 coldgas_test(test_io coldgas::io
   tools/io/scenario_test.cpp
@@ -52,6 +53,7 @@ coldgas_test(test_io coldgas::io
   tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
   tools/io/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
   tools/io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
+  tools/io/wall_heat_input_test.cpp   # tank.heat_transfer and the wall's keys (issue 9 sec. 3)
 )
 coldgas_test(test_cli coldgas::cli
   tools/cli/cli_test.cpp
