@@ -84,8 +84,15 @@ int FixedLinearCombination(int nvec, const realtype* c, N_Vector* X, realtype* z
 /// z = sum_i c_i X_i, accumulated left to right (z may be one of the X_i).
 int ShortLinearCombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
   if (nvec < 1) return -1;
-  if (NV_LENGTH_S(z) == 4) return FixedLinearCombination<4>(nvec, c, X, NV_DATA_S(z));  // the replay's state
-  return AnyLinearCombination(nvec, c, X, z);
+  // The replay's states: one axis (4); three axes, or one axis with the tank wall (8); three
+  // axes with the wall (12). Measured (callgrind, one run of bench_three_axis's default mission in three
+  // axes, setup included): 42.4 M -> 39.3 M instructions; bitwise the same results.
+  switch (NV_LENGTH_S(z)) {
+    case 4: return FixedLinearCombination<4>(nvec, c, X, NV_DATA_S(z));
+    case 8: return FixedLinearCombination<8>(nvec, c, X, NV_DATA_S(z));
+    case 12: return FixedLinearCombination<12>(nvec, c, X, NV_DATA_S(z));
+    default: return AnyLinearCombination(nvec, c, X, z);
+  }
 }
 
 /// z = c x (c = 1 is the copy, c = -1 the negation: both exact, as the library's cases).
