@@ -6,6 +6,7 @@
 #   out/default.h5             the mission replay: 1000 corrections, with the time series
 #   out/default_simulate.txt   the replay against the closed form of the report
 #   out/default_pressure.png   tank pressure over the mission and one correction in time
+#   out/default_report.html    the design report a reviewer reads: one self-contained HTML file
 # Run it from anywhere; the files go to out/ in the checkout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,7 @@ scenario=scenarios/default.toml
 python=/usr/bin/python3
 [[ -x "$python" ]] || python=python3
 "$python" tools/plot_pressure_decay.py out/default.h5 -o out/default_pressure.png
+"$coldgas" report "$scenario" -o out/default_report.html
 
 cat <<EOF
 
@@ -32,4 +34,5 @@ Done. The files of the default scenario are in $(pwd)/out:
   default_size.txt        sizing report           default_size.json   the same as JSON
   default.h5              mission replay (HDF5)   default_simulate.txt  replay vs closed form
   default_pressure.png    tank pressure over the mission, and the last correction in time
+  default_report.html     the design report (open it in a browser; no network needed)
 EOF
