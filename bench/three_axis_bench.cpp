@@ -13,6 +13,10 @@
 //                                             polynomial, the first step of a whole jet is refused)
 // The goal (default mission, couples, within 3x) is met; the full tensor is outside it, by its
 // steps, not by the cost of a step (1.2 us against 0.9 us a step).
+// After issue 15's second session (single axis 21 RHS a correction) and the unrolled 8-element
+// linear combination (sim/ode_integrator.cpp), quiet machine, medians of 5: single_axis 1.95 ms,
+// three_axis 2.71 ms = 1.39x, full tensor 10.1 ms = 5.2x. (Before the 8-element kernel, the same
+// day: 2.00 / 3.54 ms = 1.77x; the machine's timing moves by up to 40 % between runs.)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
