@@ -5,6 +5,11 @@
 function(coldgas_test name library)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  # The suites' own code is compiled without optimisation; what they test, the libraries, keeps
+  # the build's (-O3 in Release, -O1 under the sanitizers). Measured: scenario_test.cpp compiles in
+  # 5.0 s instead of 10.4 s (Release) and in 7.5 s instead of 15.6 s (ASan + UBSan); the suites
+  # are about half of each CI build.
+  target_compile_options(${name} PRIVATE -O0)
   target_compile_definitions(${name} PRIVATE
     COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COLDGAS_BINARY="$<TARGET_FILE:coldgas>")
