@@ -16,34 +16,19 @@
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
+#include "tests/sim/replay_support.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {
 
+using replay_support::MemoryRecorder;
+using replay_support::Replayed;
+using replay_support::ScenarioPath;
+
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 double AchievedDeg(const CorrectionRecord& row) { return row.achieved_angle_rad * kDegreesPerRadian; }
 double EndRateDegPerS(const CorrectionRecord& row) { return row.end_rate_rad_per_s * kDegreesPerRadian; }
-
-std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
-
-/// Keeps everything the replay streams.
-class MemoryRecorder final : public MissionRecorder {
- public:
-  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
-  void OnEvent(const EventRecord& event) override { events.push_back(event); }
-  void OnSample(const Sample& sample) override { samples.push_back(sample); }
-  std::vector<CorrectionRecord> rows;
-  std::vector<EventRecord> events;
-  std::vector<Sample> samples;
-};
-
-struct Replayed {
-  Scenario scenario;
-  SizingResult design;
-  MemoryRecorder recorder;
-  MissionResult result;
-};
 
 Replayed Replay(Scenario scenario) {
   Replayed r;
@@ -53,9 +38,7 @@ Replayed Replay(Scenario scenario) {
   return r;
 }
 
-Replayed Replay(const std::string& name, const std::vector<std::string>& overrides = {}) {
-  return Replay(LoadScenario(ScenarioPath(name), overrides));
-}
+using replay_support::Replay;
 
 double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 

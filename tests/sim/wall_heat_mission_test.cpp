@@ -13,37 +13,18 @@
 #include "models/real_gas.hpp"
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
+#include "tests/sim/replay_support.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {
 
-std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
+using replay_support::MemoryRecorder;
+using replay_support::Replayed;
+using replay_support::ScenarioPath;
 
-class MemoryRecorder final : public MissionRecorder {
- public:
-  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
-  void OnEvent(const EventRecord& event) override { events.push_back(event); }
-  void OnSample(const Sample& sample) override { samples.push_back(sample); }
-  std::vector<CorrectionRecord> rows;
-  std::vector<EventRecord> events;
-  std::vector<Sample> samples;
-};
-
-struct Replayed {
-  Scenario scenario;
-  SizingResult design;
-  MemoryRecorder recorder;
-  MissionResult result;
-};
-
-Replayed Replay(const std::vector<std::string>& overrides) {
-  Replayed r;
-  r.scenario = LoadScenario(ScenarioPath("default.toml"), overrides);
-  r.design = SizeDesign(r.scenario);
-  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder);
-  return r;
-}
+/// The default scenario with the overrides, sized and replayed.
+Replayed Replay(const std::vector<std::string>& overrides) { return replay_support::Replay("default.toml", overrides); }
 
 double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 

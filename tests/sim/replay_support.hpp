@@ -1,0 +1,45 @@
+#pragma once
+// What the replay suites share: a scenario of the checkout, a recorder that keeps everything the
+// replay streams, and a scenario file sized and replayed.
+#include <string>
+#include <vector>
+
+#include "models/sizing.hpp"
+#include "sim/mission.hpp"
+#include "tools/io/scenario.hpp"
+
+namespace coldgas::sim::replay_support {
+
+inline std::string ScenarioPath(const std::string& name) {
+  return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name;
+}
+
+/// Keeps everything the replay streams.
+class MemoryRecorder final : public MissionRecorder {
+ public:
+  void OnCorrection(const CorrectionRecord& row) override { rows.push_back(row); }
+  void OnEvent(const EventRecord& event) override { events.push_back(event); }
+  void OnSample(const Sample& sample) override { samples.push_back(sample); }
+  std::vector<CorrectionRecord> rows;
+  std::vector<EventRecord> events;
+  std::vector<Sample> samples;
+};
+
+struct Replayed {
+  Scenario scenario;
+  SizingResult design;
+  MemoryRecorder recorder;
+  MissionResult result;
+};
+
+/// scenarios/NAME with the overrides, sized and replayed.
+inline Replayed Replay(const std::string& name, const std::vector<std::string>& overrides = {},
+                       const ReplayOptions& options = {}) {
+  Replayed r;
+  r.scenario = LoadScenario(ScenarioPath(name), overrides);
+  r.design = SizeDesign(r.scenario);
+  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder, options);
+  return r;
+}
+
+}  // namespace coldgas::sim::replay_support
