@@ -38,6 +38,27 @@
 // the jets and coasts: 12 steps a correction instead of 3, their heat h(|T_w - T|) A (T_w - T) not
 // smooth (probably where the Geankoplis correlation jumps, Ra = 1e4 and 1e9, and where it
 // meets the conduction floor; not examined).
+// This session (CPU time, medians of 3; callgrind instructions of ReplayMission alone in brackets,
+// the figures to compare on this noisy machine):
+//   ideal, design flow                                2.63 ms  (21 RHS a correction; 22.2 M instructions)
+//   reference, isenthalpic, wall, design flow  before 64.1 ms  (12.1 steps, 110 RHS; ~650 M) = 24x
+//                                              now    38.1 ms  (5.9 steps, 53 RHS; 357 M) = 14.5x (16x by
+//                                                     instructions): the goal of 10x is still NOT met
+//   ideal, wall, design flow                   before 26.9 ms (12.5 steps, 116 RHS), now 18.7 ms (6.5, 56)
+// What bought it, in order: (1) the jump of Geankoplis's correlation at Ra = 1e9 as a state event
+// with its side held (sim/mission.cpp, convection_turbulent): 110 -> 69 RHS; holding every corner of
+// h = max(floor, Geankoplis) (five ranges) gave 83: where T_w - T changes sign at a jet's start Ra
+// runs through all of them in microseconds, each switch a restart; (2) the first step of each wall
+// jet and coast the one the same phase took first a correction ago: 69 -> 53 RHS (whole phase:
+// refused two to five times where the heat ~ |T_w - T|^(5/4) starts near 0); (3) ResidualAlpha
+// sums its power terms grouped by l (models/helmholtz.hpp): 2575 -> 2373 instructions a call
+// (nitrogen; without FMA the six accumulations per term are the floor of this form); (4)
+// TankPressure returns the cached state's p where a witness is evaluated at a step's end (the
+// last stage's state): 34 -> 15 pressure evaluations a correction. Left (per correction, 86
+// Helmholtz evaluations at ~2.4 k instructions, 200 k of the 357 k): the film's properties at each
+// phase's start, 4 a correction, ~7 evaluations each (rho from (p, T) by Newton from the ideal gas,
+// c_p, mu and k): once a correction instead would save ~20; the root finding's pressure witness at
+// interpolated states (15); the RHS (47 after cache hits).
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
 // side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
 // law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).
@@ -108,6 +129,7 @@ void BM_ReplayDefaultMissionGas(benchmark::State& state) {
   state.counters["rhs_per_correction"] = static_cast<double>(result.counters.rhs_evaluations) * per;
   state.counters["supported"] = result.corrections_supported;
   state.counters["rest_pieces_per_correction"] = static_cast<double>(result.wall.rest_pieces) * per;
+  state.counters["convection_switches_per_correction"] = static_cast<double>(result.wall.convection_switches) * per;
   static const char* kPhysics[] = {"ideal", "reference, isothermal", "reference, isenthalpic",
                                    "reference, isenthalpic, wall", "ideal, wall"};
   state.SetLabel(std::string(kPhysics[state.range(0)]) + (state.range(1) ? ", stagnation flow" : ", design flow"));

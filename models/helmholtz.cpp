@@ -73,23 +73,43 @@ AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double 
   exp_minus_delta_l[0] = 1.0;  // l = 0: no exp factor
   for (int l = 1; l <= residual.max_l; ++l) exp_minus_delta_l[l] = std::exp(-delta_powers[l]);
 
+  // The distinct tau^t of the power terms.
+  double tau_t[ResidualPart::kMaxPowerTerms];
+  for (int k = 0; k < residual.tau_value_count; ++k) {
+    const TauValue& value = residual.tau_values[static_cast<std::size_t>(k)];
+    tau_t[k] = value.eighths >= 0 ? tau_powers[value.whole] * tau_eighths[value.eighths] : std::exp(value.t * log_tau);
+  }
+
   AlphaDerivatives r;
   // Each term is a = n delta^d tau^t f; g = delta d(ln a)/d(delta), h = tau d(ln a)/d(tau). Then
   // delta a_d = a g, delta^2 a_dd = a (g^2 - g + delta dg/d(delta)), tau a_t = a h, and so on.
-  for (const ResidualPowerTerm& term : residual.power) {
-    const double tau_t = term.tau.eighths >= 0 ? tau_powers[term.tau.whole] * tau_eighths[term.tau.eighths]
-                                               : std::exp(term.t * log_tau);
-    const double delta_l = delta_powers[term.l];  // l = 0: g = d and no slope, as l multiplies it
-    const double a = term.n * delta_powers[term.d] * tau_t * exp_minus_delta_l[term.l];
-    const double g = term.d_real - term.l_real * delta_l;
-    const double g_slope = -term.l_squared * delta_l;  // delta dg/d(delta)
-    const double at = a * term.t;
-    r.a += a;
-    r.d += a * g;
-    r.dd += a * (g * (g - 1.0) + g_slope);
-    r.t += at;
-    r.tt += a * term.t_t_minus_1;
-    r.dt += at * g;
+  // A power term has f = exp(-delta^l), g = d - l x (x = delta^l), delta dg/d(delta) = -l^2 x and
+  // h = t. Over the terms of one l, with their x_i = n_i delta^d_i tau^t_i summed as
+  //   S = sum x, S_d = sum x d, S_dd = sum x d (d - 1), S_t = sum x t, S_tt = sum x t (t - 1), S_td = sum x t d,
+  // the group adds f S to a, f (S_d - l x S) to delta a_d,
+  // f (S_dd - 2 l x S_d + (l^2 x^2 + l x - l^2 x) S) to delta^2 a_dd (g (g - 1) + delta dg/d(delta) expanded),
+  // f S_t, f S_tt to tau a_t, tau^2 a_tt, and f (S_td - l x S_t) to delta tau a_dt.
+  for (int group_index = 0; group_index < residual.group_count; ++group_index) {
+    const PowerTermGroup& group = residual.groups[static_cast<std::size_t>(group_index)];
+    double sum = 0.0, sum_d = 0.0, sum_dd = 0.0, sum_t = 0.0, sum_tt = 0.0, sum_td = 0.0;
+    for (int i = group.begin; i < group.end; ++i) {
+      const GroupedPowerTerm& term = residual.grouped[static_cast<std::size_t>(i)];
+      const double x = delta_powers[term.d] * tau_t[term.tau_value];
+      sum += term.n * x;
+      sum_d += term.n_d * x;
+      sum_dd += term.n_d_d_minus_1 * x;
+      sum_t += term.n_t * x;
+      sum_tt += term.n_t_t_minus_1 * x;
+      sum_td += term.n_t_d * x;
+    }
+    const double f = exp_minus_delta_l[group.l];
+    const double lx = group.l_real * delta_powers[group.l];  // 0 for l = 0
+    r.a += f * sum;
+    r.d += f * (sum_d - lx * sum);
+    r.dd += f * (sum_dd - 2.0 * lx * sum_d + (lx * lx + lx - group.l_real * lx) * sum);
+    r.t += f * sum_t;
+    r.tt += f * sum_tt;
+    r.dt += f * (sum_td - lx * sum_t);
   }
   for (const GaussianTerm& term : residual.gaussian) {
     const double dd = delta - term.epsilon, dt = tau - term.gamma;

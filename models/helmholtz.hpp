@@ -16,6 +16,8 @@
 /// nitrogen and argon term) come from three square roots and products, not pow(); the others
 /// (helium) take one exp each, folded into the Gaussian's own exp.
 
+#include <array>
+#include <cstddef>
 #include <span>
 #include <stdexcept>
 
@@ -79,13 +81,45 @@ struct GaussianTerm {
   TauExponent tau;
 };
 
+/// A power term as the evaluation sums it, inside its group of terms with the same l:
+/// x = n delta^d tau^t times each of 1, d, d (d - 1), t, t (t - 1), t d (precomputed here),
+/// tau^t the part's tau_values[tau_value].
+struct GroupedPowerTerm {
+  double n = 0.0;
+  double n_d = 0.0;
+  double n_d_d_minus_1 = 0.0;
+  double n_t = 0.0;
+  double n_t_t_minus_1 = 0.0;
+  double n_t_d = 0.0;
+  int d = 0;
+  int tau_value = 0;
+};
+/// The power terms with one l: they share exp(-delta^l) and, in g = delta d(ln a)/d(delta) =
+/// d - l delta^l, the l delta^l, so the group's sums over its terms (GroupedPowerTerm) are
+/// multiplied once.
+struct PowerTermGroup {
+  int l = 0;
+  double l_real = 0.0;
+  int begin = 0;  // [begin, end) of ResidualPart::grouped
+  int end = 0;
+};
+/// A distinct exponent t of the power terms.
+struct TauValue {
+  double t = 0.0;
+  int whole = 0;
+  int eighths = -1;
+};
+
 /// The residual terms and what an evaluation has to prepare for them (the highest powers of
 /// delta and tau, the l of exp(-delta^l), whether any tau^t needs tau^(1/8) or ln tau), found
-/// once when the part is built.
+/// once when the part is built; and the power terms grouped by l, with their distinct tau^t
+/// (nitrogen: 32 power terms, l = 0 to 4, 20 distinct t), which the evaluation sums.
 struct ResidualPart {
   static constexpr int kMaxPower = 32;
+  static constexpr int kMaxPowerTerms = 64;
   constexpr ResidualPart(std::span<const ResidualPowerTerm> power_terms, std::span<const GaussianTerm> gaussian_terms)
       : power(power_terms), gaussian(gaussian_terms) {
+    if (power.size() > static_cast<std::size_t>(kMaxPowerTerms)) throw std::invalid_argument("more than 64 residual power terms");
     auto note_tau = [&](const TauExponent& e) {
       if (e.eighths < 0) {
         needs_log_tau = true;
@@ -108,6 +142,34 @@ struct ResidualPart {
       note_tau(term.tau);
       if (term.d < 0 || term.d >= kMaxPower) throw std::invalid_argument("residual term exponent outside 0..31");
     }
+    // Groups in the order their l first appears, terms in their order within each.
+    for (std::size_t i = 0; i < power.size(); ++i) {
+      bool seen = false;
+      for (int g = 0; g < group_count; ++g) seen = seen || groups[g].l == power[i].l;
+      if (seen) continue;
+      PowerTermGroup& group = groups[group_count++];
+      group.l = power[i].l;
+      group.l_real = power[i].l_real;
+      group.begin = grouped_count;
+      for (std::size_t j = i; j < power.size(); ++j) {
+        if (power[j].l != group.l) continue;
+        const ResidualPowerTerm& from = power[j];
+        GroupedPowerTerm& term = grouped[grouped_count++];
+        term.n = from.n;
+        term.n_d = from.n * from.d_real;
+        term.n_d_d_minus_1 = from.n * (from.d_real * (from.d_real - 1.0));
+        term.n_t = from.n * from.t;
+        term.n_t_t_minus_1 = from.n * from.t_t_minus_1;
+        term.n_t_d = from.n * (from.t * from.d_real);
+        term.d = from.d;
+        term.tau_value = tau_value_count;
+        for (int k = 0; k < tau_value_count; ++k) {
+          if (tau_values[k].t == from.t) term.tau_value = k;
+        }
+        if (term.tau_value == tau_value_count) tau_values[tau_value_count++] = {from.t, from.tau.whole, from.tau.eighths};
+      }
+      group.end = grouped_count;
+    }
   }
   std::span<const ResidualPowerTerm> power;
   std::span<const GaussianTerm> gaussian;
@@ -116,6 +178,12 @@ struct ResidualPart {
   int max_l = 0;
   bool needs_tau_eighths = false;
   bool needs_log_tau = false;
+  std::array<PowerTermGroup, kMaxPowerTerms> groups{};
+  int group_count = 0;
+  std::array<GroupedPowerTerm, kMaxPowerTerms> grouped{};
+  int grouped_count = 0;
+  std::array<TauValue, kMaxPowerTerms> tau_values{};
+  int tau_value_count = 0;
 };
 
 /// alpha and its reduced derivatives: d = delta alpha_delta, dd = delta^2 alpha_delta,delta,

@@ -334,7 +334,8 @@ FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per
 double PressureFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
   const AlphaDerivatives residual = ResidualAlpha(fluid.residual, ReducedTemperature(fluid, temperature_K),
                                                   ReducedDensity(fluid, density_kg_per_m3));
-  return density_kg_per_m3 * fluid.SpecificGasConstant_J_per_kgK() * temperature_K * (1.0 + residual.d);
+  const double rt = fluid.SpecificGasConstant_J_per_kgK() * temperature_K;
+  return density_kg_per_m3 * rt * (1.0 + residual.d);  // StateFromDensityTemperature's p, to the bit
 }
 
 double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K, DensityRoot root) {

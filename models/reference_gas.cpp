@@ -44,7 +44,12 @@ const FluidState& TankState(const ReferenceGas& gas, double density_kg_per_m3, d
 }  // namespace
 
 double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
-  return PressureFromDensityTemperature(*gas.fluid, mass_kg / volume_m3, temperature_K);
+  // The cache's state when it is this one (a witness at the end of a step whose last stage the
+  // right-hand side just evaluated there): the same p, to the bit.
+  const double density = mass_kg / volume_m3;
+  const TankStateCache& last = gas.last;
+  if (last.density_kg_per_m3 == density && last.temperature_K == temperature_K) return last.state.pressure_Pa;
+  return PressureFromDensityTemperature(*gas.fluid, density, temperature_K);
 }
 
 double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,

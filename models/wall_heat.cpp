@@ -7,6 +7,8 @@
 namespace coldgas {
 namespace {
 constexpr double kGravity_m_per_s2 = 9.80665;  // standard gravity
+// Geankoplis Table 4.7-1: where the laminar range starts.
+constexpr double kLaminarRayleigh = 1e4;
 }  // namespace
 
 FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K) {
@@ -39,13 +41,20 @@ FilmProperties PerfectGasFilm(const Fluid& fluid, double pressure_Pa, double fil
 
 double NaturalConvectionNusselt(double rayleigh) {
   // Geankoplis (1993) eq. 4.7-4, Table 4.7-1, vertical planes and cylinders.
-  if (rayleigh >= 1e9) return 0.13 * std::cbrt(rayleigh);
-  if (rayleigh >= 1e4) return 0.59 * std::sqrt(std::sqrt(rayleigh));
+  return rayleigh >= kTurbulentRayleigh ? TurbulentNusselt(rayleigh) : SubTurbulentNusselt(rayleigh);
+}
+
+double TurbulentNusselt(double rayleigh) { return 0.13 * std::cbrt(rayleigh); }
+
+double SubTurbulentNusselt(double rayleigh) {
+  if (rayleigh >= kLaminarRayleigh) return 0.59 * std::sqrt(std::sqrt(rayleigh));
   return 1.36 * std::pow(rayleigh, 0.2);
 }
 
-NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall_temperature_K,
-                                         double gas_temperature_K, double length_m) {
+namespace {
+/// Gr, Pr and Ra of InnerNaturalConvection, without Nu.
+NaturalConvection InnerDimensionless(const FilmProperties& film, double wall_temperature_K, double gas_temperature_K,
+                                     double length_m) {
   NaturalConvection result;
   const double kinematic_viscosity_m2_per_s = film.viscosity_Pa_s / film.density_kg_per_m3;
   result.grashof = kGravity_m_per_s2 * film.expansion_coefficient_per_K *
@@ -53,6 +62,18 @@ NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall
                    (kinematic_viscosity_m2_per_s * kinematic_viscosity_m2_per_s);
   result.prandtl = film.cp_J_per_kgK * film.viscosity_Pa_s / film.thermal_conductivity_W_per_mK;
   result.rayleigh = result.grashof * result.prandtl;
+  return result;
+}
+}  // namespace
+
+double InnerRayleigh(const FilmProperties& film, double wall_temperature_K, double gas_temperature_K,
+                     double length_m) {
+  return InnerDimensionless(film, wall_temperature_K, gas_temperature_K, length_m).rayleigh;
+}
+
+NaturalConvection InnerNaturalConvection(const FilmProperties& film, double wall_temperature_K,
+                                         double gas_temperature_K, double length_m) {
+  NaturalConvection result = InnerDimensionless(film, wall_temperature_K, gas_temperature_K, length_m);
   result.nusselt = NaturalConvectionNusselt(result.rayleigh);
   result.coefficient_W_per_m2K = result.nusselt * film.thermal_conductivity_W_per_mK / length_m;
   return result;

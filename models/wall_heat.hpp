@@ -45,6 +45,15 @@ FilmProperties PerfectGasFilm(const Fluid& fluid, double pressure_Pa, double fil
 /// Geankoplis Table 4.7-1 (above): Nu of a Rayleigh number >= 0.
 double NaturalConvectionNusselt(double rayleigh);
 
+/// Where Geankoplis's turbulent range starts, with a jump of h by +24 % (0.59 Ra^(1/4) = 104.9
+/// below, 0.13 Ra^(1/3) = 130 above).
+constexpr double kTurbulentRayleigh = 1e9;
+/// NaturalConvectionNusselt on either side of kTurbulentRayleigh, each extended past it (an
+/// integrator holds one over its steps and switches where Ra crosses 1e9: sim/mission.cpp):
+/// 0.13 Ra^(1/3); and 1.36 Ra^(1/5) below 1e4, 0.59 Ra^(1/4) from there.
+double TurbulentNusselt(double rayleigh);
+double SubTurbulentNusselt(double rayleigh);
+
 struct NaturalConvection {
   double grashof = 0.0;
   double prandtl = 0.0;
@@ -52,6 +61,10 @@ struct NaturalConvection {
   double nusselt = 0.0;
   double coefficient_W_per_m2K = 0.0;  // h = Nu k / L
 };
+
+/// Ra = Gr Pr of the gas at T_gas against a wall at T_wall (InnerNaturalConvection's).
+double InnerRayleigh(const FilmProperties& film, double wall_temperature_K, double gas_temperature_K,
+                     double length_m);
 
 /// The inner coefficient for a wall at T_wall and gas at T_gas, the film's properties given, over
 /// the characteristic length L.

@@ -256,6 +256,22 @@ enum WitnessIndex : int { kRegulatorDropout = 0, kMassFloor = 1, kThrustCutoff =
 /// (The coast's end, the braking start, is located by Replay::CoastUntilBraking: its witness costs
 /// a replay of the braking.)
 enum ControlWitness : int { kTurnStopped = 3, kControlWitnessCount = 4 };
+/// tank.heat_transfer = "wall" adds one after those (its index: MissionSystem::ConvectionWitness):
+///   convection_turbulent   Ra / 1e9 - 1, through zero either way
+/// where the Rayleigh number of the gas at its wall crosses into or out of Geankoplis's turbulent
+/// range and h jumps by 24 % (models/wall_heat.hpp). Across that jump the explicit integrator's
+/// error estimate fails and it shrinks its steps; each jet and coast therefore holds the side of
+/// it where it starts (TurbulentNusselt or SubTurbulentNusselt, each extended past 1e9), and the
+/// crossing is a state event that switches the side: the model is the same, h switches where Ra
+/// crosses 1e9. Measured on the default mission with the reference gas: 12.1 steps and 110
+/// right-hand sides a correction before, 6.6 and 69 with it (3 and 21 without the wall). The
+/// other corners of h = max(floor, Geankoplis), the jump at Ra = 1e4 (-31 %) and the kinks where it
+/// meets the conduction floor (Ra = 2660 and 15470), are left to the error control: they lie at
+/// |T_w - T| below 15470/1e9 of where the turbulent jump is, and the heat flux's steps there are
+/// ~1e-6 of the one at 1e9 (0.31 x 6.58 x 15470 against 0.24 x 130 x 1e9). Holding them too (tried:
+/// five ranges) cost more than it saved: where T_w - T changes sign at a jet's start, Ra runs
+/// through all of them in microseconds, each switch a restart.
+constexpr int kConvectionWitnessCount = 1;
 struct JetEvent {
   const char* name;
   int direction;    // -1: falling
@@ -276,7 +292,8 @@ class MissionSystem final : public OdeSystem {
 
   void SetMode(const Mode& mode) {
     mode_ = mode;
-    watched_ = {false, false, false, false};
+    watched_.fill(false);
+    WatchConvectionSide();
     if (mode.phase != Phase::kFirstJet && mode.phase != Phase::kSecondJet) return;
     if (closed_loop_ && mode.phase == Phase::kSecondJet) watched_[kTurnStopped] = true;
     if (mode.feed == Feed::kRegulated) watched_[kRegulatorDropout] = true, watched_[kMassFloor] = true;
@@ -291,7 +308,12 @@ class MissionSystem final : public OdeSystem {
     closed_loop_ = true;
     rate_scale_rad_per_s_ = rate_scale_rad_per_s;
   }
-  int witness_count() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
+  int witness_count() const {
+    return ConvectionWitness() + (plant_.wall ? kConvectionWitnessCount : 0);
+  }
+  /// The index of convection_branch_up (down: the next), after the feed's and the control's.
+  int ConvectionWitness() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
+  bool IsConvectionWitness(int witness) const { return plant_.wall && witness >= ConvectionWitness(); }
   void SetCorrectionStart(const Quaternion& q) { correction_start_ = q; }
   /// simulation.rest_attitude = "free"; and whether the rest's re-warming is still integrated.
   void SetFreeRest() { free_rest_ = true; }
@@ -453,7 +475,24 @@ class MissionSystem final : public OdeSystem {
     frozen_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
                             0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
   }
-  void ThawFilm() { frozen_film_.reset(); }
+  void ThawFilm() {
+    frozen_film_.reset();
+    convection_side_ = ConvectionSide::kNotHeld;
+    WatchConvectionSide();
+  }
+  /// Holds the side of Ra = 1e9 the state y is on (the film held: FreezeFilm) over the right-hand
+  /// sides, and watches for its crossing (convection_turbulent), until ThawFilm.
+  void HoldConvectionSide(const double* y) {
+    if (!(plant_.inner_coefficient_scale > 0.0)) return;  // no exchange: nothing to switch
+    convection_side_ = Rayleigh(y) >= kTurbulentRayleigh ? ConvectionSide::kTurbulent : ConvectionSide::kSubTurbulent;
+    WatchConvectionSide();
+  }
+  /// The handler of convection_turbulent: the other side.
+  void SwitchConvectionSide() {
+    convection_side_ =
+        convection_side_ == ConvectionSide::kTurbulent ? ConvectionSide::kSubTurbulent : ConvectionSide::kTurbulent;
+  }
+
   /// Rest with the wall in closed form: the tank's and the wall's states are held by the
   /// right-hand side (Replay::ClosedFormWallRest moves them), only the attitude is integrated.
   void SetHoldTank(bool hold) { hold_tank_ = hold; }
@@ -493,12 +532,23 @@ class MissionSystem final : public OdeSystem {
   }
 
   double InnerConductance_W_per_K(const FilmProperties& film, double wall_K, double gas_K) const {
-    const NaturalConvection inner = InnerNaturalConvection(film, wall_K, gas_K, plant_.convection_length_m);
-    // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D).
-    const double conduction_W_per_m2K =
-        kConductionNusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
-    const double coefficient_W_per_m2K = std::max(inner.coefficient_W_per_m2K, conduction_W_per_m2K);
+    // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D),
+    // the correlation on the side of Ra = 1e9 held (HoldConvectionSide), if one is.
+    const double rayleigh = InnerRayleigh(film, wall_K, gas_K, plant_.convection_length_m);
+    const double correlation = convection_side_ == ConvectionSide::kTurbulent      ? TurbulentNusselt(rayleigh)
+                               : convection_side_ == ConvectionSide::kSubTurbulent ? SubTurbulentNusselt(rayleigh)
+                                                                                   : NaturalConvectionNusselt(rayleigh);
+    const double nusselt = std::max(correlation, kConductionNusselt);
+    const double coefficient_W_per_m2K = nusselt * film.thermal_conductivity_W_per_mK / plant_.convection_length_m;
     return plant_.inner_coefficient_scale * coefficient_W_per_m2K * plant_.inner_area_m2;  // Q = H (T_w - T)
+  }
+
+  /// Ra of the gas at its wall, the film held.
+  double Rayleigh(const double* y) const {
+    return InnerRayleigh(*frozen_film_, y[x_.wall_temperature], y[x_.gas_temperature], plant_.convection_length_m);
+  }
+  void WatchConvectionSide() {
+    if (plant_.wall) watched_[static_cast<std::size_t>(ConvectionWitness())] = convection_side_ != ConvectionSide::kNotHeld;
   }
 
   /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
@@ -533,6 +583,7 @@ class MissionSystem final : public OdeSystem {
   }
 
   double Value(int witness, const double* y) const {
+    if (IsConvectionWitness(witness)) return Rayleigh(y) / kTurbulentRayleigh - 1.0;
     switch (witness) {
       case kRegulatorDropout:
         return RegulatorMargin(plant_.feed, Pressure(y));
@@ -551,7 +602,9 @@ class MissionSystem final : public OdeSystem {
   Quaternion phase_attitude_{1.0, 0.0, 0.0, 0.0};
   StateLayout x_;
   Mode mode_;
-  std::array<bool, kControlWitnessCount> watched_{false, false, false, false};
+  std::array<bool, kControlWitnessCount + kConvectionWitnessCount> watched_{};
+  enum class ConvectionSide { kNotHeld, kSubTurbulent, kTurbulent };
+  ConvectionSide convection_side_ = ConvectionSide::kNotHeld;  // HoldConvectionSide
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
   bool hold_tank_ = false;                     // a closed-form wall rest: the tank and wall states held
@@ -625,11 +678,14 @@ std::vector<StateVariable> DeclareStates(const SystemParams& params, const Simul
   return states;
 }
 
-std::vector<WitnessDeclaration> DeclareWitnesses(const SimulationParams& simulation) {
+std::vector<WitnessDeclaration> DeclareWitnesses(const SimulationParams& simulation, bool wall) {
   std::vector<WitnessDeclaration> witnesses;
   for (const JetEvent& event : kJetEvents) witnesses.push_back({event.name, event.direction});
   if (simulation.control == ControlMode::kClosedLoop) {
     witnesses.push_back({"turn_stopped", -1});
+  }
+  if (wall) {
+    witnesses.push_back({"convection_turbulent", 0});
   }
   return witnesses;
 }
@@ -647,11 +703,12 @@ class Replay {
         layout_(MakeLayout(simulation, params.tank.heat_transfer == TankHeatTransfer::kWall)),
         plant_(MakePlant(gas, params, simulation, design, StartTemperature(params, options))),
         system_(plant_, layout_),
-        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation),
+        integrator_(system_, DeclareStates(params, simulation, design, layout_), DeclareWitnesses(simulation, params.tank.heat_transfer == TankHeatTransfer::kWall),
                     MakeIntegratorOptions(simulation, options)),
         full_output_(simulation.output == OutputLevel::kFull),
         interval_s_(CorrectionInterval(params, simulation)),
-        integrate_wall_rests_(options.integrate_wall_rests) {
+        integrate_wall_rests_(options.integrate_wall_rests),
+        hold_convection_side_(!options.evaluate_convection_as_is) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
@@ -837,6 +894,7 @@ class Replay {
   bool full_output_;
   double interval_s_;
   bool integrate_wall_rests_;      // ReplayOptions::integrate_wall_rests
+  bool hold_convection_side_;      // not ReplayOptions::evaluate_convection_as_is
   std::vector<double> y_;          // the state between phases
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
@@ -844,6 +902,7 @@ class Replay {
   Quaternion correction_start_attitude_{1.0, 0.0, 0.0, 0.0};  // three axes: q at the correction's start
   int correction_ = 0;             // n of the correction running
   double phase_end_s_ = 0.0;       // where the last phase ended (closed loop: at its event)
+  std::array<double, 4> wall_first_step_s_{};  // per phase: the first step it accepted a correction ago (wall)
   bool control_event_ = false;     // the last phase ended by the control's event
   double dropout_local_s_ = 0.0;   // the local time of the last regulator dropout found inside a jet
   double correction_start_s_ = 0;  // its global start time
@@ -903,6 +962,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   if (hold_film) {
     try {
       system_.FreezeFilm(y.data());
+      if (hold_convection_side_) system_.HoldConvectionSide(y.data());
     } catch (const NoSolutionError& error) {
       throw NumericalError(fmt::format("the tank wall's film at the phase's start: {}", error.what()));
     }
@@ -922,13 +982,29 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     const bool open_ended = simulation_.control == ControlMode::kClosedLoop && phase == Phase::kSecondJet;
     const double max_step = open_ended ? design_.firing_time_s + design_.coast_time_s : 0.0;
     integrator_.WatchWitnesses(system_.WatchesAny());
-    integrator_.Reinit(t, y, open_ended ? std::min(rest_of_phase, max_step) : rest_of_phase, max_step);
+    // The wall's jets and coasts start with the first step the same phase took a correction ago:
+    // the heat h (T_w - T), h ~ |T_w - T|^(1/4) laminar, is not smooth where T_w - T starts near 0
+    // (after a rest), and the whole phase as a first step is refused several times over (measured
+    // on the default mission with the reference gas: 69 right-hand sides a correction with the
+    // whole phase, 53 with this).
+    double first = rest_of_phase;
+    const double previous_first_s = wall_first_step_s_[static_cast<std::size_t>(phase)];
+    if (hold_film && t == t_begin && previous_first_s > 0.0) first = std::min(first, previous_first_s);
+    integrator_.Reinit(t, y, open_ended ? std::min(first, max_step) : first, max_step);
     integrator_.SetStopTime(t_end);
+    const bool phase_start = t == t_begin;
     const StepOutcome outcome = Integrate(t_begin, t_end);
+    if (hold_film && phase_start) wall_first_step_s_[static_cast<std::size_t>(phase)] = integrator_.FirstAcceptedStep();
     CopyState(y);
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
     const int witness = outcome.root;
+    if (system_.IsConvectionWitness(witness)) {  // h's next branch; nothing else changes
+      system_.SwitchConvectionSide();
+      ++result_.wall.convection_switches;
+      if (t_end - t <= kPhaseEndUlps * std::numeric_limits<double>::epsilon() * std::abs(t_end)) break;
+      continue;
+    }
     if (witness == kTurnStopped) {  // closed loop: the turn has stopped
       control_event_ = true;
       break;
@@ -957,6 +1033,7 @@ typename Replay<Gas>::BrakingPrediction Replay<Gas>::PredictBraking(double t, co
   shadow.correction_start_s_ = correction_start_s_;
   shadow.correction_start_attitude_ = correction_start_attitude_;
   shadow.jet_feed_ = jet_feed_;
+  shadow.wall_first_step_s_ = wall_first_step_s_;  // the same first step as the jet that follows
   shadow.system_.SetPhaseAttitude(system_.phase_attitude());
   shadow.system_.SetCorrectionStart(correction_start_attitude_);
   std::vector<double>& state = shadow.y_;

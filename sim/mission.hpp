@@ -64,6 +64,7 @@ struct WallLedger {
   double heat_to_gas_J = 0.0;               // integral of Q_wall dt (wall to gas)
   TankState final_state;                    // the tank (and wall) when the replay ends
   long rest_pieces = 0;                     // the closed-form rests' pieces, all rests (H held over each)
+  long convection_switches = 0;             // jets and coasts: h's branch changed (a state event, not recorded)
 };
 
 struct MissionResult {
@@ -97,6 +98,10 @@ struct ReplayOptions {
   /// tank.heat_transfer = "wall": the rests integrated by the ODE solver at the scenario's tolerance,
   /// instead of in closed form (tests: the closed form's reference).
   bool integrate_wall_rests = false;
+  /// tank.heat_transfer = "wall": h = max(floor, Geankoplis) evaluated as it is at every right-hand
+  /// side, its jump at Ra = 1e9 inside the steps, instead of the side of it held and its crossing
+  /// a state event (sim/mission.cpp, convection_turbulent; tests: the event's reference).
+  bool evaluate_convection_as_is = false;
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

@@ -367,8 +367,16 @@ IntegratorCounters OdeIntegrator::counters() const {
   return total;
 }
 
+double OdeIntegrator::FirstAcceptedStep() const {
+  if (arkode_) return first_accepted_step_;
+  realtype h = 0.0;
+  CVodeGetActualInitStep(cvode_, &h);
+  return h;
+}
+
 void OdeIntegrator::Reinit(double t0, std::span<const double> y0, double first_step, double max_step) {
   ++done_.reinitialisations;
+  first_accepted_step_ = 0.0;
   t_ = t0;
   std::copy(y0.begin(), y0.end(), y_.begin());
   std::copy(y0.begin(), y0.end(), NV_DATA_S(Vector(vector_)));
@@ -471,6 +479,11 @@ StepOutcome OdeIntegrator::Advance(double tout, bool one_step) {
       }
       if (flag == ARK_TSTOP_RETURN) erk_active_->stop_set = false;  // ARKODE clears its stop time there
       retries = 0;
+      if (first_accepted_step_ == 0.0) {
+        realtype h = 0.0;
+        ERKStepGetLastStep(arkode_, &h);
+        first_accepted_step_ = h;
+      }
       t_ = t;
       std::copy_n(NV_DATA_S(y), size, y_.begin());
       if (one_step || flag != ARK_SUCCESS) break;

@@ -111,6 +111,9 @@ class OdeIntegrator {
   double time() const { return t_; }
   int size() const { return static_cast<int>(y_.size()); }
   IntegratorCounters counters() const;
+  /// The first step the solver accepted since the last Reinit (0 before one; CVODE: its actual
+  /// initial step).
+  double FirstAcceptedStep() const;
 
  private:
   StepOutcome Advance(double tout, bool one_step);
@@ -141,6 +144,7 @@ class OdeIntegrator {
   ErkMemory erk_[2];           // [0] with the witnesses' root functions, [1] without (none watched)
   ErkMemory* erk_active_ = &erk_[0];
   bool watch_ = true;          // WatchWitnesses, for the next Reinit
+  double first_accepted_step_ = 0.0;  // ERK: the first step accepted since Reinit (FirstAcceptedStep)
   std::vector<double> y_;      // the state at t_ (ERK: the last accepted step, retries restart from it)
   std::vector<int> found_;     // the solver's root flags, one per witness
   double t_ = 0.0;

@@ -371,6 +371,50 @@ TEST(Helmholtz, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// ResidualAlpha sums the power terms in groups of one l (models/helmholtz.hpp): against the
+// terms summed one by one, as the equations write them (n delta^d tau^t exp(-delta^l) and its
+// derivatives, here with std::pow and std::exp). Only the order of the additions differs, and
+// rounding in the sums of terms of both signs (each < ~10 here, the sums ~1): agreement to 1e-13
+// of (1 + |value|), ~500 ulps.
+AlphaDerivatives PowerTermsOneByOne(const ResidualPart& residual, double tau, double delta) {
+  AlphaDerivatives r;
+  for (const ResidualPowerTerm& term : residual.power) {
+    const double f = term.l == 0 ? 1.0 : std::exp(-std::pow(delta, term.l));
+    const double a = term.n * std::pow(delta, term.d) * std::pow(tau, term.t) * f;
+    const double x = term.l == 0 ? 0.0 : std::pow(delta, term.l);
+    const double g = term.d - term.l * x;  // delta d(ln a)/d(delta)
+    r.a += a;
+    r.d += a * g;
+    r.dd += a * (g * (g - 1.0) - double(term.l) * term.l * x);
+    r.t += a * term.t;
+    r.tt += a * term.t * (term.t - 1.0);
+    r.dt += a * term.t * g;
+  }
+  return r;
+}
+
+TEST(Helmholtz, GroupedPowerTermsEqualTheTermsOneByOne) {
+  const ReducedPoint points[] = {{0.3, 0.01}, {0.5, 0.4}, {0.9, 1.0}, {1.05, 1.2}, {1.5, 2.5}, {2.0, 2.8}};
+  for (const FluidData& data : kFluids) {
+    // The Gaussian terms are summed as before: only the power terms (a part without Gaussians).
+    const ResidualPart power_only(data.fluid.residual.power, {});
+    for (const ReducedPoint at : points) {
+      SCOPED_TRACE(testing::Message() << data.fluid.name << " tau " << at.tau << " delta " << at.delta);
+      const AlphaDerivatives grouped = ResidualAlpha(power_only, at.tau, at.delta);
+      const AlphaDerivatives single = PowerTermsOneByOne(power_only, at.tau, at.delta);
+      auto tol = [](double v) { return 1e-13 * (1.0 + std::fabs(v)); };
+      EXPECT_NEAR(grouped.a, single.a, tol(single.a));
+      EXPECT_NEAR(grouped.d, single.d, tol(single.d));
+      EXPECT_NEAR(grouped.dd, single.dd, tol(single.dd));
+      EXPECT_NEAR(grouped.t, single.t, tol(single.t));
+      EXPECT_NEAR(grouped.tt, single.tt, tol(single.tt));
+      EXPECT_NEAR(grouped.dt, single.dt, tol(single.dt));
+    }
+    // Every term is in one group, once.
+    EXPECT_EQ(power_only.grouped_count, static_cast<int>(power_only.power.size()));
+  }
+}
+
 TEST(Helmholtz, ResidualVanishesAtZeroDensity) {
   for (const FluidData& data : kFluids) {
     const AlphaDerivatives r = ResidualAlpha(data.fluid.residual, 1.3, 0.0);

@@ -55,6 +55,19 @@ TEST(WallHeat, LaminarAndLowRangesAgainstHandValues) {
   EXPECT_EQ(NaturalConvectionNusselt(0.0), 0.0);  // no temperature difference, no convection
 }
 
+// The two sides of the turbulent jump, each extended past it (the replay holds one over its
+// steps): each is NaturalConvectionNusselt on its side, to the bit, and at Ra = 1e9 they differ
+// by Geankoplis's jump, 0.13 x 1000 against 0.59 x 1e9^(1/4) = 104.92: +23.9 %.
+TEST(WallHeat, TurbulentAndSubTurbulentSidesAreTheCorrelationOnTheirSides) {
+  for (const double rayleigh : {1e9, 2.5e9, 1e12}) EXPECT_EQ(TurbulentNusselt(rayleigh), NaturalConvectionNusselt(rayleigh));
+  for (const double rayleigh : {0.0, 10.0, 9999.0, 1e4, 3e6, 999999999.0}) {
+    EXPECT_EQ(SubTurbulentNusselt(rayleigh), NaturalConvectionNusselt(rayleigh));
+  }
+  EXPECT_NEAR(TurbulentNusselt(kTurbulentRayleigh) / SubTurbulentNusselt(kTurbulentRayleigh), 130.0 / 104.92, 1e-4);
+  EXPECT_GT(SubTurbulentNusselt(2e9), 0.0);  // extended: the laminar form above 1e9
+  EXPECT_NEAR(SubTurbulentNusselt(2e9), 0.59 * std::pow(2e9, 0.25), 1e-12 * SubTurbulentNusselt(2e9));
+}
+
 TEST(WallHeat, RealGasFilmMatchesTheEquationOfState) {
   const Fluid& n2 = Nitrogen();
   const double p = 100e5;

@@ -240,5 +240,56 @@ TEST(WallHeatReplay, WallTemperatureIsRecorded) {
   EXPECT_GT(r.recorder.rows.front().end.wall_temperature_K, r.recorder.rows.front().end.temperature_K);
 }
 
+// The crossing of Ra = 1e9 (Geankoplis's turbulent jump, +24 % in h) as a state event with the
+// side of it held in between (sim/mission.cpp, convection_turbulent), against h evaluated as it
+// is at every right-hand side, the jump inside the steps (ReplayOptions::evaluate_convection_as_is),
+// both at the scenario's rtol 1e-12 and against the same replays at rtol 1e-14 (which agree with
+// each other to 9e-10 K). Compared: the gas and wall temperatures at every correction's end, 60
+// corrections. Measured: the event 3.7e-9 K (gas) and 2.3e-9 K (wall) from the tight replay; as it
+// is 3.4e-8 K and 1.9e-8 K, ten times more: across the jump the embedded error estimate accepts
+// steps whose error is above the tolerance. Bound for the event 1e-8 K: the global error of ~300
+// jet and coast steps at the local tolerance rtol T = 2.7e-10 K (at most 8e-8 K if every step's
+// error added up), 2.7x the measured value; and the evaluation as it is must be the worse one.
+TEST(WallHeatReplay, TurbulentSwitchAsAnEventIsMoreAccurateThanTheJumpInsideTheSteps) {
+  auto run = [](const char* tolerance, bool as_is) {
+    const std::vector<std::string> overrides = {
+        "tank.heat_transfer=\"wall\"", "gas.model=\"reference\"", "feed_line.regulator=\"isenthalpic\"",
+        "simulation.corrections=60", std::string("simulation.relative_tolerance=") + tolerance,
+        std::string("simulation.absolute_tolerance_scale=") + tolerance};
+    Replayed r;
+    r.scenario = LoadScenario(ScenarioPath("default.toml"), overrides);
+    r.design = SizeDesign(r.scenario);
+    ReplayOptions options;
+    options.evaluate_convection_as_is = as_is;
+    r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder, options);
+    return r;
+  };
+  struct Worst {
+    double gas_K = 0.0, wall_K = 0.0;
+  };
+  auto worst = [](const Replayed& a, const Replayed& b) {
+    Worst w;
+    EXPECT_EQ(a.recorder.rows.size(), b.recorder.rows.size());
+    for (std::size_t i = 0; i < a.recorder.rows.size() && i < b.recorder.rows.size(); ++i) {
+      w.gas_K = std::max(w.gas_K, std::abs(a.recorder.rows[i].end.temperature_K - b.recorder.rows[i].end.temperature_K));
+      w.wall_K = std::max(w.wall_K, std::abs(a.recorder.rows[i].end.wall_temperature_K -
+                                             b.recorder.rows[i].end.wall_temperature_K));
+    }
+    return w;
+  };
+  const Replayed tight = run("1e-14", false);
+  const Replayed held = run("1e-12", false);
+  const Replayed as_is = run("1e-12", true);
+  const Worst event_error = worst(held, tight);
+  const Worst as_is_error = worst(as_is, tight);
+  std::printf("from the rtol 1e-14 replay: event gas %.3e K wall %.3e K; as is gas %.3e K wall %.3e K; switches %ld\n",
+              event_error.gas_K, event_error.wall_K, as_is_error.gas_K, as_is_error.wall_K,
+              held.result.wall.convection_switches);
+  EXPECT_LT(event_error.gas_K, 1e-8);
+  EXPECT_LT(event_error.wall_K, 1e-8);
+  EXPECT_GT(as_is_error.gas_K, event_error.gas_K);
+  EXPECT_GE(held.result.wall.convection_switches, 60);  // every first jet crosses 1e9 early in the mission
+  EXPECT_EQ(as_is.result.wall.convection_switches, 0);
+}
 }  // namespace
 }  // namespace coldgas::sim
