@@ -38,27 +38,34 @@
 // the jets and coasts: 12 steps a correction instead of 3, their heat h(|T_w - T|) A (T_w - T) not
 // smooth (probably where the Geankoplis correlation jumps, Ra = 1e4 and 1e9, and where it
 // meets the conduction floor; not examined).
-// This session (CPU time, medians of 3; callgrind instructions of ReplayMission alone in brackets,
-// the figures to compare on this noisy machine):
-//   ideal, design flow                                2.63 ms  (21 RHS a correction; 22.2 M instructions)
-//   reference, isenthalpic, wall, design flow  before 64.1 ms  (12.1 steps, 110 RHS; ~650 M) = 24x
-//                                              now    38.1 ms  (5.9 steps, 53 RHS; 357 M) = 14.5x (16x by
-//                                                     instructions): the goal of 10x is still NOT met
-//   ideal, wall, design flow                   before 26.9 ms (12.5 steps, 116 RHS), now 18.7 ms (6.5, 56)
-// What bought it, in order: (1) the jump of Geankoplis's correlation at Ra = 1e9 as a state event
-// with its side held (sim/mission.cpp, convection_turbulent): 110 -> 69 RHS; holding every corner of
-// h = max(floor, Geankoplis) (five ranges) gave 83: where T_w - T changes sign at a jet's start Ra
-// runs through all of them in microseconds, each switch a restart; (2) the first step of each wall
-// jet and coast the one the same phase took first a correction ago: 69 -> 53 RHS (whole phase:
-// refused two to five times where the heat ~ |T_w - T|^(5/4) starts near 0); (3) ResidualAlpha
-// sums its power terms grouped by l (models/helmholtz.hpp): 2575 -> 2373 instructions a call
-// (nitrogen; without FMA the six accumulations per term are the floor of this form); (4)
-// TankPressure returns the cached state's p where a witness is evaluated at a step's end (the
-// last stage's state): 34 -> 15 pressure evaluations a correction. Left (per correction, 86
-// Helmholtz evaluations at ~2.4 k instructions, 200 k of the 357 k): the film's properties at each
-// phase's start, 4 a correction, ~7 evaluations each (rho from (p, T) by Newton from the ideal gas,
-// c_p, mu and k): once a correction instead would save ~20; the root finding's pressure witness at
-// interpolated states (15); the RHS (47 after cache hits).
+// Session of 2026-12-15 (CPU time, medians; callgrind instructions of ReplayMission alone in
+// brackets, the figures to compare on this noisy machine; the last row with
+// --benchmark_enable_random_interleaving, medians of 6):
+//                                              ideal     ref + isenthalpic + wall    ideal + wall
+//   before                                     2.69 ms   64.1 ms (~650 M) = 24x      26.9 ms
+//   + Ra = 1e9 as an event, warm first step    2.63      38.1 (357 M)                18.7
+//   + one film a correction, pressure-only d   2.70      30.0 (278 M)                14.7
+//   + dropout witness only where it can cross,
+//     the tank state without entropy           1.97      20.8 (251 M; ideal 22.2 M)  12.1
+//   = 10.6x by CPU time, 11.3x by instructions: the goal of 10x is still NOT met.
+// RHS a correction 110 -> 53 (ideal 21), steps 12.1 -> 5.9 (ideal 3). What bought it:
+// (1) the jump of Geankoplis's correlation at Ra = 1e9 as a state event with its side held
+// (sim/mission.cpp, convection_turbulent): 110 -> 69 RHS, and ten times more accurate (the step
+// control misjudged the steps across the jump: tests/sim/wall_heat_mission_test.cpp); holding
+// every corner of h = max(floor, Geankoplis) (five ranges) gave 83: where T_w - T changes sign at
+// a jet's start Ra runs through all of them in microseconds, each switch a restart; (2) the first
+// step of each wall jet and coast the one the same phase took first a correction ago: 69 -> 53
+// (tried and worse: 1.25-2x that step, 56-61; just past the last switch, 54; the step before a
+// switch after it, more); (3) ResidualAlpha sums its power terms grouped by l
+// (models/helmholtz.hpp): 2575 -> 2373 instructions a call (nitrogen; without FMA, the baseline
+// x86-64 target, six multiply-adds a term are the floor of this form); (4) the witnesses' tank
+// pressure from the RHS's cached state at a step's end, and by ResidualDeltaDerivative (1.6 k)
+// elsewhere; (5) the film's properties once a correction instead of at each phase's start (4 -> 1
+// films, ~7 Helmholtz evaluations and two transport evaluations each); (6) the dropout witness
+// not evaluated in a jet that cannot reach p_f (RegulatorMayDropOut: the same replay to the bit);
+// (7) the RHS's tank state without the entropy (no logarithms). Left, per correction: ~52
+// Helmholtz evaluations at ~2.4 k instructions (44 of them the RHS's), ARKODE's ~35 k; the first
+// jet's ~34 RHS (two steps to the switch, one after it, one refused step) against 7 in one step.
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand
 // side; the throttle two more (warm-started 2-D Newton steps), its tank state shared with the first
 // law (ReferenceGas's cache; before that: 23.3 ms, 8.4x).

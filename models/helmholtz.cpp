@@ -1,6 +1,7 @@
 #include "models/helmholtz.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace coldgas {
 namespace {
@@ -20,18 +21,24 @@ double IntPow(double x, int n) {
 
 }  // namespace
 
-AlphaDerivatives IdealAlpha(const IdealPart& ideal, double tau, double delta) {
-  const double log_tau = std::log(tau);
+namespace {
+
+/// IdealAlpha; without kValue, a is not evaluated (NaN): no ln(delta), ln(tau), ln(1 - e^-x).
+template <bool kValue>
+AlphaDerivatives EvaluateIdeal(const IdealPart& ideal, double tau, double delta) {
+  const double log_tau = kValue ? std::log(tau) : 0.0;
   AlphaDerivatives r;
   // ln(delta) + a1 + a2 tau + c ln(tau) + (b1 + b2 tau)
-  r.a = std::log(delta) + ideal.lead_a1 + ideal.lead_a2 * tau + ideal.log_tau_a * log_tau +
-        ideal.offset_a1 + ideal.offset_a2 * tau;
+  r.a = kValue ? std::log(delta) + ideal.lead_a1 + ideal.lead_a2 * tau + ideal.log_tau_a * log_tau + ideal.offset_a1 +
+                     ideal.offset_a2 * tau
+               : std::numeric_limits<double>::quiet_NaN();
   r.t = (ideal.lead_a2 + ideal.offset_a2) * tau + ideal.log_tau_a;
   r.tt = -ideal.log_tau_a;
   for (const IdealPowerTerm& term : ideal.power) {  // n tau^t
     const bool integer = term.t == std::trunc(term.t) && std::fabs(term.t) < 64.0;  // nitrogen's -1, -2, -3
-    const double a = term.n * (integer ? IntPow(tau, static_cast<int>(term.t)) : std::exp(term.t * log_tau));
-    r.a += a;
+    const double a =
+        term.n * (integer ? IntPow(tau, static_cast<int>(term.t)) : std::exp(term.t * (kValue ? log_tau : std::log(tau))));
+    if constexpr (kValue) r.a += a;
     r.t += a * term.t;
     r.tt += a * term.t * (term.t - 1.0);
   }
@@ -39,7 +46,7 @@ AlphaDerivatives IdealAlpha(const IdealPart& ideal, double tau, double delta) {
     const double x = term.theta * tau;
     const double e = std::exp(-x);
     const double one_minus_e = x < 0.5 ? -std::expm1(-x) : 1.0 - e;  // 1 - e exact enough unless e ~ 1
-    r.a += term.n * std::log1p(-e);
+    if constexpr (kValue) r.a += term.n * std::log1p(-e);
     r.t += term.n * x * e / one_minus_e;
     r.tt -= term.n * x * x * e / (one_minus_e * one_minus_e);
   }
@@ -49,7 +56,22 @@ AlphaDerivatives IdealAlpha(const IdealPart& ideal, double tau, double delta) {
   return r;
 }
 
-AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double delta) {
+}  // namespace
+
+AlphaDerivatives IdealAlpha(const IdealPart& ideal, double tau, double delta) {
+  return EvaluateIdeal<true>(ideal, tau, delta);
+}
+
+AlphaDerivatives IdealAlphaDerivatives(const IdealPart& ideal, double tau) {
+  return EvaluateIdeal<false>(ideal, tau, 1.0);
+}
+
+namespace {
+
+/// ResidualAlpha; with kDeltaOnly, only d (the pressure's), by the same operations (so the same
+/// number to the bit) without the sums the others need.
+template <bool kDeltaOnly>
+AlphaDerivatives EvaluateResidual(const ResidualPart& residual, double tau, double delta) {
   // The factors the terms share, each computed once: delta^k, tau^k, tau^(r/8), exp(-delta^l).
   double delta_powers[ResidualPart::kMaxPower];
   delta_powers[0] = 1.0;
@@ -97,15 +119,18 @@ AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double 
       const double x = delta_powers[term.d] * tau_t[term.tau_value];
       sum += term.n * x;
       sum_d += term.n_d * x;
-      sum_dd += term.n_d_d_minus_1 * x;
-      sum_t += term.n_t * x;
-      sum_tt += term.n_t_t_minus_1 * x;
-      sum_td += term.n_t_d * x;
+      if constexpr (!kDeltaOnly) {
+        sum_dd += term.n_d_d_minus_1 * x;
+        sum_t += term.n_t * x;
+        sum_tt += term.n_t_t_minus_1 * x;
+        sum_td += term.n_t_d * x;
+      }
     }
     const double f = exp_minus_delta_l[group.l];
     const double lx = group.l_real * delta_powers[group.l];  // 0 for l = 0
-    r.a += f * sum;
     r.d += f * (sum_d - lx * sum);
+    if constexpr (kDeltaOnly) continue;
+    r.a += f * sum;
     r.dd += f * (sum_dd - 2.0 * lx * sum_d + (lx * lx + lx - group.l_real * lx) * sum);
     r.t += f * sum_t;
     r.tt += f * sum_tt;
@@ -122,15 +147,26 @@ AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double 
     }
     const double a = term.n * delta_powers[term.d] * tau_t * std::exp(exponent);
     const double g = term.d - 2.0 * term.eta * delta * dd;   // delta d(ln a)/d(delta)
+    r.d += a * g;
+    if constexpr (kDeltaOnly) continue;
     const double h = term.t - 2.0 * term.beta * tau * dt;    // tau d(ln a)/d(tau)
     r.a += a;
-    r.d += a * g;
     r.dd += a * (g * g - term.d - 2.0 * term.eta * delta * delta);
     r.t += a * h;
     r.tt += a * (h * h - term.t - 2.0 * term.beta * tau * tau);
     r.dt += a * g * h;
   }
   return r;
+}
+
+}  // namespace
+
+AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double delta) {
+  return EvaluateResidual<false>(residual, tau, delta);
+}
+
+double ResidualDeltaDerivative(const ResidualPart& residual, double tau, double delta) {
+  return EvaluateResidual<true>(residual, tau, delta).d;
 }
 
 }  // namespace coldgas

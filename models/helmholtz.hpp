@@ -200,8 +200,13 @@ struct AlphaDerivatives {
 
 /// The ideal part at (tau, delta); its delta derivatives are those of ln(delta): d = 1, dd = -1, dt = 0.
 AlphaDerivatives IdealAlpha(const IdealPart& ideal, double tau, double delta);
+/// Its derivatives alone (a is NaN), the same numbers to the bit without the logarithms a needs.
+AlphaDerivatives IdealAlphaDerivatives(const IdealPart& ideal, double tau);
 
 /// The residual part at (tau, delta), delta >= 0 (all zero at delta = 0).
 AlphaDerivatives ResidualAlpha(const ResidualPart& residual, double tau, double delta);
+/// Its d = delta alphar_delta alone (the pressure's: p = rho R T (1 + d)), the same number to the
+/// bit at about half the cost.
+double ResidualDeltaDerivative(const ResidualPart& residual, double tau, double delta);
 
 }  // namespace coldgas

@@ -303,10 +303,12 @@ double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, d
 
 }  // namespace
 
-FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
+namespace {
+template <bool kEntropy>
+FluidState EvaluateState(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
   const double tau = ReducedTemperature(fluid, temperature_K);
   const double delta = ReducedDensity(fluid, density_kg_per_m3);
-  const AlphaDerivatives ideal = IdealAlpha(fluid.ideal, tau, delta);
+  const AlphaDerivatives ideal = kEntropy ? IdealAlpha(fluid.ideal, tau, delta) : IdealAlphaDerivatives(fluid.ideal, tau);
   const AlphaDerivatives residual = ResidualAlpha(fluid.residual, tau, delta);
   const double r = fluid.SpecificGasConstant_J_per_kgK();
   const double rt = r * temperature_K;
@@ -320,7 +322,7 @@ FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per
   s.pressure_Pa = density_kg_per_m3 * rt * s.compressibility;
   s.internal_energy_J_per_kg = rt * (ideal.t + residual.t);
   s.enthalpy_J_per_kg = s.internal_energy_J_per_kg + rt * s.compressibility;
-  s.entropy_J_per_kgK = r * (ideal.t + residual.t - ideal.a - residual.a);
+  s.entropy_J_per_kgK = kEntropy ? r * (ideal.t + residual.t - ideal.a - residual.a) : std::numeric_limits<double>::quiet_NaN();
   s.cv_J_per_kgK = -r * tt;
   s.cp_J_per_kgK = s.cv_J_per_kgK + r * a * a / b;
   s.speed_of_sound_m_per_s = std::sqrt(rt * (b - a * a / tt));
@@ -330,12 +332,21 @@ FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per
   s.du_drho_at_constant_T_J_m3_per_kg2 = rt * residual.dt / density_kg_per_m3;
   return s;
 }
+}  // namespace
+
+FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
+  return EvaluateState<true>(fluid, density_kg_per_m3, temperature_K);
+}
+
+FluidState StateWithoutEntropy(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
+  return EvaluateState<false>(fluid, density_kg_per_m3, temperature_K);
+}
 
 double PressureFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
-  const AlphaDerivatives residual = ResidualAlpha(fluid.residual, ReducedTemperature(fluid, temperature_K),
-                                                  ReducedDensity(fluid, density_kg_per_m3));
+  const double d = ResidualDeltaDerivative(fluid.residual, ReducedTemperature(fluid, temperature_K),
+                                           ReducedDensity(fluid, density_kg_per_m3));
   const double rt = fluid.SpecificGasConstant_J_per_kgK() * temperature_K;
-  return density_kg_per_m3 * rt * (1.0 + residual.d);  // StateFromDensityTemperature's p, to the bit
+  return density_kg_per_m3 * rt * (1.0 + d);  // StateFromDensityTemperature's p, to the bit
 }
 
 double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K, DensityRoot root) {

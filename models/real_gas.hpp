@@ -45,6 +45,10 @@ struct FluidState {
 
 /// Every property at (rho, T), from one pass over the ideal and one over the residual terms.
 FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K);
+/// The same state without its entropy (NaN), which alone needs ln(delta), ln(tau) and the
+/// ideal part's logarithms: every other member to the bit (the replay's tank state at each
+/// right-hand side, models/reference_gas.cpp).
+FluidState StateWithoutEntropy(const Fluid& fluid, double density_kg_per_m3, double temperature_K);
 
 /// p(rho, T) alone (the residual part only).
 double PressureFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K);

@@ -34,7 +34,7 @@ bool Valid(const Fluid& fluid, double density_kg_per_m3, double temperature_K, d
 const FluidState& TankState(const ReferenceGas& gas, double density_kg_per_m3, double temperature_K) {
   TankStateCache& last = gas.last;
   if (last.density_kg_per_m3 != density_kg_per_m3 || last.temperature_K != temperature_K) {
-    last.state = StateFromDensityTemperature(*gas.fluid, density_kg_per_m3, temperature_K);
+    last.state = StateWithoutEntropy(*gas.fluid, density_kg_per_m3, temperature_K);  // no one here reads s
     last.density_kg_per_m3 = density_kg_per_m3;
     last.temperature_K = temperature_K;
   }
@@ -70,6 +70,14 @@ TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double tempe
   const FluidState& s = TankState(gas, density, temperature_K);
   if (!Valid(*gas.fluid, density, temperature_K, s.pressure_Pa)) return {kNaN, kNaN, kNaN};
   return {mass_kg * s.cv_J_per_kgK, mass_kg * s.internal_energy_J_per_kg, s.enthalpy_J_per_kg};
+}
+
+double TankIsentropicExponent(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
+  const double density = mass_kg / volume_m3;
+  if (!(density > 0.0) || !(temperature_K > 0.0)) return kNaN;
+  const FluidState& s = TankState(gas, density, temperature_K);
+  if (!Valid(*gas.fluid, density, temperature_K, s.pressure_Pa)) return kNaN;
+  return density * s.speed_of_sound_m_per_s * s.speed_of_sound_m_per_s / s.pressure_Pa;
 }
 
 double TankTemperatureAfterHeat(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,

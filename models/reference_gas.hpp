@@ -31,6 +31,7 @@ namespace coldgas {
 /// The last tank state evaluated: within one right-hand side the throttle (for h_tank) and then
 /// the first law evaluate the same (rho, T); the second reuses the first's evaluation (the same
 /// numbers, bit for bit: the same function of the same arguments).
+/// (Its state's entropy is not evaluated: NaN.)
 struct TankStateCache {
   double density_kg_per_m3 = -1.0;
   double temperature_K = -1.0;
@@ -101,6 +102,10 @@ double IsenthalpicOutletTemperature(const ReferenceGas& gas, double mass_kg, dou
 std::optional<std::string> OutletStateProblem(const ReferenceGas& gas, double mass_kg, double temperature_K,
                                               double volume_m3, double outlet_pressure_Pa);
 
+/// Gamma = (d ln p / d ln rho)_s = rho c^2 / p of the tank's gas (NaN outside validity): how fast p
+/// falls as gas leaves an adiabatic tank, d ln p = Gamma d ln m.
+double TankIsentropicExponent(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3);
+
 /// The same overloads for the report's perfect gas, so the replay takes either: h = c_p T, so
 /// isenthalpic is isothermal (T_0 = T); the mass at p is p V/(R T); every state is valid.
 inline double TankMassAtPressure(const IdealGas& gas, double pressure_Pa, double temperature_K, double volume_m3) {
@@ -116,6 +121,8 @@ inline double TankTemperatureAfterHeat(const IdealGas& gas, double mass_kg, doub
                                        double) {
   return temperature_K + heat_J / (mass_kg * gas.gas_constant_J_per_kgK / (gas.heat_capacity_ratio - 1.0));
 }
+/// The perfect gas: Gamma = k.
+inline double TankIsentropicExponent(const IdealGas& gas, double, double, double) { return gas.heat_capacity_ratio; }
 inline std::optional<std::string> TankStateProblem(const IdealGas&, double, double, double) { return std::nullopt; }
 inline double IsenthalpicOutletTemperature(const IdealGas&, double, double temperature_K, double, double,
                                            OutletGuess* = nullptr) {

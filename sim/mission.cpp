@@ -301,6 +301,8 @@ class MissionSystem final : public OdeSystem {
   }
   /// Whether any witness is watched in this mode (the integrator skips root finding otherwise).
   bool WatchesAny() const { return std::find(watched_.begin(), watched_.end(), true) != watched_.end(); }
+  /// A regulated jet that cannot reach p_f (Replay::RegulatorMayDropOut): its witness not evaluated.
+  void UnwatchRegulatorDropout() { watched_[kRegulatorDropout] = false; }
   /// Only the feed's witnesses (the control's still end their phase).
   void DisableWitnesses() { watched_[kRegulatorDropout] = watched_[kMassFloor] = watched_[kThrustCutoff] = false; }
   /// simulation.control = "closed_loop": the rate scale of the turn_stopped witness.
@@ -469,12 +471,16 @@ class MissionSystem final : public OdeSystem {
     return 0;
   }
 
-  /// Holds the film's properties at the state y for the right-hand sides until ThawFilm (a rest:
-  /// see Replay::Rest); throws NoSolutionError outside the equations' range.
-  void FreezeFilm(const double* y) {
-    frozen_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
-                            0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
+  /// The film's properties at the state y, a correction's start, for FreezeFilm to hold over its
+  /// jets, coast and rest; throws NoSolutionError outside the equations' range.
+  void SetCorrectionFilm(const double* y) {
+    correction_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
+                                0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
   }
+  void SetCorrectionFilm(const FilmProperties& film) { correction_film_ = film; }
+  const FilmProperties& correction_film() const { return correction_film_; }
+  /// Holds the correction's film (SetCorrectionFilm) for the right-hand sides until ThawFilm.
+  void FreezeFilm() { frozen_film_ = correction_film_; }
   void ThawFilm() {
     frozen_film_.reset();
     convection_side_ = ConvectionSide::kNotHeld;
@@ -606,6 +612,7 @@ class MissionSystem final : public OdeSystem {
   enum class ConvectionSide { kNotHeld, kSubTurbulent, kTurbulent };
   ConvectionSide convection_side_ = ConvectionSide::kNotHeld;  // HoldConvectionSide
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
+  FilmProperties correction_film_;              // at the correction's start (SetCorrectionFilm)
   std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
   bool hold_tank_ = false;                     // a closed-form wall rest: the tank and wall states held
   std::string invalid_state_;  // why the last right-hand side was refused
@@ -708,7 +715,8 @@ class Replay {
         full_output_(simulation.output == OutputLevel::kFull),
         interval_s_(CorrectionInterval(params, simulation)),
         integrate_wall_rests_(options.integrate_wall_rests),
-        hold_convection_side_(!options.evaluate_convection_as_is) {
+        hold_convection_side_(!options.evaluate_convection_as_is),
+        watch_only_what_can_cross_(!options.watch_every_witness) {
     y_.assign(static_cast<std::size_t>(layout_.size), 0.0);
     y_[At(layout_.gas_mass)] = plant_.initial_gas_mass_kg;
     y_[At(layout_.gas_temperature)] = StartTemperature(params, options);
@@ -749,6 +757,23 @@ class Replay {
     return integrator;
   }
 
+  /// Whether a regulated jet of at most duration_s from y can take the tank down to p_f. Without
+  /// heat the pressure falls as d ln p = Gamma d ln m, Gamma = (d ln p / d ln rho)_s = rho c^2 / p
+  /// (k for the perfect gas; 1.87 for the default's nitrogen at 160.5 bar and 273 K); the wall's heat
+  /// makes it fall less unless the wall is far colder than the gas. The gas a jet can take is at
+  /// most the design flow's for the duration, taken twice (the stagnation mass flow at a
+  /// Joule-Thomson-cooled T_0 is ~6 % above it). Watched while p/p_f - 1 < 8 Gamma dm/m: a margin
+  /// of 8 on that fall, 16 with the flow's. Otherwise the dropout witness cannot cross zero in the
+  /// jet, and not evaluating it (for the reference gas a Helmholtz evaluation at each of the root
+  /// finder's trial states) changes no root and no step (ReplayOptions::watch_every_witness: the
+  /// same replay to the bit). The state's evaluation here is the jet's first right-hand side's.
+  bool RegulatorMayDropOut(const std::vector<double>& y, double duration_s) const {
+    const double mass_kg = y[At(layout_.gas_mass)], temperature_K = y[At(layout_.gas_temperature)];
+    const double exponent = TankIsentropicExponent(plant_.gas, mass_kg, temperature_K, plant_.tank_volume_m3);
+    const double used_kg = 2.0 * plant_.nozzles_per_jet * design_.mass_flow_kg_per_s * duration_s;
+    const double margin = system_.Pressure(y.data()) / plant_.feed.final_pressure_Pa - 1.0;
+    return !(mass_kg > 0.0) || !std::isfinite(exponent) || !(margin >= 8.0 * exponent * used_kg / mass_kg);
+  }
   Feed FeedAt(const std::vector<double>& y) const {
     return FeedFor(plant_.feed, system_.Pressure(y.data()), y[At(layout_.gas_mass)] <= plant_.exhausted_mass_kg,
                    plant_.cutoff_pressure_Pa);
@@ -895,6 +920,7 @@ class Replay {
   double interval_s_;
   bool integrate_wall_rests_;      // ReplayOptions::integrate_wall_rests
   bool hold_convection_side_;      // not ReplayOptions::evaluate_convection_as_is
+  bool watch_only_what_can_cross_;  // not ReplayOptions::watch_every_witness
   std::vector<double> y_;          // the state between phases
   std::vector<double> sample_;     // scratch for samples
   int next_sample_ = 1;            // the next eighth of the phase to sample (output = "full")
@@ -953,19 +979,15 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   }
   bool regulated = mode.feed == Feed::kRegulated;
   system_.SetMode(mode);
-  // The wall's film (tank.heat_transfer = "wall") held over each jet and coast at its start, as
-  // over a rest (Rest() and FreeRest() hold their own): over a jet of seconds the gas moves by
-  // ~0.1 K and ~1e-3 of its pressure, the film's properties by ~1e-4, nothing against the
-  // correlation's ~20 %; the temperature difference in Gr, and so h, still follows the state.
-  // (Nitrogen's transport correlations at every right-hand side were ~90 % of a wall replay.)
+  if (jet && regulated && watch_only_what_can_cross_ && !RegulatorMayDropOut(y, t_end - t_begin)) {
+    system_.UnwatchRegulatorDropout();
+  }
+  // The wall's film (tank.heat_transfer = "wall"), the correction's (Run), held over each jet and
+  // coast, as over a rest (Rest() and FreeRest() hold their own).
   const bool hold_film = plant_.wall && phase != Phase::kRest;
   if (hold_film) {
-    try {
-      system_.FreezeFilm(y.data());
-      if (hold_convection_side_) system_.HoldConvectionSide(y.data());
-    } catch (const NoSolutionError& error) {
-      throw NumericalError(fmt::format("the tank wall's film at the phase's start: {}", error.what()));
-    }
+    system_.FreezeFilm();
+    if (hold_convection_side_) system_.HoldConvectionSide(y.data());
   }
   if (full_output_) RecordSample(t_begin, y);
   next_sample_ = 1;
@@ -1034,6 +1056,7 @@ typename Replay<Gas>::BrakingPrediction Replay<Gas>::PredictBraking(double t, co
   shadow.correction_start_attitude_ = correction_start_attitude_;
   shadow.jet_feed_ = jet_feed_;
   shadow.wall_first_step_s_ = wall_first_step_s_;  // the same first step as the jet that follows
+  if (plant_.wall) shadow.system_.SetCorrectionFilm(system_.correction_film());
   shadow.system_.SetPhaseAttitude(system_.phase_attitude());
   shadow.system_.SetCorrectionStart(correction_start_attitude_);
   std::vector<double>& state = shadow.y_;
@@ -1163,12 +1186,8 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   }
   if (plant_.wall) {
     // ReplayOptions::integrate_wall_rests (the closed form's reference, ClosedFormWallRest): the
-    // rest integrated at the scenario's tolerance, the film held at the rest's start as there.
-    try {
-      system_.FreezeFilm(y.data());
-    } catch (const NoSolutionError& error) {
-      throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
-    }
+    // rest integrated at the scenario's tolerance, the correction's film held as there.
+    system_.FreezeFilm();
     RunPhase(Phase::kRest, t_begin, t_end, y);
     system_.ThawFilm();
     return;
@@ -1195,7 +1214,8 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
 
 /// A rest with the wall (tank.heat_transfer = "wall") in closed form: the valves are shut, so gas
 /// and wall exchange heat at constant volume, a linear system once the film's properties are held
-/// at the rest's start (as the integrated rest holds them) and with them the gas's m c_v (for the
+/// (the correction's, as the integrated rest holds them) and with them the gas's m c_v at the
+/// rest's start (for the
 /// reference gas c_v(rho, T) moves by ~1e-4 relative over the rest's ~0.1 K: the heat flows'
 /// history carries that, the gas's end state does not, below). models/wall_heat.hpp's
 /// RelaxGasAndWall solves it exactly for a constant conductance H; H follows |T_w - T| through the
@@ -1258,39 +1278,34 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
                            plant_.wall_to_structure_W_per_K, plant_.initial_temperature_K, end.gas_temperature_K,
                            end.wall_temperature_K, time_s);
   };
-  try {
-    system_.FreezeFilm(y.data());
-    double t = t_begin, piece_s = 0.0;
-    while (t < t_end) {
-      const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
-      if (!(h0 >= 0.0) || !std::isfinite(h0)) {
-        throw NumericalError(fmt::format("correction {}, rest: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
-                                         correction_, h0, end.gas_temperature_K, end.wall_temperature_K));
-      }
-      if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
-      piece_s = std::min(piece_s, t_end - t);
-      const WallRelaxation trial = relax(h0, piece_s);
-      const double h1 = system_.InnerConductance_W_per_K(trial.wall_temperature_K, trial.gas_temperature_K);
-      const double change = h0 == h1 ? 0.0 : std::abs(h1 - h0) / std::max(h0, h1);
-      if (change > kWallRestConductanceChange && piece_s > kWallRestShortestPiece * (t_end - t_begin)) {
-        piece_s *= std::max(0.1, 0.8 * kWallRestConductanceChange / change);  // H ~ linear in a short piece
-        continue;
-      }
-      const double conductance_W_per_K = 0.5 * (h0 + h1);
-      const WallRelaxation piece = relax(conductance_W_per_K, piece_s);
-      wall_rest_.push_back({t, end.gas_temperature_K, end.wall_temperature_K, conductance_W_per_K});
-      end.gas_temperature_K = piece.gas_temperature_K;
-      end.wall_temperature_K = piece.wall_temperature_K;
-      end.heat_to_gas_J += piece.heat_to_gas_J;
-      end.heat_from_structure_J += piece.heat_from_structure_J;
-      t = piece_s >= t_end - t ? t_end : t + piece_s;
-      piece_s *= change > 0.0 ? std::min(4.0, 0.8 * kWallRestConductanceChange / change) : 4.0;
+  system_.FreezeFilm();
+  double t = t_begin, piece_s = 0.0;
+  while (t < t_end) {
+    const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
+    if (!(h0 >= 0.0) || !std::isfinite(h0)) {
+      throw NumericalError(fmt::format("correction {}, rest: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
+                                       correction_, h0, end.gas_temperature_K, end.wall_temperature_K));
     }
-    system_.ThawFilm();
-  } catch (const NoSolutionError& error) {
-    system_.ThawFilm();
-    throw NumericalError(fmt::format("correction {}, rest: the tank wall's film: {}", correction_, error.what()));
+    if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
+    piece_s = std::min(piece_s, t_end - t);
+    const WallRelaxation trial = relax(h0, piece_s);
+    const double h1 = system_.InnerConductance_W_per_K(trial.wall_temperature_K, trial.gas_temperature_K);
+    const double change = h0 == h1 ? 0.0 : std::abs(h1 - h0) / std::max(h0, h1);
+    if (change > kWallRestConductanceChange && piece_s > kWallRestShortestPiece * (t_end - t_begin)) {
+      piece_s *= std::max(0.1, 0.8 * kWallRestConductanceChange / change);  // H ~ linear in a short piece
+      continue;
+    }
+    const double conductance_W_per_K = 0.5 * (h0 + h1);
+    const WallRelaxation piece = relax(conductance_W_per_K, piece_s);
+    wall_rest_.push_back({t, end.gas_temperature_K, end.wall_temperature_K, conductance_W_per_K});
+    end.gas_temperature_K = piece.gas_temperature_K;
+    end.wall_temperature_K = piece.wall_temperature_K;
+    end.heat_to_gas_J += piece.heat_to_gas_J;
+    end.heat_from_structure_J += piece.heat_from_structure_J;
+    t = piece_s >= t_end - t ? t_end : t + piece_s;
+    piece_s *= change > 0.0 ? std::min(4.0, 0.8 * kWallRestConductanceChange / change) : 4.0;
   }
+  system_.ThawFilm();
   result_.wall.rest_pieces += static_cast<long>(wall_rest_.size());
   return end;
 }
@@ -1327,7 +1342,7 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
   const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
   const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
   system_.SetRelaxing(true);
-  if (plant_.wall) system_.FreezeFilm(y.data());  // the film held over the rest, as in Rest()
+  if (plant_.wall) system_.FreezeFilm();  // the correction's film held over the rest, as in Rest()
   for (double t = t_begin; t < t_end;) {
     if (t >= relaxed_until && plant_.relaxation && !plant_.wall) {
       y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
@@ -1412,6 +1427,18 @@ MissionResult Replay<Gas>::Run() {
     } else {
       y[At(layout_.angle)] = 0.0;
       y[At(layout_.rate)] = 0.0;
+    }
+    if (plant_.wall) {
+      // The wall's film (tank.heat_transfer = "wall") at the correction's start, held over its
+      // jets, coast and rest: over a correction the gas moves by ~0.1 K and ~1e-3 of its pressure,
+      // the film's properties by ~1e-3, nothing against the correlation's ~20 %; the temperature
+      // difference in Gr, and so h, still follows the state. (Nitrogen's transport correlations at
+      // every right-hand side were ~90 % of a wall replay; at each phase's start ~20 % of it.)
+      try {
+        system_.SetCorrectionFilm(y.data());
+      } catch (const NoSolutionError& error) {
+        throw NumericalError(fmt::format("correction {}: the tank wall's film at its start: {}", n, error.what()));
+      }
     }
     CorrectionRecord row;
     row.index = n;

@@ -102,6 +102,9 @@ struct ReplayOptions {
   /// side, its jump at Ra = 1e9 inside the steps, instead of the side of it held and its crossing
   /// a state event (sim/mission.cpp, convection_turbulent; tests: the event's reference).
   bool evaluate_convection_as_is = false;
+  /// The regulator-dropout witness watched in every regulated jet, also where the jet cannot take
+  /// the tank down to p_f (sim/mission.cpp RegulatorMayDropOut; tests: the same replay to the bit).
+  bool watch_every_witness = false;
 };
 
 /// A regulator dropout or exhaustion found closer than this to the scheduled end of its jet is

@@ -410,8 +410,39 @@ TEST(Helmholtz, GroupedPowerTermsEqualTheTermsOneByOne) {
       EXPECT_NEAR(grouped.tt, single.tt, tol(single.tt));
       EXPECT_NEAR(grouped.dt, single.dt, tol(single.dt));
     }
+    // The pressure's d alone is the full evaluation's, to the bit.
+    for (const ReducedPoint at : points) {
+      EXPECT_EQ(ResidualDeltaDerivative(data.fluid.residual, at.tau, at.delta),
+                ResidualAlpha(data.fluid.residual, at.tau, at.delta).d);
+    }
     // Every term is in one group, once.
     EXPECT_EQ(power_only.grouped_count, static_cast<int>(power_only.power.size()));
+  }
+}
+
+// The replay's tank state without the entropy (models/real_gas.hpp StateWithoutEntropy): every
+// other member is the full state's, to the bit; the entropy is NaN, not a number someone could
+// take for one.
+TEST(RealGas, StateWithoutEntropyIsTheFullStateToTheBit) {
+  const std::pair<double, double> states[] = {{180.0, 273.0}, {1.2, 300.0}, {400.0, 150.0}, {20.0, 1000.0}};
+  for (const FluidData& data : kFluids) {
+    for (const auto& [density, temperature] : states) {
+      SCOPED_TRACE(testing::Message() << data.fluid.name << " rho " << density << " T " << temperature);
+      const FluidState full = StateFromDensityTemperature(data.fluid, density, temperature);
+      const FluidState lean = StateWithoutEntropy(data.fluid, density, temperature);
+      EXPECT_TRUE(std::isnan(lean.entropy_J_per_kgK));
+      EXPECT_EQ(lean.pressure_Pa, full.pressure_Pa);
+      EXPECT_EQ(lean.compressibility, full.compressibility);
+      EXPECT_EQ(lean.internal_energy_J_per_kg, full.internal_energy_J_per_kg);
+      EXPECT_EQ(lean.enthalpy_J_per_kg, full.enthalpy_J_per_kg);
+      EXPECT_EQ(lean.cv_J_per_kgK, full.cv_J_per_kgK);
+      EXPECT_EQ(lean.cp_J_per_kgK, full.cp_J_per_kgK);
+      EXPECT_EQ(lean.speed_of_sound_m_per_s, full.speed_of_sound_m_per_s);
+      EXPECT_EQ(lean.joule_thomson_K_per_Pa, full.joule_thomson_K_per_Pa);
+      EXPECT_EQ(lean.dp_drho_at_constant_T_m2_per_s2, full.dp_drho_at_constant_T_m2_per_s2);
+      EXPECT_EQ(lean.dp_dT_at_constant_rho_Pa_per_K, full.dp_dT_at_constant_rho_Pa_per_K);
+      EXPECT_EQ(lean.du_drho_at_constant_T_J_m3_per_kg2, full.du_drho_at_constant_T_J_m3_per_kg2);
+    }
   }
 }
 

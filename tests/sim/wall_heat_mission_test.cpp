@@ -158,7 +158,7 @@ TEST(WallHeatReplay, NoExchangeIsTheAdiabaticReplayWithoutRewarming) {
 
 // The closed-form rest (sim/mission.cpp, ClosedFormWallRest) against the same rest integrated by
 // the ODE solver at the scenario's rtol 1e-12 (ReplayOptions::integrate_wall_rests; the film held
-// at the rest's start in both). What differs is only the conductance H = s_h h A: the closed form
+// at the correction's start in both). What differs is only the conductance H = s_h h A: the closed form
 // holds it over each piece at the mean of its ends (kWallRestConductanceChange = 0.1), the
 // integrator follows h(|T_w - T|) continuously; and for the reference gas the closed form's m c_v
 // is the rest's start value (the integrated rest's follows T). Compared: the temperatures where
@@ -228,6 +228,35 @@ TEST(WallHeatReplay, ClosedFormFreeRestInThreeAxesAgreesWithTheIntegratedRest) {
                                          "simulation.rest_attitude=\"free\"", "simulation.corrections=3"});
   EXPECT_LT(c.worst_gas, kGasRestAgreement);
   EXPECT_LT(c.worst_wall, kWallRestAgreement);
+}
+
+// The regulator-dropout witness is not evaluated in a jet that cannot take the tank down to p_f
+// (sim/mission.cpp RegulatorMayDropOut): the whole default mission with the reference gas and
+// the wall, through the dropout at its end, is the replay with the witness watched in every jet,
+// to the bit (rows and events), the same steps and root-finder calls (each without the
+// Helmholtz evaluation the dropout witness costs).
+TEST(WallHeatReplay, UnwatchedDropoutWitnessChangesNothing) {
+  const Replayed lean = Replay({"tank.heat_transfer=\"wall\"", "gas.model=\"reference\"", "feed_line.regulator=\"isenthalpic\""});
+  MemoryRecorder every;
+  ReplayOptions options;
+  options.watch_every_witness = true;
+  const MissionResult every_result = ReplayMission(lean.scenario, lean.scenario.simulation, lean.design, every, options);
+  ASSERT_EQ(lean.recorder.rows.size(), every.rows.size());
+  for (std::size_t i = 0; i < every.rows.size(); ++i) {
+    const CorrectionRecord& a = lean.recorder.rows[i];
+    const CorrectionRecord& b = every.rows[i];
+    EXPECT_EQ(a.end.pressure_Pa, b.end.pressure_Pa) << i;
+    EXPECT_EQ(a.end.temperature_K, b.end.temperature_K) << i;
+    EXPECT_EQ(a.end.wall_temperature_K, b.end.wall_temperature_K) << i;
+    EXPECT_EQ(a.end.gas_mass_kg, b.end.gas_mass_kg) << i;
+    EXPECT_EQ(a.achieved_angle_rad, b.achieved_angle_rad) << i;
+    EXPECT_EQ(a.regulated, b.regulated) << i;
+  }
+  ASSERT_EQ(lean.recorder.events.size(), every.events.size());
+  ASSERT_FALSE(every.events.empty());  // the dropout is in the replay
+  for (std::size_t i = 0; i < every.events.size(); ++i) EXPECT_EQ(lean.recorder.events[i].time_s, every.events[i].time_s);
+  EXPECT_EQ(lean.result.counters.steps, every_result.counters.steps);
+  EXPECT_EQ(lean.result.counters.root_evaluations, every_result.counters.root_evaluations);
 }
 
 // The records carry the wall: full output's samples and the correction rows.
