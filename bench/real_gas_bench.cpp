@@ -47,7 +47,10 @@
 //   + one film a correction, pressure-only d   2.70      30.0 (278 M)                14.7
 //   + dropout witness only where it can cross,
 //     the tank state without entropy           1.97      20.8 (251 M; ideal 22.2 M)  12.1
-//   = 10.6x by CPU time, 11.3x by instructions: the goal of 10x is still NOT met.
+//   + the open-loop coast in closed form, the
+//     film's density from the tank's           2.02      20.0 (236 M)                12.1
+//   = 9.9x by CPU time (six runs of eight interleaved repetitions: 9.7, 9.75, 9.8, 9.95, 10.1,
+//   10.1), 10.6x by instructions: within the goal of 10x, by a thin margin.
 // RHS a correction 110 -> 53 (ideal 21), steps 12.1 -> 5.9 (ideal 3). What bought it:
 // (1) the jump of Geankoplis's correlation at Ra = 1e9 as a state event with its side held
 // (sim/mission.cpp, convection_turbulent): 110 -> 69 RHS, and ten times more accurate (the step
@@ -63,7 +66,9 @@
 // elsewhere; (5) the film's properties once a correction instead of at each phase's start (4 -> 1
 // films, ~7 Helmholtz evaluations and two transport evaluations each); (6) the dropout witness
 // not evaluated in a jet that cannot reach p_f (RegulatorMayDropOut: the same replay to the bit);
-// (7) the RHS's tank state without the entropy (no logarithms). Left, per correction: ~52
+// (7) the RHS's tank state without the entropy (no logarithms); (8) the open-loop coast's tank
+// and wall in closed form as a rest's (7 RHS with a Helmholtz evaluation each for a heat of
+// ~1e-5 K); (9) the film's density Newton started from the tank's. Left, per correction: ~48
 // Helmholtz evaluations at ~2.4 k instructions (44 of them the RHS's), ARKODE's ~35 k; the first
 // jet's ~34 RHS (two steps to the switch, one after it, one refused step) against 7 in one step.
 // A Helmholtz evaluation of nitrogen costs ~0.2 us: the tank's first law takes one a right-hand

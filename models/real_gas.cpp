@@ -262,7 +262,8 @@ double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, d
   auto eval = [&](double temperature_K) {
     if (DeepInsideDome(fluid, delta, temperature_K)) return std::pair{-std::numeric_limits<double>::infinity(), 0.0};
     const double tau = ReducedTemperature(fluid, temperature_K);
-    const AlphaDerivatives ideal = IdealAlpha(fluid.ideal, tau, delta);
+    // u needs no alpha0 itself (its logarithms), s does.
+    const AlphaDerivatives ideal = energy ? IdealAlphaDerivatives(fluid.ideal, tau) : IdealAlpha(fluid.ideal, tau, delta);
     const AlphaDerivatives residual = ResidualAlpha(fluid.residual, tau, delta);
     const double cv = -r * (ideal.tt + residual.tt);
     if (!(cv > 0.0)) return std::pair{-std::numeric_limits<double>::infinity(), 0.0};
@@ -349,7 +350,8 @@ double PressureFromDensityTemperature(const Fluid& fluid, double density_kg_per_
   return density_kg_per_m3 * rt * (1.0 + d);  // StateFromDensityTemperature's p, to the bit
 }
 
-double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K, DensityRoot root) {
+double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K, DensityRoot root,
+                                      double density_guess_kg_per_m3) {
   if (auto violation = CheckPressureTemperature(fluid, pressure_Pa, temperature_K)) {
     // A liquid root is what a kCondensed (p, T) has; every other violation stands.
     if (!(root == DensityRoot::kLiquid && violation->kind == Validity::kCondensed)) Throw(fluid, *violation);
@@ -393,6 +395,10 @@ double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, do
     }
   } else if (guess >= hi) {
     guess = 0.5 * hi;
+  }
+  if (density_guess_kg_per_m3 > 0.0) {
+    const double given = ReducedDensity(fluid, density_guess_kg_per_m3);
+    if (given > lo && given < hi) guess = given;
   }
   // 1e-12: near the critical point p(rho) is flat and Newton's constant large.
   const NewtonOutcome outcome = NewtonInRange(eval, guess, lo, hi, 1e-12);

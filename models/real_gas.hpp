@@ -61,9 +61,10 @@ enum class DensityRoot { kGas, kLiquid };
 /// would leave it; below T_c the bracket ends at the saturated vapour (gas) or starts at the
 /// saturated liquid (liquid). Stops when the Newton step is below 1e-12 relative. Throws
 /// NoSolutionError for a (p, T) outside the validity range, and for a gas at or above the
-/// saturation pressure (or a liquid below it).
+/// saturation pressure (or a liquid below it). density_guess_kg_per_m3 > 0 (a nearby state's)
+/// starts the Newton steps there instead of at the ideal gas's (or the saturation's) density.
 double DensityFromPressureTemperature(const Fluid& fluid, double pressure_Pa, double temperature_K,
-                                      DensityRoot root = DensityRoot::kGas);
+                                      DensityRoot root = DensityRoot::kGas, double density_guess_kg_per_m3 = 0.0);
 
 /// T from (rho, u) and from (rho, s): Newton on u(T) (slope c_v) and s(T) (slope c_v/T) at fixed
 /// rho inside [T_min, T_max], until the step is below 1e-9 relative (the error after it is

@@ -11,8 +11,10 @@ constexpr double kGravity_m_per_s2 = 9.80665;  // standard gravity
 constexpr double kLaminarRayleigh = 1e4;
 }  // namespace
 
-FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K) {
-  const double density = DensityFromPressureTemperature(fluid, pressure_Pa, film_temperature_K);
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                           double density_guess_kg_per_m3) {
+  const double density =
+      DensityFromPressureTemperature(fluid, pressure_Pa, film_temperature_K, DensityRoot::kGas, density_guess_kg_per_m3);
   const FluidState state = StateFromDensityTemperature(fluid, density, film_temperature_K);
   const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
   FilmProperties film;

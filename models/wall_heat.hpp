@@ -35,7 +35,9 @@ struct FilmProperties {
 /// The film of a real gas at (p, T_film): rho from the reference equation (gas root), beta =
 /// (dp/dT)_rho / (rho (dp/drho)_T), mu and k from the fluid's transport correlation (nitrogen
 /// only; NoSolutionError for a fluid without one, or a state outside the equation's range).
-FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K);
+/// density_guess_kg_per_m3: a nearby density to start rho's Newton steps from (0: the ideal gas's).
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                           double density_guess_kg_per_m3 = 0.0);
 
 /// The film of a perfect gas: rho = p/(R T), beta = 1/T, the given c_p, and mu and k from the
 /// fluid's transport correlation at that density (nitrogen only).

@@ -115,15 +115,16 @@ struct Plant {
   double perfect_gas_cp_J_per_kgK = 0.0;    // k R/(k-1), the perfect gas's film
 };
 
-/// The film at (p, T_film) (models/wall_heat.hpp): the reference equation's, or the perfect gas's
-/// with nitrogen's transport correlations.
+/// The film at (p, T_film) (models/wall_heat.hpp): the reference equation's (its density found
+/// from the tank's, T_film being within ~0.1 K of the gas's), or the perfect gas's with nitrogen's
+/// transport correlations.
 FilmProperties TankFilm(const ReferenceGas& gas, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
-                        double film_temperature_K) {
+                        double film_temperature_K, double tank_density_kg_per_m3) {
   (void)perfect_gas_cp_J_per_kgK;
-  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K);
+  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K, tank_density_kg_per_m3);
 }
 FilmProperties TankFilm(const IdealGas&, double perfect_gas_cp_J_per_kgK, double pressure_Pa,
-                        double film_temperature_K) {
+                        double film_temperature_K, double) {
   return PerfectGasFilm(FluidOf(coldgas::Gas::kNitrogen), pressure_Pa, film_temperature_K, perfect_gas_cp_J_per_kgK);
 }
 
@@ -409,13 +410,12 @@ class MissionSystem final : public OdeSystem {
         if (plant_.three_axis) {
           RigidBodyDerivatives(y, plant_.disturbance_body_Nm, ydot);
           if (plant_.explicit_layout) for (int i = 0; i < 3; ++i) ydot[x_.impulse + i] = 0.0;
-          return plant_.wall ? WallRest(y, ydot) : 0;
+          return plant_.wall ? CoastWall(y, ydot) : 0;
         }
         const SingleAxisRates attitude = AttitudeRates(plant_.axis, y[x_.rate], plant_.disturbance_torque_Nm);
         ydot[x_.angle] = attitude.angle_rad_per_s;
         ydot[x_.rate] = attitude.rate_rad_per_s2;
-        if (plant_.wall) return WallRest(y, ydot);
-        return 0;
+        return plant_.wall ? CoastWall(y, ydot) : 0;
       }
       case Phase::kRest: {
         // Between corrections the attitude is held (the next correction starts at rest) and the
@@ -475,7 +475,8 @@ class MissionSystem final : public OdeSystem {
   /// jets, coast and rest; throws NoSolutionError outside the equations' range.
   void SetCorrectionFilm(const double* y) {
     correction_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
-                                0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]));
+                                0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]),
+                                y[x_.gas_mass] / plant_.tank_volume_m3);
   }
   void SetCorrectionFilm(const FilmProperties& film) { correction_film_ = film; }
   const FilmProperties& correction_film() const { return correction_film_; }
@@ -489,7 +490,7 @@ class MissionSystem final : public OdeSystem {
   /// Holds the side of Ra = 1e9 the state y is on (the film held: FreezeFilm) over the right-hand
   /// sides, and watches for its crossing (convection_turbulent), until ThawFilm.
   void HoldConvectionSide(const double* y) {
-    if (!(plant_.inner_coefficient_scale > 0.0)) return;  // no exchange: nothing to switch
+    if (!(plant_.inner_coefficient_scale > 0.0) || hold_tank_) return;  // no exchange integrated: nothing to switch
     convection_side_ = Rayleigh(y) >= kTurbulentRayleigh ? ConvectionSide::kTurbulent : ConvectionSide::kSubTurbulent;
     WatchConvectionSide();
   }
@@ -523,7 +524,8 @@ class MissionSystem final : public OdeSystem {
       try {
         const FilmProperties film = frozen_film_ ? *frozen_film_
                                                  : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
-                                                            0.5 * (wall_K + temperature_K));
+                                                            0.5 * (wall_K + temperature_K),
+                                                            mass_kg / plant_.tank_volume_m3);
         to_gas_W = InnerConductance_W_per_K(film, wall_K, temperature_K) * (wall_K - temperature_K);
       } catch (...) {
         return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
@@ -555,6 +557,13 @@ class MissionSystem final : public OdeSystem {
   }
   void WatchConvectionSide() {
     if (plant_.wall) watched_[static_cast<std::size_t>(ConvectionWitness())] = convection_side_ != ConvectionSide::kNotHeld;
+  }
+
+  /// The coast's wall: the exchange integrated (WallRest), or, in closed form (SetHoldTank), held.
+  int CoastWall(const double* y, double* ydot) {
+    if (!hold_tank_) return WallRest(y, ydot);
+    ydot[x_.wall_temperature] = ydot[x_.structure_heat] = ydot[x_.enthalpy_out] = ydot[x_.heat_to_gas] = 0.0;
+    return 0;
   }
 
   /// Valves shut (coast, rest): the gas and the wall exchange heat at constant volume.
@@ -903,7 +912,9 @@ class Replay {
   void RecordEvent(EventKind kind, Phase phase, double t, const std::vector<double>& y, Feed before, Feed after);
   void Rest(double t_begin, double t_end, std::vector<double>& y);
   void ClosedFormWallRest(double t_begin, double t_end, std::vector<double>& y);
-  WallRelaxation PlanWallRest(double t_begin, double t_end, const std::vector<double>& y);
+  void ClosedFormWallCoast(double t_begin, double t_end, std::vector<double>& y);
+  void EndClosedFormWall(const WallRelaxation& end, const char* phase_name, std::vector<double>& y);
+  WallRelaxation PlanWallRest(double t_begin, double t_end, const std::vector<double>& y, const char* phase_name = "rest");
   const std::vector<double>& WallRestState(double local_time_s, const std::vector<double>& y);
   void FreeRest(double t_begin, double t_end, std::vector<double>& y);
   Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool supported);
@@ -1242,25 +1253,48 @@ void Replay<Gas>::ClosedFormWallRest(double t_begin, double t_end, std::vector<d
       }
     }
   }
+  EndClosedFormWall(rest, "rest", y);
+  if (full_output_ && simulation_.rest_attitude != RestAttitude::kFree) RecordSample(t_end, y);
+}
+
+/// The tank and the wall at the end of a closed-form rest or coast: the gas in the state with the
+/// heat it took, the wall's temperature, the ledger's heats.
+template <TankEquationOfState Gas>
+void Replay<Gas>::EndClosedFormWall(const WallRelaxation& end, const char* phase_name, std::vector<double>& y) {
   wall_rest_.clear();
   const double mass_kg = y[At(layout_.gas_mass)];
   try {
     y[At(layout_.gas_temperature)] = TankTemperatureAfterHeat(plant_.gas, mass_kg, y[At(layout_.gas_temperature)],
-                                                              plant_.tank_volume_m3, rest.heat_to_gas_J,
-                                                              rest.gas_temperature_K);
+                                                              plant_.tank_volume_m3, end.heat_to_gas_J,
+                                                              end.gas_temperature_K);
   } catch (const NoSolutionError& error) {
-    throw NumericalError(fmt::format("correction {}, rest: the gas after the wall's heat: {}", correction_, error.what()));
+    throw NumericalError(
+        fmt::format("correction {}, {}: the gas after the wall's heat: {}", correction_, phase_name, error.what()));
   }
-  y[At(layout_.wall_temperature)] = rest.wall_temperature_K;
-  y[At(layout_.heat_to_gas)] += rest.heat_to_gas_J;
-  y[At(layout_.structure_heat)] += rest.heat_from_structure_J;
-  if (full_output_ && simulation_.rest_attitude != RestAttitude::kFree) RecordSample(t_end, y);
+  y[At(layout_.wall_temperature)] = end.wall_temperature_K;
+  y[At(layout_.heat_to_gas)] += end.heat_to_gas_J;
+  y[At(layout_.structure_heat)] += end.heat_from_structure_J;
+}
+
+/// Open loop with the wall: the coast's tank and wall in closed form, as a rest's (the valves are
+/// shut; PlanWallRest's pieces, one over the default's 24 ms coast), the attitude integrated with
+/// the tank held; samples (output = "full") from the closed form. Its seven right-hand sides a
+/// correction each took a Helmholtz evaluation for a heat that moves the gas by ~1e-9 K.
+/// (Closed loop integrates its coasts: CoastUntilBraking's trials end where the braking starts.)
+template <TankEquationOfState Gas>
+void Replay<Gas>::ClosedFormWallCoast(double t_begin, double t_end, std::vector<double>& y) {
+  const WallRelaxation coast = PlanWallRest(t_begin, t_end, y, "coast");
+  system_.SetHoldTank(true);
+  RunPhase(Phase::kCoast, t_begin, t_end, y);
+  system_.SetHoldTank(false);
+  EndClosedFormWall(coast, "coast", y);
 }
 
 /// The closed-form rest's pieces into wall_rest_, and the rest's end (temperatures of the closed
 /// form, heats summed over the pieces).
 template <TankEquationOfState Gas>
-WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std::vector<double>& y) {
+WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std::vector<double>& y,
+                                         const char* phase_name) {
   const double mass_kg = y[At(layout_.gas_mass)];
   WallRelaxation end;
   end.gas_temperature_K = y[At(layout_.gas_temperature)];
@@ -1268,8 +1302,8 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
   const double capacity_J_per_K =
       TankEnergyTerms(plant_.gas, mass_kg, end.gas_temperature_K, plant_.tank_volume_m3).heat_capacity_J_per_K;
   if (!(capacity_J_per_K > 0.0)) {
-    throw NumericalError(fmt::format("correction {}, rest: no heat capacity for the gas at m = {} kg, T = {} K",
-                                     correction_, mass_kg, end.gas_temperature_K));
+    throw NumericalError(fmt::format("correction {}, {}: no heat capacity for the gas at m = {} kg, T = {} K",
+                                     correction_, phase_name, mass_kg, end.gas_temperature_K));
   }
   wall_rest_gas_capacity_J_per_K_ = capacity_J_per_K;
   wall_rest_.clear();
@@ -1283,8 +1317,8 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
   while (t < t_end) {
     const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
     if (!(h0 >= 0.0) || !std::isfinite(h0)) {
-      throw NumericalError(fmt::format("correction {}, rest: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
-                                       correction_, h0, end.gas_temperature_K, end.wall_temperature_K));
+      throw NumericalError(fmt::format("correction {}, {}: no wall-gas conductance (h A = {} W/K) at T = {} K, T_w = {} K",
+                                       correction_, phase_name, h0, end.gas_temperature_K, end.wall_temperature_K));
     }
     if (piece_s == 0.0) piece_s = h0 > 0.0 ? kWallRestConductanceChange * capacity_J_per_K / h0 : t_end - t;
     piece_s = std::min(piece_s, t_end - t);
@@ -1466,7 +1500,11 @@ MissionResult Replay<Gas>::Run() {
       const bool at_the_end = stopped && correction_end_s - dropout_local_s_ <= kSimultaneousEventTime_s;
       regulated = (second_regulated || at_the_end) && regulated;
     } else {
-      if (coast_s > 0.0) RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
+      if (coast_s > 0.0 && plant_.wall && !integrate_wall_rests_) {
+        ClosedFormWallCoast(firing_s, firing_s + coast_s, y);
+      } else if (coast_s > 0.0) {
+        RunPhase(Phase::kCoast, firing_s, firing_s + coast_s, y);
+      }
       regulated = RunPhase(Phase::kSecondJet, firing_s + coast_s, correction_s, y) && regulated;
     }
 

@@ -95,8 +95,8 @@ struct ReplayOptions {
   /// The tank's gas as this reference fluid's energy balance whatever gas.model says (tests: an
   /// ideal gas written as a Helmholtz fluid against the IdealGas replay).
   const Fluid* reference_fluid = nullptr;
-  /// tank.heat_transfer = "wall": the rests integrated by the ODE solver at the scenario's tolerance,
-  /// instead of in closed form (tests: the closed form's reference).
+  /// tank.heat_transfer = "wall": the rests and the open-loop coasts integrated by the ODE solver at
+  /// the scenario's tolerance, instead of in closed form (tests: the closed form's reference).
   bool integrate_wall_rests = false;
   /// tank.heat_transfer = "wall": h = max(floor, Geankoplis) evaluated as it is at every right-hand
   /// side, its jump at Ra = 1e9 inside the steps, instead of the side of it held and its crossing

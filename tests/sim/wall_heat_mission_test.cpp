@@ -156,9 +156,10 @@ TEST(WallHeatReplay, NoExchangeIsTheAdiabaticReplayWithoutRewarming) {
   EXPECT_EQ(wall.result.wall.heat_from_structure_J, 0.0);
 }
 
-// The closed-form rest (sim/mission.cpp, ClosedFormWallRest) against the same rest integrated by
-// the ODE solver at the scenario's rtol 1e-12 (ReplayOptions::integrate_wall_rests; the film held
-// at the correction's start in both). What differs is only the conductance H = s_h h A: the closed form
+// The closed-form rest (sim/mission.cpp, ClosedFormWallRest), and the closed-form coast before it
+// (ClosedFormWallCoast, open loop), against the same rest and coast integrated by the ODE solver
+// at the scenario's rtol 1e-12 (ReplayOptions::integrate_wall_rests; the film held at the
+// correction's start in both). What differs is only the conductance H = s_h h A: the closed form
 // holds it over each piece at the mean of its ends (kWallRestConductanceChange = 0.1), the
 // integrator follows h(|T_w - T|) continuously; and for the reference gas the closed form's m c_v
 // is the rest's start value (the integrated rest's follows T). Compared: the temperatures where
