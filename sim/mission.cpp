@@ -314,7 +314,7 @@ class MissionSystem final : public OdeSystem {
   int witness_count() const {
     return ConvectionWitness() + (plant_.wall ? kConvectionWitnessCount : 0);
   }
-  /// The index of convection_branch_up (down: the next), after the feed's and the control's.
+  /// The index of convection_turbulent, after the feed's and the control's.
   int ConvectionWitness() const { return closed_loop_ ? int{kControlWitnessCount} : int{kWitnessCount}; }
   bool IsConvectionWitness(int witness) const { return plant_.wall && witness >= ConvectionWitness(); }
   void SetCorrectionStart(const Quaternion& q) { correction_start_ = q; }
@@ -1032,7 +1032,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
     const int witness = outcome.root;
-    if (system_.IsConvectionWitness(witness)) {  // h's next branch; nothing else changes
+    if (system_.IsConvectionWitness(witness)) {  // h from the other side of Ra = 1e9; nothing else changes
       system_.SwitchConvectionSide();
       ++result_.wall.convection_switches;
       if (t_end - t <= kPhaseEndUlps * std::numeric_limits<double>::epsilon() * std::abs(t_end)) break;
