@@ -99,7 +99,8 @@ AlphaDerivatives EvaluateResidual(const ResidualPart& residual, double tau, doub
   double tau_t[ResidualPart::kMaxPowerTerms];
   for (int k = 0; k < residual.tau_value_count; ++k) {
     const TauValue& value = residual.tau_values[static_cast<std::size_t>(k)];
-    tau_t[k] = value.eighths >= 0 ? tau_powers[value.whole] * tau_eighths[value.eighths] : std::exp(value.t * log_tau);
+    tau_t[k] = value.exponent.eighths >= 0 ? tau_powers[value.exponent.whole] * tau_eighths[value.exponent.eighths]
+                                           : std::exp(value.t * log_tau);
   }
 
   AlphaDerivatives r;

@@ -51,11 +51,10 @@ struct TauExponent {
 };
 
 /// n delta^d tau^t exp(-delta^l) (no exp factor when l = 0); 0 <= d, l < 32. The last four
-/// members are derived once, for the evaluation.
+/// members are derived once, for the evaluation (ResidualPart's groups).
 struct ResidualPowerTerm {
   constexpr ResidualPowerTerm(double n_, int d_, double t_, int l_)
-      : n(n_), d(d_), t(t_), l(l_), tau(t_),
-        d_real(d_), l_real(l_), l_squared(double(l_) * l_), t_t_minus_1(t_ * (t_ - 1.0)) {}
+      : n(n_), d(d_), t(t_), l(l_), tau(t_), d_real(d_), l_real(l_), t_t_minus_1(t_ * (t_ - 1.0)) {}
   double n;
   int d;
   double t;
@@ -63,7 +62,6 @@ struct ResidualPowerTerm {
   TauExponent tau;
   double d_real;
   double l_real;
-  double l_squared;
   double t_t_minus_1;
 };
 
@@ -103,11 +101,10 @@ struct PowerTermGroup {
   int begin = 0;  // [begin, end) of ResidualPart::grouped
   int end = 0;
 };
-/// A distinct exponent t of the power terms.
+/// A distinct exponent t of the power terms, decoded as the terms' own.
 struct TauValue {
   double t = 0.0;
-  int whole = 0;
-  int eighths = -1;
+  TauExponent exponent{0.0};
 };
 
 /// The residual terms and what an evaluation has to prepare for them (the highest powers of
@@ -166,7 +163,7 @@ struct ResidualPart {
         for (int k = 0; k < tau_value_count; ++k) {
           if (tau_values[k].t == from.t) term.tau_value = k;
         }
-        if (term.tau_value == tau_value_count) tau_values[tau_value_count++] = {from.t, from.tau.whole, from.tau.eighths};
+        if (term.tau_value == tau_value_count) tau_values[tau_value_count++] = {from.t, from.tau};
       }
       group.end = grouped_count;
     }

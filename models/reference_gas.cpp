@@ -41,6 +41,15 @@ const FluidState& TankState(const ReferenceGas& gas, double density_kg_per_m3, d
   return last.state;
 }
 
+/// The tank's state at m/V and T (TankState), or nullptr where it is not one: m or T not positive,
+/// or (rho, T) outside the equation's validity.
+const FluidState* ValidTankState(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
+  const double density = mass_kg / volume_m3;
+  if (!(density > 0.0) || !(temperature_K > 0.0)) return nullptr;
+  const FluidState& s = TankState(gas, density, temperature_K);
+  return Valid(*gas.fluid, density, temperature_K, s.pressure_Pa) ? &s : nullptr;
+}
+
 }  // namespace
 
 double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
@@ -54,30 +63,24 @@ double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_
 
 double TankTemperatureRate(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,
                            double mass_rate_kg_per_s, double wall_heating_K_per_s) {
-  const Fluid& fluid = *gas.fluid;
-  const double density = mass_kg / volume_m3;
-  if (!(density > 0.0) || !(temperature_K > 0.0)) return kNaN;
-  const FluidState& s = TankState(gas, density, temperature_K);
-  if (!Valid(fluid, density, temperature_K, s.pressure_Pa) || !(s.cv_J_per_kgK > 0.0)) return kNaN;
+  const FluidState* s = ValidTankState(gas, mass_kg, temperature_K, volume_m3);
+  if (s == nullptr || !(s->cv_J_per_kgK > 0.0)) return kNaN;
   // m c_v dT/dt = (h - u - rho (du/drho)_T) dm/dt + Q_wall  (models/equation_of_state.hpp)
-  const double energy_per_mass_out = s.pressure_Pa / density - density * s.du_drho_at_constant_T_J_m3_per_kg2;
-  return energy_per_mass_out * mass_rate_kg_per_s / (mass_kg * s.cv_J_per_kgK) + wall_heating_K_per_s;
+  const double density = mass_kg / volume_m3;
+  const double energy_per_mass_out = s->pressure_Pa / density - density * s->du_drho_at_constant_T_J_m3_per_kg2;
+  return energy_per_mass_out * mass_rate_kg_per_s / (mass_kg * s->cv_J_per_kgK) + wall_heating_K_per_s;
 }
 
 TankEnergy TankEnergyTerms(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
-  const double density = mass_kg / volume_m3;
-  if (!(density > 0.0) || !(temperature_K > 0.0)) return {kNaN, kNaN, kNaN};
-  const FluidState& s = TankState(gas, density, temperature_K);
-  if (!Valid(*gas.fluid, density, temperature_K, s.pressure_Pa)) return {kNaN, kNaN, kNaN};
-  return {mass_kg * s.cv_J_per_kgK, mass_kg * s.internal_energy_J_per_kg, s.enthalpy_J_per_kg};
+  const FluidState* s = ValidTankState(gas, mass_kg, temperature_K, volume_m3);
+  if (s == nullptr) return {kNaN, kNaN, kNaN};
+  return {mass_kg * s->cv_J_per_kgK, mass_kg * s->internal_energy_J_per_kg, s->enthalpy_J_per_kg};
 }
 
 double TankIsentropicExponent(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
-  const double density = mass_kg / volume_m3;
-  if (!(density > 0.0) || !(temperature_K > 0.0)) return kNaN;
-  const FluidState& s = TankState(gas, density, temperature_K);
-  if (!Valid(*gas.fluid, density, temperature_K, s.pressure_Pa)) return kNaN;
-  return density * s.speed_of_sound_m_per_s * s.speed_of_sound_m_per_s / s.pressure_Pa;
+  const FluidState* s = ValidTankState(gas, mass_kg, temperature_K, volume_m3);
+  if (s == nullptr) return kNaN;
+  return (mass_kg / volume_m3) * s->speed_of_sound_m_per_s * s->speed_of_sound_m_per_s / s->pressure_Pa;
 }
 
 double TankTemperatureAfterHeat(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3,

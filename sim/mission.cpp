@@ -471,8 +471,8 @@ class MissionSystem final : public OdeSystem {
     return 0;
   }
 
-  /// The film's properties at the state y, a correction's start, for FreezeFilm to hold over its
-  /// jets, coast and rest; throws NoSolutionError outside the equations' range.
+  /// The film's properties at the state y, a correction's start, held over its jets, coast and
+  /// rest (the only film the wall's heat uses); throws NoSolutionError outside the equations' range.
   void SetCorrectionFilm(const double* y) {
     correction_film_ = TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
                                 0.5 * (y[x_.wall_temperature] + y[x_.gas_temperature]),
@@ -480,15 +480,8 @@ class MissionSystem final : public OdeSystem {
   }
   void SetCorrectionFilm(const FilmProperties& film) { correction_film_ = film; }
   const FilmProperties& correction_film() const { return correction_film_; }
-  /// Holds the correction's film (SetCorrectionFilm) for the right-hand sides until ThawFilm.
-  void FreezeFilm() { frozen_film_ = correction_film_; }
-  void ThawFilm() {
-    frozen_film_.reset();
-    convection_side_ = ConvectionSide::kNotHeld;
-    WatchConvectionSide();
-  }
-  /// Holds the side of Ra = 1e9 the state y is on (the film held: FreezeFilm) over the right-hand
-  /// sides, and watches for its crossing (convection_turbulent), until ThawFilm.
+  /// Holds the side of Ra = 1e9 the state y is on over the right-hand sides, and watches for its
+  /// crossing (convection_turbulent), until ReleaseConvectionSide.
   void HoldConvectionSide(const double* y) {
     if (!(plant_.inner_coefficient_scale > 0.0) || hold_tank_) return;  // no exchange integrated: nothing to switch
     convection_side_ = Rayleigh(y) >= kTurbulentRayleigh ? ConvectionSide::kTurbulent : ConvectionSide::kSubTurbulent;
@@ -499,15 +492,20 @@ class MissionSystem final : public OdeSystem {
     convection_side_ =
         convection_side_ == ConvectionSide::kTurbulent ? ConvectionSide::kSubTurbulent : ConvectionSide::kTurbulent;
   }
+  /// The phase's end: h is NaturalConvectionNusselt's again (a closed-form rest's pieces), unwatched.
+  void ReleaseConvectionSide() {
+    convection_side_ = ConvectionSide::kNotHeld;
+    WatchConvectionSide();
+  }
 
-  /// Rest with the wall in closed form: the tank's and the wall's states are held by the
-  /// right-hand side (Replay::ClosedFormWallRest moves them), only the attitude is integrated.
+  /// Rest or coast with the wall in closed form: the tank's and the wall's states are held by the
+  /// right-hand side (Replay::ClosedFormWallRest and ClosedFormWallCoast move them), only the
+  /// attitude is integrated.
   void SetHoldTank(bool hold) { hold_tank_ = hold; }
-  /// H = s_h h A_in [W/K] for the wall at T_w and the gas at T, with the film held (FreezeFilm):
-  /// the correlation's h at |T_w - T|, never below the conduction floor. Throws NoSolutionError
-  /// outside the equations' range.
+  /// H = s_h h A_in [W/K] for the wall at T_w and the gas at T, the correction's film: the
+  /// correlation's h at |T_w - T|, never below the conduction floor.
   double InnerConductance_W_per_K(double wall_K, double gas_K) const {
-    return InnerConductance_W_per_K(*frozen_film_, wall_K, gas_K);
+    return InnerConductance_W_per_K(correction_film_, wall_K, gas_K);
   }
 
 
@@ -521,15 +519,7 @@ class MissionSystem final : public OdeSystem {
     if (!(energy.heat_capacity_J_per_K > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     double to_gas_W = 0.0;  // Q_wall
     if (plant_.inner_coefficient_scale > 0.0 && wall_K != temperature_K) {
-      try {
-        const FilmProperties film = frozen_film_ ? *frozen_film_
-                                                 : TankFilm(plant_.gas, plant_.perfect_gas_cp_J_per_kgK, Pressure(y),
-                                                            0.5 * (wall_K + temperature_K),
-                                                            mass_kg / plant_.tank_volume_m3);
-        to_gas_W = InnerConductance_W_per_K(film, wall_K, temperature_K) * (wall_K - temperature_K);
-      } catch (...) {
-        return std::numeric_limits<double>::quiet_NaN();  // a film state outside the equations' range
-      }
+      to_gas_W = InnerConductance_W_per_K(wall_K, temperature_K) * (wall_K - temperature_K);
     }
     const double from_structure_W = plant_.wall_to_structure_W_per_K * (plant_.initial_temperature_K - wall_K);
     ydot[x_.wall_temperature] = (from_structure_W - to_gas_W) / plant_.wall_heat_capacity_J_per_K;
@@ -551,9 +541,9 @@ class MissionSystem final : public OdeSystem {
     return plant_.inner_coefficient_scale * coefficient_W_per_m2K * plant_.inner_area_m2;  // Q = H (T_w - T)
   }
 
-  /// Ra of the gas at its wall, the film held.
+  /// Ra of the gas at its wall, the correction's film.
   double Rayleigh(const double* y) const {
-    return InnerRayleigh(*frozen_film_, y[x_.wall_temperature], y[x_.gas_temperature], plant_.convection_length_m);
+    return InnerRayleigh(correction_film_, y[x_.wall_temperature], y[x_.gas_temperature], plant_.convection_length_m);
   }
   void WatchConvectionSide() {
     if (plant_.wall) watched_[static_cast<std::size_t>(ConvectionWitness())] = convection_side_ != ConvectionSide::kNotHeld;
@@ -621,9 +611,8 @@ class MissionSystem final : public OdeSystem {
   enum class ConvectionSide { kNotHeld, kSubTurbulent, kTurbulent };
   ConvectionSide convection_side_ = ConvectionSide::kNotHeld;  // HoldConvectionSide
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
-  FilmProperties correction_film_;              // at the correction's start (SetCorrectionFilm)
-  std::optional<FilmProperties> frozen_film_;  // the rest's film properties (Replay::Rest), or evaluated each time
-  bool hold_tank_ = false;                     // a closed-form wall rest: the tank and wall states held
+  FilmProperties correction_film_;  // at the correction's start (SetCorrectionFilm), held over it
+  bool hold_tank_ = false;          // a closed-form wall rest or coast: the tank and wall states held
   std::string invalid_state_;  // why the last right-hand side was refused
   bool closed_loop_ = false;
   bool free_rest_ = false;
@@ -993,13 +982,9 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
   if (jet && regulated && watch_only_what_can_cross_ && !RegulatorMayDropOut(y, t_end - t_begin)) {
     system_.UnwatchRegulatorDropout();
   }
-  // The wall's film (tank.heat_transfer = "wall"), the correction's (Run), held over each jet and
-  // coast, as over a rest (Rest() and FreeRest() hold their own).
-  const bool hold_film = plant_.wall && phase != Phase::kRest;
-  if (hold_film) {
-    system_.FreezeFilm();
-    if (hold_convection_side_) system_.HoldConvectionSide(y.data());
-  }
+  // The wall's jets and coasts (tank.heat_transfer = "wall"): the side of Ra = 1e9 held.
+  const bool wall_phase = plant_.wall && phase != Phase::kRest;
+  if (wall_phase && hold_convection_side_) system_.HoldConvectionSide(y.data());
   if (full_output_) RecordSample(t_begin, y);
   next_sample_ = 1;
   double t = t_begin;
@@ -1020,14 +1005,14 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     // (after a rest), and the whole phase as a first step is refused several times over (measured
     // on the default mission with the reference gas: 69 right-hand sides a correction with the
     // whole phase, 53 with this).
+    const bool phase_start = t == t_begin;
     double first = rest_of_phase;
     const double previous_first_s = wall_first_step_s_[static_cast<std::size_t>(phase)];
-    if (hold_film && t == t_begin && previous_first_s > 0.0) first = std::min(first, previous_first_s);
+    if (wall_phase && phase_start && previous_first_s > 0.0) first = std::min(first, previous_first_s);
     integrator_.Reinit(t, y, open_ended ? std::min(first, max_step) : first, max_step);
     integrator_.SetStopTime(t_end);
-    const bool phase_start = t == t_begin;
     const StepOutcome outcome = Integrate(t_begin, t_end);
-    if (hold_film && phase_start) wall_first_step_s_[static_cast<std::size_t>(phase)] = integrator_.FirstAcceptedStep();
+    if (wall_phase && phase_start) wall_first_step_s_[static_cast<std::size_t>(phase)] = integrator_.FirstAcceptedStep();
     CopyState(y);
     t = outcome.t;
     if (outcome.kind == StepOutcome::Kind::kStopTime) break;
@@ -1053,7 +1038,7 @@ bool Replay<Gas>::IntegratePhase(Phase phase, double t_begin, double t_end, std:
     HandleEvent(witness, t, y);
     if (system_.mode().feed != Feed::kRegulated) regulated = false;
   }
-  if (hold_film) system_.ThawFilm();
+  if (wall_phase) system_.ReleaseConvectionSide();
   if (jet) jet_feed_ = system_.mode().feed;
   phase_end_s_ = t;
   return regulated;
@@ -1197,10 +1182,8 @@ void Replay<Gas>::Rest(double t_begin, double t_end, std::vector<double>& y) {
   }
   if (plant_.wall) {
     // ReplayOptions::integrate_wall_rests (the closed form's reference, ClosedFormWallRest): the
-    // rest integrated at the scenario's tolerance, the correction's film held as there.
-    system_.FreezeFilm();
+    // rest integrated at the scenario's tolerance, the correction's film as there.
     RunPhase(Phase::kRest, t_begin, t_end, y);
-    system_.ThawFilm();
     return;
   }
   if (plant_.relaxation) {
@@ -1279,7 +1262,7 @@ void Replay<Gas>::EndClosedFormWall(const WallRelaxation& end, const char* phase
 /// Open loop with the wall: the coast's tank and wall in closed form, as a rest's (the valves are
 /// shut; PlanWallRest's pieces, one over the default's 24 ms coast), the attitude integrated with
 /// the tank held; samples (output = "full") from the closed form. Its seven right-hand sides a
-/// correction each took a Helmholtz evaluation for a heat that moves the gas by ~1e-9 K.
+/// correction each took a Helmholtz evaluation for a heat that moves the gas by ~1e-5 K.
 /// (Closed loop integrates its coasts: CoastUntilBraking's trials end where the braking starts.)
 template <TankEquationOfState Gas>
 void Replay<Gas>::ClosedFormWallCoast(double t_begin, double t_end, std::vector<double>& y) {
@@ -1312,7 +1295,6 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
                            plant_.wall_to_structure_W_per_K, plant_.initial_temperature_K, end.gas_temperature_K,
                            end.wall_temperature_K, time_s);
   };
-  system_.FreezeFilm();
   double t = t_begin, piece_s = 0.0;
   while (t < t_end) {
     const double h0 = system_.InnerConductance_W_per_K(end.wall_temperature_K, end.gas_temperature_K);
@@ -1339,7 +1321,6 @@ WallRelaxation Replay<Gas>::PlanWallRest(double t_begin, double t_end, const std
     t = piece_s >= t_end - t ? t_end : t + piece_s;
     piece_s *= change > 0.0 ? std::min(4.0, 0.8 * kWallRestConductanceChange / change) : 4.0;
   }
-  system_.ThawFilm();
   result_.wall.rest_pieces += static_cast<long>(wall_rest_.size());
   return end;
 }
@@ -1376,7 +1357,6 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
   const double transfer = std::sqrt(principal.eigenvalues().maxCoeff() / principal.eigenvalues().minCoeff());
   const double disturbance_rad_per_s2 = (plant_.body.inverse_inertia_per_kgm2 * plant_.disturbance_body_Nm).norm();
   system_.SetRelaxing(true);
-  if (plant_.wall) system_.FreezeFilm();  // the correction's film held over the rest, as in Rest()
   for (double t = t_begin; t < t_end;) {
     if (t >= relaxed_until && plant_.relaxation && !plant_.wall) {
       y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;
@@ -1395,7 +1375,6 @@ void Replay<Gas>::FreeRest(double t_begin, double t_end, std::vector<double>& y)
     t = t_next;
   }
   system_.SetRelaxing(true);
-  system_.ThawFilm();
   if (plant_.wall) return;  // the wall re-warmed the gas (Rest(); simulation.rewarming unused)
   y[At(layout_.gas_temperature)] = plant_.initial_temperature_K;  // "equilibrium", or past the relaxation
 }

@@ -64,7 +64,7 @@ struct WallLedger {
   double heat_to_gas_J = 0.0;               // integral of Q_wall dt (wall to gas)
   TankState final_state;                    // the tank (and wall) when the replay ends
   long rest_pieces = 0;                     // the closed-form rests' pieces, all rests (H held over each)
-  long convection_switches = 0;             // jets and coasts: h's branch changed (a state event, not recorded)
+  long convection_switches = 0;             // jets and coasts: Ra crossed 1e9, h changed sides (a state event, not recorded)
 };
 
 struct MissionResult {
