@@ -15,6 +15,10 @@ namespace coldgas {
 /// reference Helmholtz equation of the gas named (models/reference_gas.hpp). The sizing is the
 /// report's closed form either way.
 enum class GasModel { kIdeal, kReference };
+/// How the replay evaluates the reference equation (gas.reference_evaluation): directly at every
+/// state (the default), or interpolated in a table built at the replay's set-up over the states
+/// the mission can reach (models/reference_table.hpp; faster, to ~1e-9 of the direct equation).
+enum class ReferenceEvaluation { kDirect, kTabulated };
 /// The regulator in the replay (feed_line.regulator): T_0 = T_tank (the report), or throttling at
 /// constant enthalpy, T_0 = T(p_0, h_tank) (Joule-Thomson).
 enum class RegulatorModel { kIsothermal, kIsenthalpic };
@@ -37,6 +41,7 @@ struct GasParams {
   double gas_constant_J_per_kgK = 296.76; // R
   double cp_J_per_kgK = 1038.66;          // c_p, reported only
   GasModel model = GasModel::kIdeal;      // the replay's tank gas
+  ReferenceEvaluation reference_evaluation = ReferenceEvaluation::kDirect;  // with model = kReference
 };
 
 struct SatelliteParams {

@@ -431,6 +431,37 @@ double TemperatureFromDensityAnd(const Fluid& fluid, double density_kg_per_m3, d
 
 }  // namespace
 
+FluidState StateFromReducedDerivatives(const Fluid& fluid, double density_kg_per_m3, double temperature_K,
+                                       const ReducedDerivatives& reduced) {
+  const double r = fluid.SpecificGasConstant_J_per_kgK();
+  const double rt = r * temperature_K;
+  const double tt = reduced.tt;                                    // tau^2 alpha_tt
+  const double a = 1.0 + reduced.d - reduced.dt;                   // (dp/dT)_rho / (rho R)
+  const double b = 1.0 + 2.0 * reduced.d + reduced.dd;             // (dp/drho)_T / (R T)
+  FluidState s;
+  s.density_kg_per_m3 = density_kg_per_m3;
+  s.temperature_K = temperature_K;
+  s.compressibility = 1.0 + reduced.d;
+  s.pressure_Pa = density_kg_per_m3 * rt * s.compressibility;
+  s.internal_energy_J_per_kg = rt * reduced.t;
+  s.enthalpy_J_per_kg = s.internal_energy_J_per_kg + rt * s.compressibility;
+  s.entropy_J_per_kgK = std::numeric_limits<double>::quiet_NaN();
+  s.cv_J_per_kgK = -r * tt;
+  s.cp_J_per_kgK = s.cv_J_per_kgK + r * a * a / b;
+  s.speed_of_sound_m_per_s = std::sqrt(rt * (b - a * a / tt));
+  s.joule_thomson_K_per_Pa = -(reduced.d + reduced.dd + reduced.dt) / (a * a - tt * b) / (r * density_kg_per_m3);
+  s.dp_drho_at_constant_T_m2_per_s2 = rt * b;
+  s.dp_dT_at_constant_rho_Pa_per_K = density_kg_per_m3 * r * a;
+  s.du_drho_at_constant_T_J_m3_per_kg2 = rt * reduced.dt / density_kg_per_m3;
+  return s;
+}
+
+ReducedDerivatives ReducedDerivativesAt(const Fluid& fluid, double tau, double delta) {
+  const AlphaDerivatives ideal = IdealAlphaDerivatives(fluid.ideal, tau);
+  const AlphaDerivatives residual = ResidualAlpha(fluid.residual, tau, delta);
+  return {residual.d, residual.dd, residual.dt, ideal.t + residual.t, ideal.tt + residual.tt};
+}
+
 namespace {
 template <bool kEntropy>
 FluidState EvaluateState(const Fluid& fluid, double density_kg_per_m3, double temperature_K) {
@@ -438,26 +469,10 @@ FluidState EvaluateState(const Fluid& fluid, double density_kg_per_m3, double te
   const double delta = ReducedDensity(fluid, density_kg_per_m3);
   const AlphaDerivatives ideal = kEntropy ? IdealAlpha(fluid.ideal, tau, delta) : IdealAlphaDerivatives(fluid.ideal, tau);
   const AlphaDerivatives residual = ResidualAlpha(fluid.residual, tau, delta);
-  const double r = fluid.SpecificGasConstant_J_per_kgK();
-  const double rt = r * temperature_K;
-  const double tt = ideal.tt + residual.tt;                        // tau^2 alpha_tt
-  const double a = 1.0 + residual.d - residual.dt;                 // (dp/dT)_rho / (rho R)
-  const double b = 1.0 + 2.0 * residual.d + residual.dd;           // (dp/drho)_T / (R T)
-  FluidState s;
-  s.density_kg_per_m3 = density_kg_per_m3;
-  s.temperature_K = temperature_K;
-  s.compressibility = 1.0 + residual.d;
-  s.pressure_Pa = density_kg_per_m3 * rt * s.compressibility;
-  s.internal_energy_J_per_kg = rt * (ideal.t + residual.t);
-  s.enthalpy_J_per_kg = s.internal_energy_J_per_kg + rt * s.compressibility;
-  s.entropy_J_per_kgK = kEntropy ? r * (ideal.t + residual.t - ideal.a - residual.a) : std::numeric_limits<double>::quiet_NaN();
-  s.cv_J_per_kgK = -r * tt;
-  s.cp_J_per_kgK = s.cv_J_per_kgK + r * a * a / b;
-  s.speed_of_sound_m_per_s = std::sqrt(rt * (b - a * a / tt));
-  s.joule_thomson_K_per_Pa = -(residual.d + residual.dd + residual.dt) / (a * a - tt * b) / (r * density_kg_per_m3);
-  s.dp_drho_at_constant_T_m2_per_s2 = rt * b;
-  s.dp_dT_at_constant_rho_Pa_per_K = density_kg_per_m3 * r * a;
-  s.du_drho_at_constant_T_J_m3_per_kg2 = rt * residual.dt / density_kg_per_m3;
+  FluidState s = StateFromReducedDerivatives(
+      fluid, density_kg_per_m3, temperature_K,
+      {residual.d, residual.dd, residual.dt, ideal.t + residual.t, ideal.tt + residual.tt});
+  if constexpr (kEntropy) s.entropy_J_per_kgK = fluid.SpecificGasConstant_J_per_kgK() * (ideal.t + residual.t - ideal.a - residual.a);
   return s;
 }
 }  // namespace

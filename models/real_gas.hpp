@@ -50,6 +50,24 @@ FluidState StateFromDensityTemperature(const Fluid& fluid, double density_kg_per
 /// right-hand side, models/reference_gas.cpp).
 FluidState StateWithoutEntropy(const Fluid& fluid, double density_kg_per_m3, double temperature_K);
 
+/// The reduced derivatives a state's properties are made of (the header's formulas): of the
+/// residual part d = delta alphar_d, dd = delta^2 alphar_dd, dt = delta tau alphar_dt, and of the
+/// whole alpha0 + alphar t = tau alpha_t, tt = tau^2 alpha_tt (the ideal part's delta
+/// derivatives are ln(delta)'s).
+struct ReducedDerivatives {
+  double d = 0.0;
+  double dd = 0.0;
+  double dt = 0.0;
+  double t = 0.0;
+  double tt = 0.0;
+};
+/// They at (tau, delta), from one pass over the ideal and one over the residual terms.
+ReducedDerivatives ReducedDerivativesAt(const Fluid& fluid, double tau, double delta);
+/// The state at (rho, T) from them, every member but the entropy (NaN): StateWithoutEntropy is
+/// this of ReducedDerivativesAt; a tabulated equation (models/reference_table.hpp) gives its own.
+FluidState StateFromReducedDerivatives(const Fluid& fluid, double density_kg_per_m3, double temperature_K,
+                                       const ReducedDerivatives& reduced);
+
 /// p(rho, T) alone (the residual part only).
 double PressureFromDensityTemperature(const Fluid& fluid, double density_kg_per_m3, double temperature_K);
 

@@ -30,11 +30,21 @@ bool Valid(const Fluid& fluid, double density_kg_per_m3, double temperature_K, d
   return !CheckDensityTemperature(fluid, density_kg_per_m3, temperature_K).has_value();
 }
 
+/// The state at (rho, T) without its entropy (no one here reads s): the table's inside its box,
+/// else the direct equation's.
+FluidState StateAt(const ReferenceGas& gas, double density_kg_per_m3, double temperature_K) {
+  ReducedDerivatives reduced;
+  if (gas.table != nullptr && InterpolateReduced(*gas.table, *gas.fluid, density_kg_per_m3, temperature_K, reduced)) {
+    return StateFromReducedDerivatives(*gas.fluid, density_kg_per_m3, temperature_K, reduced);
+  }
+  return StateWithoutEntropy(*gas.fluid, density_kg_per_m3, temperature_K);
+}
+
 /// The tank's state at (rho, T), from the gas's cache when it holds that (rho, T).
 const FluidState& TankState(const ReferenceGas& gas, double density_kg_per_m3, double temperature_K) {
   TankStateCache& last = gas.last;
   if (last.density_kg_per_m3 != density_kg_per_m3 || last.temperature_K != temperature_K) {
-    last.state = StateWithoutEntropy(*gas.fluid, density_kg_per_m3, temperature_K);  // no one here reads s
+    last.state = StateAt(gas, density_kg_per_m3, temperature_K);
     last.density_kg_per_m3 = density_kg_per_m3;
     last.temperature_K = temperature_K;
   }
@@ -58,6 +68,7 @@ double TankPressure(const ReferenceGas& gas, double mass_kg, double temperature_
   const double density = mass_kg / volume_m3;
   const TankStateCache& last = gas.last;
   if (last.density_kg_per_m3 == density && last.temperature_K == temperature_K) return last.state.pressure_Pa;
+  if (gas.table != nullptr) return TankState(gas, density, temperature_K).pressure_Pa;
   return PressureFromDensityTemperature(*gas.fluid, density, temperature_K);
 }
 
@@ -88,6 +99,24 @@ double TankTemperatureAfterHeat(const ReferenceGas& gas, double mass_kg, double 
   if (heat_J == 0.0) return temperature_K;
   const double density = mass_kg / volume_m3;
   const double energy_J_per_kg = TankState(gas, density, temperature_K).internal_energy_J_per_kg + heat_J / mass_kg;
+  if (gas.table != nullptr) {
+    // Newton on the table's u(T) at fixed rho (slope c_v), as the direct inversion does on the
+    // equation's, so that the state keeps the heat it took; the direct inversion (and its
+    // errors) where the table does not reach.
+    double t = guess_K > 0.0 ? guess_K : temperature_K;
+    for (int step = 0; step < kMaxNewtonSteps; ++step) {
+      ReducedDerivatives reduced;
+      if (!InterpolateReduced(*gas.table, *gas.fluid, density, t, reduced)) break;
+      const FluidState s = StateFromReducedDerivatives(*gas.fluid, density, t, reduced);
+      if (!(s.cv_J_per_kgK > 0.0)) break;
+      const double dt = -(s.internal_energy_J_per_kg - energy_J_per_kg) / s.cv_J_per_kgK;
+      t += dt;
+      if (std::fabs(dt) <= kStepTolerance * t) {
+        if (InterpolateReduced(*gas.table, *gas.fluid, density, t, reduced)) return t;
+        break;
+      }
+    }
+  }
   return TemperatureFromDensityEnergy(*gas.fluid, density, energy_J_per_kg, guess_K);
 }
 
@@ -118,15 +147,20 @@ struct DensityTemperature {
   double density_kg_per_m3;
   double temperature_K;
 };
+/// `state_at(rho, T)`: the state without entropy (the direct equation's, or a table's).
+template <typename StateAtDensityTemperature>
 std::optional<DensityTemperature> SolvePressureEnthalpy(const Fluid& fluid, double pressure_Pa, double enthalpy_J_per_kg,
-                                                        double temperature_guess_K, double density_guess_kg_per_m3) {
+                                                        double temperature_guess_K, double density_guess_kg_per_m3,
+                                                        StateAtDensityTemperature&& state_at) {
   if (!(pressure_Pa > 0.0) || !(temperature_guess_K > 0.0) || !std::isfinite(enthalpy_J_per_kg)) return std::nullopt;
   double temperature = temperature_guess_K;
   double density = density_guess_kg_per_m3 > 0.0
                        ? density_guess_kg_per_m3
                        : pressure_Pa / (fluid.SpecificGasConstant_J_per_kgK() * temperature_guess_K);
   for (int step = 0; step < kMaxNewtonSteps; ++step) {
-    const FluidState s = StateFromDensityTemperature(fluid, density, temperature);
+    // No one here reads s: the state without it is every other member to the bit, without the
+    // ideal part's logarithms.
+    const FluidState s = state_at(density, temperature);
     // F = (p(rho, T) - p, h(rho, T) - h); J from the state's derivatives, h = u + p/rho:
     //   dh/dT|rho = c_v + (dp/dT)_rho / rho,  dh/drho|T = (du/drho)_T + (dp/drho)_T / rho - p/rho^2.
     const double f1 = s.pressure_Pa - pressure_Pa;
@@ -160,7 +194,8 @@ std::optional<DensityTemperature> SolvePressureEnthalpy(const Fluid& fluid, doub
 std::optional<FluidState> StateFromPressureEnthalpy(const Fluid& fluid, double pressure_Pa, double enthalpy_J_per_kg,
                                                     double temperature_guess_K, double density_guess_kg_per_m3) {
   const auto solved =
-      SolvePressureEnthalpy(fluid, pressure_Pa, enthalpy_J_per_kg, temperature_guess_K, density_guess_kg_per_m3);
+      SolvePressureEnthalpy(fluid, pressure_Pa, enthalpy_J_per_kg, temperature_guess_K, density_guess_kg_per_m3,
+                            [&](double rho, double t) { return StateWithoutEntropy(fluid, rho, t); });
   if (!solved) return std::nullopt;
   return StateFromDensityTemperature(fluid, solved->density_kg_per_m3, solved->temperature_K);
 }
@@ -192,8 +227,15 @@ double IsenthalpicOutletTemperature(const ReferenceGas& gas, double mass_kg, dou
     if (!(temperature_guess > fluid.minimum_temperature_K)) temperature_guess = temperature_K;
     density_guess = 0.0;
   }
-  const auto outlet =
-      SolvePressureEnthalpy(fluid, outlet_pressure_Pa, tank.enthalpy_J_per_kg, temperature_guess, density_guess);
+  if (gas.table != nullptr && outlet_pressure_Pa == gas.table->outlet_pressure_Pa) {  // the tabulated outlet
+    double t = 0.0, rho = 0.0;
+    if (InterpolateOutlet(*gas.table, tank.enthalpy_J_per_kg, t, rho)) {
+      if (guess != nullptr) *guess = {t, rho};
+      return t;
+    }
+  }
+  const auto outlet = SolvePressureEnthalpy(fluid, outlet_pressure_Pa, tank.enthalpy_J_per_kg, temperature_guess,
+                                            density_guess, [&](double rho, double t) { return StateAt(gas, rho, t); });
   if (!outlet) return kNaN;
   if (guess != nullptr) *guess = {outlet->temperature_K, outlet->density_kg_per_m3};
   return outlet->temperature_K;

@@ -20,11 +20,13 @@
 /// the *Problem functions say what is wrong with it, naming the state. The replay turns that into
 /// a NumericalError (exit status 4): never a silent number.
 
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "models/equation_of_state.hpp"
 #include "models/real_gas.hpp"
+#include "models/reference_table.hpp"
 
 namespace coldgas {
 
@@ -39,10 +41,14 @@ struct TankStateCache {
 };
 
 /// A reference fluid (nitrogen, helium, argon) as the tank's gas. Each replay holds its own copy
-/// (the cache is per copy): not to be shared between threads.
+/// (the cache is per copy): not to be shared between threads. With a table
+/// (gas.reference_evaluation = "tabulated", models/reference_table.hpp) the states inside its box
+/// and the outlet at its pressure are interpolated, everything else evaluated directly; without
+/// one (the default) every state is the direct equation's.
 struct ReferenceGas {
   const Fluid* fluid = nullptr;
   mutable TankStateCache last{};
+  std::shared_ptr<const ReferenceTable> table{};  // immutable once built: shared by the copies
 };
 
 /// p(rho, T) of the Helmholtz equation, rho = m/V (no checks: any m, T > 0 gives a number).

@@ -102,6 +102,23 @@ double LoadedMass(const Gas& gas, const SystemParams& params, const SizingResult
   }
 }
 
+/// gas.reference_evaluation = "tabulated": the box of states the replay's table covers. The
+/// tank's density only falls from the loaded m/V (1 % above it for the rounding of the fill);
+/// its temperature moves about the start's and T_i by the jets' expansion and the wall's heat
+/// (a few kelvin a correction, re-warmed in the rests), the regulator's outlet below it by the
+/// Joule-Thomson cooling (nitrogen from 180 bar: ~25 K): 40 K below and 20 K above. A state
+/// outside the box (a tank left cold by a long relaxation, say) is evaluated directly.
+ReferenceTableRange ReplayTableRange(const ReferenceGas& gas, const SystemParams& params, const SizingResult& design,
+                                     const ReplayOptions& options) {
+  const double start_temperature_K = options.initial_temperature_K.value_or(params.satellite.temperature_K);
+  ReferenceTableRange range;
+  range.max_density_kg_per_m3 = 1.01 * LoadedMass(gas, params, design, start_temperature_K) / design.tank_volume_m3;
+  range.min_temperature_K = std::min(start_temperature_K, params.satellite.temperature_K) - 40.0;
+  range.max_temperature_K = std::max(start_temperature_K, params.satellite.temperature_K) + 20.0;
+  if (params.feed_line.regulator == RegulatorModel::kIsenthalpic) range.outlet_pressure_Pa = design.stagnation_pressure_Pa;
+  return range;
+}
+
 /// The attitude block of the scenario: one axis (the report), or the rigid body in three axes.
 std::unique_ptr<AttitudeBlock> MakeAttitude(const SystemParams& params, const SimulationParams& simulation,
                                             const SizingResult& design) {
@@ -837,7 +854,11 @@ MissionResult ReplayMission(const SystemParams& params, const SimulationParams& 
       }
       fluid = &FluidOf(*known);
     }
-    return Fly(ReferenceGas{fluid}, params, simulation, design, recorder, options);
+    ReferenceGas gas{fluid};
+    if (params.gas.reference_evaluation == ReferenceEvaluation::kTabulated) {
+      gas.table = std::make_shared<const ReferenceTable>(BuildReferenceTable(*fluid, ReplayTableRange(gas, params, design, options)));
+    }
+    return Fly(gas, params, simulation, design, recorder, options);
   }
   const IdealGas gas{params.gas.gas_constant_J_per_kgK, params.gas.heat_capacity_ratio};
   return Fly(gas, params, simulation, design, recorder, options);

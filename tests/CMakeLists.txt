@@ -47,6 +47,7 @@ coldgas_test(test_models coldgas::scenario
   models/transport_test.cpp      # helium and argon viscosity and conductivity against their data files (issue 23)
   models/replay_blocks_test.cpp
   models/reference_gas_test.cpp   # the reference gas in the replay: first law, isenthalpic regulator
+  models/reference_table_test.cpp # gas.reference_evaluation = "tabulated" against the direct equation
   models/wall_heat_test.cpp       # inner natural convection, lumped wall (issue 9)
   models/wall_conduction_test.cpp # a wall of layers: series resistance, step change against Carslaw & Jaeger (issue 23)
   models/blowdown_model_test.cpp  # vessel geometry, orifice, perfect gas of the blowdown (issue 9)

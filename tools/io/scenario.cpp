@@ -549,6 +549,9 @@ void ReadGas(const Section& gas, Scenario& scenario, GivenKeys& given) {
   scenario.gas.name = gas.OptionalString("name").value_or(scenario.gas.name);
   scenario.gas.model =
       gas.Choice("model", {{"ideal", GasModel::kIdeal}, {"reference", GasModel::kReference}}, scenario.gas.model);
+  scenario.gas.reference_evaluation = gas.Choice(
+      "reference_evaluation", {{"direct", ReferenceEvaluation::kDirect}, {"tabulated", ReferenceEvaluation::kTabulated}},
+      scenario.gas.reference_evaluation);
   ReadNumericKeys(gas, "gas", scenario, given);
   // A perfect gas: c_p = k R / (k - 1) unless given (1038.66 J/(kg K) for the report's nitrogen).
   if (!given.Has("gas.cp_J_per_kgK")) {

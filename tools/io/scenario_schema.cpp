@@ -93,6 +93,9 @@ const ScenarioKey kKeys[] = {
      "c_p, reported only", {}, COLDGAS_NUMBER(gas.cp_J_per_kgK)},
     {"gas.model", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"ideal\"",
      "the replay's tank gas: the perfect gas, or the reference equation of gas.name", "ideal, reference"},
+    {"gas.reference_evaluation", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"direct\"",
+     "gas.model = \"reference\": the equation evaluated at every state, or interpolated in a table built at the "
+     "replay's set-up (faster; within ~1e-9 of the direct equation)", "direct, tabulated"},
 
     // [satellite]
     {"satellite.inertia_kgm2", K::kNumber, P::kRequired, "kg m^2", 1.0, Closed(1e-4, 1e7), "",
