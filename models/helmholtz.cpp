@@ -1,6 +1,8 @@
 #include "models/helmholtz.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 
 namespace coldgas {
@@ -68,6 +70,19 @@ AlphaDerivatives IdealAlphaDerivatives(const IdealPart& ideal, double tau) {
 
 namespace {
 
+/// Two doubles in one SSE2 register (GCC's vector extension): +, * lane by lane, IEEE as scalars.
+typedef double Pair __attribute__((vector_size(16)));
+/// The two adjacent coefficients of a term from `first` on (n, n_d; n_d_d_minus_1, n_t; n_t_t_minus_1, n_t_d).
+template <std::size_t kFirst>
+Pair LoadPair(const GroupedPowerTerm& term) {
+  Pair pair;
+  std::memcpy(&pair, reinterpret_cast<const unsigned char*>(&term) + kFirst, sizeof pair);
+  return pair;
+}
+static_assert(offsetof(GroupedPowerTerm, n_d) == offsetof(GroupedPowerTerm, n) + sizeof(double) &&
+              offsetof(GroupedPowerTerm, n_t) == offsetof(GroupedPowerTerm, n_d_d_minus_1) + sizeof(double) &&
+              offsetof(GroupedPowerTerm, n_t_d) == offsetof(GroupedPowerTerm, n_t_t_minus_1) + sizeof(double));
+
 /// ResidualAlpha; with kDeltaOnly, only d (the pressure's), by the same operations (so the same
 /// number to the bit) without the sums the others need.
 template <bool kDeltaOnly>
@@ -114,19 +129,21 @@ AlphaDerivatives EvaluateResidual(const ResidualPart& residual, double tau, doub
   // f S_t, f S_tt to tau a_t, tau^2 a_tt, and f (S_td - l x S_t) to delta tau a_dt.
   for (int group_index = 0; group_index < residual.group_count; ++group_index) {
     const PowerTermGroup& group = residual.groups[static_cast<std::size_t>(group_index)];
-    double sum = 0.0, sum_d = 0.0, sum_dd = 0.0, sum_t = 0.0, sum_tt = 0.0, sum_td = 0.0;
+    // The six sums two at a time (SSE2 lanes: each lane the same multiply and add as one sum
+    // alone, so the same numbers to the bit, in half the instructions).
+    Pair sums_a{0.0, 0.0}, sums_b{0.0, 0.0}, sums_c{0.0, 0.0};  // (S, S_d), (S_dd, S_t), (S_tt, S_td)
     for (int i = group.begin; i < group.end; ++i) {
       const GroupedPowerTerm& term = residual.grouped[static_cast<std::size_t>(i)];
       const double x = delta_powers[term.d] * tau_t[term.tau_value];
-      sum += term.n * x;
-      sum_d += term.n_d * x;
+      const Pair xx{x, x};
+      sums_a += LoadPair<offsetof(GroupedPowerTerm, n)>(term) * xx;
       if constexpr (!kDeltaOnly) {
-        sum_dd += term.n_d_d_minus_1 * x;
-        sum_t += term.n_t * x;
-        sum_tt += term.n_t_t_minus_1 * x;
-        sum_td += term.n_t_d * x;
+        sums_b += LoadPair<offsetof(GroupedPowerTerm, n_d_d_minus_1)>(term) * xx;
+        sums_c += LoadPair<offsetof(GroupedPowerTerm, n_t_t_minus_1)>(term) * xx;
       }
     }
+    const double sum = sums_a[0], sum_d = sums_a[1];
+    const double sum_dd = sums_b[0], sum_t = sums_b[1], sum_tt = sums_c[0], sum_td = sums_c[1];
     const double f = exp_minus_delta_l[group.l];
     const double lx = group.l_real * delta_powers[group.l];  // 0 for l = 0
     r.d += f * (sum_d - lx * sum);
