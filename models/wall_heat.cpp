@@ -32,6 +32,37 @@ FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_t
   return film;
 }
 
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                           double density_guess_kg_per_m3, const ReferenceTable* table) {
+  if (table != nullptr && density_guess_kg_per_m3 > 0.0) {
+    // Newton on p(rho) at T_film (slope (dp/drho)_T > 0 in the gas), to 1e-12 relative as the
+    // direct density's.
+    double density = density_guess_kg_per_m3;
+    for (int step = 0; step < 50; ++step) {
+      ReducedDerivatives reduced;
+      if (!InterpolateReduced(*table, fluid, density, film_temperature_K, reduced)) break;
+      const FluidState state = StateFromReducedDerivatives(fluid, density, film_temperature_K, reduced);
+      if (!(state.dp_drho_at_constant_T_m2_per_s2 > 0.0)) break;
+      const double d_density = -(state.pressure_Pa - pressure_Pa) / state.dp_drho_at_constant_T_m2_per_s2;
+      if (!(density + d_density > 0.0)) break;
+      if (std::fabs(d_density) <= 1e-12 * density) {
+        // The state at the converged density (the step is below its rounding's effect on the properties).
+        const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
+        FilmProperties film;
+        film.density_kg_per_m3 = density;
+        film.cp_J_per_kgK = state.cp_J_per_kgK;
+        film.viscosity_Pa_s = transport.viscosity_Pa_s;
+        film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
+        film.expansion_coefficient_per_K =
+            state.dp_dT_at_constant_rho_Pa_per_K / (density * state.dp_drho_at_constant_T_m2_per_s2);
+        return film;
+      }
+      density += d_density;
+    }
+  }
+  return RealGasFilm(fluid, pressure_Pa, film_temperature_K, density_guess_kg_per_m3);
+}
+
 FilmProperties PerfectGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
                               double cp_J_per_kgK) {
   const double density = pressure_Pa / (fluid.SpecificGasConstant_J_per_kgK() * film_temperature_K);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "models/fluids/fluid.hpp"
+#include "models/reference_table.hpp"
 
 namespace coldgas {
 
@@ -42,6 +43,11 @@ struct FilmProperties {
 /// density_guess_kg_per_m3: a nearby density to start rho's Newton steps from (0: the ideal gas's).
 FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
                            double density_guess_kg_per_m3 = 0.0);
+/// The same film with rho, c_p and beta from a tabulated equation (gas.reference_evaluation =
+/// "tabulated", models/reference_table.hpp): rho by Newton on the table's p(rho) at T_film from
+/// the guess; the direct one's (RealGasFilm above) where the table does not reach, or without one.
+FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
+                           double density_guess_kg_per_m3, const ReferenceTable* table);
 
 /// The film of a perfect gas: rho = p/(R T), beta = 1/T, the given c_p, and mu and k from the
 /// fluid's transport correlation at that density (nitrogen only).

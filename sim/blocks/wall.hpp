@@ -24,11 +24,11 @@
 namespace coldgas::sim {
 
 /// The film at (p, T_film): the reference equation's (its density found from the tank's, T_film
-/// being within ~0.1 K of the gas's), or the perfect gas's with the transport correlations of the
-/// gas named (gas.name: nitrogen, helium or argon).
+/// being within ~0.1 K of the gas's; the table's where the gas has one), or the perfect gas's
+/// with the transport correlations of the gas named (gas.name: nitrogen, helium or argon).
 inline FilmProperties TankFilm(const ReferenceGas& gas, const Fluid*, double, double pressure_Pa,
                                double film_temperature_K, double tank_density_kg_per_m3) {
-  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K, tank_density_kg_per_m3);
+  return RealGasFilm(*gas.fluid, pressure_Pa, film_temperature_K, tank_density_kg_per_m3, gas.table.get());
 }
 inline FilmProperties TankFilm(const IdealGas&, const Fluid* transport, double perfect_gas_cp_J_per_kgK,
                                double pressure_Pa, double film_temperature_K, double) {

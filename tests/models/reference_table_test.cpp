@@ -19,6 +19,7 @@
 #include "models/real_gas.hpp"
 #include "models/reference_gas.hpp"
 #include "models/reference_table.hpp"
+#include "models/wall_heat.hpp"
 #include "tests/models/ideal_gas_fluid.hpp"
 
 namespace coldgas {
@@ -129,6 +130,32 @@ TEST(ReferenceTable, TabulatedGasAgainstTheDirectGas) {
   EXPECT_LT(worst_heat_K, 1e-6);
   std::printf("p %.2g rate %.2g outlet %.2g K other outlet %.2g K heat %.2g K\n", worst_p, worst_rate, worst_outlet_K,
               worst_other_outlet_K, worst_heat_K);
+}
+
+// The wall's film (models/wall_heat.hpp RealGasFilm) with the table: rho, c_p and beta within
+// the tolerances of c_p and the slopes above (beta is a ratio of the slopes: 1e-7), mu and k
+// (the direct correlations at the table's density) within 1e-8.
+TEST(ReferenceTable, FilmAgainstTheDirectFilm) {
+  const Fluid& fluid = Nitrogen();
+  const ReferenceTable table = BuildReferenceTable(fluid, DefaultBox(fluid));
+  double worst_density = 0.0, worst_cp = 0.0, worst_beta = 0.0, worst_transport = 0.0;
+  for (const double p : {1e5, 20e5, 80e5, 150e5}) {
+    for (const double t : {245.0, 268.4, 281.0}) {
+      const double guess = 1.0001 * DensityFromPressureTemperature(fluid, p, t);
+      const FilmProperties a = RealGasFilm(fluid, p, t, guess, &table);
+      const FilmProperties b = RealGasFilm(fluid, p, t, guess);
+      worst_density = std::max(worst_density, Relative(a.density_kg_per_m3, b.density_kg_per_m3));
+      worst_cp = std::max(worst_cp, Relative(a.cp_J_per_kgK, b.cp_J_per_kgK));
+      worst_beta = std::max(worst_beta, Relative(a.expansion_coefficient_per_K, b.expansion_coefficient_per_K));
+      worst_transport = std::max({worst_transport, Relative(a.viscosity_Pa_s, b.viscosity_Pa_s),
+                                  Relative(a.thermal_conductivity_W_per_mK, b.thermal_conductivity_W_per_mK)});
+    }
+  }
+  EXPECT_LT(worst_density, 1e-8);
+  EXPECT_LT(worst_cp, 5e-8);
+  EXPECT_LT(worst_beta, 1e-7);
+  EXPECT_LT(worst_transport, 1e-8);
+  std::printf("film: rho %.2g cp %.2g beta %.2g transport %.2g\n", worst_density, worst_cp, worst_beta, worst_transport);
 }
 
 }  // namespace
