@@ -19,12 +19,14 @@
 #   --set tank.heat_transfer=wall [--set gas.reference_evaluation=tabulated]
 # Callgrind (--runs 4 --threads 1, RunOne inclusive / 4): main d2d8335 598 M instructions a run
 # (76 % in the isenthalpic outlet's 2-D Newton, 2.3 Helmholtz evaluations a right-hand side, plus
-# the tank's one; ~49 right-hand sides a correction); its Newton without the entropy's logarithms
-# 575 M (bit for bit); gas.reference_evaluation = "tabulated" 157 M (3.8x fewer; the table's
-# set-up ~4 M of it). 300 runs on 1 thread at a load of ~9 on the 2 cores: CPU 12.5 s direct, 4.6 s
-# tabulated (15 ms a run: ~130 runs/s on 2 free cores; wall time no measure at that load). The
-# statistics of those 300 runs: corrections_supported identical (mean 973.90, p05 950, 17
-# supported), end pressure, residual gas and correction error within 1.4e-8 relative.
+# the tank's 0.8; ~49 right-hand sides a correction; the film 3 %, the rests' closed forms 3 %).
+# Bit for bit (compare_builds): the Newton's state without the entropy's logarithms 575 M; the
+# residual sums two at a time in SSE2 lanes 548 M. gas.reference_evaluation = "tabulated": 150 M
+# (4.0x fewer than main; the table's set-up 4.2 M of it). 300 runs on 1 thread at a load of ~9 on
+# the 2 cores: CPU 12.5 s direct, 4.6 s tabulated (15 ms a run: ~130 runs/s on 2 free cores; wall
+# time no measure at that load). The statistics of those 300 runs: corrections_supported
+# identical (mean 973.90, p05 950, 17 supported), end pressure, residual gas and correction error
+# within 1.4e-8 relative.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
