@@ -161,6 +161,27 @@ TEST(IsenthalpicRegulatorReplay, FullOutputComputesTheSameReplay) {
   EXPECT_GT(b.recorder.samples.size(), 30u * 8u);
 }
 
+// gas.reference_evaluation = "tabulated" (models/reference_table.hpp) flies the pessimistic
+// physics (reference gas, isenthalpic regulator, stagnation flow, wall) of the default design
+// within 1e-8 of the direct equation, row by row over 200 corrections (tank p, T, m and the angle
+// achieved): the table's 1e-8 in the properties (tests/models/reference_table_test.cpp) moves the
+// states by no more (measured worst 1.5e-9: printed). And the
+// table is in use: the two replays are not the same to the bit.
+TEST(ReferenceGasReplay, TabulatedEquationFliesTheDirectOnesMission) {
+  const std::vector<std::string> physics = {"gas.model=reference", "simulation.mass_flow=stagnation",
+                                            "feed_line.regulator=isenthalpic", "tank.heat_transfer=wall",
+                                            "simulation.corrections=200"};
+  std::vector<std::string> tabulated = physics;
+  tabulated.push_back("gas.reference_evaluation=tabulated");
+  const Replayed direct = Replay("montecarlo.toml", physics);
+  const Replayed table = Replay("montecarlo.toml", tabulated);
+  const double worst = WorstTankDifference(table, direct);
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_GT(worst, 0.0);
+  EXPECT_EQ(table.result.corrections_supported, direct.result.corrections_supported);
+  std::printf("tabulated against direct: worst %.3g relative\n", worst);
+}
+
 // States outside the equation's validity. At t = 0 (the tank, the tank filled to p_i, its gas
 // throttled to p_0b) the model has no solution for these variables: NoSolutionError (exit 3, as
 // assess and properties say of such a state; issue 20 item 11), found before any phase. A state
