@@ -26,7 +26,9 @@
 # the 2 cores: CPU 12.5 s direct, 4.6 s tabulated (15 ms a run: ~130 runs/s on 2 free cores; wall
 # time no measure at that load). The statistics of those 300 runs: corrections_supported
 # identical (mean 973.90, p05 950, 17 supported), end pressure, residual gas and correction error
-# within 1.4e-8 relative.
+# within 1.4e-8 relative. On 2 threads at a load of ~4.2 (others' jobs on the 2 cores): direct 26
+# runs/s (100 runs), tabulated 70 runs/s (1000 runs in 14.3 s wall, 14.35 s CPU: 14 ms of CPU a
+# run, ~140 runs/s if the 2 cores were free).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
