@@ -7,14 +7,15 @@ if(NOT pybind11_FOUND)
 endif()
 
 # The static libraries go into a shared module, so they are compiled position-independent.
-set_target_properties(coldgas_fmt coldgas_spdlog coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies coldgas_io coldgas_cli
+set_target_properties(coldgas_fmt coldgas_spdlog coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies coldgas_io coldgas_app
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(coldgas_python MODULE coldgas_module.cpp)
 set_target_properties(coldgas_python PROPERTIES OUTPUT_NAME coldgas
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-# coldgas::cli for SimulateJson and SweepSummaryJson, the JSON objects of the command line.
-target_link_libraries(coldgas_python PRIVATE coldgas::cli)
+# The application layer (coldgas::app, with coldgas::io): the jobs, JSON objects and exports the
+# command line calls too; never coldgas::cli (docs/architecture.md).
+target_link_libraries(coldgas_python PRIVATE coldgas::app)
 # Built whenever the executable is (tools/run_default.sh builds --target coldgas), so that
 # `PYTHONPATH=build/python` works after README command 1.
 add_dependencies(coldgas coldgas_python)

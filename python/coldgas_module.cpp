@@ -1,17 +1,16 @@
 // The Python module `coldgas` (issue 13 item 1): the command line's size, simulate and sweep as
 // functions returning the same JSON objects as dicts, with the replay's tables as numpy arrays
 // named as the HDF5 datasets (docs/results-format.md). Scenarios are read by the same loader, so
-// bad input raises coldgas.ScenarioError with the command line's message. simulate, assess,
-// optimize and report run the command line's own pipelines (tools/app/, issue 26), export its
-// exporters.
+// bad input raises coldgas.ScenarioError with the command line's message. Every function calls
+// the application layer the command line calls (tools/app/: the pipelines, their JSON objects,
+// the exports, the integer arguments' ranges) and tools/io, never tools/cli (issue 25), so the
+// two front ends cannot drift.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <optional>
 #include <span>
@@ -30,19 +29,19 @@
 #include "sim/recorder.hpp"
 #include "studies/sweep.hpp"
 #include "tools/app/assess_run.hpp"
+#include "tools/app/blowdown_run.hpp"
+#include "tools/app/exports.hpp"
+#include "tools/app/montecarlo_json.hpp"
 #include "tools/app/optimize_run.hpp"
+#include "tools/app/properties_json.hpp"
 #include "tools/app/report_run.hpp"
+#include "tools/app/simulate_json.hpp"
 #include "tools/app/simulate_run.hpp"
-#include "tools/cli/blowdown_command.hpp"
-#include "tools/cli/export_command.hpp"
-#include "tools/cli/simulate_json.hpp"
-#include "tools/cli/sweep_summary.hpp"
+#include "tools/app/sweep_summary.hpp"
 #include "tools/io/output_file.hpp"
 #include "tools/io/result_file.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
-#include "tools/cli/montecarlo_command.hpp"
-#include "tools/cli/properties_command.hpp"
 #include "studies/montecarlo.hpp"
 #include "studies/parallel_map.hpp"
 #include "tools/io/sizing_fields.hpp"
@@ -309,7 +308,7 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
 /// Monte Carlo file (the dispersed keys by their full names, and the outcomes).
 py::dict MonteCarlo(const py::object& scenario_arg, const py::object& runs_arg, const py::object& seed_arg,
                     const py::object& set, const py::object& threads_arg) {
-  // The command line's ranges (tools/cli/arguments.hpp), checked before the scenario is read, as there.
+  // The command line's ranges (tools/app/arguments.hpp), checked before the scenario is read, as there.
   const auto runs = static_cast<long long>(python::IntegerArgumentValue(runs_arg, kRunsArgument));
   const std::uint64_t seed = python::IntegerArgumentValue(seed_arg, kSeedArgument);
   const auto threads = static_cast<int>(python::IntegerArgumentValue(threads_arg, kThreadsArgument));
@@ -431,7 +430,7 @@ py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_ar
 /// Thrust, mass flow and Isp of one nozzle at the tank states (p, T), as the replay feeds it. p and
 /// T are numbers or arrays (numpy's broadcasting: a number with an array, arrays of one shape); the
 /// results have their shape, floats for two numbers. A state that is not a finite number > 0 is
-/// refused as the command line refuses it (coldgas properties, tools/cli/arguments.hpp).
+/// refused as the command line refuses it (coldgas properties, tools/app/arguments.hpp).
 py::dict JetFlow(const py::object& scenario_arg, const py::object& pressure_arg, const py::object& temperature_arg,
                  const py::object& set) {
   const py::module_ numpy = py::module_::import("numpy");
@@ -549,7 +548,7 @@ py::dict Assess(const py::object& scenario_arg, const py::object& set) {
 py::dict OptimizeDesign(const py::object& scenario_arg, const py::object& free, const py::object& objective,
                         const py::object& set, const py::object& grid, const py::object& starts,
                         const py::object& threads) {
-  // The integer arguments checked as the command line checks them (tools/cli/arguments.hpp).
+  // The integer arguments checked as the command line checks them (tools/app/arguments.hpp).
   OptimizeRequest request{SourceOf(scenario_arg, Overrides(set)), FreeSpecs(free),
                           python::EncodedText(py::str(objective)),
                           static_cast<int>(python::IntegerArgumentValue(threads, kThreadsArgument)),
@@ -596,18 +595,11 @@ py::str Export(const std::string& target, const py::object& scenario_arg, const 
   if (source.text) throw py::type_error("export: give a scenario file (a path), as coldgas export takes");
   const std::string output_path = python::OptionalPathArgument(path_arg, "path");
   CheckOutputPath(output_path);
-  if (output_path.empty()) {
-    return python::Text(target == "gmat" ? GmatExport(source.path, source.overrides)
-                                         : BasiliskExport(source.path, source.overrides));
-  }
-  // With a path, the command's own writer (whatever it makes of the file's name), then its text.
-  ExportArgs args;
-  args.target = target;
-  args.scenario = {source.path, source.overrides, false};
-  args.output_path = output_path;
-  RunExport(args);
-  std::ifstream written(output_path, std::ios::binary);
-  return python::Text(std::string(std::istreambuf_iterator<char>(written), std::istreambuf_iterator<char>()));
+  // The command's own export (with a path, in the form its name asks for) and writer.
+  const ExportRequest request{target, source.path, source.overrides, output_path, ""};
+  const std::string text = ExportText(request);
+  if (!output_path.empty()) WriteExport(request, text);
+  return python::Text(text);
 }
 
 }  // namespace

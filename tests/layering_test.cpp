@@ -76,6 +76,24 @@ std::string_view LayerOf(std::string_view path) {
   return "";
 }
 
+/// Arrows issue 25 forbids for good: no row of Layers() may allow them and no known deviation may
+/// excuse them. The front ends call tools/app and tools/io, never each other, so they cannot drift.
+struct Arrow {
+  std::string_view from;
+  std::string_view to;
+};
+constexpr Arrow kForbiddenArrows[] = {
+    {"python", "tools/cli"},
+    {"tools/app", "tools/cli"},
+    {"tools/io (writers)", "tools/cli"},
+    {"tools/io (scenario)", "tools/io (writers)"},
+    {"studies", "tools/io (writers)"},
+    {"studies", "tools/cli"},
+    {"sim", "tools/io (scenario)"},
+    {"sim", "studies"},
+    {"models", "sim"},
+};
+
 /// An arrow against the layers that the code has today, kept until issue 25's move removes it.
 struct KnownDeviation {
   std::string_view file;
@@ -91,23 +109,6 @@ constexpr KnownDeviation kKnownDeviations[] = {
     {"studies/sweep.hpp", "tools/io/scenario.hpp"},
     {"studies/sweep.cpp", "tools/io/scenario_schema.hpp"},
     {"studies/sweep.cpp", "tools/io/suggestions.hpp"},
-    // tools/app -> tools/cli: optimize's ScenarioStudy, LimitPrices and JSON, and the Monte
-    // Carlo's JSON, are still in the command line's files. Issue 25 moves them to app/ (and the
-    // study types to studies/).
-    {"tools/app/optimize_run.cpp", "tools/cli/optimize_command.hpp"},
-    {"tools/app/report_run.cpp", "tools/cli/montecarlo_command.hpp"},
-    {"tools/app/report_run.cpp", "tools/cli/optimize_command.hpp"},
-    // python -> tools/cli, never an arrow of the target: the module builds the JSON objects of
-    // simulate, sweep, montecarlo, blowdown and properties, the exports and the integer
-    // arguments' ranges with the command line's code, so that the two print the same. Issue 25
-    // moves them to app/ and io/, which both front ends then call.
-    {"python/arguments.hpp", "tools/cli/arguments.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/blowdown_command.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/export_command.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/simulate_json.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/sweep_summary.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/montecarlo_command.hpp"},
-    {"python/coldgas_module.cpp", "tools/cli/properties_command.hpp"},
 };
 
 /// Outside libraries the lower layers must not include (models: pure functions, no I/O, no logs;
@@ -238,6 +239,33 @@ TEST_F(Layering, EveryIncludeFollowsAnArrowOfTheLayers) {
     ADD_FAILURE() << include.file << ":" << include.line << ": #include \"" << include.header << "\": " << from
                   << " -> " << to << " is not an arrow of the layers (" << from << " may include " << Joined(allowed)
                   << "; docs/architecture.md)";
+  }
+}
+
+// The arrows issue 25 forbids stay forbidden: Layers() does not allow them, no known deviation
+// excuses one, and no file has one (python -> tools/cli: the module links coldgas::app, not
+// coldgas::cli).
+TEST_F(Layering, NoForbiddenArrowIsAllowedOrExcused) {
+  for (const Arrow& arrow : kForbiddenArrows) {
+    const Layer* layer = FindLayer(arrow.from);
+    ASSERT_NE(layer, nullptr) << arrow.from << ": not a layer of Layers()";
+    ASSERT_NE(FindLayer(arrow.to), nullptr) << arrow.to << ": not a layer of Layers()";
+    const auto& allowed = layer->may_include;
+    EXPECT_EQ(std::find(allowed.begin(), allowed.end(), arrow.to), allowed.end())
+        << arrow.from << " -> " << arrow.to << " is forbidden (issue 25): remove it from Layers()";
+    for (const KnownDeviation& deviation : kKnownDeviations) {
+      EXPECT_FALSE(LayerOf(deviation.file) == arrow.from && LayerOf(deviation.header) == arrow.to)
+          << deviation.file << " -> " << deviation.header << ": " << arrow.from << " -> " << arrow.to
+          << " is forbidden (issue 25), never a known deviation";
+    }
+  }
+  for (const Include& include : includes_) {
+    for (const Arrow& arrow : kForbiddenArrows) {
+      if (LayerOf(include.file) == arrow.from && include.quoted && LayerOf(include.header) == arrow.to) {
+        ADD_FAILURE() << include.file << ":" << include.line << ": #include \"" << include.header << "\": "
+                      << arrow.from << " -> " << arrow.to << " is forbidden (issue 25)";
+      }
+    }
   }
 }
 

@@ -1,10 +1,11 @@
 # The outside world, split by job:
 #   io/   the I/O library: the scenario loader (coldgas::scenario, what comes in) and the writers
 #         of the results (coldgas::io, what goes out)
-#   app/  the pipelines the command line and the Python module share (load, size, replay, study)
-#   cli/  the coldgas command line, the only code that writes to standard output
+#   app/  the jobs the command line and the Python module share (coldgas::app): load, size,
+#         replay, study, their JSON objects, the exports
+#   cli/  the coldgas command line (coldgas::cli), the only code that writes to standard output
 #   *.py, *.sh  the scripts: plots, setup, the default run, the test run
-# Data flows one way: coldgas::scenario -> models/sizing, sim/replay, studies/ -> coldgas::io -> cli.
+# Data flows one way: coldgas::scenario -> models/sizing, sim/replay, studies/ -> coldgas::io -> app -> cli, python.
 add_library(coldgas_scenario
   io/scenario.cpp        # the reader: TOML scenario in, validated Scenario out (docs/scenario-format.md)
   io/scenario_schema.cpp # every key once: type, unit, default, range, meaning, typed access
@@ -51,21 +52,34 @@ target_link_libraries(coldgas_io PUBLIC coldgas::scenario coldgas::studies coldg
   nlohmann_json::nlohmann_json coldgas::fmt coldgas::hdf5)
 target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
 
-# The command line: its subcommands as a library (the tests call them), and the executable.
-# app/ holds the pipelines the command line and the Python module (python/) share, each a function
-# returning a typed outcome (issue 26): compiled here until the restructuring gives them their own
-# layer (the optimize and report pipelines still call code of cli/).
-add_library(coldgas_cli
+# The application layer: the jobs both front ends call, one function each with a typed outcome,
+# their JSON objects and reports, the exports and the integer arguments' ranges (issue 26). The
+# command line (coldgas::cli) and the Python module (python/) link it, so neither can drift from
+# the other; nothing here includes cli/ (tests/layering_test.cpp).
+add_library(coldgas_app
   app/simulate_run.cpp      # load, size, check the interval, replay the as-built system (simulate, montecarlo --run, Python)
+  app/simulate_json.cpp     # the simulate JSON and report, the end of life against the closed forms
   app/assess_run.cpp        # load, size, assess (studies/assess.hpp): the table, its JSON and report
   app/report_run.cpp        # the design report's page (coldgas report, Python's report)
+  app/optimize_study.cpp    # optimize's study: the free keys, the evaluator, the shadow prices in limit units, the JSON
   app/optimize_run.cpp      # load, free the box's keys, optimise (coldgas optimize, Python's optimize)
-  cli/arguments.cpp         # the integer arguments' ranges and the tank states, for the commands and Python
+  app/sweep_summary.cpp     # the sweep's summary, text and JSON
+  app/montecarlo_json.cpp   # the Monte Carlo's JSON summary
+  app/blowdown_run.cpp      # a [blowdown] run, calibrated or not, and its JSON
+  app/properties_json.cpp   # the reference equations of state at (p, T), as JSON
+  app/exports.cpp           # GMAT and Basilisk thruster models with fitted polynomials
+  app/arguments.cpp         # the integer arguments' ranges and the tank states, for the commands and Python
+)
+add_library(coldgas::app ALIAS coldgas_app)
+target_link_libraries(coldgas_app PUBLIC coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
+
+# The command line: its subcommands as a library (the tests call them), and the executable.
+add_library(coldgas_cli
   cli/size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
   cli/simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
   cli/sweep_command.cpp     # coldgas sweep
-  cli/optimize_command.cpp  # coldgas optimize (studies/optimize.hpp)
-  cli/export_command.cpp    # coldgas export gmat|basilisk: thruster models with fitted polynomials
+  cli/optimize_command.cpp  # coldgas optimize (tools/app/optimize_run.hpp)
+  cli/export_command.cpp    # coldgas export gmat|basilisk (tools/app/exports.hpp)
   cli/montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
   cli/processes.cpp         # the processes of an MPI launch: blocks, gathers (montecarlo, sweep)
   cli/sweep_wire.cpp        # sweep points as bytes between processes (CBOR)
@@ -76,7 +90,7 @@ add_library(coldgas_cli
   cli/progress_bar.cpp      # the progress bar on a terminal (simulate, blowdown)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
-target_link_libraries(coldgas_cli PUBLIC coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
+target_link_libraries(coldgas_cli PUBLIC coldgas::app coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
 target_link_libraries(coldgas_cli PRIVATE ${CMAKE_DL_LIBS})
 
 add_executable(coldgas cli/main.cpp)

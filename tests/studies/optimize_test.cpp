@@ -1,6 +1,7 @@
-// coldgas optimize (studies/optimize.hpp, tools/cli/optimize_command.hpp): the optimiser on a
-// problem with a closed-form optimum and shadow price, then on the default scenario against a
-// fine sweep, a bracketing search, moved limits, thread counts and grids, then the command line.
+// coldgas optimize (studies/optimize.hpp, tools/app/optimize_study.hpp, tools/cli/optimize_command.hpp):
+// the optimiser on a problem with a closed-form optimum and shadow price, then on the default
+// scenario against a fine sweep, a bracketing search, moved limits, thread counts and grids, then
+// the command line.
 
 #include "studies/optimize.hpp"
 
@@ -28,6 +29,7 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
+#include "tools/app/optimize_study.hpp"
 #include "tools/cli/optimize_command.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/io/scenario.hpp"

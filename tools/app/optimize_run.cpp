@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "models/errors.hpp"
-#include "tools/cli/optimize_command.hpp"  // ScenarioStudy, the box's keys and the JSON: moved here by the restructuring
+#include "tools/app/optimize_study.hpp"
 #include "tools/io/scenario.hpp"
 
 namespace coldgas {

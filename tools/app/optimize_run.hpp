@@ -14,7 +14,7 @@
 
 namespace coldgas {
 
-class ScenarioStudy;  // the scenario with keys free (tools/cli/optimize_command.hpp, until the restructuring)
+class ScenarioStudy;  // the scenario with keys free (tools/app/optimize_study.hpp)
 
 struct OptimizeRequest {
   ScenarioSource source;

@@ -13,10 +13,7 @@
 #include "studies/assess.hpp"
 #include "studies/montecarlo.hpp"
 #include "studies/optimize.hpp"
-// The optimum's study (ScenarioStudy) and the Monte Carlo's bounds still live in the command
-// line's library; the restructuring moves them here.
-#include "tools/cli/montecarlo_command.hpp"
-#include "tools/cli/optimize_command.hpp"
+#include "tools/app/optimize_study.hpp"
 #include "tools/io/html_report.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
@@ -155,7 +152,7 @@ ReportStudy<ReportOptimum> OptimumStudy(const ReportRequest& args, const Scenari
 }  // namespace
 
 std::string ReportHtml(const ReportRequest& args) {
-  // --runs and --threads are checked by the caller, as it names them (tools/cli/arguments.hpp).
+  // --runs and --threads are checked by the caller, as it names them (tools/app/arguments.hpp).
   for (const std::string& spec : args.free) (void)ParseFreeKey(spec);  // bad input, found before any work
   const Scenario scenario = LoadScenarioFrom(args.source);
   spdlog::info("sizing {} (Table 4.2 case {})", args.source.path, SolveCase(scenario.design));

@@ -74,4 +74,24 @@ SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderF
   return outcome;
 }
 
+EndOfLifeComparison CompareEndOfLife(const Scenario& scenario, const SizingResult& design, const sim::MissionResult& result) {
+  EndOfLifeComparison c{};
+  // A timeline: its slews' closed-form gas (sum of N m_s, eq. 4.50) spread evenly over its slews
+  // (the end's temperature is then an average slew's isentropic drop, eq. 2.38).
+  double per_correction_kg = design.gas_per_correction_kg;
+  if (!result.timeline.empty() && result.end_of_life_correction > 0) {
+    double slews_kg = 0.0;
+    for (const sim::EntryLedger& line : result.timeline) {
+      if (line.kind == ManeuverKind::kSlew) slews_kg += line.closed_form_gas_kg;
+    }
+    per_correction_kg = slews_kg / result.end_of_life_correction;
+  }
+  c.closed_form = TankAfterCorrections(result.end_of_life_correction, design.initial_gas_mass_kg, per_correction_kg,
+                                       design.initial_pressure_Pa, scenario.satellite.temperature_K,
+                                       scenario.gas.heat_capacity_ratio);
+  c.simulated_residual_fraction = result.end_of_life.gas_mass_kg / design.initial_gas_mass_kg;
+  c.closed_form_residual_fraction = c.closed_form.end_gas_mass_kg / design.initial_gas_mass_kg;
+  return c;
+}
+
 }  // namespace coldgas

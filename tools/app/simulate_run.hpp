@@ -13,6 +13,7 @@
 
 #include "models/budget.hpp"
 #include "models/sizing.hpp"
+#include "models/tank.hpp"
 #include "sim/mission.hpp"
 #include "sim/recorder.hpp"
 #include "tools/io/scenario.hpp"
@@ -72,5 +73,14 @@ using RecorderFor = std::function<sim::MissionRecorder&(const Scenario& flown, c
 /// Load, size, check the interval (bad input, ScenarioError), replay the as-built system.
 /// Throws what the loader and the models throw: ScenarioError, NoSolutionError, NumericalError.
 SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderFor& recorder_for);
+
+/// The end of life the closed forms give: eq. 2.37-2.39 at n = N_c (= 2.40-2.42).
+struct EndOfLifeComparison {
+  TankClosedForm closed_form;
+  double simulated_residual_fraction;
+  double closed_form_residual_fraction;
+};
+
+EndOfLifeComparison CompareEndOfLife(const Scenario& scenario, const SizingResult& design, const sim::MissionResult& result);
 
 }  // namespace coldgas

@@ -10,10 +10,9 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "studies/montecarlo.hpp"
-#include "tools/cli/arguments.hpp"
+#include "tools/app/arguments.hpp"
+#include "tools/app/montecarlo_json.hpp"
 #include "tools/cli/commands.hpp"
 
 namespace coldgas {
@@ -32,11 +31,5 @@ struct MonteCarloArgs {
 inline constexpr long long kMaxMonteCarloRuns = static_cast<long long>(kRunsArgument.max);
 
 int RunMonteCarlo(const MonteCarloArgs& args);
-
-/// The JSON summary (--json; docs/results-format.md, "montecarlo --json").
-nlohmann::json MonteCarloJson(const Scenario& scenario, const studies::MonteCarloSummary& summary,
-                              const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
-                              const std::string& output_path, double wall_time_s, int processes, int threads,
-                              double residual_gas_mass_kg);  // the design's m_f (a timeline's JSON `timeline`)
 
 }  // namespace coldgas

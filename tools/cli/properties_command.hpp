@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "tools/app/properties_json.hpp"
 
 namespace coldgas {
 
@@ -17,11 +17,6 @@ struct PropertiesArgs {
   double temperature_K = 0.0;
   bool json = false;
 };
-
-/// The `coldgas properties --json` object (docs/results-format.md), for the command and the Python
-/// module (python/coldgas_module.cpp). Throws ScenarioError for an unknown gas or a p or T that is
-/// not a positive number, NoSolutionError for a state outside the equation's validity.
-nlohmann::json PropertiesJson(const std::string& gas, double pressure_Pa, double temperature_K);
 
 int RunProperties(const PropertiesArgs& args);
 

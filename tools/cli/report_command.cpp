@@ -1,6 +1,6 @@
 // coldgas report: size, replay and study one scenario and write its design report as one
 // self-contained HTML file (tools/cli/report_command.hpp, tools/io/html_report.hpp).
-#include "tools/cli/arguments.hpp"
+#include "tools/app/arguments.hpp"
 #include "tools/cli/report_command.hpp"
 
 #include <chrono>

@@ -13,7 +13,7 @@
 
 #include "models/errors.hpp"
 #include "tools/cli/commands.hpp"
-#include "tools/cli/optimize_command.hpp"
+#include "tools/app/optimize_study.hpp"
 #include "tools/io/scenario.hpp"
 #include "tools/io/scenario_schema.hpp"
 #include "tools/io/sizing_report.hpp"

@@ -1,8 +1,8 @@
-// The integer arguments' one table (tools/cli/arguments.hpp), which the commands and the Python
+// The integer arguments' one table (tools/app/arguments.hpp), which the commands and the Python
 // functions both check (issue 20 item 20), and ParallelMap's stop when its progress callback throws
 // (Python's ^C between Monte Carlo runs, item 17).
 
-#include "tools/cli/arguments.hpp"
+#include "tools/app/arguments.hpp"
 
 #include <gtest/gtest.h>
 

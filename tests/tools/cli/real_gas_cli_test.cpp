@@ -101,7 +101,7 @@ TEST(RealGasCli, AStartOutsideValidityIsNoSolutionForEveryCommand) {
   for (const std::string& command : commands) {
     for (const std::string& start : starts) {
       // The GMAT export fits the thrust and Isp against the tank pressure from the nozzle's closed
-      // forms (tools/cli/export_command.cpp); it never throttles the gas, so the third start is no
+      // forms (tools/app/exports.cpp); it never throttles the gas, so the third start is no
       // state it evaluates.
       if (command.starts_with("export gmat") && start.find("isenthalpic") != std::string::npos) continue;
       const RunResult run = Coldgas(command + " --set gas.model=reference " + start);

@@ -1,5 +1,5 @@
-// The arguments the commands and the Python functions share (tools/cli/arguments.hpp).
-#include "tools/cli/arguments.hpp"
+// The arguments the commands and the Python functions share (tools/app/arguments.hpp).
+#include "tools/app/arguments.hpp"
 
 #include <charconv>
 #include <cmath>
