@@ -57,7 +57,7 @@ if(NLopt_DIR MATCHES "nlopt_cxx$")  # a build directory configured for libnlopt_
 endif()
 find_package(NLopt REQUIRED CONFIG NAMES nlopt CONFIGS NLoptConfig.cmake)  # libnlopt-dev, libnlopt-cxx-dev (nlopt.hpp): studies/
 # MPI (libopenmpi-dev): coldgas montecarlo and sweep split their work over the processes of an
-# mpirun, through the plugin tools/cli/mpi_plugin.c (its C API only).
+# mpirun, through the plugin cli/mpi_plugin.c (its C API only).
 find_package(MPI COMPONENTS C QUIET)
 option(COLDGAS_MPI "Build coldgas montecarlo with MPI (needs libopenmpi-dev)" ${MPI_C_FOUND})
 # The Python module (python/): on by default when pybind11-dev is there, built for Debian's
@@ -80,8 +80,11 @@ endif()
 add_subdirectory(deps)  # fmt, spdlog, toml++ compiled in (deps/CMakeLists.txt)
 add_subdirectory(models)
 add_subdirectory(sim)
+add_subdirectory(scenario)  # coldgas::scenario
 add_subdirectory(studies)
-add_subdirectory(tools)
+add_subdirectory(io)        # coldgas::io, the writers
+add_subdirectory(app)       # coldgas::app, what both front ends call
+add_subdirectory(cli)       # coldgas::cli and the coldgas executable (build/tools/coldgas)
 if(COLDGAS_FUZZ)
   add_subdirectory(fuzz)
 endif()

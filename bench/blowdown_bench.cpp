@@ -33,8 +33,8 @@
 #include <vector>
 
 #include "sim/blowdown.hpp"
-#include "tools/io/blowdown_scenario.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/blowdown_scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

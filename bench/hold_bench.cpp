@@ -45,7 +45,7 @@
 #include "sim/profiles/hold.hpp"
 #include "sim/recorders.hpp"
 #include "sim/simulator.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

@@ -61,7 +61,7 @@
 //        copy of the state per step instead of three   22.3 k    35.6 k
 //     3. the HDF5 ledger deflated at level 1, not 4
 //        (18.7 % of the raw size instead of 17.8 %;
-//        tools/io/result_file.cpp)                               30.8 k  (zlib 9.7 k -> 4.9 k)
+//        io/result_file.cpp)                               30.8 k  (zlib 9.7 k -> 4.9 k)
 //     4. phases that watch no witness (the coast, a
 //        relaxing rest) on a second ERKStep without
 //        root finding (6 -> 4 witness evaluations)     21.6 k    30.1 k
@@ -117,9 +117,9 @@
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
-#include "tools/io/result_file.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "io/result_file.hpp"
+#include "scenario/scenario.hpp"
+#include "io/sizing_report.hpp"
 
 namespace {
 

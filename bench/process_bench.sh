@@ -24,7 +24,7 @@
 #   simulate -o, default       95.8 M instr, 2038 pf  52 M instr, 1160 pf; 47.2 -> 23.5 ms
 #                              (+21 ms: goal 15 not met)
 #   shared objects (ldd)       53                     5 (libnlopt, libm, libc, the loader, vDSO)
-# What bought it: OpenMPI in a plugin loaded under a launcher only (tools/cli/mpi_plugin.c);
+# What bought it: OpenMPI in a plugin loaded under a launcher only (cli/mpi_plugin.c);
 # HDF5, SUNDIALS, szip, zlib from Debian's archives; fmt, spdlog, toml++ compiled in (deps/),
 # NLopt's C library, the C++ runtime static: no relocation of libstdc++'s ~1700 and spdlog's ~1200
 # symbols, no OpenMPI or HDF5 constructors. What is left of simulate -o is the HDF5 file itself:

@@ -85,8 +85,8 @@
 #include "sim/blowdown.hpp"
 #include "sim/mission.hpp"
 #include "studies/assess.hpp"
-#include "tools/io/blowdown_scenario.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/blowdown_scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

@@ -15,8 +15,8 @@
 #include <string>
 
 #include "studies/sweep.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/sweep_file.hpp"
+#include "scenario/scenario.hpp"
+#include "io/sweep_file.hpp"
 
 namespace coldgas {
 namespace {

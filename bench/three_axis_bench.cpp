@@ -25,7 +25,7 @@
 
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

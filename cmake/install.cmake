@@ -2,8 +2,8 @@
 #   P/bin/coldgas                          the command line
 #   P/lib/coldgas/coldgas_mpi.so           its MPI plugin (COLDGAS_MPI), loaded under a launcher
 #   P/lib/libcoldgas_*.a                   the libraries (with fmt and toml++ compiled: deps/)
-#   P/include/coldgas/{models,sim,studies,tools/io}/*.hpp  their headers, included as in the tree
-#                                          ("models/sizing.hpp", "tools/io/scenario.hpp")
+#   P/include/coldgas/{models,sim,scenario,studies,io}/*.hpp  their headers, included as in the tree
+#                                          ("models/sizing.hpp", "scenario/scenario.hpp")
 #   P/lib/cmake/coldgas/coldgasConfig.cmake (+ ConfigVersion, one coldgas-NAME-targets.cmake a
 #                                          component) for find_package(coldgas [COMPONENTS ...])
 #   P/share/coldgas/scenarios/             the scenario files (default.toml, inpe3638/)
@@ -47,7 +47,7 @@ foreach(library IN LISTS coldgas_exported_libraries)
   install(EXPORT coldgas_${component}_targets NAMESPACE coldgas:: FILE coldgas-${component}-targets.cmake
     DESTINATION ${coldgas_config_dir})
 endforeach()
-foreach(folder models sim studies tools/io)
+foreach(folder models sim scenario studies io)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coldgas/${folder}
     FILES_MATCHING PATTERN "*.hpp" PATTERN "data" EXCLUDE)
 endforeach()

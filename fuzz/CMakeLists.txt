@@ -12,13 +12,13 @@ coldgas_fuzzer(scenario_fuzzer coldgas::scenario)
 coldgas_fuzzer(set_fuzzer coldgas::scenario)
 coldgas_fuzzer(vary_fuzzer coldgas::studies)
 coldgas_fuzzer(blowdown_fuzzer coldgas::scenario)
-# The --free parser and its checks (tools/app/optimize_study.cpp) without the rest of the command
+# The --free parser and its checks (app/optimize_study.cpp) without the rest of the command
 # line: its two sources and what they call, not coldgas::cli (HDF5, MPI and every command compiled
 # instrumented for one parser).
 coldgas_fuzzer(free_fuzzer coldgas::studies coldgas::spdlog nlohmann_json::nlohmann_json)
-target_sources(free_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/tools/app/optimize_study.cpp
-               ${PROJECT_SOURCE_DIR}/tools/app/arguments.cpp ${PROJECT_SOURCE_DIR}/tools/io/sizing_report.cpp
-               ${PROJECT_SOURCE_DIR}/tools/io/sizing_fields.cpp ${PROJECT_SOURCE_DIR}/tools/app/optimize_run.cpp
-               ${PROJECT_SOURCE_DIR}/tools/app/simulate_run.cpp)
+target_sources(free_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/app/optimize_study.cpp
+               ${PROJECT_SOURCE_DIR}/app/arguments.cpp ${PROJECT_SOURCE_DIR}/io/sizing_report.cpp
+               ${PROJECT_SOURCE_DIR}/io/sizing_fields.cpp ${PROJECT_SOURCE_DIR}/app/optimize_run.cpp
+               ${PROJECT_SOURCE_DIR}/app/simulate_run.cpp)
 target_compile_definitions(free_fuzzer PRIVATE COLDGAS_VERSION="${PROJECT_VERSION}")
 add_custom_target(fuzzers DEPENDS scenario_fuzzer set_fuzzer vary_fuzzer blowdown_fuzzer free_fuzzer)

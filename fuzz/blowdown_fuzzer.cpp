@@ -1,7 +1,7 @@
 // libFuzzer harness: any bytes as the text of a ground-test scenario with a [blowdown] section,
-// through `coldgas blowdown`'s loader (coldgas::ParseBlowdownScenario, tools/io/scenario.hpp), then
+// through `coldgas blowdown`'s loader (coldgas::ParseBlowdownScenario, scenario/scenario.hpp), then
 // resolved into the numbers of a run as the command does before it (coldgas::ResolveBlowdown,
-// tools/io/blowdown_scenario.hpp: the sized sphere, or the sphere or cylinder given). The loader
+// scenario/blowdown_scenario.hpp: the sized sphere, or the sphere or cylinder given). The loader
 // accepts or throws ScenarioError; the sizing of a sized sphere may find no solution
 // (NoSolutionError, exit 3); an accepted vessel is finite and of positive size, with a finite
 // positive initial state. Anything else is a finding. Seeds: scenarios/validation/,
@@ -14,8 +14,8 @@
 #include <string>
 
 #include "models/errors.hpp"
-#include "tools/io/blowdown_scenario.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/blowdown_scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // libFuzzer harness: any bytes as the `--free KEY=LO:HI` of `coldgas optimize`, one per line, over
 // the default scenario (coldgas::ParseFreeKey and coldgas::ScenarioStudy,
-// tools/app/optimize_study.hpp), as `coldgas optimize scenarios/default.toml --free ...` reads
+// app/optimize_study.hpp), as `coldgas optimize scenarios/default.toml --free ...` reads
 // them before any sizing. Accepted or ScenarioError only; an accepted box has finite bounds
 // LO < HI inside each key's range, and its middle reads back: the --set text of the middle
 // (ScenarioStudy::OverridesAt, the overrides optimize prints to reproduce a point) loads, and gives
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "tools/app/optimize_study.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/scenario_schema.hpp"
+#include "app/optimize_study.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_schema.hpp"
 
 namespace {
 

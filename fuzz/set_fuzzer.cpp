@@ -1,6 +1,6 @@
 // libFuzzer harness: any bytes as `--set KEY=VALUE` overrides (one per line) of the default
 // scenario, as `coldgas size scenarios/default.toml --set ...` applies them
-// (coldgas::ParseScenario with overrides, tools/io/scenario.hpp). Accepted or ScenarioError only;
+// (coldgas::ParseScenario with overrides, scenario/scenario.hpp). Accepted or ScenarioError only;
 // and what was accepted reads back: Scenario::text, the TOML with the --set values written in (the
 // root attribute scenario_text of the result files), is a valid scenario too. Seeds: fuzz/corpus/set/.
 #include <cstddef>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 

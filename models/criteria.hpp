@@ -4,7 +4,7 @@
 /// sizing (models/sizing.cpp) evaluates them; every reader and writer (the size JSON and report,
 /// the sweep file's pass_/margin_ columns, optimize's shadow prices, the HTML report) names and
 /// describes a criterion from this table. A test checks every limit key against the scenario
-/// loader's key table (tools/io/scenario_schema.hpp): the key exists, in this unit.
+/// loader's key table (scenario/scenario_schema.hpp): the key exists, in this unit.
 
 #include <cstdint>
 #include <span>

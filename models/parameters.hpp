@@ -1,6 +1,6 @@
 #pragma once
 /// The physical inputs of one coldgas scenario (docs/scenario-format.md), as plain structs. The
-/// loader (tools/io/) fills and range-checks them once; inside models/ and sim/ they are assumed
+/// loader (scenario/) fills and range-checks them once; inside models/ and sim/ they are assumed
 /// valid and never changed. SI throughout: angles in radians here (the file says
 /// degrees), durations in seconds (the file says days for the mission).
 
@@ -204,7 +204,7 @@ struct Maneuver {
 
 /// The cold-gas system and its mission as the report's sizing takes them: every physical input,
 /// nothing about how the replay is run (sim/simulation_params.hpp) or where it was read from
-/// (tools/io/scenario.hpp).
+/// (scenario/scenario.hpp).
 struct SystemParams {
   GasParams gas;
   SatelliteParams satellite;

@@ -1,6 +1,6 @@
 #pragma once
 /// Least-squares polynomial fits, for exporting coldgas's thrust and Isp laws to tools that take
-/// polynomials (tools/cli/export_command.cpp: Basilisk's blow-down in the fuel mass; GMAT's form
+/// polynomials (cli/export_command.cpp: Basilisk's blow-down in the fuel mass; GMAT's form
 /// holds coldgas's laws exactly and needs no fit). Pure functions.
 ///
 /// The fit is made in the scaled variable u = (x - centre)/half_width in [-1, 1] (normal

@@ -6,7 +6,7 @@
 ///   so a name that is not UTF-8 comes through as its bytes;
 /// - text for the scenario (set= values and keys, TOML text) is UTF-8 with surrogateescape too,
 ///   so the loader refuses what is not UTF-8 with the command line's own message;
-/// - the integer arguments are checked by tools/app/arguments.hpp, the command line's table;
+/// - the integer arguments are checked by app/arguments.hpp, the command line's table;
 /// - C++ messages and JSON strings come back as str with surrogateescape (the bytes of a file
 ///   name that is not UTF-8 survive, os.fsencode gives them back).
 /// Everything refused here raises coldgas.ScenarioError (bad input, exit status 2 on the command
@@ -21,8 +21,8 @@
 #include <fmt/format.h>
 #include <pybind11/pybind11.h>
 
-#include "tools/app/arguments.hpp"
-#include "tools/io/scenario.hpp"
+#include "app/arguments.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::python {
 
@@ -107,7 +107,7 @@ inline std::string OptionalPathArgument(const py::handle& path, std::string_view
 }
 
 /// An integer argument (an int or anything with __index__, not a bool) checked against the
-/// command line's range (tools/app/arguments.hpp); throws ScenarioError "threads=-5: expected an
+/// command line's range (app/arguments.hpp); throws ScenarioError "threads=-5: expected an
 /// integer in [0, 4096]".
 inline std::uint64_t IntegerArgumentValue(const py::handle& value, const IntegerArgument& argument) {
   if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr())) {

@@ -2,8 +2,8 @@
 // functions returning the same JSON objects as dicts, with the replay's tables as numpy arrays
 // named as the HDF5 datasets (docs/results-format.md). Scenarios are read by the same loader, so
 // bad input raises coldgas.ScenarioError with the command line's message. Every function calls
-// the application layer the command line calls (tools/app/: the pipelines, their JSON objects,
-// the exports, the integer arguments' ranges) and tools/io, never tools/cli (issue 25), so the
+// the application layer the command line calls (app/: the pipelines, their JSON objects, the
+// exports, the integer arguments' ranges) and io/, never cli/ (issue 25), so the
 // two front ends cannot drift.
 #include <algorithm>
 #include <chrono>
@@ -28,24 +28,24 @@
 #include "sim/records.hpp"
 #include "sim/recorder.hpp"
 #include "studies/sweep.hpp"
-#include "tools/app/assess_run.hpp"
-#include "tools/app/blowdown_run.hpp"
-#include "tools/app/exports.hpp"
-#include "tools/app/montecarlo_json.hpp"
-#include "tools/app/optimize_run.hpp"
-#include "tools/app/properties_json.hpp"
-#include "tools/app/report_run.hpp"
-#include "tools/app/simulate_json.hpp"
-#include "tools/app/simulate_run.hpp"
-#include "tools/app/sweep_summary.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/io/result_file.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/scenario_schema.hpp"
+#include "app/assess_run.hpp"
+#include "app/blowdown_run.hpp"
+#include "app/exports.hpp"
+#include "app/montecarlo_json.hpp"
+#include "app/optimize_run.hpp"
+#include "app/properties_json.hpp"
+#include "app/report_run.hpp"
+#include "app/simulate_json.hpp"
+#include "app/simulate_run.hpp"
+#include "app/sweep_summary.hpp"
+#include "io/output_file.hpp"
+#include "io/result_file.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_schema.hpp"
 #include "studies/montecarlo.hpp"
 #include "studies/parallel_map.hpp"
-#include "tools/io/sizing_fields.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "io/sizing_fields.hpp"
+#include "io/sizing_report.hpp"
 #include "python/arguments.hpp"
 
 namespace py = pybind11;
@@ -131,7 +131,7 @@ Scenario ReadScenario(const py::object& scenario, const std::vector<std::string>
 }
 
 /// The same choice of file or TOML text as ReadScenario, as the app layer's ScenarioSource
-/// (tools/app/simulate_run.hpp), for the pipelines the command line shares.
+/// (app/simulate_run.hpp), for the pipelines the command line shares.
 ScenarioSource SourceOf(const py::object& scenario, std::vector<std::string> overrides) {
   if (py::isinstance<py::str>(scenario)) {
     const std::string text = python::EncodedText(scenario);
@@ -251,7 +251,7 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
   std::optional<SimulateOutcome> run;
   {
     py::gil_scoped_release release;  // the pipeline touches no Python object
-    // The command line's pipeline (tools/app/simulate_run.hpp): load, size, check the interval,
+    // The command line's pipeline (app/simulate_run.hpp): load, size, check the interval,
     // replay the as-built system ([as_built] in the file or in set=).
     run = SimulateScenario({source, std::nullopt}, [&](const Scenario& scenario, const SizingResult& design)
                                                        -> sim::MissionRecorder& {
@@ -308,7 +308,7 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
 /// Monte Carlo file (the dispersed keys by their full names, and the outcomes).
 py::dict MonteCarlo(const py::object& scenario_arg, const py::object& runs_arg, const py::object& seed_arg,
                     const py::object& set, const py::object& threads_arg) {
-  // The command line's ranges (tools/app/arguments.hpp), checked before the scenario is read, as there.
+  // The command line's ranges (app/arguments.hpp), checked before the scenario is read, as there.
   const auto runs = static_cast<long long>(python::IntegerArgumentValue(runs_arg, kRunsArgument));
   const std::uint64_t seed = python::IntegerArgumentValue(seed_arg, kSeedArgument);
   const auto threads = static_cast<int>(python::IntegerArgumentValue(threads_arg, kThreadsArgument));
@@ -430,7 +430,7 @@ py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_ar
 /// Thrust, mass flow and Isp of one nozzle at the tank states (p, T), as the replay feeds it. p and
 /// T are numbers or arrays (numpy's broadcasting: a number with an array, arrays of one shape); the
 /// results have their shape, floats for two numbers. A state that is not a finite number > 0 is
-/// refused as the command line refuses it (coldgas properties, tools/app/arguments.hpp).
+/// refused as the command line refuses it (coldgas properties, app/arguments.hpp).
 py::dict JetFlow(const py::object& scenario_arg, const py::object& pressure_arg, const py::object& temperature_arg,
                  const py::object& set) {
   const py::module_ numpy = py::module_::import("numpy");
@@ -509,7 +509,7 @@ py::dict Properties(const py::object& gas_arg, const py::object& pressure_arg, c
 }
 
 // ---------------------------------------------------------------------------------------------
-// assess, optimize, report, export (issue 26): the command line's pipelines (tools/app/), the same
+// assess, optimize, report, export (issue 26): the command line's pipelines (app/), the same
 // objects as their JSON.
 
 /// free= as optimize's --free: a list of "KEY=LO:HI", or a dict {key: (lo, hi)}; None: the default box.
@@ -548,7 +548,7 @@ py::dict Assess(const py::object& scenario_arg, const py::object& set) {
 py::dict OptimizeDesign(const py::object& scenario_arg, const py::object& free, const py::object& objective,
                         const py::object& set, const py::object& grid, const py::object& starts,
                         const py::object& threads) {
-  // The integer arguments checked as the command line checks them (tools/app/arguments.hpp).
+  // The integer arguments checked as the command line checks them (app/arguments.hpp).
   OptimizeRequest request{SourceOf(scenario_arg, Overrides(set)), FreeSpecs(free),
                           python::EncodedText(py::str(objective)),
                           static_cast<int>(python::IntegerArgumentValue(threads, kThreadsArgument)),

@@ -1,7 +1,7 @@
 #pragma once
 /// The recorder interface: what the replay reports, row by row, as it goes. The replay pushes
 /// records (sim/records.hpp) into a MissionRecorder and keeps nothing itself, so memory does not
-/// grow with the number of corrections; a sink that writes a file (tools/io/result_file.*)
+/// grow with the number of corrections; a sink that writes a file (io/result_file.*)
 /// appends them in chunks. The recorders every caller needs (Null, Memory, Tee) are in
 /// sim/recorders.hpp.
 

@@ -14,7 +14,7 @@
 #include "models/as_built.hpp"
 #include "models/errors.hpp"
 #include "studies/parallel_map.hpp"
-#include "tools/io/scenario_schema.hpp"
+#include "scenario/scenario_schema.hpp"
 
 namespace coldgas::studies {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// The cheapest design of a box (`coldgas optimize`): minimise an objective over a box of free
 /// variables subject to constraints "margin >= 0", where both come from a caller's evaluator.
-/// This file knows nothing of scenarios or the sizing: the study (tools/app/optimize_study.*)
+/// This file knows nothing of scenarios or the sizing: the study (app/optimize_study.*)
 /// supplies the evaluator, which sizes a design at x and returns its objective and the margins
 /// of the design criteria.
 ///

@@ -11,8 +11,8 @@
 
 #include "models/errors.hpp"
 #include "studies/parallel_map.hpp"
-#include "tools/io/scenario_schema.hpp"
-#include "tools/io/suggestions.hpp"
+#include "scenario/scenario_schema.hpp"
+#include "scenario/suggestions.hpp"
 
 namespace coldgas {
 

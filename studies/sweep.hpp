@@ -1,10 +1,10 @@
 #pragma once
 /// Design sweeps (`coldgas sweep`): the chapter-4 sizing over a grid of one or two numeric
 /// scenario keys. Every point is the scenario with the varied keys set through the schema
-/// (tools/io/scenario_schema.hpp), checked as the loader checks them, and sized, in parallel
+/// (scenario/scenario_schema.hpp), checked as the loader checks them, and sized, in parallel
 /// (studies/parallel_map.hpp); the result does not depend on the thread count. The points carry
-/// the typed sizing; the sweep file (tools/io/sweep_file.hpp) and the command
-/// (tools/cli/sweep_command.cpp) read it.
+/// the typed sizing; the sweep file (io/sweep_file.hpp) and the command
+/// (cli/sweep_command.cpp) read it.
 
 #include <cstddef>
 #include <functional>
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 
@@ -70,7 +70,7 @@ Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes
 /// is refused as input); a point alone that fails is recorded, not thrown.
 Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options);
 
-// SweepDesigns in its three steps, for a sweep split over processes (tools/cli/sweep_command.cpp):
+// SweepDesigns in its three steps, for a sweep split over processes (cli/sweep_command.cpp):
 /// The grid's point count, after checking the axes and options (throws ScenarioError).
 std::size_t SweepPointCount(const std::vector<SweepAxis>& axes, const SweepOptions& options);
 /// Points [first, first + count) of the grid, sized in parallel; each is what SweepDesigns gives

@@ -75,39 +75,39 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_explicit_test.cpp   # a hold and a detumble with explicit nozzles: the thruster selection (issue 21)
 )
 coldgas_test(test_io coldgas::io
-  tools/io/scenario_test.cpp
-  tools/io/scenario_schema_test.cpp
-  tools/io/scenario_bounds_test.cpp
-  tools/io/result_file_test.cpp
-  tools/io/output_file_test.cpp
-  tools/io/toml_input_test.cpp
-  tools/io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
-  tools/io/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
-  tools/io/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
-  tools/io/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
-  tools/io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
-  tools/io/wall_heat_input_test.cpp   # tank.heat_transfer and the wall's keys (issue 9 sec. 3)
-  tools/io/timeline_input_test.cpp    # [[maneuver]]: the fields, each rejection rule, the doc's table (issue 21)
+  scenario/scenario_test.cpp
+  scenario/scenario_schema_test.cpp
+  scenario/scenario_bounds_test.cpp
+  io/result_file_test.cpp
+  io/output_file_test.cpp
+  scenario/toml_input_test.cpp
+  io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
+  scenario/real_gas_input_test.cpp   # gas.model, feed_line.regulator, tank.fill
+  scenario/blowdown_scenario_test.cpp  # [blowdown]: each vessel's rules, the sized sphere (issue 9)
+  scenario/scenario_three_axis_test.cpp  # the keys of the attitude in three axes (arrays)
+  io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
+  scenario/wall_heat_input_test.cpp   # tank.heat_transfer and the wall's keys (issue 9 sec. 3)
+  scenario/timeline_input_test.cpp    # [[maneuver]]: the fields, each rejection rule, the doc's table (issue 21)
 )
 coldgas_test(test_cli coldgas::cli
-  tools/cli/cli_test.cpp
-  tools/cli/size_command_test.cpp
-  tools/cli/sweep_test.cpp
-  tools/cli/output_test.cpp
-  tools/cli/real_gas_cli_test.cpp   # simulate with gas.model, tank.fill: the initial tank, exit 2 and 4
-  tools/cli/blowdown_command_test.cpp  # coldgas blowdown: file, JSON, --calibrate, bad input (issue 9)
-  tools/cli/properties_command_test.cpp  # coldgas properties: the library's values, validity, bad input (issue 9)
-  tools/cli/command_line_numbers_test.cpp  # integers parsed strictly, numbers echoed as given (issue 20 item 13)
-  tools/cli/arguments_test.cpp  # the integer arguments' table, ParallelMap's stop (issue 20 items 17, 20)
-  tools/cli/timeline_cli_test.cpp  # coldgas size of a [[maneuver]] timeline; the other commands' not yet (issue 21)
+  cli/cli_test.cpp
+  cli/size_command_test.cpp
+  cli/sweep_test.cpp
+  cli/output_test.cpp
+  cli/real_gas_cli_test.cpp   # simulate with gas.model, tank.fill: the initial tank, exit 2 and 4
+  cli/blowdown_command_test.cpp  # coldgas blowdown: file, JSON, --calibrate, bad input (issue 9)
+  cli/properties_command_test.cpp  # coldgas properties: the library's values, validity, bad input (issue 9)
+  cli/command_line_numbers_test.cpp  # integers parsed strictly, numbers echoed as given (issue 20 item 13)
+  cli/arguments_test.cpp  # the integer arguments' table, ParallelMap's stop (issue 20 items 17, 20)
+  cli/timeline_cli_test.cpp  # coldgas size of a [[maneuver]] timeline; the other commands' not yet (issue 21)
   tools/plot_test.cpp
   tools/plot_attitude_test.cpp  # tools/plot_attitude.py: angle and cross-axis error per correction
 )
 # coldgas report (issue 14 sec. 6): the SVG plot writer, and the command end to end with a
 # headless chromium render (a suite of its own, so that it builds without the other CLI suites).
 coldgas_test(test_report coldgas::cli
-  tools/io/svg_plot_test.cpp
-  tools/cli/report_command_test.cpp
+  io/svg_plot_test.cpp
+  cli/report_command_test.cpp
 )
 add_dependencies(test_report coldgas)  # it runs the binary
 # studies/ (coldgas optimize): the optimiser, and the command against sweeps and moved limits.

@@ -23,12 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The scenario library (coldgas::scenario in tools/CMakeLists.txt) is a layer of its own inside
-/// tools/io: studies/ includes it, so it must not include the writers or anything above studies.
-/// Its files, by their stem under tools/io/.
-constexpr std::array<std::string_view, 7> kScenarioLibraryStems = {
-    "scenario", "scenario_schema", "scenario_text", "suggestions", "input_hints", "toml_values", "blowdown_scenario"};
-
 /// The layers, from the bottom, with what each may include: layer names, or one header's path.
 /// "*": a consumer, free to include any layer.
 struct Layer {
@@ -41,12 +35,12 @@ const std::vector<Layer>& Layers() {
       {"sim", {"sim", "models"}},
       // sim/simulation_params.hpp: how to replay, a plain struct the Scenario holds (issue 25's
       // target allows the scenario sim's parameter headers, nothing else of sim/).
-      {"tools/io (scenario)", {"tools/io (scenario)", "models", "sim/simulation_params.hpp"}},
-      {"studies", {"studies", "sim", "models"}},
-      {"tools/io (writers)", {"tools/io (writers)", "tools/io (scenario)", "studies", "sim", "models"}},
-      {"tools/app", {"tools/app", "tools/io (writers)", "tools/io (scenario)", "studies", "sim", "models"}},
-      {"tools/cli", {"tools/cli", "tools/app", "tools/io (writers)", "tools/io (scenario)", "studies", "sim", "models"}},
-      {"python", {"python", "tools/app", "tools/io (writers)", "tools/io (scenario)", "studies", "sim", "models"}},
+      {"scenario", {"scenario", "models", "sim/simulation_params.hpp"}},
+      {"studies", {"studies", "scenario", "sim", "models"}},
+      {"io", {"io", "scenario", "studies", "sim", "models"}},
+      {"app", {"app", "io", "scenario", "studies", "sim", "models"}},
+      {"cli", {"cli", "app", "io", "scenario", "studies", "sim", "models"}},
+      {"python", {"python", "app", "io", "scenario", "studies", "sim", "models"}},
       {"tests", {"*"}},
       {"bench", {"*"}},
       {"fuzz", {"*"}},
@@ -59,16 +53,11 @@ std::string_view LayerOf(std::string_view path) {
   const auto under = [&](std::string_view folder) { return path.starts_with(folder); };
   if (under("models/")) return "models";
   if (under("sim/")) return "sim";
+  if (under("scenario/")) return "scenario";
   if (under("studies/")) return "studies";
-  if (under("tools/io/")) {
-    const std::string_view name = path.substr(std::string_view("tools/io/").size());
-    const std::string_view stem = name.substr(0, name.find('.'));
-    const bool scenario = std::find(kScenarioLibraryStems.begin(), kScenarioLibraryStems.end(), stem) !=
-                          kScenarioLibraryStems.end();
-    return scenario ? "tools/io (scenario)" : "tools/io (writers)";
-  }
-  if (under("tools/app/")) return "tools/app";
-  if (under("tools/cli/")) return "tools/cli";
+  if (under("io/")) return "io";
+  if (under("app/")) return "app";
+  if (under("cli/")) return "cli";
   if (under("python/")) return "python";
   if (under("tests/")) return "tests";
   if (under("bench/")) return "bench";
@@ -77,19 +66,19 @@ std::string_view LayerOf(std::string_view path) {
 }
 
 /// Arrows issue 25 forbids for good: no row of Layers() may allow them and no known deviation may
-/// excuse them. The front ends call tools/app and tools/io, never each other, so they cannot drift.
+/// excuse them. The front ends call app/ and io/, never each other, so they cannot drift.
 struct Arrow {
   std::string_view from;
   std::string_view to;
 };
 constexpr Arrow kForbiddenArrows[] = {
-    {"python", "tools/cli"},
-    {"tools/app", "tools/cli"},
-    {"tools/io (writers)", "tools/cli"},
-    {"tools/io (scenario)", "tools/io (writers)"},
-    {"studies", "tools/io (writers)"},
-    {"studies", "tools/cli"},
-    {"sim", "tools/io (scenario)"},
+    {"python", "cli"},
+    {"app", "cli"},
+    {"io", "cli"},
+    {"scenario", "io"},
+    {"studies", "io"},
+    {"studies", "cli"},
+    {"sim", "scenario"},
     {"sim", "studies"},
     {"models", "sim"},
 };
@@ -99,17 +88,9 @@ struct KnownDeviation {
   std::string_view file;
   std::string_view header;
 };
-constexpr KnownDeviation kKnownDeviations[] = {
-    // studies -> the scenario library: the problem description (Scenario, its key table, the
-    // rules, "did you mean") lives under tools/io. Issue 25 moves it to its own layer, scenario/,
-    // below studies; these arrows are then the rule "studies -> scenario".
-    {"studies/assess.hpp", "tools/io/scenario.hpp"},
-    {"studies/montecarlo.hpp", "tools/io/scenario.hpp"},
-    {"studies/montecarlo.cpp", "tools/io/scenario_schema.hpp"},
-    {"studies/sweep.hpp", "tools/io/scenario.hpp"},
-    {"studies/sweep.cpp", "tools/io/scenario_schema.hpp"},
-    {"studies/sweep.cpp", "tools/io/suggestions.hpp"},
-};
+// None today: the studies -> scenario arrows of the tree before the move (when the scenario was
+// under the I/O folder) are the rule "studies -> scenario" since scenario/ is a layer of its own.
+const std::vector<KnownDeviation> kKnownDeviations = {};
 
 /// Outside libraries the lower layers must not include (models: pure functions, no I/O, no logs;
 /// sim: the engine; studies: nothing reads a file or prints). A name ending in '/' is a prefix.
@@ -125,7 +106,7 @@ constexpr std::array<std::string_view, 2> kSundialsFiles = {"sim/ode_integrator.
 struct Include {
   std::string file;    // from the source root: "studies/sweep.cpp"
   int line = 0;
-  std::string header;  // as written: "tools/io/scenario.hpp", "fmt/format.h"
+  std::string header;  // as written: "scenario/scenario.hpp", "fmt/format.h"
   bool quoted = false;
 };
 
@@ -135,7 +116,7 @@ std::vector<Include> ReadIncludes(const fs::path& root, int& files) {
   files = 0;
   const std::set<std::string> extensions = {".cpp", ".hpp", ".h", ".cc", ".hh", ".ipp", ".inc"};
   std::vector<std::string> paths;
-  for (const char* folder : {"models", "sim", "studies", "tools", "python", "tests", "bench", "fuzz"}) {
+  for (const char* folder : {"models", "sim", "scenario", "studies", "io", "app", "cli", "python", "tests", "bench", "fuzz"}) {
     for (const fs::directory_entry& entry : fs::recursive_directory_iterator(root / folder)) {
       if (entry.is_regular_file() && extensions.contains(entry.path().extension().string())) {
         paths.push_back(entry.path().lexically_relative(root).generic_string());
@@ -243,7 +224,7 @@ TEST_F(Layering, EveryIncludeFollowsAnArrowOfTheLayers) {
 }
 
 // The arrows issue 25 forbids stay forbidden: Layers() does not allow them, no known deviation
-// excuses one, and no file has one (python -> tools/cli: the module links coldgas::app, not
+// excuses one, and no file has one (python -> cli: the module links coldgas::app, not
 // coldgas::cli).
 TEST_F(Layering, NoForbiddenArrowIsAllowedOrExcused) {
   for (const Arrow& arrow : kForbiddenArrows) {

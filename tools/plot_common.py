@@ -1,6 +1,6 @@
 """What the plotting scripts (tools/plot_*.py) share: reading a coldgas HDF5 file and its
 attributes, the scenario kept in it, describing a figure in text (--describe), and writing the
-image the way coldgas writes its files (tools/io/output_file.hpp), with the same exit statuses:
+image the way coldgas writes its files (io/output_file.hpp), with the same exit statuses:
 
   2  bad input: no such file, not the file the script reads, an -o that is not a regular file
      (a FIFO, a device, a directory) or is in a missing or read-only directory -- found before

@@ -2,7 +2,7 @@
 paths of any kind the command line accepts (str, bytes, os.PathLike, non-UTF-8 names), set= values
 the loader refuses with its own message, scalar or array tank states with the command line's
 refusal of non-physical ones, the integer arguments' ranges from the one table both use
-(tools/app/arguments.hpp), and ^C between Monte Carlo runs."""
+(app/arguments.hpp), and ^C between Monte Carlo runs."""
 import json
 import math
 import os

@@ -21,7 +21,7 @@ def without(summary, *keys):
 def test_blowdown_equals_the_command_line_and_its_file(tmp_path):
     path = tmp_path / "haque.h5"
     got = coldgas.blowdown(HAQUE, path=path)
-    # Exact equality: the same functions run and describe both (tools/app/blowdown_run.hpp).
+    # Exact equality: the same functions run and describe both (app/blowdown_run.hpp).
     expected = cli_json("blowdown", HAQUE)
     assert without(got, "timeseries", "output") == without(expected, "output")
     assert got["output"] == str(path)

@@ -2,7 +2,7 @@
 cannot solve raises coldgas.NoSolutionError. All derive from coldgas.Error.
 
 coldgas.NumericalError (exit status 4) has no real input here: the scenario schema bounds every key
-so that the model never fails numerically (tests/tools/io/scenario_bounds_test.cpp asserts it for
+so that the model never fails numerically (tests/scenario/scenario_bounds_test.cpp asserts it for
 every key at both ends of its range), and no combination tried (tolerances at 1e-15 with every
 integrator, extreme disturbance torques, relaxation at tau = 1e-3 s) produced one. Only its place
 in the hierarchy is tested."""
@@ -52,7 +52,7 @@ def test_bad_toml_text_is_a_scenario_error():
 
 
 def test_no_solution_is_a_no_solution_error_with_the_cli_message():
-    # The command line test's case (tests/tools/cli/size_command_test.cpp): a throat too wide.
+    # The command line test's case (tests/cli/size_command_test.cpp): a throat too wide.
     overrides = {"design.throat_diameter_m": 0.005, "design.stagnation_pressure_Pa": 3e5, "design.thrust_N": 0.8}
     args = [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
     expected = cli_error_message("size", DEFAULT, *args, expect=EXIT_NO_SOLUTION)

@@ -27,7 +27,7 @@ def test_montecarlo_equals_the_command_line_and_its_file(tmp_path):
 
 
 def test_montecarlo_of_a_timeline_equals_the_command_line_and_its_file(tmp_path):
-    # tests/data/timeline_one_axis.toml (four days in one axis): the same tools/app SizeForReplay and
+    # tests/data/timeline_one_axis.toml (four days in one axis): the same app/ SizeForReplay and
     # studies::RunRange as `coldgas montecarlo`, so the same numbers, the timeline's columns included.
     timeline = str(SOURCE_DIR / "tests" / "data" / "timeline_one_axis.toml")
     result = coldgas.montecarlo(timeline, runs=4, seed=5, threads=2)

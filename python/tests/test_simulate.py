@@ -125,7 +125,7 @@ def test_three_axis_arrays_equal_the_hdf5_datasets(tmp_path):
 
 
 # Issue 26 item 1: Python flies the as-built system ([as_built] in set= and in the file) as the
-# command line does, through the one pipeline (tools/app/simulate_run.hpp). Before, Python replayed
+# command line does, through the one pipeline (app/simulate_run.hpp). Before, Python replayed
 # the design itself: 1000 corrections supported with 90 % of the gas loaded, where the command line
 # supports 897. Each variant: the JSON equal (bar the wall time) and every /corrections/ dataset
 # of `simulate -o` equal, bit for bit (the same replay, the same doubles).
@@ -172,7 +172,7 @@ def test_a_file_with_as_built_equals_the_command_line(tmp_path):
 
 def test_valve_ramps_and_a_leak_equal_the_command_line_and_the_file(tmp_path):
     """Issue 22: with ramps and a leak the dict is `simulate --json` (leaked_gas_kg included), and
-    its corrections' leaked_gas_kg is the file's /corrections/leaked_gas_kg (tools/io/result_file.cpp
+    its corrections' leaked_gas_kg is the file's /corrections/leaked_gas_kg (io/result_file.cpp
     writes it; read here by h5py), summing to the end of life's leaked_gas_kg."""
     sets = {"thrusters.valve_opening_time_s": 0.003, "thrusters.valve_closing_time_s": 0.005,
             "tank.leak_rate_scc_per_s": 1e-3, "simulation.corrections": 40}
@@ -192,7 +192,7 @@ def test_valve_ramps_and_a_leak_equal_the_command_line_and_the_file(tmp_path):
 
 
 def test_a_timeline_of_slews_flies_as_the_command_line():
-    # scenarios/examples/timeline_slews.toml goes through the same tools/app/simulate_run pipeline:
+    # scenarios/examples/timeline_slews.toml goes through the same app/simulate_run pipeline:
     # the dict is `coldgas simulate --json` (its `budget` included), one corrections row per slew.
     example = str(pathlib.Path(DEFAULT).parent / "examples" / "timeline_slews.toml")
     result = coldgas.simulate(example)

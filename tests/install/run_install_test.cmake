@@ -12,7 +12,7 @@ file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(installed bin/coldgas lib/cmake/coldgas/coldgasConfig.cmake lib/cmake/coldgas/coldgasConfigVersion.cmake
-        include/coldgas/models/sizing.hpp include/coldgas/tools/io/scenario.hpp share/coldgas/scenarios/default.toml)
+        include/coldgas/models/sizing.hpp include/coldgas/scenario/scenario.hpp share/coldgas/scenarios/default.toml)
   if(NOT EXISTS ${prefix}/${installed})
     message(FATAL_ERROR "not installed: ${installed}")
   endif()

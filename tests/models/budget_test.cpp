@@ -8,7 +8,7 @@
 
 #include "models/budget.hpp"
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {

@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {

@@ -13,7 +13,7 @@
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
 #include "models/tank.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {

@@ -14,7 +14,7 @@
 #include "models/maneuver.hpp"
 #include "models/nozzle.hpp"
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {

@@ -12,7 +12,7 @@
 #include "sim/plant_factory.hpp"
 #include "sim/recorders.hpp"
 #include "sim/simulator.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim::activity_support {
 

@@ -21,9 +21,9 @@
 #include "models/real_gas.hpp"
 #include "models/real_gas_nozzle.hpp"
 #include "sim/blowdown.hpp"
-#include "tools/io/blowdown_scenario.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/scenario_schema.hpp"
+#include "scenario/blowdown_scenario.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_schema.hpp"
 #include "models/errors.hpp"
 
 namespace coldgas::sim {

@@ -25,9 +25,9 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/blowdown.hpp"
-#include "tools/io/blowdown_file.hpp"
-#include "tools/io/blowdown_scenario.hpp"
-#include "tools/io/scenario.hpp"
+#include "io/blowdown_file.hpp"
+#include "scenario/blowdown_scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

@@ -15,7 +15,7 @@
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

@@ -50,7 +50,7 @@ std::vector<NozzleMount> Cube(double arm_m, bool wide_plus_z = false) {
   return out;
 }
 
-/// The scenario's layout made explicit with `nozzles`, as the loader sets it (tools/io/scenario.cpp
+/// The scenario's layout made explicit with `nozzles`, as the loader sets it (scenario/scenario.cpp
 /// ReadNozzles), after the sizing (the design stays the couples' of N_b = 4).
 std::function<void(Scenario&)> Explicit(std::vector<NozzleMount> nozzles) {
   return [nozzles](Scenario& s) {

@@ -15,7 +15,7 @@
 #include "sim/mission.hpp"
 #include "tests/sim/replay_support.hpp"
 #include "tests/models/ideal_gas_fluid.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

@@ -18,7 +18,7 @@
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
 #include "sim/records.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

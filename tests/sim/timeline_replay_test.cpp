@@ -23,7 +23,7 @@
 #include "sim/mission.hpp"
 #include "sim/records.hpp"
 #include "sim/recorders.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

@@ -13,7 +13,7 @@
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
 #include "tests/sim/replay_support.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

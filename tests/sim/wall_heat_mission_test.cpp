@@ -14,7 +14,7 @@
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
 #include "tests/sim/replay_support.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
 namespace {

@@ -16,7 +16,7 @@
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
 #include "studies/assess.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::studies {
 namespace {

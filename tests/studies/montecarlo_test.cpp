@@ -25,7 +25,7 @@
 #include "models/as_built.hpp"
 #include "models/sizing.hpp"
 #include "sim/recorder.hpp"
-#include "tools/io/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas::studies {
 namespace {

@@ -1,4 +1,4 @@
-// coldgas optimize (studies/optimize.hpp, tools/app/optimize_study.hpp, tools/cli/optimize_command.hpp):
+// coldgas optimize (studies/optimize.hpp, app/optimize_study.hpp, cli/optimize_command.hpp):
 // the optimiser on a problem with a closed-form optimum and shadow price, then on the default
 // scenario against a fine sweep, a bracketing search, moved limits, thread counts and grids, then
 // the command line.
@@ -29,11 +29,11 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
-#include "tools/app/optimize_study.hpp"
-#include "tools/cli/optimize_command.hpp"
-#include "tools/io/scenario_schema.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "app/optimize_study.hpp"
+#include "cli/optimize_command.hpp"
+#include "scenario/scenario_schema.hpp"
+#include "scenario/scenario.hpp"
+#include "io/sizing_report.hpp"
 
 namespace coldgas {
 namespace {

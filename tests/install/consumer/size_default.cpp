@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "models/sizing.hpp"
-#include "tools/io/scenario.hpp"
-#include "tools/io/sizing_report.hpp"
+#include "scenario/scenario.hpp"
+#include "io/sizing_report.hpp"
 
 int main() {
   const coldgas::Scenario scenario = coldgas::LoadScenario(COLDGAS_SCENARIOS_DIR "/default.toml");

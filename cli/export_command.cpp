@@ -1,0 +1,21 @@
+// coldgas export gmat|basilisk (cli/export_command.hpp): the text of app/exports.hpp on
+// standard output, or its file.
+#include "cli/export_command.hpp"
+
+#include <iostream>
+#include <string>
+
+namespace coldgas {
+
+int RunExport(const ExportArgs& args) {
+  const ExportRequest request{args.target, args.scenario.path, args.scenario.overrides, args.output_path, args.format};
+  const std::string text = ExportText(request);
+  if (args.output_path.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  WriteExport(request, text);
+  return 0;
+}
+
+}  // namespace coldgas

@@ -1,0 +1,35 @@
+# The writers (coldgas::io): what goes out. The HDF5 result, sweep, Monte Carlo and blowdown files,
+# the size JSON and report, the HTML report and its SVG plots, output paths that are complete or
+# absent (docs/results-format.md).
+# HDF5 for the writers (CMakeLists.txt, COLDGAS_STATIC_DEPENDENCIES): the archive where an
+# executable links them, the shared library elsewhere (the Python module).
+add_library(coldgas_hdf5 INTERFACE)
+add_library(coldgas::hdf5 ALIAS coldgas_hdf5)
+if(COLDGAS_STATIC_DEPENDENCIES)
+  set(coldgas_executable "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+  target_link_libraries(coldgas_hdf5 INTERFACE
+    "$<${coldgas_executable}:${coldgas_hdf5_archive};${coldgas_sz_archive};${coldgas_aec_archive};${coldgas_z_archive};${CMAKE_DL_LIBS};m>"
+    "$<$<NOT:${coldgas_executable}>:hdf5::hdf5>" Threads::Threads)
+  target_include_directories(coldgas_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(coldgas_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+else()
+  target_link_libraries(coldgas_hdf5 INTERFACE hdf5::hdf5)
+endif()
+
+add_library(coldgas_io
+  output_file.cpp    # output paths, temporaries renamed into place, their removal on signals
+  hdf5_file.cpp      # the HDF5 writing the result and sweep files share
+  sweep_file.cpp     # the sweep file, HDF5 or CSV (docs/results-format.md)
+  montecarlo_file.cpp # the Monte Carlo file: /runs/ and /summary/ (docs/results-format.md)
+  result_file.cpp    # HDF5 result file writer (docs/results-format.md)
+  sizing_report.cpp  # the size JSON object and the readable sizing report
+  sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
+  blowdown_file.cpp  # coldgas blowdown: the measured pressure CSV in, the HDF5 file out
+  svg_plot.cpp       # inline SVG line plots (axes, ticks, legend) for the HTML report
+  html_report.cpp    # coldgas report: the design report as one self-contained HTML page
+)
+add_library(coldgas::io ALIAS coldgas_io)
+target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coldgas>)
+target_link_libraries(coldgas_io PUBLIC coldgas::scenario coldgas::studies coldgas::sim
+  nlohmann_json::nlohmann_json coldgas::fmt coldgas::hdf5)
+target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
