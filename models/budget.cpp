@@ -7,6 +7,7 @@
 
 #include "models/cost.hpp"
 #include "models/maneuver.hpp"
+#include "models/roots.hpp"
 #include "models/thruster_selection.hpp"
 
 namespace coldgas {
@@ -230,6 +231,27 @@ AxisPulse PulseAbout(const BudgetInputs& in, int axis, double sign) {
   return {set.nozzles, set.nozzles > 0 ? set.torque_along_axis_per_N / set.nozzles : 0.0};
 }
 
+double GasLeftWithLeak(double load_kg, double leak_kg_per_s, double end_s, const std::vector<TimedGas>& spent) {
+  const double lambda = leak_kg_per_s / load_kg;
+  double left_kg = load_kg * std::exp(-lambda * end_s);
+  for (const TimedGas& g : spent) {
+    if (g.time_s <= end_s) left_kg -= g.gas_kg * std::exp(-lambda * (end_s - g.time_s));
+  }
+  return left_kg;
+}
+
+double TimelineLeakGas(const std::vector<TimedGas>& spent, double residual_fraction, double leak_kg_per_s,
+                       double duration_s) {
+  if (!(leak_kg_per_s > 0.0) || !(duration_s > 0.0)) return 0.0;
+  double gas_kg = 0.0;
+  for (const TimedGas& g : spent) gas_kg += g.gas_kg;
+  const auto excess = [&](double leaked_kg) {
+    const double load_kg = (gas_kg + leaked_kg) / (1.0 - residual_fraction);  // m_i, eq. 4.51
+    return GasLeftWithLeak(load_kg, leak_kg_per_s, duration_s, spent) - residual_fraction * load_kg;
+  };
+  return FindRoot(excess, 0.0, leak_kg_per_s * duration_s, "the timeline's leak budget (models/budget.hpp TimelineLeakGas)");
+}
+
 BudgetInputs TimelineBudgetInputs(const SystemParams& s, const SizingResult& r,
                                   const std::optional<std::array<double, 9>>& inertia_tensor_kgm2) {
   BudgetInputs in;
@@ -244,6 +266,7 @@ BudgetInputs TimelineBudgetInputs(const SystemParams& s, const SizingResult& r,
   in.thrust_N = r.thrust_N;
   in.mass_flow_kg_per_s = r.mass_flow_kg_per_s;
   in.nozzle_torque_per_N = s.thrusters.nozzle_torque_per_N;
+  in.leak_kg_per_s = r.leak_mass_flow_kg_per_s;
   return in;
 }
 
@@ -275,6 +298,7 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
 
   const double coast_factor = s.model.time_cost_doubled ? 2.0 : 1.0;  // digest sec. 8 item 3
   GasLoad load;
+  std::vector<TimedGas> spent;  // each entry's gas at the latest time it is spent (TimelineLeakGas)
   std::vector<CorrectionTiming> slew_timings;  // for the criteria of every slew
   for (std::size_t index = 0; index < s.timeline.size(); ++index) {
     const Maneuver& m = s.timeline[index];
@@ -298,6 +322,10 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
         load.time_cost += m.count * s.mission.cost / s.mission.duration_s *
                           (timing.firing_time_s + coast_factor * b / timing.firing_time_s);  // eq. 4.49's time term
         slew_timings.push_back(timing);
+        for (int k = 0; k < m.count; ++k) {
+          const double interval_s = m.interval_s.value_or((s.mission.duration_s - m.start_s) / m.count);
+          spent.push_back({m.start_s + k * interval_s + timing.correction_time_s, line.gas_per_slew_kg});
+        }
         break;
       }
       case ManeuverKind::kHold:
@@ -312,16 +340,23 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
           for (int i = 0; i < 3; ++i) nozzles += (PulseAbout(in, i, 1.0).nozzles + PulseAbout(in, i, -1.0).nozzles) / 6.0;
           line.pulses = line.gas_kg / (nozzles * r.mass_flow_kg_per_s * m.pulse_s);
         }
+        spent.push_back({m.end_s, line.gas_kg});
         break;
       case ManeuverKind::kDetumble:
         line.gas_kg = DetumbleGas(in, m);
+        spent.push_back({m.start_s, line.gas_kg});
         break;
     }
     load.gas_used_kg += line.gas_kg;
     out.budget.push_back(line);
   }
   out.budget_gas_kg = load.gas_used_kg;
-  if (s.timeline.size() == 1) return out;  // the report's mission: SizeDesign's load, tank and cost
+  if (s.timeline.size() == 1) {  // the report's mission: SizeDesign's load, tank and cost (its leak budget)
+    out.leaked_gas_kg = r.leaked_gas_kg;
+    return out;
+  }
+  load.leaked_gas_kg = TimelineLeakGas(spent, r.residual_fraction, r.leak_mass_flow_kg_per_s, s.mission.duration_s);
+  out.leaked_gas_kg = load.leaked_gas_kg;
 
   SizeForLoad(reference, load, r);
   // The criteria of the design sized for the load, the firing time and the correction time at the

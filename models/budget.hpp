@@ -70,6 +70,7 @@ struct BudgetInputs {
   double mass_flow_kg_per_s = 0.0;      // mdot, one nozzle's (eq. 4.45)
   // thrusters.layout = "explicit": each nozzle's r x d per newton (ThrusterParams); empty: the couples.
   std::vector<std::array<double, 3>> nozzle_torque_per_N;
+  double leak_kg_per_s = 0.0;           // mdot_0 of tank.leak_rate_scc_per_s (models/leak.hpp); 0: none
 };
 
 /// A hold's pulse or a detumble's jet about body axis i (0-2) with the sign s (+1, -1): the nozzles
@@ -124,6 +125,27 @@ double HoldAxisExcessGas(const BudgetInputs& in, const Maneuver& hold, int axis)
 /// Detumble: sum over the axes of (|H_i| - I_ii omega_th)^+ / (R_a c), H = I omega_0.
 double DetumbleGas(const BudgetInputs& in, const Maneuver& detumble);
 
+/// The leak over a timeline (tank.leak_rate_scc_per_s, models/leak.hpp), in closed form for the
+/// report's isothermal-rest tank: between the activities the gas re-warms to T_i, so p = m R T_i / V
+/// and the leak is lambda m, lambda = mdot_0 / m_i (p_0 = p_i). With the activities' gas g(t),
+///   dm/dt = -lambda m - g(t):   m(T) = m_i exp(-lambda T) - int_0^T g(s) exp(-lambda (T - s)) ds.
+/// The budget spends each entry's gas at the latest time it can be spent (TimedGas): a slew's m_s
+/// at its end t_k + t_f, a hold's line at its window's end, a detumble's at its start (its own
+/// seconds left out: lambda t g, ~1e-9 of g). Gas spent later leaks longer before it goes, so
+///   m(T) >= m_i exp(-lambda T) - sum_k g_k exp(-lambda (T - t_k))          (GasLeftWithLeak)
+/// (and a jet's cold tank, at a lower pressure than T_i's, leaks less). The load with the leak is
+/// the m_i = (G + L) / (1 - x_m) (eq. 4.51 with G + L, G = sum g_k) that leaves x_m m_i at T by it:
+/// the root L in (0, mdot_0 T] (at L = 0 the right side is below x_m m_i, at L = mdot_0 T above,
+/// since m_i exp(-lambda T) >= m_i - mdot_0 T). With a margin, m_i (1 + margin) leaks less than L
+/// (lambda = mdot_0 / m_i smaller). 0 without a leak.
+struct TimedGas {
+  double time_s = 0.0;  // mission time it is spent by
+  double gas_kg = 0.0;
+};
+double GasLeftWithLeak(double load_kg, double leak_kg_per_s, double end_s, const std::vector<TimedGas>& spent);
+double TimelineLeakGas(const std::vector<TimedGas>& spent, double residual_fraction, double leak_kg_per_s,
+                       double duration_s);
+
 /// One line of the budget: one [[maneuver]] entry.
 struct BudgetLine {
   ManeuverKind kind = ManeuverKind::kSlew;
@@ -148,7 +170,8 @@ struct BudgetLine {
 struct TimelineSizing {
   SizingResult design;
   std::vector<BudgetLine> budget;
-  double budget_gas_kg = 0.0;  // sum of the lines: m_i (1 - x_m) / (1 + margin)
+  double budget_gas_kg = 0.0;  // sum of the lines: m_i (1 - x_m) / (1 + margin) less leaked_gas_kg
+  double leaked_gas_kg = 0.0;  // the leak over the mission (TimelineLeakGas; 0 without a leak)
 };
 
 /// What the closed forms take of a design `r` sized (or as built) for the scenario `s`: its tensor
@@ -160,7 +183,8 @@ BudgetInputs TimelineBudgetInputs(const SystemParams& s, const SizingResult& r,
 ///  - the nozzle, x_m, p_i, T_f and the design's t_1 are the report's equations for the first slew
 ///    entry's angle and firing time, with N_c the timeline's number of slews (eq. 4.17-4.19: the
 ///    end-of-life expansion is one slew's share of the slews' gas);
-///  - each entry's gas by its closed form; the load m_i = (1 + margin) sum / (1 - x_m), its tank
+///  - each entry's gas by its closed form; the load m_i = (1 + margin) (sum + L) / (1 - x_m) (L the
+///    leak over the mission, TimelineLeakGas; 0 without a leak), its tank
 ///    at p_i and C_T as eq. 4.49 with the load (eq. 4.51-4.56), the time out of service of every
 ///    slew (N_c C_m t_f / T_m per entry; holds and detumbles are the satellite in service);
 ///  - the criteria with min_firing_time and max_correction_time at the slew that binds.

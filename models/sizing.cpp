@@ -351,10 +351,12 @@ void SizeGasAndTank(const SystemParams& s, const CostInputs& cost, SizingResult&
   r.effective_firing_time_s = PulseEffectiveTime(valve, r.firing_time_s);
   r.minimum_impulse_bit_Ns = PulseImpulse(valve, r.thrust_N, s.thrusters.min_on_time_s);
   if (load != nullptr) {
-    // A timeline's budget (models/budget.hpp), with instantaneous valves and no leak (the loader
-    // refuses a timeline with either: not yet, issue 21).
-    r.total_cost = TotalCostForLoad(cost, r.residual_fraction, load->gas_used_kg, load->time_cost);
-    r.initial_gas_mass_kg = load->gas_used_kg / (1.0 - r.residual_fraction);  // eq. 4.51 with the budget
+    // A timeline's budget (models/budget.hpp), with instantaneous valves (the loader refuses ramps
+    // with a timeline: not yet) and the leak's gas over the mission (TimelineLeakGas; + 0 without).
+    const double carried_kg = load->gas_used_kg + load->leaked_gas_kg;
+    r.total_cost = TotalCostForLoad(cost, r.residual_fraction, carried_kg, load->time_cost);
+    r.initial_gas_mass_kg = carried_kg / (1.0 - r.residual_fraction);  // eq. 4.51 with the budget
+    r.leaked_gas_kg = load->leaked_gas_kg;
   } else {
     r.total_cost = TotalCost(cost, r.residual_fraction, r.firing_time_s, s.model);  // eq. 4.49
     r.gas_per_correction_kg = nb * r.mass_flow_kg_per_s * r.effective_firing_time_s;                         // eq. 4.50

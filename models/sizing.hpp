@@ -133,9 +133,10 @@ const Criterion* FindCriterion(const SizingResult& design, CriterionId id);
 struct GasLoad {
   double gas_used_kg = 0.0;
   double time_cost = 0.0;
+  double leaked_gas_kg = 0.0;  // the leak's budget (models/budget.hpp TimelineLeakGas): m_i carries it too
 };
 /// Sizes the load, the tank and C_T of a sized design for `load` instead of N_c m_s (eq. 4.51-4.56
-/// with m_i = (1 + margin) gas_used / (1 - x_m), at the design's x_m and p_i; C_T by
+/// with m_i = (1 + margin) (gas_used + leaked) / (1 - x_m), at the design's x_m and p_i; C_T by
 /// TotalCostForLoad, a COPV's by eq. 3.23 with its masses). The criteria are left to the caller.
 void SizeForLoad(const SystemParams& scenario, const GasLoad& load, SizingResult& design);
 

@@ -286,8 +286,8 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
   const auto has = [&](ManeuverKind kind) {
     return std::any_of(scenario.timeline.begin(), scenario.timeline.end(), [&](const Maneuver& m) { return m.kind == kind; });
   };
-  if (has(ManeuverKind::kHold)) dict["hold"] = Table(sim::HoldDayFields(), recorder->hold_days);
-  if (has(ManeuverKind::kDetumble)) dict["detumble"] = Table(sim::DetumbleFields(), recorder->detumbles);
+  if (has(ManeuverKind::kHold)) dict["hold"] = Table(sim::HoldDayFields(scenario.tank.leak_rate_scc_per_s > 0.0), recorder->hold_days);
+  if (has(ManeuverKind::kDetumble)) dict["detumble"] = Table(sim::DetumbleFields(scenario.tank.leak_rate_scc_per_s > 0.0), recorder->detumbles);
   if (scenario.simulation.output == OutputLevel::kFull) {
     py::dict timeseries = Table(sim::SampleFields(), recorder->samples);
     if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {

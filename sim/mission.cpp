@@ -455,7 +455,22 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
   // the timeline there.
   std::optional<std::string> ran_out;
   double ran_out_s = 0.0;
+  // The leak's ledger (sim/blocks/leak.hpp): each row (a slew's, a hold's day, a detumble's) has
+  // the gas leaked since the previous row's end, so that the rows' sum is the leak by the last one's.
+  const auto leaked_kg = [&] { return plant.leak ? context.x[static_cast<std::size_t>(plant.leak->leaked)] : 0.0; };
+  double leaked_before_kg = 0.0;
   const auto tally = [&](int e, ActivityOutcome outcome) {
+    if (plant.leak) {  // the gap before the activity into its first row
+      double rows_kg = outcome.leaked_gas_kg;
+      for (const HoldDayRow& day : outcome.days) rows_kg += day.leaked_gas_kg;
+      const double gap_kg = leaked_kg() - leaked_before_kg - rows_kg;
+      if (outcome.days.empty()) {
+        outcome.leaked_gas_kg += gap_kg;
+      } else {
+        outcome.days.front().leaked_gas_kg += gap_kg;
+      }
+      leaked_before_kg = leaked_kg();
+    }
     EntryLedger& line = result.timeline[static_cast<std::size_t>(e)];
     // Each day's closed form over the row's span (the budget's, additive in the window); the
     // detumble's is its line.
@@ -527,7 +542,7 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
   };
 
   bool all_supported = true;
-  double leaked_before_kg = 0.0;
+  std::vector<TimedGas> spent;  // the closed forms flown, at the latest time each is spent (with a leak)
   double at_s = 0.0;  // the mission time the context has reached
   Eigen::Vector3d axis = mission_axis;
   int n = 0;
@@ -547,6 +562,7 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
       // The wall's film at the detumble's start (a detumble at t = 0 follows no gap that set it).
       if (plant.wall) context.film = plant.wall->Film(plant.tank, context.x.data());
       const ActivityOutcome outcome = f.activity->Fly(context, event.start_s, next_s);
+      spent.push_back({event.start_s, budget[static_cast<std::size_t>(event.entry)].gas_kg});
       tally(event.entry, outcome);
       if (ran_out) break;
       hold_where_it_is();
@@ -559,8 +575,12 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
       plant.attitude->SetCorrectionAxis(axis, couples_along_inertia);
     }
     CorrectionOutcome flown;
+    const double leaked_at_start_kg = leaked_kg();
     CorrectionRecord row = slew.Fly(context, *f.slew, n, event.start_s, f.firing_s, f.coast_s, m.angle_rad,
                                     leaked_before_kg, flown);
+    const double leaked_in_slew_kg = leaked_kg() - leaked_at_start_kg;  // the leak's, not the jets' (0 without)
+    spent.push_back({event.start_s + budget[static_cast<std::size_t>(event.entry)].correction_time_s,
+                     budget[static_cast<std::size_t>(event.entry)].gas_per_slew_kg});
     row.entry = event.entry;
     row.closed_form_gas_kg = budget[static_cast<std::size_t>(event.entry)].gas_per_slew_kg;
     recorder.OnCorrection(row);
@@ -582,27 +602,30 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
     }
     if (n <= result.end_of_life_correction) result.end_of_life = row.end;  // the last slew flown, if fewer
     ++line.count;
-    line.replay_gas_kg += row.gas_used_kg;
+    line.replay_gas_kg += row.gas_used_kg - leaked_in_slew_kg;  // the jets' gas, as a hold's and a detumble's
     line.pulses += 2;  // the two jets
     line.worst_pointing_error_rad = std::max(line.worst_pointing_error_rad, error_rad);
     hold_after_slew(f.axis, m.angle_rad);
     // The rest to the next event: to this entry's next slew exactly one interval on (the report's
-    // schedule), else to the next event's start; after the last, only a hold's window.
+    // schedule), else to the next event's start; after the last, only a hold's window, or with a
+    // leak the rest to the mission's end (the leak takes gas to the end).
     at_s = event.start_s + flown.end_s;
     const double rest_end_s = !last && events[i + 1].entry == event.entry
                                   ? f.interval_s
                                   : next_s - event.start_s;
     if (!covered_by_hold(at_s, event.start_s + rest_end_s)) {
-      if (!last) rests.Fly(context, flown.end_s, rest_end_s);
+      if (!last || (plant.leak && rest_end_s > flown.end_s)) rests.Fly(context, flown.end_s, rest_end_s);
     } else {
       fly_gap(at_s, event.start_s + rest_end_s);
       if (ran_out) break;
     }
     at_s = next_s;  // the gap to the next event flown
   }
-  if (!ran_out && at_s < mission_s && covered_by_hold(at_s, mission_s)) {  // a hold after the last event (a detumble)
+  // A hold after the last event (a detumble), or with a leak the rest to the mission's end.
+  if (!ran_out && at_s < mission_s && (covered_by_hold(at_s, mission_s) || plant.leak)) {
     fly_gap_from(at_s, mission_s);
   }
+  if (plant.leak) result.leaked_gas_kg = leaked_kg();  // by the timeline's end (where it stopped)
   // A timeline the tank ended before slew N_c: its end of life is the last slew flown.
   result.end_of_life_correction = std::min(result.end_of_life_correction, n);
   // The end: the tank against the gas loaded less the closed forms of what was flown.
@@ -621,6 +644,21 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
     }
   }
   end.closed_form_gas_mass_kg = result.initial.gas_mass_kg - closed_spent_kg;
+  if (plant.leak) {
+    // With the leak, the budget's bound (models/budget.hpp TimelineLeakGas): the load decays as
+    // m_0 exp(-mdot_0 t / m_0) at T_i, each closed form flown spent at the latest time it can be
+    // (a slew's at its end, a hold's at its window's end or the timeline's, a detumble's at its start).
+    for (std::size_t e = 0; e < timeline.size(); ++e) {
+      const Maneuver& m = timeline[e];
+      if (m.kind != ManeuverKind::kHold || !(m.start_s < end.time_s)) continue;
+      Maneuver flown = m;
+      flown.end_s = std::min(m.end_s, end.time_s);
+      spent.push_back({flown.end_s, flown.end_s == m.end_s ? budget[e].gas_kg : HoldGas(budget_inputs, flown)});
+    }
+    for (TimedGas& g : spent) g.time_s = std::min(g.time_s, end.time_s);
+    end.closed_form_gas_mass_kg = GasLeftWithLeak(result.initial.gas_mass_kg, plant.leak->reference_mass_flow_kg_per_s,
+                                                  end.time_s, spent);
+  }
   result.timeline_end = end;
   if (ran_out) {
     result.termination = Termination::kDesignFailed;

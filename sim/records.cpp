@@ -122,6 +122,10 @@ constexpr RecordField<H> kHoldDayFields[] = {
      "jet on-time over the day's duration, the axes summed"},
     {"closed_form_gas_kg", "kg", ColumnType::kReal, [](const H& r) { return r.closed_form_gas_kg; }, nullptr,
      "the hold's budget over the row's day (models/budget.hpp HoldGas, the design the replay flies)"},
+    // Written only with a leak (HoldDayFields(true)): keep it last.
+    {"leaked_gas_kg", "kg", ColumnType::kReal, [](const H& r) { return r.leaked_gas_kg; }, nullptr,
+     "the gas the leak took over the row's day, the piece's first day also since the previous row's end "
+     "(tank.leak_rate_scc_per_s > 0 only)"},
 };
 
 constexpr RecordField<C> kTimelineSlewFields[] = {
@@ -184,6 +188,10 @@ constexpr RecordField<A> kDetumbleFields[] = {
      "1: the threshold reached; 0: the tank could not finish it"},
     {"closed_form_gas_kg", "kg", ColumnType::kReal, [](const A& r) { return r.closed_form_gas_kg; }, nullptr,
      "sum_i (|H_i| - I_ii omega_th)^+ / (R_a c), the budget line (models/budget.hpp DetumbleGas)"},
+    // Written only with a leak (DetumbleFields(true)): keep it last.
+    {"leaked_gas_kg", "kg", ColumnType::kReal, [](const A& r) { return r.leaked_gas_kg; }, nullptr,
+     "the gas the leak took since the previous row's end: the gap before it and the detumble "
+     "(tank.leak_rate_scc_per_s > 0 only)"},
 };
 
 }  // namespace
@@ -208,8 +216,14 @@ std::span<const RecordField<ClosedFormRecord>> ClosedFormFields() { return kClos
 std::span<const RecordField<Sample>> SampleFields() { return kSampleFields; }
 std::span<const RecordField<EventRecord>> EventFields() { return kEventFields; }
 std::span<const RecordVectorField<Sample>> SampleVectorFields() { return kSampleVectorFields; }
-std::span<const RecordField<HoldDayRow>> HoldDayFields() { return kHoldDayFields; }
-std::span<const RecordField<ActivityOutcome>> DetumbleFields() { return kDetumbleFields; }
+std::span<const RecordField<HoldDayRow>> HoldDayFields(bool leak) {
+  const std::span<const RecordField<HoldDayRow>> all = kHoldDayFields;
+  return leak ? all : all.first(all.size() - 1);
+}
+std::span<const RecordField<ActivityOutcome>> DetumbleFields(bool leak) {
+  const std::span<const RecordField<ActivityOutcome>> all = kDetumbleFields;
+  return leak ? all : all.first(all.size() - 1);
+}
 std::span<const RecordField<CorrectionRecord>> TimelineSlewFields() { return kTimelineSlewFields; }
 std::span<const RecordField<HoldTraceRow>> HoldTraceFields() { return kHoldTraceFields; }
 

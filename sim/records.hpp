@@ -142,10 +142,12 @@ std::span<const RecordField<Sample>> SampleFields();
 std::span<const RecordField<EventRecord>> EventFields();
 /// The samples' vector columns, written only in three axes (Sample::three_axis).
 std::span<const RecordVectorField<Sample>> SampleVectorFields();
-/// A timeline's holds: the columns of /hold/, one row per day of a hold (sim/profiles/activity.hpp).
-std::span<const RecordField<HoldDayRow>> HoldDayFields();
-/// A timeline's detumbles: the columns of /detumble/, one row per detumble.
-std::span<const RecordField<ActivityOutcome>> DetumbleFields();
+/// A timeline's holds: the columns of /hold/, one row per day of a hold (sim/profiles/activity.hpp);
+/// with `leak` also leaked_gas_kg, the last (as CorrectionFields).
+std::span<const RecordField<HoldDayRow>> HoldDayFields(bool leak = false);
+/// A timeline's detumbles: the columns of /detumble/, one row per detumble; with `leak` also
+/// leaked_gas_kg, the last.
+std::span<const RecordField<ActivityOutcome>> DetumbleFields(bool leak = false);
 /// /corrections/'s columns of a timeline's slews (written only with a [[maneuver]] timeline).
 std::span<const RecordField<CorrectionRecord>> TimelineSlewFields();
 /// /hold_trace/: the traced day's hold events (simulation.hold_trace_day).

@@ -24,6 +24,8 @@ struct HoldDayRow {
   double duty = 0.0;                        // jet on-time over the day's duration (all axes summed)
   double closed_form_gas_kg = 0.0;          // the hold's budget over [start_s, start_s + duration_s]
                                             // (models/budget.hpp HoldGas; the ledger's)
+  double leaked_gas_kg = 0.0;               // the leak over the day (tank.leak_rate_scc_per_s; the piece's first
+                                            // day also since the previous row's end, the ledger's)
 };
 
 /// One event of the traced day's hold (simulation.hold_trace_day; the /hold_trace/ row): every
@@ -64,6 +66,7 @@ struct ActivityOutcome {
   std::array<double, 3> initial_rate_rad_per_s{};
   std::array<double, 3> final_rate_rad_per_s{};
   double final_momentum_Nms = 0.0;  // |H| = |I omega| at the end
+  double leaked_gas_kg = 0.0;       // the leak over it (and since the previous row's end: the ledger's)
   bool completed = true;            // false: the tank could not finish it (then the mission ends)
   bool regulated = true;            // every jet regulated (p_0b held); false: the first jet that was not
                                     // (the tank at the design's residual, p = p_f) ended the activity

@@ -87,6 +87,8 @@ class DetumbleProfile {
     out.start_s = start_s;
     out.initial_rate_rad_per_s = detumble_.initial_rate_rad_per_s;
     SetRate(plant, x);
+    const auto leaked = [&] { return plant.leak ? x[at(plant.leak->leaked)] : 0.0; };
+    const double leaked_at_start_kg = leaked();
     const std::array<double, 3> inertia = attitude.AxisInertia();
     const int axes = attitude.three_axis() ? 3 : 1;
     ActivityJets jets;
@@ -159,6 +161,7 @@ class DetumbleProfile {
       }
     }
     out.end_s = t;
+    out.leaked_gas_kg = leaked() - leaked_at_start_kg;  // the jets' (the ledger adds the gap before it)
     out.time_to_threshold_s = t - start_s;
     out.final_rate_rad_per_s = BodyRate(plant, x);
     double h2 = 0.0;

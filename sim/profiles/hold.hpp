@@ -192,6 +192,25 @@ class HoldProfile {
     while (d + 1 < days && out.days[d].start_s + kHoldDay_s <= t) ++d;
     return d;
   }
+  /// The leak's gas (sim/blocks/leak.hpp, its ledger state `index`; -1: no leak) over one step of
+  /// the loop (a coast's rest, a pulse), added to the day's row at the step's end: every path out
+  /// of the step (continue, break) counts it.
+  class LeakTally {
+   public:
+    LeakTally(HoldDayRow& row, const std::vector<double>& x, int index)
+        : row_(row), x_(x), index_(index), start_kg_(index >= 0 ? x[static_cast<std::size_t>(index)] : 0.0) {}
+    LeakTally(const LeakTally&) = delete;
+    LeakTally& operator=(const LeakTally&) = delete;
+    ~LeakTally() {
+      if (index_ >= 0) row_.leaked_gas_kg += x_[static_cast<std::size_t>(index_)] - start_kg_;
+    }
+
+   private:
+    HoldDayRow& row_;
+    const std::vector<double>& x_;
+    int index_;
+    double start_kg_;
+  };
   static constexpr double kNoLaw = std::numeric_limits<double>::infinity();
   /// Three axes: the simulator's root leaves the state on the switching line to its tolerance;
   /// FiringRegionWitness above -this is in the region.
@@ -214,6 +233,7 @@ class HoldProfile {
     while (t < end_s) {
       const std::size_t d = DayAt(out, start_s, t);
       HoldDayRow& row = out.days[d];
+      const LeakTally leak(row, x, plant.leak ? plant.leak->leaked : -1);
       const double day_end_s = std::min(end_s, row.start_s + kHoldDay_s);
       row.max_abs_angle_rad[0] = std::max(row.max_abs_angle_rad[0], std::abs(state.angle_rad));
       // A pulse must end inside the window: past end_s - its span the law is not applied.
@@ -278,6 +298,7 @@ class HoldProfile {
     while (t < end_s) {
       const std::size_t d = DayAt(out, start_s, t);
       HoldDayRow& row = out.days[d];
+      const LeakTally leak(row, x, plant.leak ? plant.leak->leaked : -1);
       const double day_end_s = std::min(end_s, row.start_s + kHoldDay_s);
       theta = attitude.HoldError(context, x.data());
       std::array<double, 3> omega = attitude.BodyRate(x.data());

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "models/budget.hpp"
+#include "models/leak.hpp"
 #include "models/sizing.hpp"
 #include "sim/mission.hpp"
 #include "sim/records.hpp"
@@ -288,6 +289,127 @@ TEST(TimelineReplay, ASizedTimelineSupportsItsSlewsAndFivePercentLessDoesNot) {
   EXPECT_TRUE(short_load.regulator_dropout_time_s.has_value());
   EXPECT_FALSE(recorder.rows.back().supported);
   EXPECT_EQ(short_load.timeline.size(), 2u);
+}
+
+}  // namespace
+}  // namespace coldgas::sim
+
+namespace coldgas::sim {
+namespace {
+
+/// tests/data/timeline_one_axis.toml's hardware with `entries` for its [[maneuver]] array (and no
+/// [[dispersion]]).
+std::string OneAxisHardwareWith(const std::string& entries) {
+  const std::string text = ReadText(std::string(COLDGAS_SOURCE_DIR) + "/tests/data/timeline_one_axis.toml");
+  return text.substr(0, text.find("\n[[maneuver]]") + 1) + entries;
+}
+
+// The leak on a timeline (tank.leak_rate_scc_per_s, issue 22): lost at every instant of every
+// slew, hold and gap. A hold without disturbance after four 10 deg slews never fires (the slews'
+// residual rate drifts the error by far less than the deadband in 4 days), so after the last
+// slew's second jet the tank only leaks, at T_i between the steps ("equilibrium" re-warms): the
+// perfect gas's exponential m(t) = m_1 exp(-(t - t_1) mdot_0 / m_0) exactly (p_0 = m_0 R T_i / V,
+// models/leak.hpp), its one-day pieces composed to rounding: 1e-12 relative (~10 ulps over ~10
+// pieces). The rows' leaked_gas_kg (each since the previous row's end) and the exponential's
+// tail after the last row sum to the leak by the mission's end (1e-12 of the load). Cases: a hold over the whole window (closed-form
+// coasts in one axis; the Taylor series coasts in three axes), a hold over days 1-3 only (rests
+// before and after it), no hold (the rest after the last slew to the mission's end, which
+// without a leak is not flown).
+TEST(TimelineReplay, ALeakOnlyTimelineEndsWithTheExponential) {
+  const std::string slews = "[[maneuver]]\nkind = \"slew\"\nangle_deg = 10.0\ncount = 4\nstart_day = 0.1\ninterval_s = 3600.0\n";
+  const std::string hold = "[[maneuver]]\nkind = \"hold\"\ndeadband_deg = 0.5\nrate_limit_deg_per_s = 0.05\npulse_s = 0.02\n";
+  const std::string part = hold + "start_day = 1.0\nend_day = 3.0\n";
+  struct Case {
+    std::string name, entries;
+    std::vector<std::string> overrides;
+    double tail_start_day;  // from here to the mission's end the leak is in no row (-1: the last slew's end)
+  };
+  const double rate_scc_per_s = 0.05;
+  const std::string leak = fmt::format("tank.leak_rate_scc_per_s={}", rate_scc_per_s);
+  const Case cases[] = {
+      {"whole-window hold, one axis", slews + hold, {leak}, 4.0},
+      {"whole-window hold, three axes", slews + hold, {leak, "simulation.attitude=three_axis"}, 4.0},
+      {"hold over days 1-3", slews + part, {leak}, 3.0},
+      {"no hold", slews, {leak}, -1.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Flown f = FlyTimelineText(OneAxisHardwareWith(c.entries), c.overrides);
+    ASSERT_EQ(f.result.termination, Termination::kScheduleCompleted) << f.result.termination_message;
+    ASSERT_EQ(f.recorder.rows.size(), 4u);
+    long pulses = 0;
+    double rows_leaked_kg = 0.0;
+    for (const ActivityOutcome& a : f.recorder.activities) {
+      pulses += a.pulses;
+      for (const HoldDayRow& day : a.days) rows_leaked_kg += day.leaked_gas_kg;
+    }
+    EXPECT_EQ(pulses, 0);
+    for (const CorrectionRecord& row : f.recorder.rows) rows_leaked_kg += row.leaked_gas_kg;
+    const double m0_kg = f.result.initial.gas_mass_kg, end_kg = f.result.end_state.gas_mass_kg;
+    const double mdot0 = LeakMassFlow(rate_scc_per_s, PerfectGasStandardDensity(f.scenario.gas.gas_constant_J_per_kgK));
+    const double lambda = mdot0 / m0_kg;
+    const CorrectionRecord& last = f.recorder.rows.back();
+    const double t1_s = last.start_time_s + last.firing_time_s * 2.0 + last.coast_time_s;  // t_f: the second jet's end
+    const double mission_s = f.scenario.mission.duration_s;
+    const double expected_kg = last.end.gas_mass_kg * std::exp(-(mission_s - t1_s) * lambda);
+    EXPECT_NEAR(end_kg / expected_kg, 1.0, 1e-12) << end_kg << " vs " << expected_kg;
+    EXPECT_GT(f.result.leaked_gas_kg, 0.1 * m0_kg);
+    // The rows' leak: the total less the tail no row has (the exponential's from the tail's start).
+    const double tail_s = c.tail_start_day < 0.0 ? t1_s : c.tail_start_day * 86400.0;
+    const double tail_kg = last.end.gas_mass_kg * std::exp(-(tail_s - t1_s) * lambda) * -std::expm1(-(mission_s - tail_s) * lambda);
+    EXPECT_NEAR(rows_leaked_kg + tail_kg, f.result.leaked_gas_kg, 1e-12 * m0_kg);
+    ASSERT_TRUE(f.result.timeline_end.has_value());
+    // The closed form (the budget's, models/budget.hpp GasLeftWithLeak) is below the replay: each
+    // slew's m_s spent at its end, the hold's line (its two-sided cycle's bound here, which the
+    // replay at rest never spends) at its window's end. Without the hold it is the replay's but for
+    // the leak while the slews fly (the closed form leaks at T_i until each slew's end; the jets'
+    // cold tank leaks less): within the leak at p_0 over their t_f, mdot_0 sum t_f (measured 3e-5
+    // of the end, against this bound's ~2e-3).
+    EXPECT_GE(end_kg, f.result.timeline_end->closed_form_gas_mass_kg);
+    double slews_s = 0.0;
+    for (const CorrectionRecord& row : f.recorder.rows) slews_s += 2.0 * row.firing_time_s + row.coast_time_s;
+    if (c.name == "no hold") {
+      EXPECT_NEAR(f.result.timeline_end->closed_form_gas_mass_kg, end_kg, mdot0 * slews_s);
+    }
+    std::printf("%s: m0 %.9g end %.9g leaked %.9g rows %.9g tail %.3g cf %.9g\n", c.name.c_str(), m0_kg,
+                end_kg, f.result.leaked_gas_kg, rows_leaked_kg, tail_kg, f.result.timeline_end->closed_form_gas_mass_kg);
+  }
+}
+
+// A timeline sized with a leak is supported, and flown with twice the leak it is not (issue 22;
+// models/budget.hpp TimelineLeakGas). timeline_slews.toml (three years, 1406 slews, whose closed
+// form is the replay's to 1e-9) with 0.005 scc/s and no margin: the budget's leak L = 0.28 kg of
+// the 2.08 kg load (14 %). The budget spends each slew's m_s at its end (the replay spends it
+// during the slew, and its cold tank leaks less), so the replay leaks no more than L and ends at
+// or above x_m m_i: every slew supported (measured: the leak and the end within 1e-7 of the
+// budget's, the slews being the budget's instants). Twice the leak takes ~0.2 kg more, 30 times the
+// residual: the last ~160 slews are not regulated through.
+TEST(TimelineReplay, ATimelineSizedWithALeakIsSupportedAndTwiceTheLeakIsNot) {
+  const std::string path = std::string(COLDGAS_SOURCE_DIR) + "/scenarios/examples/timeline_slews.toml";
+  const Flown f = FlyTimelineText(ReadText(path), {"mission.gas_margin_fraction=0", "tank.leak_rate_scc_per_s=0.005"});
+  const int slews = static_cast<int>(f.recorder.rows.size());
+  ASSERT_EQ(slews, 312 + 1094);
+  EXPECT_GT(f.design.leaked_gas_kg, 0.1 * f.design.initial_gas_mass_kg);
+  EXPECT_EQ(f.result.corrections_supported, slews) << f.result.termination_message;
+  EXPECT_GE(f.result.end_state.gas_mass_kg, f.design.residual_gas_mass_kg);
+  EXPECT_LE(f.result.leaked_gas_kg, f.design.leaked_gas_kg);  // the budget bounds the leak
+  // The tank where the timeline ended above the budget's bound (timeline_end's closed form).
+  ASSERT_TRUE(f.result.timeline_end.has_value());
+  EXPECT_GE(f.result.end_state.gas_mass_kg, f.result.timeline_end->closed_form_gas_mass_kg);
+  std::printf("sized with the leak: m_i %.6g leak budget %.6g leaked %.6g end %.6g residual %.6g\n",
+              f.design.initial_gas_mass_kg, f.design.leaked_gas_kg, f.result.leaked_gas_kg, f.result.end_state.gas_mass_kg,
+              f.design.residual_gas_mass_kg);
+
+  Scenario twice = f.scenario;
+  twice.tank.leak_rate_scc_per_s *= 2.0;
+  const TimelineSizing sized = SizeTimeline(f.scenario, f.scenario.simulation.inertia_tensor_kgm2);
+  ReplayOptions options;
+  options.timeline_budget = &sized.budget;
+  MemoryRecorder recorder;
+  const MissionResult flown = ReplayMission(twice, twice.simulation, f.design, recorder, options);
+  EXPECT_LT(flown.corrections_supported, slews - 100);
+  EXPECT_FALSE(recorder.rows.back().supported);
+  std::printf("twice the leak: %d of %d supported, leaked %.6g\n", flown.corrections_supported, slews, flown.leaked_gas_kg);
 }
 
 }  // namespace

@@ -74,7 +74,7 @@ minimum_impulse_bit_Ns). tank.leak_rate_scc_per_s (standard cm^3/s at the initia
 is carried in m_i (--json leaked_gas_kg).
 
 With [[maneuver]] entries (slew, hold, detumble; docs/scenario-format.md) the load is sized from the
-timeline's budget, m_i = (1 + margin) sum / (1 - x_m), and the report adds the budget table (--json:
+timeline's budget, m_i = (1 + margin) (sum + leak) / (1 - x_m), and the report adds the budget table (--json:
 `budget`). `simulate`, `montecarlo` and `assess` fly a timeline; report, export, sweep, optimize and
 select refuse it for now (exit 2, not yet: issue 21). thrusters.axes = 3 (the couples about each body axis) adds the three sets'
 nozzle mass (--json thrusters_mass_kg).)";

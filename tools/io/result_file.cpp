@@ -393,7 +393,7 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
   };
   if (has(ManeuverKind::kHold)) {
     m.hold = std::make_unique<Table>(file, "hold", 1024, true);
-    m.hold_columns = m.hold->Columns(sim::HoldDayFields());
+    m.hold_columns = m.hold->Columns(sim::HoldDayFields(m.leak));
     if (scenario.simulation.hold_trace_day) {
       m.hold_trace = std::make_unique<Table>(file, "hold_trace", 1024, true);
       m.hold_trace_columns = m.hold_trace->Columns(sim::HoldTraceFields());
@@ -401,7 +401,7 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
   }
   if (has(ManeuverKind::kDetumble)) {
     m.detumble = std::make_unique<Table>(file, "detumble", 16, false);
-    m.detumble_columns = m.detumble->Columns(sim::DetumbleFields());
+    m.detumble_columns = m.detumble->Columns(sim::DetumbleFields(m.leak));
   }
 }
 
@@ -434,12 +434,12 @@ void ResultFileWriter::OnActivity(const sim::ActivityOutcome& outcome) {
   Impl& m = *impl_;
   try {
     if (outcome.kind == ManeuverKind::kHold && m.hold) {
-      for (const sim::HoldDayRow& day : outcome.days) Append(m.hold_columns, sim::HoldDayFields(), day);
+      for (const sim::HoldDayRow& day : outcome.days) Append(m.hold_columns, sim::HoldDayFields(m.leak), day);
       if (m.hold_trace) {
         for (const sim::HoldTraceRow& row : outcome.trace) Append(m.hold_trace_columns, sim::HoldTraceFields(), row);
       }
     }
-    if (outcome.kind == ManeuverKind::kDetumble && m.detumble) Append(m.detumble_columns, sim::DetumbleFields(), outcome);
+    if (outcome.kind == ManeuverKind::kDetumble && m.detumble) Append(m.detumble_columns, sim::DetumbleFields(m.leak), outcome);
   } catch (const FileWriteError& error) {
     throw m.temporary.Failure(error.what());
   }

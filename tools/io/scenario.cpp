@@ -1145,16 +1145,17 @@ void ReadTimeline(Reader& reader, const toml::table& root, Scenario& scenario, c
                   "key 'design.firing_time_s' = \"least_cost\" with [[maneuver]]: not yet (the least C_T over t_1 is "
                   "one correction's); expected \"optimal\" or a number, or each slew's firing_time_s");
   }
-  // The budget (models/budget.hpp) is for instantaneous valves without a leak (issue 22's ramps and
-  // leak are budgeted per correction of the report's mission only).
-  for (const std::string_view key : {"thrusters.valve_opening_time_s", "thrusters.valve_closing_time_s",
-                                     "tank.leak_rate_scc_per_s"}) {
+  // The budget (models/budget.hpp) is for instantaneous valves (issue 22's ramps are budgeted per
+  // correction of the report's mission only); the leak it carries (TimelineLeakGas).
+  for (const std::string_view key : {"thrusters.valve_opening_time_s", "thrusters.valve_closing_time_s"}) {
     const auto value = given.values_si.find(key);
     if (value == given.values_si.end() || value->second == 0.0) continue;
     const std::size_t dot = key.find('.');
     reader.FailAt(std::string(key), reader.NodeOf(key.substr(0, dot), key.substr(dot + 1)),
-                  fmt::format("key '{}' = {} with [[maneuver]]: not yet (the timeline's budget is for instantaneous "
-                              "valves without a leak, issue 21); expected 0 or left out", key, value->second));
+                  fmt::format("key '{}' = {} with [[maneuver]]: not yet (valve ramps on a timeline: its budget's hold "
+                              "and detumble closed forms and the detumble's jets are for instantaneous valves, issue "
+                              "22; the report's mission without [[maneuver]] flies them); expected 0 or left out",
+                              key, value->second));
   }
   // The replay's schedule is the timeline's: the report's schedule keys are not used with it.
   for (const auto& [key, given_here] : {std::pair<std::string_view, bool>{"corrections", scenario.simulation.corrections.has_value()},

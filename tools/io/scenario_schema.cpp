@@ -576,7 +576,13 @@ void RequireCorrectionFitsInterval(const Scenario& scenario, const SizingResult&
   // t_f + a_c t_c, and in open loop the first jet must be shut before the second opens.
   const ValveTiming valve{scenario.thrusters.valve_opening_time_s, scenario.thrusters.valve_closing_time_s};
   const double closing_s = ClosingDuration(valve, design.firing_time_s);
-  const double interval = interval_s.value_or(scenario.mission.duration_s / scenario.mission.corrections);
+  // A timeline ([[maneuver]]): the mission over its slews, the mean interval between them.
+  int slews = scenario.mission.corrections;
+  if (!scenario.timeline.empty()) {
+    slews = 0;
+    for (const Maneuver& m : scenario.timeline) slews += m.kind == ManeuverKind::kSlew ? m.count : 0;
+  }
+  const double interval = interval_s.value_or(scenario.mission.duration_s / std::max(1, slews));
   if (closing_s > 0.0 && interval < design.correction_time_s + closing_s) {
     throw ScenarioError(fmt::format("{}: key 'thrusters.valve_closing_time_s' = {}: expected a closing ramp that ends "
                                     "before the next correction: one correction with its last closing ramp lasts "

@@ -553,8 +553,14 @@ std::string BudgetReport(const Scenario& scenario, const TimelineSizing& sized) 
                         line.count, line.gas_kg, 100.0 * line.gas_kg / load_kg, detail);
   }
   const double x = r.residual_fraction, margin = scenario.mission.gas_margin_fraction;
-  const double residual_kg = x * sized.budget_gas_kg / (1.0 - x);
-  const double margin_kg = margin * sized.budget_gas_kg / (1.0 - x);
+  if (sized.budget.size() > 1 && sized.leaked_gas_kg > 0.0) {  // the leak over the mission (models/budget.hpp TimelineLeakGas)
+    text += fmt::format("  {:>5}  {:<9} {:>8} {:>12.6f} {:>7.2f}%   tank.leak_rate_scc_per_s over the mission (the budget's "
+                        "bound: each line spent at its latest time)\n",
+                        "", "leak", "", sized.leaked_gas_kg, 100.0 * sized.leaked_gas_kg / load_kg);
+  }
+  const double carried_kg = sized.budget.size() > 1 ? sized.budget_gas_kg + sized.leaked_gas_kg : sized.budget_gas_kg;
+  const double residual_kg = x * carried_kg / (1.0 - x);
+  const double margin_kg = margin * carried_kg / (1.0 - x);
   text += fmt::format("  {:>5}  {:<9} {:>8} {:>12.6f} {:>7.2f}%   x_m = {:.6g} of sum / (1 - x_m)\n", "", "residual", "",
                       residual_kg, 100.0 * residual_kg / load_kg, x);
   if (margin > 0.0) {

@@ -201,12 +201,17 @@ TEST(TimelineInput, ATimelineNeedsASlewAndNoLeastCost) {
   EXPECT_NE(error.find("'design.firing_time_s' = \"least_cost\" with [[maneuver]]: not yet"), std::string::npos) << error;
 }
 
-// The budget has instantaneous valves and no leak: a timeline with valve ramps or a leak is refused
-// (not yet), naming the key and its line; 0 is the default and is accepted.
-TEST(TimelineInput, ValveRampsAndALeakWithATimelineAreNotYet) {
+// The budget has instantaneous valves: a timeline with valve ramps is refused (not yet), naming the
+// key and its line; 0 is the default and is accepted. A leak is budgeted (models/budget.hpp
+// TimelineLeakGas) and accepted; a negative one exits 2 naming the key.
+TEST(TimelineInput, ValveRampsWithATimelineAreNotYetALeakIsAccepted) {
+  const std::string leaky =
+      Replaced(WithTimeline(kSlew), "[tank]", "[tank]\nleak_rate_scc_per_s = 0.003\n#");
+  EXPECT_EQ(ErrorOf(leaky), "");
+  const std::string negative = Replaced(WithTimeline(kSlew), "[tank]", "[tank]\nleak_rate_scc_per_s = -0.003\n#");
+  EXPECT_NE(ErrorOf(negative).find("leak_rate_scc_per_s"), std::string::npos) << ErrorOf(negative);
   for (const auto& [section, key] : {std::pair{"[thrusters]", "valve_opening_time_s"},
-                                     std::pair{"[thrusters]", "valve_closing_time_s"},
-                                     std::pair{"[tank]", "leak_rate_scc_per_s"}}) {
+                                     std::pair{"[thrusters]", "valve_closing_time_s"}}) {
     // After the section's header, whose comment then starts the next line.
     const std::string given =
         Replaced(WithTimeline(kSlew), section, std::string(section) + "\n" + key + " = 0.003\n#");
