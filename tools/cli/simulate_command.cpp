@@ -302,9 +302,10 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
                          *result.tank_exhausted_time_s / 86400.0)
            : std::string("  tank exhausted                 never"));
   if (scenario.tank.leak_rate_scc_per_s > 0.0) {
-    line(fmt::format("  leak                           {:.6g} kg by the end of life ({:.3f} % of the load; the sizing "
+    line(fmt::format("  leak                           {:.6g} kg by the {} ({:.3f} % of the load; the sizing "
                      "budgets {:.6g} kg)",
-                     result.leaked_gas_kg, 100.0 * result.leaked_gas_kg / result.initial.gas_mass_kg, design.leaked_gas_kg));
+                     result.leaked_gas_kg, result.timeline_end ? "timeline's end" : "end of life",
+                     100.0 * result.leaked_gas_kg / result.initial.gas_mass_kg, design.leaked_gas_kg));
   }
   line(fmt::format("  correction error               max {:.3e} deg (supported corrections: {:.3e} deg), last "
                    "correction {:.9f} deg",
