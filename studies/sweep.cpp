@@ -24,7 +24,7 @@ double ParseBound(const std::string& text, const std::string& spec, const char* 
   double value = 0.0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-    throw ScenarioError(fmt::format("--vary {}: {} \"{}\" is not a number", spec, what, text));
+    throw ScenarioError(fmt::format("sweep axis {}: {} \"{}\" is not a number", spec, what, text));
   }
   return value;
 }
@@ -37,10 +37,10 @@ const ScenarioKey& NumericKey(const std::string& dotted, const std::string& spec
     for (const ScenarioKey& k : ScenarioKeys()) {
       if (k.numeric()) known.emplace_back(k.key);
     }
-    throw ScenarioError(fmt::format("--vary {}: unknown key '{}'{}", spec, dotted, DidYouMean(dotted, known, false)));
+    throw ScenarioError(fmt::format("sweep axis {}: unknown key '{}'{}", spec, dotted, DidYouMean(dotted, known, false)));
   }
   if (!key->numeric()) {
-    throw ScenarioError(fmt::format("--vary {}: key '{}' is not numeric (it takes {}): only numeric keys can be varied",
+    throw ScenarioError(fmt::format("sweep axis {}: key '{}' is not numeric (it takes {}): only numeric keys can be varied",
                                     spec, dotted, key->Expectation()));
   }
   return *key;
@@ -84,7 +84,7 @@ double SweepAxis::Value(int i) const {
 SweepAxis ParseSweepAxis(const std::string& spec) {
   const std::size_t equals = spec.find('=');
   if (equals == std::string::npos || equals == 0) {
-    throw ScenarioError(fmt::format("--vary {}: expected KEY=LO:HI:N, e.g. design.thrust_N=0.4:2.0:33", spec));
+    throw ScenarioError(fmt::format("sweep axis {}: expected KEY=LO:HI:N, e.g. design.thrust_N=0.4:2.0:33", spec));
   }
   SweepAxis axis;
   axis.key = spec.substr(0, equals);
@@ -93,31 +93,31 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
   std::istringstream range(spec.substr(equals + 1));
   for (std::string part; std::getline(range, part, ':');) parts.push_back(part);
   if (parts.size() != 3) {
-    throw ScenarioError(fmt::format("--vary {}: the range of {} must be LO:HI:N", spec, axis.key));
+    throw ScenarioError(fmt::format("sweep axis {}: the range of {} must be LO:HI:N", spec, axis.key));
   }
   const ScenarioKey& key = NumericKey(axis.key, spec);
   axis.low = ParseBound(parts[0], spec, "LO");
   axis.high = ParseBound(parts[1], spec, "HI");
   const auto [end, error] = std::from_chars(parts[2].data(), parts[2].data() + parts[2].size(), axis.count);
   if (error != std::errc() || end != parts[2].data() + parts[2].size() || axis.count < 1) {
-    throw ScenarioError(fmt::format("--vary {}: N \"{}\" of {} must be an integer from 1 to {}", spec, parts[2],
+    throw ScenarioError(fmt::format("sweep axis {}: N \"{}\" of {} must be an integer from 1 to {}", spec, parts[2],
                                     axis.key, kMaxSweepPoints));
   }
   if (static_cast<std::size_t>(axis.count) > kMaxSweepPoints) {
-    throw ScenarioError(fmt::format("--vary {}: {} points of {} are more than a sweep may have ({})", spec,
+    throw ScenarioError(fmt::format("sweep axis {}: {} points of {} are more than a sweep may have ({})", spec,
                                     axis.count, axis.key, kMaxSweepPoints));
   }
   if (axis.low > axis.high) {
-    throw ScenarioError(fmt::format("--vary {}: LO {} of {} is above HI {}", spec, parts[0], axis.key, parts[1]));
+    throw ScenarioError(fmt::format("sweep axis {}: LO {} of {} is above HI {}", spec, parts[0], axis.key, parts[1]));
   }
   if (axis.count == 1 && axis.low != axis.high) {
-    throw ScenarioError(fmt::format("--vary {}: one point (N = 1) of {} cannot span {} to {}; "
+    throw ScenarioError(fmt::format("sweep axis {}: one point (N = 1) of {} cannot span {} to {}; "
                                     "give LO = HI, or N >= 2",
                                     spec, axis.key, parts[0], parts[1]));
   }
   for (int end = 0; end < 2; ++end) {  // LO and HI, each named as given
     if (!key.bounds.Contains(end == 0 ? axis.low : axis.high)) {
-      throw ScenarioError(fmt::format("--vary {}: {} is outside the range of {}: expected {}", spec, parts[end],
+      throw ScenarioError(fmt::format("sweep axis {}: {} is outside the range of {}: expected {}", spec, parts[end],
                                       axis.key, key.Expectation()));
     }
   }
@@ -129,28 +129,28 @@ Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const ScenarioKey* key = FindScenarioKey(axes[a].key);
     if (const auto refused = CheckKeyValue(*key, values[a])) {
-      throw ScenarioError(fmt::format("{}: --vary {}: {}", scenario.path, axes[a].key, *refused));
+      throw ScenarioError(fmt::format("{}: swept {}: {}", scenario.path, axes[a].key, *refused));
     }
     key->set(point, values[a] * key->si_per_file_unit);
   }
   if (const auto broken = CheckScenarioRules(point)) {
-    throw ScenarioError(fmt::format("{}: --vary: {}", scenario.path, *broken));
+    throw ScenarioError(fmt::format("{}: the swept values: {}", scenario.path, *broken));
   }
   return point;
 }
 
 std::size_t SweepPointCount(const std::vector<SweepAxis>& axes, const SweepOptions& options) {
-  if (axes.empty() || axes.size() > 2) throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
+  if (axes.empty() || axes.size() > 2) throw ScenarioError(fmt::format("a sweep varies one or two keys, not {}", axes.size()));
   if (axes.size() == 2 && axes[0].name == axes[1].name) {
-    throw ScenarioError(fmt::format("--vary {} and --vary {}: the two keys would share the dataset name {}",
+    throw ScenarioError(fmt::format("swept {} and {}: the two keys would share the dataset name {}",
                                     axes[0].key, axes[1].key, axes[0].name));
   }
   if (options.threads < 0) {
-    throw ScenarioError(fmt::format("--threads {}: must be >= 0 (0: all cores)", options.threads));
+    throw ScenarioError(fmt::format("threads {}: must be >= 0 (0: all cores)", options.threads));
   }
   const std::size_t total = static_cast<std::size_t>(axes[0].count) * (axes.size() == 2 ? axes[1].count : 1);
   if (total > kMaxSweepPoints) {
-    throw ScenarioError(fmt::format("--vary {} x {}: {} points are more than a sweep may have ({}, about 3 GB)",
+    throw ScenarioError(fmt::format("swept {} x {}: {} points are more than a sweep may have ({}, about 3 GB)",
                                     axes.front().key, axes.back().key, total, kMaxSweepPoints));
   }
   return total;
@@ -170,7 +170,7 @@ Sweep AssembleSweep(const Scenario& scenario, const std::vector<SweepAxis>& axes
   if (std::all_of(points.begin(), points.end(), [](const SweepPoint& p) { return p.refused; })) {
     std::string keys;
     for (const auto& axis : axes) keys += (keys.empty() ? "" : " and ") + axis.key;
-    throw ScenarioError(fmt::format("--vary {}: every value was refused, e.g.: {}", keys, points.front().error));
+    throw ScenarioError(fmt::format("swept {}: every value was refused, e.g.: {}", keys, points.front().error));
   }
   Sweep sweep;
   sweep.scenario = scenario;
