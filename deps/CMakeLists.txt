@@ -17,7 +17,7 @@ add_library(coldgas_toml STATIC toml_library.cpp)
 add_library(coldgas::toml ALIAS coldgas_toml)
 target_compile_definitions(coldgas_toml PUBLIC TOML_HEADER_ONLY=0)
 target_compile_features(coldgas_toml PUBLIC cxx_std_17)
-if(COLDGAS_SANITIZE)
+if(COLDGAS_SANITIZE AND NOT COLDGAS_FUZZ)  # with it: fuzz/instrument.cmake's ignore list instead
   # toml++ 3.3.0's own undefined behaviour (an unreachable point reached for a value followed by
   # U+00A1-U+0499, tests/tools/io/toml_input_test.cpp; fuzz/instrument.cmake ignores it the same
   # way): its parser stays outside UBSan, as Debian's shared library was. AddressSanitizer stays on.

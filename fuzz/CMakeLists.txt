@@ -1,9 +1,19 @@
 # libFuzzer harnesses (COLDGAS_FUZZ=ON with clang; fuzz/README.md, fuzz/run.sh): one per input
 # coldgas reads -- the scenario file's TOML text, --set overrides, --vary axes, optimize's --free
-# boxes, a ground test's [blowdown] section. `cmake --build build-fuzz --target fuzzers` builds them.
+# boxes, a ground test's [blowdown] section. `cmake --build BUILD --target fuzzers` builds them
+# (CI: in build-sanitize/, tools/test_all.sh).
+
+# The fuzzer's coverage (fuzz/instrument.cmake) in the libraries the harnesses link, and only
+# there: the command line's and the writers' libraries, the suites and the coldgas executable of
+# the same tree are compiled without it.
+foreach(library coldgas_fmt coldgas_spdlog coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies)
+  target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
+
 function(coldgas_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)  # its own sources too (free_fuzzer's)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()

@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
 # Everything CI checks (README command 2, after tools/setup.sh), in two builds and a fuzz run:
 #   build/           Release, warnings as errors, benchmarks built; every test
-#   build-sanitize/  AddressSanitizer and UndefinedBehaviorSanitizer, warnings as errors, no
-#                    benchmarks; every test again. A Debug build (assertions on) compiled -O1 -g1:
-#                    the optimisation ASan is meant for, line tables for its reports, and much
-#                    quicker to compile than -O2 -g on CI's 2 cores.
-#   build-fuzz/      clang, libFuzzer with ASan and UBSan (fuzz/README.md): only the harnesses,
-#                    run side by side, reproducibly (seed 1, a fixed number of executions each,
-#                    about 45 s), so that a failure here is the commit's and replays the same;
-#                    COLDGAS_FUZZ_SECONDS=N explores with random seeds for N s instead. Any
-#                    finding fails.
+#   build-sanitize/  clang, AddressSanitizer and UndefinedBehaviorSanitizer, warnings as errors, no
+#                    benchmarks; every test again, and the five libFuzzer harnesses of fuzz/
+#                    (COLDGAS_FUZZ: the libraries they link carry the fuzzer's coverage too, so
+#                    they are compiled once for both, fuzz/instrument.cmake). A Debug build
+#                    (assertions on) compiled -O1 -g1: the optimisation ASan is meant for, line
+#                    tables for its reports, and much quicker to compile than -O2 -g on CI's 2 cores.
+#                    The harnesses run side by side, reproducibly (seed 1, a fixed number of
+#                    executions each, about 60 s of CPU), so that a failure here is the commit's
+#                    and replays the same; COLDGAS_FUZZ_SECONDS=N explores with random seeds for
+#                    N s instead. Any finding fails.
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
-# Each ctest runs beside the next build's compile (below); the fuzz run comes last.
+# The Release tests run beside the sanitizer build's compile, the fuzz run beside the sanitizer
+# tests (below). Each stage prints the seconds since the start and the CPU seconds (user + sys)
+# of the processes it waited for. Measured from a fresh clone (2026-12-24, stop 30): see README's
+# command 2.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${COLDGAS_JOBS:-2}
@@ -32,7 +36,14 @@ configure() {
 # installed-package test's serial build): the next build compiles beside it. Each ctest writes its
 # log, printed whole when it ends; a failure still stops the run, after that log is printed.
 trap 'kill $(jobs -p) 2>/dev/null || true' EXIT  # a ctest still running when a stage fails
-stage() { echo "-- $1: ${SECONDS} s since the start"; }
+stage() {  # the wall seconds since the start, and the CPU seconds of the processes waited for
+  local times_file cpu
+  times_file=$(mktemp)
+  times >"$times_file"  # a builtin: in this shell, not in a subshell that has waited for nothing
+  cpu=$(tail -1 "$times_file" | awk '{ split($1, u, /[ms]/); split($2, s, /[ms]/); printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2] }')
+  rm -f "$times_file"
+  echo "-- $1: ${SECONDS} s since the start, ${cpu} s of CPU"
+}
 finish_ctest() {  # finish_ctest PID LOG: wait for a ctest run in the background, print its log
   local status=0
   wait "$1" || status=$?
@@ -49,9 +60,10 @@ stage "Release built"
 ctest --test-dir build --output-on-failure -j"$jobs" >build/ctest.log 2>&1 &
 release_ctest=$!
 
-echo "== Sanitizer build (build-sanitize/), beside the Release tests"
-configure build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DCOLDGAS_WERROR=ON -DCOLDGAS_SANITIZE=ON -DCOLDGAS_BENCHMARKS=OFF
+echo "== Sanitizer build (build-sanitize/: the tests and the fuzz harnesses), beside the Release tests"
+configure build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DCOLDGAS_WERROR=ON -DCOLDGAS_SANITIZE=ON -DCOLDGAS_FUZZ=ON -DCOLDGAS_BENCHMARKS=OFF
 cmake --build build-sanitize -j"$jobs"
 stage "sanitizer built"
 echo "== Release tests (build/)"
@@ -61,23 +73,19 @@ env "${sanitizer_env[@]}" ctest --test-dir build-sanitize --output-on-failure -j
   >build-sanitize/ctest.log 2>&1 &
 sanitizer_ctest=$!
 
-echo "== Fuzz build (build-fuzz/), beside the sanitizer tests"
-configure build-fuzz -DCOLDGAS_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DBUILD_TESTING=OFF -DCOLDGAS_BENCHMARKS=OFF \
-  -DCOLDGAS_PYTHON=OFF
-cmake --build build-fuzz --target fuzzers -j"$jobs"  # the five harnesses (fuzz/CMakeLists.txt)
-stage "fuzzers built"
+echo "== Fuzz run (build-sanitize/), beside the sanitizer tests"
+fuzz/run.sh build-sanitize "${COLDGAS_FUZZ_SECONDS:---reproducible}" >build-sanitize/fuzz.log 2>&1 \
+  || { cat build-sanitize/fuzz.log; exit 1; }
+cat build-sanitize/fuzz.log
+stage "fuzzed"
 echo "== Sanitizer tests (build-sanitize/)"
 finish_ctest "$sanitizer_ctest" build-sanitize/ctest.log
 stage "sanitizer tested"
-echo "== Fuzz run (build-fuzz/)"
-fuzz/run.sh build-fuzz "${COLDGAS_FUZZ_SECONDS:---reproducible}" | tee build-fuzz/fuzz.log
-stage "fuzzed"
 
 echo "== Summary"
 echo "Release:   $(grep -E 'tests passed|tests failed' build/ctest.log)"
 echo "Sanitizer: $(grep -E 'tests passed|tests failed' build-sanitize/ctest.log)"
-echo "Fuzz:      $(tail -1 build-fuzz/fuzz.log)"
+echo "Fuzz:      $(tail -1 build-sanitize/fuzz.log)"
 # One plain closing line over both builds, "N passed, N failed", for whoever reads only the last line.
 total() { grep -oE 'out of [0-9]+' "$1" | grep -oE '[0-9]+'; }
 failed() { grep -oE '[0-9]+ tests failed' "$1" | grep -oE '^[0-9]+'; }
