@@ -485,7 +485,8 @@ TEST(RealGas, ThermodynamicIdentitiesAgainstFiniteDifferences) {
       const double rho = pt.density_kg_per_m3, t = pt.temperature_K;
       const double dr = h * rho, dt = h * t;
       const FluidState s = StateFromDensityTemperature(*fluid, rho, t);
-      auto at = [&](double r, double tt) { return StateFromDensityTemperature(*fluid, r, tt); };
+      const Fluid& gas = *fluid;  // a lambda captures no structured binding under clang 14 (the sanitizer build)
+      auto at = [&](double r, double tt) { return StateFromDensityTemperature(gas, r, tt); };
       const FluidState rp = at(rho + dr, t), rm = at(rho - dr, t), tp = at(rho, t + dt), tm = at(rho, t - dt);
       const double p_rho = (rp.pressure_Pa - rm.pressure_Pa) / (2 * dr);
       const double p_t = (tp.pressure_Pa - tm.pressure_Pa) / (2 * dt);

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "models/rigid_body.hpp"
@@ -13,8 +12,6 @@
 
 namespace coldgas::sim {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 /// Torque-free rigid body: q (4), omega (3). Witness: the body rate about `watched_axis`
 /// (a unit vector of the body frame; zero: nothing is watched, the witness stays 1).
