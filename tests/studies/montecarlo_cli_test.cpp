@@ -463,8 +463,18 @@ TEST(MonteCarloCommand, RunsStreamedInBatchesAreTheRunsOfOneThread) {
 // type-7 quantiles need, one int32 and three float64 a run (28 bytes). Peak RSS of 21000 runs less
 // that of 1000 must stay below 64 bytes a run (1.28 MB for the 20000 more; the old code grew by
 // 3.9 MB), which leaves 36 bytes a run for the allocator's rounding of growing vectors.
-TEST(MonteCarloCommand, PeakMemoryGrowsByLessThan64BytesARun) {
+// AddressSanitizer: GCC says so with __SANITIZE_ADDRESS__, clang 14 (the sanitizer build's) with
+// __has_feature(address_sanitizer) only.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define COLDGAS_TEST_UNDER_ASAN 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__)
+#define COLDGAS_TEST_UNDER_ASAN 1
+#endif
+TEST(MonteCarloCommand, PeakMemoryGrowsByLessThan64BytesARun) {
+#if defined(COLDGAS_TEST_UNDER_ASAN)
   GTEST_SKIP() << "AddressSanitizer's quarantine and shadow memory make RSS no measure of the heap";
 #else
   const std::string file = TempPath("rss.h5");
