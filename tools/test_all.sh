@@ -14,8 +14,9 @@
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
 # The Release tests run beside the sanitizer build's compile, the fuzz run beside the sanitizer
 # tests (below). Each stage prints the seconds since the start and the CPU seconds (user + sys)
-# of the processes it waited for. Measured from a fresh clone (2026-12-24, stop 30): see README's
-# command 2.
+# of the processes it waited for. From a fresh clone (2026-12-24): 1689 s of CPU, about 14 minutes
+# on a quiet 2-core machine (17.6 minutes and 2047 s with a third tree for the fuzzer); README's
+# command 2 has the stages.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${COLDGAS_JOBS:-2}
