@@ -13,23 +13,28 @@ namespace {
 constexpr double kGravity_m_per_s2 = 9.80665;  // standard gravity
 // Geankoplis Table 4.7-1: where the laminar range starts.
 constexpr double kLaminarRayleigh = 1e4;
+
+/// The film of the real gas at (density, T_film) from its state there.
+FilmProperties FilmOfState(const Fluid& fluid, double density_kg_per_m3, double film_temperature_K,
+                           const FluidState& state) {
+  const TransportProperties transport = TransportFromDensityTemperature(fluid, density_kg_per_m3, film_temperature_K);
+  FilmProperties film;
+  film.density_kg_per_m3 = density_kg_per_m3;
+  film.cp_J_per_kgK = state.cp_J_per_kgK;
+  film.viscosity_Pa_s = transport.viscosity_Pa_s;
+  film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
+  // beta = -(1/rho)(drho/dT)_p = (dp/dT)_rho / (rho (dp/drho)_T)
+  film.expansion_coefficient_per_K =
+      state.dp_dT_at_constant_rho_Pa_per_K / (density_kg_per_m3 * state.dp_drho_at_constant_T_m2_per_s2);
+  return film;
+}
 }  // namespace
 
 FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
                            double density_guess_kg_per_m3) {
   const double density =
       DensityFromPressureTemperature(fluid, pressure_Pa, film_temperature_K, DensityRoot::kGas, density_guess_kg_per_m3);
-  const FluidState state = StateFromDensityTemperature(fluid, density, film_temperature_K);
-  const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
-  FilmProperties film;
-  film.density_kg_per_m3 = density;
-  film.cp_J_per_kgK = state.cp_J_per_kgK;
-  film.viscosity_Pa_s = transport.viscosity_Pa_s;
-  film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
-  // beta = -(1/rho)(drho/dT)_p = (dp/dT)_rho / (rho (dp/drho)_T)
-  film.expansion_coefficient_per_K =
-      state.dp_dT_at_constant_rho_Pa_per_K / (density * state.dp_drho_at_constant_T_m2_per_s2);
-  return film;
+  return FilmOfState(fluid, density, film_temperature_K, StateFromDensityTemperature(fluid, density, film_temperature_K));
 }
 
 FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_temperature_K,
@@ -47,15 +52,7 @@ FilmProperties RealGasFilm(const Fluid& fluid, double pressure_Pa, double film_t
       if (!(density + d_density > 0.0)) break;
       if (std::fabs(d_density) <= 1e-12 * density) {
         // The state at the converged density (the step is below its rounding's effect on the properties).
-        const TransportProperties transport = TransportFromDensityTemperature(fluid, density, film_temperature_K);
-        FilmProperties film;
-        film.density_kg_per_m3 = density;
-        film.cp_J_per_kgK = state.cp_J_per_kgK;
-        film.viscosity_Pa_s = transport.viscosity_Pa_s;
-        film.thermal_conductivity_W_per_mK = transport.thermal_conductivity_W_per_mK;
-        film.expansion_coefficient_per_K =
-            state.dp_dT_at_constant_rho_Pa_per_K / (density * state.dp_drho_at_constant_T_m2_per_s2);
-        return film;
+        return FilmOfState(fluid, density, film_temperature_K, state);
       }
       density += d_density;
     }
