@@ -120,6 +120,7 @@ double HoldOneSidedGas(const BudgetInputs& in, const Maneuver& hold) {
 }
 
 double HoldTwoSidedGas(const BudgetInputs& in, const Maneuver& hold) {
+  const double effective_s = PulseEffectiveTime(in.valve, hold.pulse_s);  // t_e (t_p without ramps)
   double gas_kg = 0.0;
   for (int i = 0; i < 3; ++i) {
     if (!in.nozzle_torque_per_N.empty()) {  // "explicit": the larger of the two signs' cycles
@@ -127,14 +128,14 @@ double HoldTwoSidedGas(const BudgetInputs& in, const Maneuver& hold) {
       for (const double sign : {1.0, -1.0}) {
         const AxisPulse pulse = PulseAbout(in, i, sign);
         const LimitCycle cycle = TwoSidedLimitCycle(pulse.nozzles, in.thrust_N, in.mass_flow_kg_per_s, pulse.arm_m,
-                                                    Diagonal(in, i), hold.pulse_s, hold.deadband_rad);
+                                                    Diagonal(in, i), effective_s, hold.deadband_rad);
         largest_kg = std::max(largest_kg, TwoSidedLimitCycleGas(cycle, hold.end_s - hold.start_s));
       }
       gas_kg += largest_kg;
       continue;
     }
     const LimitCycle cycle = TwoSidedLimitCycle(in.nozzles / 2, in.thrust_N, in.mass_flow_kg_per_s, in.arm_m,
-                                                Diagonal(in, i), hold.pulse_s, hold.deadband_rad);
+                                                Diagonal(in, i), effective_s, hold.deadband_rad);
     gas_kg += TwoSidedLimitCycleGas(cycle, hold.end_s - hold.start_s);
   }
   return gas_kg;
@@ -177,12 +178,13 @@ double AxisExcessGas(const BudgetInputs& in, const Maneuver& hold, int axis, int
   // wide limit; its rows at lambda >= 0.5, 0.45-0.62 +- 0.03).
   constexpr double kReversalExcessPulses = 0.5;
   constexpr double kTrap = 1.0 / ((1.0 + std::numbers::sqrt2 / 2.0) * (1.0 + std::numbers::sqrt2 / 2.0));  // beta_t
-  const double pulse_gas_kg = couple * in.mass_flow_kg_per_s * hold.pulse_s;  // n mdot t_p
+  const double effective_s = PulseEffectiveTime(in.valve, hold.pulse_s);  // t_e (t_p without ramps)
+  const double pulse_gas_kg = couple * in.mass_flow_kg_per_s * effective_s;  // n mdot t_e
   const double window_s = hold.end_s - hold.start_s, width_rad = 2.0 * hold.deadband_rad;  // D
   const std::size_t k = static_cast<std::size_t>(axis);
   const double b = hold.disturbance_torque_Nm[k], a = hold.cyclic_torque_Nm[k], inertia = Diagonal(in, axis);
   const LimitCycle cycle = TwoSidedLimitCycle(couple, in.thrust_N, in.mass_flow_kg_per_s, arm_m, inertia,
-                                              hold.pulse_s, hold.deadband_rad);
+                                              effective_s, hold.deadband_rad);
   const double d_omega = cycle.rate_change_rad_per_s;
   if (b == 0.0 && (a == 0.0 || hold.cyclic_period_s == 0.0)) return TwoSidedLimitCycleGas(cycle, window_s);
   const double tau_eq_Nm = inertia * d_omega * d_omega / (2.0 * width_rad);
@@ -267,6 +269,7 @@ BudgetInputs TimelineBudgetInputs(const SystemParams& s, const SizingResult& r,
   in.mass_flow_kg_per_s = r.mass_flow_kg_per_s;
   in.nozzle_torque_per_N = s.thrusters.nozzle_torque_per_N;
   in.leak_kg_per_s = r.leak_mass_flow_kg_per_s;
+  in.valve = {s.thrusters.valve_opening_time_s, s.thrusters.valve_closing_time_s};
   return in;
 }
 
@@ -316,7 +319,8 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
         line.firing_time_s = timing.firing_time_s;
         line.coast_time_s = timing.coast_time_s;
         line.correction_time_s = timing.correction_time_s;
-        line.gas_per_slew_kg = s.thrusters.count * r.mass_flow_kg_per_s * timing.firing_time_s;  // m_s, eq. 4.50
+        // m_s, eq. 4.50, with valve ramps each jet's effective time t_e (models/valve.hpp; t_1 without)
+        line.gas_per_slew_kg = s.thrusters.count * r.mass_flow_kg_per_s * PulseEffectiveTime(in.valve, timing.firing_time_s);
         line.gas_kg = m.count * line.gas_per_slew_kg;
         line.firing_time_passes = timing.firing_time_s >= s.limits.min_firing_time_s;
         load.time_cost += m.count * s.mission.cost / s.mission.duration_s *
@@ -324,7 +328,10 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
         slew_timings.push_back(timing);
         for (int k = 0; k < m.count; ++k) {
           const double interval_s = m.interval_s.value_or((s.mission.duration_s - m.start_s) / m.count);
-          spent.push_back({m.start_s + k * interval_s + timing.correction_time_s, line.gas_per_slew_kg});
+          // by its last closing ramp's end, t_f + a_c t_c (t_f without ramps)
+          spent.push_back({m.start_s + k * interval_s + timing.correction_time_s +
+                               ClosingDuration(in.valve, timing.firing_time_s),
+                           line.gas_per_slew_kg});
         }
         break;
       }
@@ -334,11 +341,11 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
         line.excess_gas_kg = HoldExcessGas(in, m);
         line.gas_kg = line.one_sided_gas_kg + line.excess_gas_kg;
         if (in.nozzle_torque_per_N.empty()) {
-          line.pulses = line.gas_kg / (s.thrusters.count / 2 * r.mass_flow_kg_per_s * m.pulse_s);
+          line.pulses = line.gas_kg / (s.thrusters.count / 2 * r.mass_flow_kg_per_s * PulseEffectiveTime(in.valve, m.pulse_s));
         } else {  // "explicit": a pulse's nozzles the mean over the six sets
           double nozzles = 0.0;
           for (int i = 0; i < 3; ++i) nozzles += (PulseAbout(in, i, 1.0).nozzles + PulseAbout(in, i, -1.0).nozzles) / 6.0;
-          line.pulses = line.gas_kg / (nozzles * r.mass_flow_kg_per_s * m.pulse_s);
+          line.pulses = line.gas_kg / (nozzles * r.mass_flow_kg_per_s * PulseEffectiveTime(in.valve, m.pulse_s));
         }
         spent.push_back({m.end_s, line.gas_kg});
         break;

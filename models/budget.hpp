@@ -6,6 +6,7 @@
 /// of n nozzles of thrust F_e at the arm R_a gives the torque n F_e R_a for the gas rate n mdot, so
 /// a momentum H costs H / (R_a c) of gas, c = F_e / mdot (one nozzle's), whatever n.
 ///   slew:     the report's correction, m_s = N_b mdot t_1 (eq. 4.50) per slew, t_1 by eq. 4.46-4.48
+///             (with valve ramps N_b mdot t_e, t_e = PulseEffectiveTime(t_1), models/valve.hpp)
 ///   hold:     the one-sided limit cycle, the disturbance's momentum, sum over the body axes of
 ///             int |tau_d,i(t)| dt / (R_a c) (= |int tau_d,i dt| while tau_d,i keeps its sign), plus
 ///             the pulses the cycle spends beyond it where it is two-sided (HoldExcessGas; an axis
@@ -28,6 +29,7 @@
 
 #include "models/parameters.hpp"
 #include "models/sizing.hpp"
+#include "models/valve.hpp"
 
 namespace coldgas {
 
@@ -71,6 +73,9 @@ struct BudgetInputs {
   // thrusters.layout = "explicit": each nozzle's r x d per newton (ThrusterParams); empty: the couples.
   std::vector<std::array<double, 3>> nozzle_torque_per_N;
   double leak_kg_per_s = 0.0;           // mdot_0 of tank.leak_rate_scc_per_s (models/leak.hpp); 0: none
+  // The valve's ramps (thrusters.valve_*_time_s): a pulse commanded for t_p gives the impulse and
+  // gas of t_e = PulseEffectiveTime(t_p) open (models/valve.hpp); instantaneous: t_e = t_p.
+  ValveTiming valve;
 };
 
 /// A hold's pulse or a detumble's jet about body axis i (0-2) with the sign s (+1, -1): the nozzles
@@ -119,6 +124,10 @@ double HoldGas(const BudgetInputs& in, const Maneuver& hold);
 ///    acceleration's slope at the zero; tools/hold_reversal_table.py flies the phase plane of an
 ///    isolated reversal; below 0.5 its excess is the ratchet near the zero, the term above).
 /// The accuracy against the replay (tests/sim/hold_budget_test.cpp): stated there.
+/// With valve ramps (BudgetInputs::valve) every t_p of the two-sided and excess terms is the
+/// pulse's effective time t_e = PulseEffectiveTime(t_p) (d_omega and the pulse's gas are F and
+/// mdot times it, models/valve.hpp); the one-sided term does not change (it is the disturbance's
+/// momentum over R_a c, and thrust and flow scale together).
 double HoldExcessGas(const BudgetInputs& in, const Maneuver& hold);
 /// HoldExcessGas's term of one body axis (0, 1, 2).
 double HoldAxisExcessGas(const BudgetInputs& in, const Maneuver& hold, int axis);
@@ -163,7 +172,7 @@ struct BudgetLine {
   double one_sided_gas_kg = 0.0;
   double two_sided_gas_kg = 0.0;  // the two-sided cycle's upper bound (HoldTwoSidedGas; not in gas_kg)
   double excess_gas_kg = 0.0;     // HoldExcessGas: gas_kg = one_sided_gas_kg + excess_gas_kg
-  double pulses = 0.0;
+  double pulses = 0.0;            // gas_kg / (n mdot t_e), t_e the pulse's effective time (t_p without ramps)
 };
 
 /// A timeline's sizing: the design sized for the budget's load, and the budget.

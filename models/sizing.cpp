@@ -351,8 +351,8 @@ void SizeGasAndTank(const SystemParams& s, const CostInputs& cost, SizingResult&
   r.effective_firing_time_s = PulseEffectiveTime(valve, r.firing_time_s);
   r.minimum_impulse_bit_Ns = PulseImpulse(valve, r.thrust_N, s.thrusters.min_on_time_s);
   if (load != nullptr) {
-    // A timeline's budget (models/budget.hpp), with instantaneous valves (the loader refuses ramps
-    // with a timeline: not yet) and the leak's gas over the mission (TimelineLeakGas; + 0 without).
+    // A timeline's budget (models/budget.hpp), its commands' effective times t_e with valve ramps
+    // (BudgetInputs::valve), and the leak's gas over the mission (TimelineLeakGas; + 0 without).
     const double carried_kg = load->gas_used_kg + load->leaked_gas_kg;
     r.total_cost = TotalCostForLoad(cost, r.residual_fraction, carried_kg, load->time_cost);
     r.initial_gas_mass_kg = carried_kg / (1.0 - r.residual_fraction);  // eq. 4.51 with the budget

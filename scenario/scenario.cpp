@@ -1148,18 +1148,6 @@ void ReadTimeline(Reader& reader, const toml::table& root, Scenario& scenario, c
                   "key 'design.firing_time_s' = \"least_cost\" with [[maneuver]]: not yet (the least C_T over t_1 is "
                   "one correction's); expected \"optimal\" or a number, or each slew's firing_time_s");
   }
-  // The budget (models/budget.hpp) is for instantaneous valves (issue 22's ramps are budgeted per
-  // correction of the report's mission only); the leak it carries (TimelineLeakGas).
-  for (const std::string_view key : {"thrusters.valve_opening_time_s", "thrusters.valve_closing_time_s"}) {
-    const auto value = given.values_si.find(key);
-    if (value == given.values_si.end() || value->second == 0.0) continue;
-    const std::size_t dot = key.find('.');
-    reader.FailAt(std::string(key), reader.NodeOf(key.substr(0, dot), key.substr(dot + 1)),
-                  fmt::format("key '{}' = {} with [[maneuver]]: not yet (valve ramps on a timeline: its budget's hold "
-                              "and detumble closed forms and the detumble's jets are for instantaneous valves, issue "
-                              "22; the report's mission without [[maneuver]] flies them); expected 0 or left out",
-                              key, value->second));
-  }
   // The replay's schedule is the timeline's: the report's schedule keys are not used with it.
   for (const auto& [key, given_here] : {std::pair<std::string_view, bool>{"corrections", scenario.simulation.corrections.has_value()},
                                         {"correction_interval_s", scenario.simulation.correction_interval_s.has_value()},
@@ -1325,6 +1313,21 @@ void ReadTimeline(Reader& reader, const toml::table& root, Scenario& scenario, c
                                     "and its criteria are a slew's); expected at least one [[maneuver]] with kind = "
                                     "\"slew\"",
                                     where(*node)));
+  }
+  // Valve ramps (issue 22) on a timeline: the slews and holds fly them and their budget carries
+  // them (models/budget.hpp BudgetInputs::valve); a detumble's jets are flown with instantaneous
+  // valves (sim/profiles/detumble.hpp), so a timeline with a detumble refuses them.
+  const auto detumble = std::find_if(scenario.timeline.begin(), scenario.timeline.end(),
+                                     [](const Maneuver& m) { return m.kind == ManeuverKind::kDetumble; });
+  for (const std::string_view key : {"thrusters.valve_opening_time_s", "thrusters.valve_closing_time_s"}) {
+    const auto value = given.values_si.find(key);
+    if (detumble == scenario.timeline.end() || value == given.values_si.end() || value->second == 0.0) continue;
+    const std::size_t dot = key.find('.');
+    reader.FailAt(std::string(key), reader.NodeOf(key.substr(0, dot), key.substr(dot + 1)),
+                  fmt::format("key '{}' = {} with a [[maneuver]] detumble (entry {}, line {}): not yet (a detumble's "
+                              "jets are replayed with instantaneous valves; the timeline's slews and holds fly the "
+                              "ramps, issue 22); expected 0 or left out, or a timeline without a detumble",
+                              key, value->second, detumble - scenario.timeline.begin(), detumble->line));
   }
   // The report's N_c and delta psi: the timeline's slews and its first slew's angle (the sizing's reference).
   scenario.mission.corrections = 0;

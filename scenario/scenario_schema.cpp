@@ -561,7 +561,8 @@ std::optional<std::string> ValidateScenario(const Scenario& scenario) {
 
 void RequireMinimumOnTime(const Scenario& scenario, const SizingResult& design) {
   const double min_on_time_s = scenario.thrusters.min_on_time_s;
-  if (!(min_on_time_s > design.firing_time_s)) return;
+  // A timeline: against each slew's t_1 and each hold's pulse_s (RequireTimelineFits).
+  if (!scenario.timeline.empty() || !(min_on_time_s > design.firing_time_s)) return;
   throw ScenarioError(fmt::format("{}: key 'thrusters.min_on_time_s' = {}: expected at most the firing time t_1 = {} s "
                                   "(the shortest command the valve driver accepts cannot be longer than the jets it fires)",
                                   scenario.path, min_on_time_s, design.firing_time_s));
@@ -586,13 +587,15 @@ void RequireCorrectionFitsInterval(const Scenario& scenario, const SizingResult&
     for (const Maneuver& m : scenario.timeline) slews += m.kind == ManeuverKind::kSlew ? m.count : 0;
   }
   const double interval = interval_s.value_or(scenario.mission.duration_s / std::max(1, slews));
-  if (closing_s > 0.0 && interval < design.correction_time_s + closing_s) {
+  // A timeline's slews each at their own timing and interval: RequireTimelineFits.
+  if (scenario.timeline.empty() && closing_s > 0.0 && interval < design.correction_time_s + closing_s) {
     throw ScenarioError(fmt::format("{}: key 'thrusters.valve_closing_time_s' = {}: expected a closing ramp that ends "
                                     "before the next correction: one correction with its last closing ramp lasts "
                                     "t_f + a_c t_c = {} s, the interval is {} s",
                                     scenario.path, valve.closing_time_s, design.correction_time_s + closing_s, interval));
   }
-  if (scenario.simulation.control == ControlMode::kOpenLoop && closing_s > design.coast_time_s) {
+  if (scenario.timeline.empty() && scenario.simulation.control == ControlMode::kOpenLoop &&
+      closing_s > design.coast_time_s) {
     throw ScenarioError(fmt::format("{}: key 'thrusters.valve_closing_time_s' = {}: expected the first jet shut before "
                                     "the second opens: its closing ramp takes a_c t_c = {} s, the coast t_d = {} s "
                                     "(open loop; closed loop coasts from the ramp's end)",
@@ -688,37 +691,65 @@ void RequireTimelineFits(const Scenario& scenario, const TimelineSizing& sized) 
     weaker_Nm[static_cast<std::size_t>(i)] = design.thrust_N * std::min(plus.nozzles * plus.arm_m, minus.nozzles * minus.arm_m);
   }
   const char* couple = selection ? "F_e A, A the largest torque per newton of the thruster selection's sets" : "(N_b/2) F_e R_a";
+  // The valve's ramps (models/valve.hpp): a jet's closing ramp runs a_c t_c past its close command
+  // (sim/jets.hpp), and no command may be shorter than thrusters.min_on_time_s.
+  const ValveTiming valve{scenario.thrusters.valve_opening_time_s, scenario.thrusters.valve_closing_time_s};
+  const double min_on_time_s = scenario.thrusters.min_on_time_s;
+  const auto require_on_time = [&](const Maneuver& m, std::size_t index, std::string_view field, double command_s) {
+    if (!(min_on_time_s > command_s)) return;
+    throw ScenarioError(fmt::format("{}: its command of {} s is shorter than thrusters.min_on_time_s = {} s: expected "
+                                    "commands at least the shortest the valve driver accepts (a longer {}, or a "
+                                    "shorter thrusters.min_on_time_s)",
+                                    where(m, index, field), command_s, min_on_time_s, field));
+  };
   for (std::size_t index = 0; index < scenario.timeline.size(); ++index) {
     const Maneuver& m = scenario.timeline[index];
     if (m.kind == ManeuverKind::kSlew) {
-      const double t_f = sized.budget[index].correction_time_s;
+      const BudgetLine& line = sized.budget[index];
+      require_on_time(m, index, "firing_time_s", line.firing_time_s);
+      const double t_f = line.correction_time_s;
+      const double closing_s = ClosingDuration(valve, line.firing_time_s);
       const double interval_s = m.interval_s.value_or((scenario.mission.duration_s - m.start_s) / m.count);
-      if (interval_s < t_f) {
-        throw ScenarioError(fmt::format("{} = {} s: expected at least one slew, t_f = 2 t_1 + t_d = {} s (eq. 2.12): "
+      if (interval_s < t_f + closing_s) {
+        throw ScenarioError(fmt::format("{} = {} s: expected at least one slew, {} = {} s (eq. 2.12{}): "
                                         "its slews would overlap{}",
-                                        where(m, index, "interval_s"), interval_s, t_f,
+                                        where(m, index, "interval_s"), interval_s,
+                                        closing_s > 0.0 ? "t_f + a_c t_c" : "t_f = 2 t_1 + t_d", t_f + closing_s,
+                                        closing_s > 0.0 ? " and its last closing ramp, thrusters.valve_closing_time_s" : "",
                                         m.interval_s ? "" : " (the window over count: give fewer slews or a longer window)"));
+      }
+      if (scenario.simulation.control == ControlMode::kOpenLoop && closing_s > line.coast_time_s) {
+        throw ScenarioError(fmt::format("{}: key 'thrusters.valve_closing_time_s' = {}: expected the first jet shut "
+                                        "before the second opens: its closing ramp takes a_c t_c = {} s, the slew's "
+                                        "coast t_d = {} s (open loop; closed loop coasts from the ramp's end)",
+                                        where(m, index, "firing_time_s"), valve.closing_time_s, closing_s,
+                                        line.coast_time_s));
       }
     }
     if (m.kind != ManeuverKind::kHold) continue;
+    require_on_time(m, index, "pulse_s", m.pulse_s);
     double smallest_inertia = scenario.satellite.inertia_kgm2;
     if (const auto& tensor = scenario.simulation.inertia_tensor_kgm2) {
       smallest_inertia = std::min({(*tensor)[0], (*tensor)[4], (*tensor)[8]});
     }
+    // A pulse's rate change from its effective time t_e (t_p without ramps), crossed over its span
+    // to the valve shut, t_p + a_c t_c.
+    const double effective_s = PulseEffectiveTime(valve, m.pulse_s);
     const LimitCycle cycle =
         selection ? TwoSidedLimitCycle(1, design.thrust_N, design.mass_flow_kg_per_s, strongest_per_N, smallest_inertia,
-                                       m.pulse_s, m.deadband_rad)
+                                       effective_s, m.deadband_rad)
                   : TwoSidedLimitCycle(scenario.thrusters.count / 2, design.thrust_N, design.mass_flow_kg_per_s,
-                                       scenario.satellite.thruster_arm_m, smallest_inertia, m.pulse_s, m.deadband_rad);
-    const double crossed_rad = cycle.rate_change_rad_per_s * m.pulse_s;
+                                       scenario.satellite.thruster_arm_m, smallest_inertia, effective_s, m.deadband_rad);
+    const double crossed_rad = cycle.rate_change_rad_per_s * (m.pulse_s + ClosingDuration(valve, m.pulse_s));
     if (crossed_rad >= 2.0 * m.deadband_rad) {
       throw ScenarioError(fmt::format(
-          "{} = {} deg: a pulse of pulse_s = {} s changes the rate by {:.6g} deg/s (d_omega = {} t_p / I, "
+          "{} = {} deg: a pulse of pulse_s = {} s changes the rate by {:.6g} deg/s (d_omega = {} {} / I, "
           "F_e = {:.6g} N, I = {:.6g} kg m^2) and at that rate crosses {:.6g} deg within one pulse, not less than the "
           "deadband's width 2 theta_d: expected a wider deadband (or a shorter pulse_s)",
           where(m, index, "deadband_deg"), m.deadband_rad / kRadiansPerDegree, m.pulse_s,
-          cycle.rate_change_rad_per_s / kRadiansPerDegree, couple, design.thrust_N, smallest_inertia,
-          crossed_rad / kRadiansPerDegree));
+          cycle.rate_change_rad_per_s / kRadiansPerDegree, couple,
+          valve.instantaneous() ? "t_p" : "t_e (the pulse's effective time with the valve's ramps)", design.thrust_N,
+          smallest_inertia, crossed_rad / kRadiansPerDegree));
     }
     if (cycle.rate_change_rad_per_s / 2.0 > m.rate_limit_rad_per_s) {
       throw ScenarioError(fmt::format(

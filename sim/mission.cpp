@@ -596,7 +596,9 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
     CorrectionRecord row = slew.Fly(context, *f.slew, n, event.start_s, f.firing_s, f.coast_s, m.angle_rad,
                                     leaked_before_kg, flown);
     const double leaked_in_slew_kg = leaked_kg() - leaked_at_start_kg;  // the leak's, not the jets' (0 without)
-    spent.push_back({event.start_s + budget[static_cast<std::size_t>(event.entry)].correction_time_s,
+    // The slew's gas by its end, its last closing ramp's included (t_f + a_c t_c, the budget's).
+    spent.push_back({event.start_s + budget[static_cast<std::size_t>(event.entry)].correction_time_s +
+                         ClosingDuration(plant.valve.timing, f.firing_s),
                      budget[static_cast<std::size_t>(event.entry)].gas_per_slew_kg});
     row.entry = event.entry;
     row.closed_form_gas_kg = budget[static_cast<std::size_t>(event.entry)].gas_per_slew_kg;

@@ -201,25 +201,34 @@ TEST(TimelineInput, ATimelineNeedsASlewAndNoLeastCost) {
   EXPECT_NE(error.find("'design.firing_time_s' = \"least_cost\" with [[maneuver]]: not yet"), std::string::npos) << error;
 }
 
-// The budget has instantaneous valves: a timeline with valve ramps is refused (not yet), naming the
-// key and its line; 0 is the default and is accepted. A leak is budgeted (models/budget.hpp
-// TimelineLeakGas) and accepted; a negative one exits 2 naming the key.
-TEST(TimelineInput, ValveRampsWithATimelineAreNotYetALeakIsAccepted) {
+// Valve ramps on a timeline (issue 22): its slews and holds fly them and the budget carries them
+// (models/budget.hpp BudgetInputs::valve), so a timeline of slews and a hold accepts them; a
+// detumble's jets are replayed with instantaneous valves, so a timeline with a detumble refuses
+// them (not yet), naming the key, its line and the detumble's entry; 0 is the default and is
+// accepted. A leak is budgeted (models/budget.hpp TimelineLeakGas) and accepted; a negative one
+// exits 2 naming the key.
+TEST(TimelineInput, ValveRampsWithATimelineAreFlownNotYetWithADetumbleALeakIsAccepted) {
   const std::string leaky =
       Replaced(WithTimeline(kSlew), "[tank]", "[tank]\nleak_rate_scc_per_s = 0.003\n#");
   EXPECT_EQ(ErrorOf(leaky), "");
   const std::string negative = Replaced(WithTimeline(kSlew), "[tank]", "[tank]\nleak_rate_scc_per_s = -0.003\n#");
   EXPECT_NE(ErrorOf(negative).find("leak_rate_scc_per_s"), std::string::npos) << ErrorOf(negative);
-  for (const auto& [section, key] : {std::pair{"[thrusters]", "valve_opening_time_s"},
-                                     std::pair{"[thrusters]", "valve_closing_time_s"}}) {
+  const std::string hold = "[[maneuver]]\nkind = \"hold\"\ndeadband_deg = 1.0\nrate_limit_deg_per_s = 1.0\npulse_s = 0.01\n";
+  const std::string detumble = "[[maneuver]]\nkind = \"detumble\"\ninitial_rate_deg_per_s = [1.0, 0.0, 0.0]\n";
+  for (const char* key : {"valve_opening_time_s", "valve_closing_time_s"}) {
     // After the section's header, whose comment then starts the next line.
-    const std::string given =
-        Replaced(WithTimeline(kSlew), section, std::string(section) + "\n" + key + " = 0.003\n#");
+    const auto with = [&](const std::string& tail, const char* value) {
+      return Replaced(WithTimeline(tail), "[thrusters]", std::string("[thrusters]\n") + key + " = " + value + "\n#");
+    };
+    EXPECT_EQ(ErrorOf(with(std::string(kSlew) + hold, "0.003")), "") << key;
+    const std::string given = with(std::string(kSlew) + detumble, "0.003");
     const std::string error = ErrorOf(given);
     EXPECT_NE(error.find(fmt::format("t.toml:{}", LineOf(given, key))), std::string::npos) << error;
-    EXPECT_NE(error.find("= 0.003 with [[maneuver]]: not yet"), std::string::npos) << error;
-    EXPECT_EQ(ErrorOf(Replaced(WithTimeline(kSlew), section, std::string(section) + "\n" + key + " = 0.0\n#")), "")
-        << key;
+    EXPECT_NE(error.find(fmt::format("= 0.003 with a [[maneuver]] detumble (entry 1, line {}): not yet",
+                                     LineOf(given, "[[maneuver]]\nkind = \"detumble\""))),
+              std::string::npos)
+        << error;
+    EXPECT_EQ(ErrorOf(with(std::string(kSlew) + detumble, "0.0")), "") << key;
   }
 }
 
@@ -253,6 +262,69 @@ TEST(TimelineInput, TheHoldMustFitThePulse) {
   error = FitError("[[maneuver]]\nkind = \"slew\"\nangle_deg = 1.0\ncount = 100\ninterval_s = 0.5\n");
   EXPECT_NE(error.find("[[maneuver]] entry 1 (slew): key 'maneuver.interval_s' = 0.5 s"), std::string::npos) << error;
   EXPECT_NE(error.find("would overlap"), std::string::npos) << error;
+}
+
+/// RequireTimelineFits's message for the scenario `tail` (after the one good slew) with `thrusters`
+/// (keys of [thrusters], one a line), sized.
+std::string FitErrorWith(const std::string& thrusters, const std::string& tail) {
+  const std::string text = Replaced(WithTimeline(std::string(kSlew) + tail), "[thrusters]", "[thrusters]\n" + thrusters + "\n#");
+  const Scenario s = ParseScenario(text, "t.toml");
+  try {
+    RequireTimelineFits(s, SizeTimeline(s, s.simulation.inertia_tensor_kgm2));
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// thrusters.min_on_time_s against each command of a timeline (issue 22): each hold's pulse_s and
+// each slew's t_1 at least the shortest command the valve driver accepts, else exit 2 naming the
+// entry and the field; at the command itself it is accepted (the driver takes it).
+TEST(TimelineInput, EveryCommandIsAtLeastTheMinimumOnTime) {
+  const std::string hold = "[[maneuver]]\nkind = \"hold\"\ndeadband_deg = 1.0\nrate_limit_deg_per_s = 1.0\npulse_s = 0.01\n";
+  EXPECT_EQ(FitErrorWith("min_on_time_s = 0.01", hold), "");
+  std::string error = FitErrorWith("min_on_time_s = 0.02", hold);
+  EXPECT_NE(error.find("[[maneuver]] entry 1 (hold): key 'maneuver.pulse_s': its command of 0.01 s is shorter than "
+                       "thrusters.min_on_time_s = 0.02 s"),
+            std::string::npos)
+      << error;
+  const std::string slew = "[[maneuver]]\nkind = \"slew\"\nangle_deg = 0.01\ncount = 3\nstart_day = 1.0\n"
+                           "interval_s = 1000.0\nfiring_time_s = 0.03\n";
+  EXPECT_EQ(FitErrorWith("min_on_time_s = 0.03", slew), "");
+  error = FitErrorWith("min_on_time_s = 0.04", slew);
+  EXPECT_NE(error.find("[[maneuver]] entry 1 (slew): key 'maneuver.firing_time_s': its command of 0.03 s is shorter "
+                       "than thrusters.min_on_time_s = 0.04 s"),
+            std::string::npos)
+      << error;
+}
+
+// The closing ramp of each slew of a timeline (sim/jets.hpp: a_c t_c past each close command): its
+// last one inside the slew's interval, and in open loop the first jet's inside the slew's coast
+// t_d. A slew entry of 1 deg at t_1 = 0.45 s (t_d = b / t_1 - t_1, about 0.02 s, shorter than the
+// first entry's), its interval t_f + 0.75 t_d: a closing ramp of 0.5 t_d fits; 0.9 t_d fits the
+// coast but not the interval; half-way between its t_d and the first entry's (at a 10 s interval)
+// fits that one's coast (so entry 0 passes) but not its own.
+TEST(TimelineInput, EachSlewsClosingRampFitsItsCoastAndInterval) {
+  const auto slew = [](double interval_s) {
+    return fmt::format("[[maneuver]]\nkind = \"slew\"\nangle_deg = 1.0\ncount = 3\nstart_day = 1.0\n"
+                       "interval_s = {}\nfiring_time_s = 0.45\n", interval_s);
+  };
+  const Scenario plain = ParseScenario(WithTimeline(std::string(kSlew) + slew(10.0)), "t.toml");
+  const TimelineSizing sized = SizeTimeline(plain, std::nullopt);
+  const double t_d = sized.budget[1].coast_time_s, t_f = sized.budget[1].correction_time_s;
+  ASSERT_LT(t_d, sized.budget[0].coast_time_s);
+  const std::string tail = slew(t_f + 0.75 * t_d);
+  const auto closing = [](double s) { return fmt::format("valve_closing_time_s = {}", s); };
+  EXPECT_EQ(FitErrorWith(closing(0.5 * t_d), tail), "");
+  std::string error = FitErrorWith(closing(0.9 * t_d), tail);
+  EXPECT_NE(error.find("[[maneuver]] entry 1 (slew): key 'maneuver.interval_s' = "), std::string::npos) << error;
+  EXPECT_NE(error.find("expected at least one slew, t_f + a_c t_c = "), std::string::npos) << error;
+  error = FitErrorWith(closing(0.5 * (t_d + sized.budget[0].coast_time_s)), slew(10.0));
+  EXPECT_NE(error.find("[[maneuver]] entry 1 (slew): key 'maneuver.firing_time_s': key "
+                       "'thrusters.valve_closing_time_s' = "),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("expected the first jet shut before the second opens"), std::string::npos) << error;
 }
 
 /// The 12-nozzle cube as [[thrusters.nozzle]] entries (tests/models/thruster_selection_test.cpp):

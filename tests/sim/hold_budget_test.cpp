@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "models/budget.hpp"
 #include "sim/profiles/hold.hpp"
@@ -42,23 +43,35 @@ struct Regime {
   double initial_rate = 0.0;  // in d_omega
   double expected_ratio = 1.0;  // replay / closed form the regime's analysis gives
   double tolerance = 0.0;
+  double pulse_s = 0.002;
+  double window_days = 10.0;
+  double rate_limit_deg_per_s = 0.05;
 };
 
 struct Flown {
   double replay_kg, closed_kg, d_omega, tau_eq_Nm;
 };
 
-Flown Fly(const Regime& r) {
+/// The effective time of one pulse of command t_p with opening and closing times t_o, t_c, written
+/// out here from issue 22's closed forms (not from models/valve.hpp): t_p - t_o/2 + t_c/2 for
+/// t_p >= t_o, t_p^2 / (2 t_o) (1 + t_c / t_o) below.
+double EffectiveTime(double t_p, double t_o, double t_c) {
+  return t_p >= t_o ? t_p - 0.5 * t_o + 0.5 * t_c : t_p * t_p / (2.0 * t_o) * (1.0 + t_c / t_o);
+}
+
+/// The regime's hold flown on the default design with `overrides` (the valve's ramps, if any), and
+/// its closed form with the design's valve (BudgetInputs::valve).
+Flown Fly(const Regime& r, const std::vector<std::string>& overrides = {}) {
   Maneuver hold;
   hold.kind = ManeuverKind::kHold;
   hold.deadband_rad = r.deadband_deg * kDeg;
-  hold.rate_limit_rad_per_s = 0.05 * kDeg;
-  hold.pulse_s = 0.002;
+  hold.rate_limit_rad_per_s = r.rate_limit_deg_per_s * kDeg;
+  hold.pulse_s = r.pulse_s;
   hold.disturbance_torque_Nm = {0.0, 0.0, r.bias_Nm};
   hold.cyclic_torque_Nm = {0.0, 0.0, r.cyclic_Nm};
   hold.cyclic_period_s = 5700.0;
-  hold.end_s = 10.0 * kDay_s;
-  auto flight = activity_support::MakeFlight({}, {hold});
+  hold.end_s = r.window_days * kDay_s;
+  auto flight = activity_support::MakeFlight(overrides, {hold});
   const double inertia = flight->plant->attitude->AxisInertia()[0];
   BudgetInputs in;
   in.inertia_kgm2 = {inertia, 0.0, 0.0, 0.0, inertia, 0.0, 0.0, 0.0, inertia};
@@ -66,8 +79,12 @@ Flown Fly(const Regime& r) {
   in.nozzles = flight->scenario.thrusters.count;
   in.thrust_N = flight->design.thrust_N;
   in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  const ThrusterParams& thrusters = flight->scenario.thrusters;
+  in.valve = {thrusters.valve_opening_time_s, thrusters.valve_closing_time_s};
+  // The pulse's rate change from its effective time (t_p without ramps).
+  const double effective_s = EffectiveTime(hold.pulse_s, thrusters.valve_opening_time_s, thrusters.valve_closing_time_s);
   const LimitCycle cycle = TwoSidedLimitCycle(in.nozzles / 2, in.thrust_N, in.mass_flow_kg_per_s, in.arm_m, inertia,
-                                              hold.pulse_s, hold.deadband_rad);
+                                              effective_s, hold.deadband_rad);
   const std::size_t rate = static_cast<std::size_t>(dynamic_cast<const SingleAxisBlock&>(*flight->plant->attitude).rate);
   flight->context.x[rate] = r.initial_rate * cycle.rate_change_rad_per_s;
   HoldProfile<IdealGas> profile(*flight->simulator, {}, hold, 0, flight->scenario.simulation.correction_axis);
@@ -120,6 +137,40 @@ TEST(HoldBudget, ClosedFormAgainstTheReplayOverTheRegimes) {
     if (r.expected_ratio == 1.0 && r.tolerance < 0.1) worst = std::max(worst, std::abs(ratio - 1.0));
   }
   std::printf("worst relative error outside the periodic orbits' band: %.4f\n", worst);
+}
+
+// With valve ramps of 3 ms (opening) and 5 ms (closing) the closed form's pulse is its effective
+// time t_e (the impulse and the gas of one pulse are F t_e and mdot t_e, models/valve.hpp): a
+// 2 ms pulse is on the opening ramp (t_e = 1.778 ms, the partial form), a 10 ms one past it
+// (t_e = 11 ms; 3 days, its 5.5 times d_omega pulses 5.5 times as often). The torques and the rate
+// limit are the grid's in units of tau_eq and d_omega (at the grid's 0.05 deg/s a 10 ms pulse's
+// d_omega = 0.052 deg/s is above the rate limit and the rate line fires, 1.44 times the gas). tau_eq and d_omega are those of t_e. Rows: the one-sided cycle (trapped from rest,
+// 1 % as above), the issue's reversing torque (4 %, as above), the no-torque cycle (1 %: the
+// two-sided term, which goes as t_e^2: with t_p in place of t_e the ratio would be (t_p / t_e)^2,
+// 1.27 and 0.83, far outside). The ramps change the pulse's shape, not its momentum: the phase
+// plane is the same map with d_omega of t_e, so the tolerances measured without ramps hold.
+TEST(HoldBudget, WithValveRampsTheClosedFormTakesThePulsesEffectiveTime) {
+  const std::vector<std::string> ramps = {"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"};
+  for (const double pulse_s : {0.002, 0.010}) {
+    const double t_e = EffectiveTime(pulse_s, 0.003, 0.005);
+    const double tau_eq = 7.561e-6 * (t_e / 0.002) * (t_e / 0.002);  // I d_omega^2 / (2 D), d_omega of t_e
+    const double scale = tau_eq / 7.561e-6, days = pulse_s < 0.003 ? 10.0 : 3.0;
+    const double rate_limit = 0.05 * t_e / 0.002;  // the grid's 5.3 d_omega (below d_omega the rate line fires)
+    const Regime regimes[] = {
+        {"constant 3 tau_eq", 3.0 * tau_eq, 0.0, 0.5, 0.0, 1.0, 0.01, pulse_s, days, rate_limit},
+        {"reversing, the issue's (scaled by tau_eq)", 1e-5 * scale, 2e-5 * scale, 0.5, 0.0, 1.0, 0.04, pulse_s, days, rate_limit},
+        {"no torque, 1.5 d_omega", 0.0, 0.0, 0.5, 1.5, 1.0, 0.01, pulse_s, days, rate_limit},
+    };
+    for (const Regime& r : regimes) {
+      SCOPED_TRACE(r.name + " at " + std::to_string(pulse_s) + " s");
+      const Flown f = Fly(r, ramps);
+      EXPECT_NEAR(f.tau_eq_Nm, tau_eq, 1e-3 * tau_eq);  // the ramps' scale is t_e's
+      const double ratio = f.replay_kg / f.closed_kg;
+      std::printf("ramps, t_p %.3f s: %-40s replay %.6g kg, closed form %.6g kg, ratio %.5f\n", pulse_s, r.name.c_str(),
+                  f.replay_kg, f.closed_kg, ratio);
+      EXPECT_NEAR(ratio, r.expected_ratio, r.tolerance);
+    }
+  }
 }
 
 }  // namespace

@@ -263,6 +263,49 @@ TEST(TimelineReplay, SeveralSlewEntriesEachReachTheirAngleAndSpendTheirBudget) {
   }
 }
 
+// The three slew entries with valve ramps of 3 ms (opening) and 5 ms (closing) (issue 22): each
+// jet commanded for the entry's t_1 flows t_e = t_1 - t_o/2 + t_c/2 open (written out here from the
+// issue's closed form), so the budget's m_s is N_b mdot t_e (to rounding: 1e-15), and the replay
+// spends it (simulation.mass_flow = "design": the flow mdot a(t) on the ramps is linear in t, which
+// the ramps' one-step Dormand-Prince integrates exactly; the same 1e-12 as without ramps, the rows'
+// start - end mass rounding). Open loop: the two equal pulses D = t_1 + t_d apart turn the body by
+// alpha t_e D (models/valve.hpp; the isotropic default inertia keeps the turn about its axis), so
+// each slew reaches delta psi t_e / t_1, to the 1e-9 deg of the report's corrections; closed loop
+// stops on delta psi to 1e-9 deg (the braking predicts its closing ramp, tests/sim/valve_leak_test.cpp).
+// Without the ramps in the budget (m_s = N_b mdot t_1) the gas check fails by (t_c - t_o) / (2 t_1),
+// 1e-3 to 2.5e-3 here.
+TEST(TimelineReplay, SlewsWithValveRampsSpendTheirEffectiveTimeAndOpenLoopTurnsByIt) {
+  const std::vector<std::string> ramps = {"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"};
+  for (const std::string control : {"open_loop", "closed_loop"}) {
+    // Given firing times that leave each slew a coast longer than the 5 ms closing ramp (the
+    // design's optimum of 10 deg coasts 0.4 ms; open loop refuses a ramp that outlasts t_d).
+    std::string text = ThreeSlewEntries(control);
+    text = std::regex_replace(text, std::regex("interval_s = 40000.0"), "interval_s = 40000.0\nfiring_time_s = 1.0");
+    text = std::regex_replace(text, std::regex("firing_time_s = \"optimal\""), "firing_time_s = 0.5");
+    const Flown f = FlyTimelineText(text, ramps);
+    SCOPED_TRACE(control);
+    const TimelineSizing sized = SizeTimeline(f.scenario, std::nullopt);
+    ASSERT_EQ(f.recorder.rows.size(), 15u);
+    for (std::size_t e = 0; e < 3; ++e) {
+      const BudgetLine& budget = sized.budget[e];
+      const double t_e = budget.firing_time_s - 0.5 * 0.003 + 0.5 * 0.005;
+      const double m_s = f.scenario.thrusters.count * f.design.mass_flow_kg_per_s * t_e;
+      EXPECT_NEAR(budget.gas_per_slew_kg, m_s, 1e-15 * m_s) << "entry " << e;
+      const EntryLedger& line = f.result.timeline[e];
+      EXPECT_EQ(line.closed_form_gas_kg, budget.gas_kg);
+      EXPECT_NEAR(line.replay_gas_kg / line.closed_form_gas_kg - 1.0, 0.0, 1e-12) << "entry " << e;
+    }
+    for (const CorrectionRecord& row : f.recorder.rows) {
+      const Maneuver& m = f.scenario.timeline[static_cast<std::size_t>(row.entry)];
+      const double t_1 = row.firing_time_s, t_e = t_1 - 0.5 * 0.003 + 0.5 * 0.005;
+      const double expected_rad = control == "open_loop" ? m.angle_rad * t_e / t_1 : m.angle_rad;
+      EXPECT_NEAR(row.achieved_angle_rad * kDegreesPerRadian, expected_rad * kDegreesPerRadian, 1e-9)
+          << "row " << row.index << " entry " << row.entry;
+      EXPECT_TRUE(row.supported) << "row " << row.index;
+    }
+  }
+}
+
 // A sized timeline supports itself: scenarios/examples/timeline_slews.toml without its margin,
 // sized for its budget, replays every slew regulated and ends with at least the residual m_f =
 // x_m m_i (eq. 4.52: the budget's sum is m_i (1 - x_m), and "design" mass flow spends it to
