@@ -149,6 +149,7 @@ TEST(HoldBudget, ClosedFormAgainstTheReplayOverTheRegimes) {
 // two-sided term, which goes as t_e^2: with t_p in place of t_e the ratio would be (t_p / t_e)^2,
 // 1.27 and 0.83, far outside). The ramps change the pulse's shape, not its momentum: the phase
 // plane is the same map with d_omega of t_e, so the tolerances measured without ramps hold.
+// Measured (replay / closed form): 2 ms 1.00001, 1.0068, 1.0002; 10 ms 0.99997, 1.0059, 0.9998.
 TEST(HoldBudget, WithValveRampsTheClosedFormTakesThePulsesEffectiveTime) {
   const std::vector<std::string> ramps = {"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"};
   for (const double pulse_s : {0.002, 0.010}) {
