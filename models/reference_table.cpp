@@ -39,13 +39,26 @@ double MolarToMassDensity(const Fluid& fluid) { return fluid.molar_mass_kg_per_m
 
 }  // namespace
 
+namespace {
+// The box's temperatures: above T_c by 10 % (no dome, no critical region next to the box), below T_max.
+double LowestTemperature_K(const Fluid& fluid, const ReferenceTableRange& range) {
+  return std::max({range.min_temperature_K, 1.1 * fluid.critical_temperature_K, fluid.minimum_temperature_K});
+}
+double HighestTemperature_K(const Fluid& fluid, const ReferenceTableRange& range) {
+  return std::min(range.max_temperature_K, fluid.maximum_temperature_K);
+}
+}  // namespace
+
+bool TableHasStates(const Fluid& fluid, const ReferenceTableRange& range) {
+  return range.max_density_kg_per_m3 > 0.0 && HighestTemperature_K(fluid, range) > LowestTemperature_K(fluid, range);
+}
+
 ReferenceTable BuildReferenceTable(const Fluid& fluid, const ReferenceTableRange& range) {
-  // Above T_c by 10 % (no dome, no critical region next to the box), below T_max.
-  const double low_K = std::max({range.min_temperature_K, 1.1 * fluid.critical_temperature_K, fluid.minimum_temperature_K});
-  const double high_K = std::min(range.max_temperature_K, fluid.maximum_temperature_K);
-  if (!(range.max_density_kg_per_m3 > 0.0) || !(high_K > low_K)) {
+  if (!TableHasStates(fluid, range)) {
     throw std::invalid_argument("the tabulated equation of state needs a box of positive density and temperature span");
   }
+  const double low_K = LowestTemperature_K(fluid, range);
+  const double high_K = HighestTemperature_K(fluid, range);
   ReferenceTable table;
   table.per_reducing_density_m3_per_kg = 1.0 / MolarToMassDensity(fluid);
   table.max_delta = range.max_density_kg_per_m3 / MolarToMassDensity(fluid);

@@ -62,8 +62,13 @@ inline constexpr double kTableDeltaStep = 1.0 / 64.0;
 inline constexpr double kTableTauRelativeStep = 1.0 / 128.0;
 inline constexpr double kTableEnthalpyStep_J_per_kg = 2000.0;
 
-/// The table over the range (4 nodes at least each way). Throws std::invalid_argument for an
-/// empty box (max_density not positive, or no temperature of the box within the equation's).
+/// Whether the box holds states the table can be built over: a positive density and a span of
+/// temperature within the equation's, above 1.1 T_c (a box wholly colder, a tank near or in the
+/// dome, is left to the direct equation, which says why such a state has no solution).
+bool TableHasStates(const Fluid& fluid, const ReferenceTableRange& range);
+
+/// The table over the range (4 nodes at least each way). Throws std::invalid_argument for a box
+/// without states (TableHasStates false).
 ReferenceTable BuildReferenceTable(const Fluid& fluid, const ReferenceTableRange& range);
 
 /// The interpolated derivatives at (rho, T); false outside the box (reduced untouched).

@@ -896,7 +896,10 @@ MissionResult ReplayMission(const SystemParams& params, const SimulationParams& 
     }
     ReferenceGas gas{fluid};
     if (params.gas.reference_evaluation == ReferenceEvaluation::kTabulated) {
-      gas.table = std::make_shared<const ReferenceTable>(BuildReferenceTable(*fluid, ReplayTableRange(gas, params, design, options)));
+      // A box without states (a tank colder than 1.1 T_c) is left to the direct equation, whose
+      // checks at t = 0 say why the state has no solution (exit 3), as without the table.
+      const ReferenceTableRange range = ReplayTableRange(gas, params, design, options);
+      if (TableHasStates(*fluid, range)) gas.table = std::make_shared<const ReferenceTable>(BuildReferenceTable(*fluid, range));
     }
     return Fly(gas, params, simulation, design, recorder, options);
   }

@@ -182,6 +182,20 @@ TEST(ReferenceGasReplay, TabulatedEquationFliesTheDirectOnesMission) {
   std::printf("tabulated against direct: worst %.3g relative\n", worst);
 }
 
+// A tank too cold for the table's box (nitrogen at 110 K: the box would end at 130 K, below
+// 1.1 T_c = 139 K) is the direct equation's no solution, with its message, not an exit 1 of the
+// table's set-up (seen failing: std::invalid_argument "the tabulated equation of state needs a box").
+TEST(ReferenceGasReplay, TabulatedEquationOfAStateInTheDomeIsTheDirectOnesNoSolution) {
+  for (const char* evaluation : {"gas.reference_evaluation=direct", "gas.reference_evaluation=tabulated"}) {
+    try {
+      Replay("default.toml", {"gas.model=reference", "satellite.temperature_K=110", evaluation});
+      ADD_FAILURE() << evaluation << ": no NoSolutionError";
+    } catch (const NoSolutionError& error) {
+      EXPECT_NE(std::string(error.what()).find("inside the two-phase dome"), std::string::npos) << evaluation;
+    }
+  }
+}
+
 // States outside the equation's validity. At t = 0 (the tank, the tank filled to p_i, its gas
 // throttled to p_0b) the model has no solution for these variables: NoSolutionError (exit 3, as
 // assess and properties say of such a state; issue 20 item 11), found before any phase. A state
