@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <iostream>
+#include <type_traits>
 #include <vector>
 
 #include "models/budget.hpp"
@@ -48,43 +49,50 @@ std::function<void(std::size_t, std::size_t)> ProgressBar(int processes) {
   };
 }
 
-/// A run as doubles, sent raw: every field is a double or an int a double holds exactly.
-constexpr std::size_t kFixedFields = 13;
+/// Every field of a run that travels between ranks, after its dispersed values, in one order:
+/// Pack and Unpack both walk it, so they cannot disagree (each is a double or an int or enum a
+/// double holds exactly; `error` stays on its rank).
+template <typename Run, typename Visit>
+void ForEachSentField(Run& run, Visit&& visit) {
+  visit(run.redraws);
+  visit(run.corrections_supported);
+  visit(run.residual_gas_kg);
+  visit(run.end_pressure_Pa);
+  visit(run.max_correction_error_deg);
+  visit(run.dropout_correction);
+  visit(run.termination);
+  visit(run.max_supported_correction_error_deg);
+  visit(run.failed_entry);
+  visit(run.end_gas_kg);
+  visit(run.slew_gas_kg);
+  visit(run.hold_gas_kg);
+  visit(run.detumble_gas_kg);
+}
+
+std::size_t SentFieldCount() {
+  studies::RunOutcome run;
+  std::size_t count = 0;
+  ForEachSentField(run, [&](auto&) { ++count; });
+  return count;
+}
 
 void Pack(const studies::RunOutcome& run, std::vector<double>& out) {
   out.insert(out.end(), run.values.begin(), run.values.end());
-  out.push_back(run.redraws);
-  out.push_back(run.corrections_supported);
-  out.push_back(run.residual_gas_kg);
-  out.push_back(run.end_pressure_Pa);
-  out.push_back(run.max_correction_error_deg);
-  out.push_back(run.dropout_correction);
-  out.push_back(static_cast<double>(run.termination));
-  out.push_back(run.max_supported_correction_error_deg);
-  out.push_back(run.failed_entry);
-  out.push_back(run.end_gas_kg);
-  out.push_back(run.slew_gas_kg);
-  out.push_back(run.hold_gas_kg);
-  out.push_back(run.detumble_gas_kg);
+  ForEachSentField(run, [&](const auto& field) { out.push_back(static_cast<double>(field)); });
 }
 
 studies::RunOutcome Unpack(const double* in, std::size_t values) {
   studies::RunOutcome run;
   run.values.assign(in, in + values);
   in += values;
-  run.redraws = static_cast<int>(in[0]);
-  run.corrections_supported = static_cast<int>(in[1]);
-  run.residual_gas_kg = in[2];
-  run.end_pressure_Pa = in[3];
-  run.max_correction_error_deg = in[4];
-  run.dropout_correction = static_cast<int>(in[5]);
-  run.termination = static_cast<studies::Termination>(static_cast<int>(in[6]));
-  run.max_supported_correction_error_deg = in[7];
-  run.failed_entry = static_cast<int>(in[8]);
-  run.end_gas_kg = in[9];
-  run.slew_gas_kg = in[10];
-  run.hold_gas_kg = in[11];
-  run.detumble_gas_kg = in[12];
+  ForEachSentField(run, [&](auto& field) {
+    using Field = std::remove_reference_t<decltype(field)>;
+    if constexpr (std::is_enum_v<Field>) {
+      field = static_cast<Field>(static_cast<int>(*in++));
+    } else {
+      field = static_cast<Field>(*in++);
+    }
+  });
   return run;
 }
 
@@ -92,7 +100,7 @@ studies::RunOutcome Unpack(const double* in, std::size_t values) {
 /// the others get nothing.
 std::vector<studies::RunOutcome> Gather(const std::vector<studies::RunOutcome>& mine, std::size_t values,
                                         std::size_t runs, const Processes& processes) {
-  const std::size_t width = values + kFixedFields;
+  const std::size_t width = values + SentFieldCount();
   std::vector<double> send;
   send.reserve(mine.size() * width);
   for (const auto& run : mine) Pack(run, send);

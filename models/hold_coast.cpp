@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "models/roots.hpp"
+
 namespace coldgas {
 
 namespace {
@@ -14,7 +16,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// A bracketed Newton root ends when its step is below this fraction of the time since the
 /// coast's start (or of a second): the last bits of a double.
 constexpr double kRootRelativeStep = 1e-15;
-constexpr int kMaxRootIterations = 200;
 
 /// The coast from t0 as functions of s = t - t0 (models/hold_coast.hpp), the sinusoid's phase at
 /// t0 taken once.
@@ -74,31 +75,14 @@ class Coast {
   double bias_ = 0.0, amplitude_ = 0.0, w_ = 0.0, phase0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
 };
 
-/// The root of f on [lo, hi], f monotone there with f(lo) and f(hi) of opposite signs (or f(hi)
-/// = 0), df its derivative: Newton's step where it stays inside the bracket, else bisection.
+/// The root of f on [lo, hi] (f monotone, of opposite signs at the ends), df its derivative, to
+/// the last bits of the time since the coast's start (or of a second).
 template <typename F, typename D>
 double BracketedRoot(F f, D df, double lo, double hi) {
-  const double f_lo = f(lo);
-  const bool rising = f_lo < 0.0;
-  double x = 0.5 * (lo + hi);
-  for (int i = 0; i < kMaxRootIterations; ++i) {
-    const double fx = f(x);
-    if (fx == 0.0) return x;
-    if ((fx < 0.0) == rising) {
-      lo = x;
-    } else {
-      hi = x;
-    }
-    const double slope = df(x);
-    double next = x - fx / slope;
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - x);
-    x = next;
-    if (step <= kRootRelativeStep * std::max(1.0, std::abs(x)) || hi - lo <= kRootRelativeStep * std::max(1.0, std::abs(hi))) {
-      return x;
-    }
-  }
-  return x;
+  return SafeguardedNewton(f, df, lo, hi, [](double step, double x, double bracket_lo, double bracket_hi) {
+    return step <= kRootRelativeStep * std::max(1.0, std::abs(x)) ||
+           bracket_hi - bracket_lo <= kRootRelativeStep * std::max(1.0, std::abs(bracket_hi));
+  });
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "models/errors.hpp"
+#include "models/roots.hpp"
 
 namespace coldgas {
 
@@ -33,7 +34,6 @@ constexpr double kRadiusCapNoSinusoid_s = 1e7;
 /// A bracketed Newton root ends when its step is below this fraction of the step's length: the
 /// last bits of a double (as models/hold_coast.cpp's).
 constexpr double kRootRelativeStep = 1e-15;
-constexpr int kMaxRootIterations = 200;
 
 using Coefficients = std::array<double, kOrder + 1>;
 
@@ -136,27 +136,13 @@ struct Poly {
 };
 
 /// The root of f = p^(d) - level on [lo, hi], f monotone there with f(lo), f(hi) of opposite signs
-/// (or f(hi) = 0): Newton's step where it stays inside the bracket, else bisection.
+/// (or f(hi) = 0), to the last bits of max(1, hi).
 double Root(const Poly& p, std::size_t d, double level, double lo, double hi) {
-  const auto f = [&](double s) { return p(s, d) - level; };
-  const bool rising = f(lo) < 0.0;
   const double scale = std::max(1.0, hi);
-  double x = 0.5 * (lo + hi);
-  for (int i = 0; i < kMaxRootIterations; ++i) {
-    const double fx = f(x);
-    if (fx == 0.0) return x;
-    if ((fx < 0.0) == rising) {
-      lo = x;
-    } else {
-      hi = x;
-    }
-    double next = x - fx / p(x, d + 1);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - x);
-    x = next;
-    if (step <= kRootRelativeStep * scale || hi - lo <= kRootRelativeStep * scale) return x;
-  }
-  return x;
+  return SafeguardedNewton([&](double s) { return p(s, d) - level; }, [&](double s) { return p(s, d + 1); }, lo, hi,
+                           [scale](double step, double, double bracket_lo, double bracket_hi) {
+                             return step <= kRootRelativeStep * scale || bracket_hi - bracket_lo <= kRootRelativeStep * scale;
+                           });
 }
 
 bool SignChange(double a, double b) { return (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0); }

@@ -2,6 +2,7 @@
 /// Bracketed scalar root finding. Every iterative solve of the sizing goes through here: the
 /// root must be bracketed, and it converges to a relative tolerance of 1e-12 or throws.
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -36,5 +37,31 @@ double MinimiseOnBracket(const std::function<double(double)>& f, double lo, doub
 /// than `tolerance` (absolute, in x): deterministic, for a unimodal f (+inf allowed where f has no
 /// value; a minimum at an end returns that end's neighbourhood).
 double MinimizeGolden(const std::function<double(double)>& f, double lo, double hi, double tolerance);
+
+/// The root of f on [lo, hi], f monotone there with f(lo) and f(hi) of opposite signs (or f(hi) =
+/// 0), df its derivative: Newton's step where it stays inside the bracket, else bisection. It ends
+/// when `converged(step, x, lo, hi)` holds (the last step and the bracket against the caller's
+/// scale: the coasts' closed forms, models/hold_coast.cpp and models/rigid_coast.cpp, stop at the
+/// last bits of a double), at an exact zero, or after 200 iterations, with the last iterate.
+template <typename F, typename D, typename Converged>
+double SafeguardedNewton(F f, D df, double lo, double hi, Converged converged) {
+  const bool rising = f(lo) < 0.0;
+  double x = 0.5 * (lo + hi);
+  for (int i = 0; i < 200; ++i) {
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx < 0.0) == rising) {
+      lo = x;
+    } else {
+      hi = x;
+    }
+    double next = x - fx / df(x);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - x);
+    x = next;
+    if (converged(step, x, lo, hi)) return x;
+  }
+  return x;
+}
 
 }  // namespace coldgas

@@ -9,24 +9,13 @@
 #include "models/budget.hpp"
 #include "models/sizing.hpp"
 #include "scenario/scenario.hpp"
+#include "tests/models/round_budget.hpp"
 
 namespace coldgas {
 namespace {
 
 const std::string kSource = COLDGAS_SOURCE_DIR;
 constexpr double kPi = std::numbers::pi;
-
-// A design of round numbers: F_e = 1 N, mdot = 1e-3 kg/s (c = 1000 m/s), R_a = 0.5 m, so a
-// momentum of 1 N m s costs 1 / (R_a c) = 2e-3 kg.
-BudgetInputs RoundInputs() {
-  BudgetInputs in;
-  in.inertia_kgm2 = {10.0, 0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, 30.0};
-  in.arm_m = 0.5;
-  in.nozzles = 4;
-  in.thrust_N = 1.0;
-  in.mass_flow_kg_per_s = 1e-3;
-  return in;
-}
 
 // int |b + a sin(w t)| dt by the composite midpoint rule with n cells: the reference for the
 // closed form where |a| > |b|. The integrand is Lipschitz with kinks at its zeros; its error is
@@ -106,7 +95,7 @@ TEST(Budget, TheLimitCycleIsThePhasePlanesFlownExactly) {
 }
 
 TEST(Budget, HoldAndDetumbleAreMomentumOverArmTimesExhaustVelocity) {
-  const BudgetInputs in = RoundInputs();
+  const BudgetInputs in = testing::RoundBudgetInputs();
   Maneuver hold;
   hold.kind = ManeuverKind::kHold;
   hold.start_s = 0.0;
@@ -257,7 +246,7 @@ TEST(Budget, ThreeThrusterSetsCountThreeSetsOfNozzles) {
 // 0.02), a pulse's gas 2 * 1e-3 * 0.1 = 2e-4 kg, tau_eq = I d_omega^2 / (2 D) = 0.025 N m, 1 / (R_a c)
 // = 2e-3 kg per N m s.
 TEST(Budget, HoldExcessOfReversalsAndOfTheRatchet) {
-  const BudgetInputs in = RoundInputs();
+  const BudgetInputs in = testing::RoundBudgetInputs();
   Maneuver hold;
   hold.kind = ManeuverKind::kHold;
   hold.deadband_rad = 0.01;

@@ -12,6 +12,7 @@
 
 #include "models/budget.hpp"
 #include "models/thruster_selection.hpp"
+#include "tests/models/round_budget.hpp"
 
 namespace coldgas {
 namespace {
@@ -170,23 +171,13 @@ TEST(ThrusterSelection, CubeFiresTheCommandedCouplesAlongTheCommand) {
   }
 }
 
-BudgetInputs RoundInputs() {
-  BudgetInputs in;
-  in.inertia_kgm2 = {10.0, 0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, 30.0};
-  in.arm_m = 0.5;
-  in.nozzles = 4;
-  in.thrust_N = 1.0;
-  in.mass_flow_kg_per_s = 1e-3;
-  return in;
-}
-
 // The budget with explicit nozzles: the cube at the arm R_a is the couples of N_b/2 = 2 nozzles
 // at R_a about each axis, so every closed form equals the couples' (1e-12: the operations differ
 // in order). With the +z couple at twice the arm (its nozzles 2 R_a from the axis), a momentum
 // removed by +z torque costs half: the detumble's z term (H_z < 0) and the hold's against a -z
 // disturbance halve, against a +z one they do not.
 TEST(ThrusterSelection, BudgetTakesEachAxisSetsEffectiveArm) {
-  const BudgetInputs couples = RoundInputs();
+  const BudgetInputs couples = testing::RoundBudgetInputs();
   BudgetInputs cube = couples;
   cube.nozzle_torque_per_N = Torques(Cube(couples.arm_m));
   Maneuver hold;
