@@ -65,7 +65,7 @@ std::vector<CriterionSummary> SummariseCriteria(const Sweep& sweep) {
 }
 
 /// For a criterion that fails at every solved point: what drives it, said at the point where it
-/// comes nearest to passing (io/sizing_report.hpp CriterionDriver).
+/// comes nearest to passing (models/diagnostics.hpp CriterionDriver).
 std::string DriverWhereNearest(const Sweep& sweep, const CriterionSummary& summary) {
   if (!summary.FailsEverywhere() || summary.best_point == nullptr) return "";
   const SweepPoint& point = *summary.best_point;

@@ -9,6 +9,7 @@
 
 #include "scenario/scenario.hpp"
 #include "models/budget.hpp"
+#include "models/diagnostics.hpp"
 #include "models/sizing.hpp"
 
 namespace coldgas {
@@ -34,14 +35,10 @@ nlohmann::json BudgetJson(const TimelineSizing& sized);
 std::string BudgetReport(const Scenario& scenario, const TimelineSizing& sized);
 
 /// What a careful user should be told about the inputs and the physics behind the numbers: likely
-/// unit slips (scenario/input_hints.hpp), the real gas against the ideal one, the gas states
-/// against the fluid's range, the thin-wall assumption. The JSON `warnings`, the report's notes;
-/// the command line also prints them on stderr.
+/// unit slips (scenario/input_hints.hpp), then the design's physics notes (models/diagnostics.hpp
+/// DesignWarnings). The JSON `warnings`, the report's notes; the command line also prints them on
+/// stderr. A failing criterion's `driver` is models/diagnostics.hpp CriterionDriver.
 std::vector<std::string> SizingWarnings(const Scenario& scenario, const SizingResult& design);
-
-/// For a failing criterion: which inputs drive it, through which equations, and what would move
-/// it to pass ("" for a passing one). The JSON criterion's `driver`, the report's line under it.
-std::string CriterionDriver(const Scenario& scenario, const SizingResult& design, const Criterion& criterion);
 
 /// How the readable reports show a criterion's value and limit: in the units the report states its
 /// limits in (bar for a pressure, mm for a length, s, or none), from its unit in the criteria table.

@@ -14,6 +14,7 @@ add_library(coldgas_models
   budget.cpp            # a mission timeline's propellant budget and its sizing (issue 21)
   thruster_selection.cpp  # which explicit nozzles fire for a commanded torque (issue 21)
   criteria.cpp          # the criteria table: name, limit key, unit, sense (models/criteria.hpp)
+  diagnostics.cpp       # the design's physics notes and the failing criteria's drivers
   as_built.cpp          # the as-built hardware in the design the replay flies ([as_built])
   leak.cpp              # the leak's budget over the mission (issue 22)
   helmholtz.cpp         # generic Helmholtz equation of state (alpha0, alphar and derivatives)
