@@ -95,7 +95,7 @@ TEST(Budget, TheLimitCycleIsThePhasePlanesFlownExactly) {
 }
 
 TEST(Budget, HoldAndDetumbleAreMomentumOverArmTimesExhaustVelocity) {
-  const BudgetInputs in = testing::RoundBudgetInputs();
+  const BudgetInputs in = test_budget::RoundBudgetInputs();
   Maneuver hold;
   hold.kind = ManeuverKind::kHold;
   hold.start_s = 0.0;
@@ -246,7 +246,7 @@ TEST(Budget, ThreeThrusterSetsCountThreeSetsOfNozzles) {
 // 0.02), a pulse's gas 2 * 1e-3 * 0.1 = 2e-4 kg, tau_eq = I d_omega^2 / (2 D) = 0.025 N m, 1 / (R_a c)
 // = 2e-3 kg per N m s.
 TEST(Budget, HoldExcessOfReversalsAndOfTheRatchet) {
-  const BudgetInputs in = testing::RoundBudgetInputs();
+  const BudgetInputs in = test_budget::RoundBudgetInputs();
   Maneuver hold;
   hold.kind = ManeuverKind::kHold;
   hold.deadband_rad = 0.01;

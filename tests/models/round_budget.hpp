@@ -5,7 +5,7 @@
 
 #include "models/budget.hpp"
 
-namespace coldgas::testing {
+namespace coldgas::test_budget {
 
 inline BudgetInputs RoundBudgetInputs() {
   BudgetInputs in;
@@ -17,4 +17,4 @@ inline BudgetInputs RoundBudgetInputs() {
   return in;
 }
 
-}  // namespace coldgas::testing
+}  // namespace coldgas::test_budget

@@ -177,7 +177,7 @@ TEST(ThrusterSelection, CubeFiresTheCommandedCouplesAlongTheCommand) {
 // removed by +z torque costs half: the detumble's z term (H_z < 0) and the hold's against a -z
 // disturbance halve, against a +z one they do not.
 TEST(ThrusterSelection, BudgetTakesEachAxisSetsEffectiveArm) {
-  const BudgetInputs couples = testing::RoundBudgetInputs();
+  const BudgetInputs couples = test_budget::RoundBudgetInputs();
   BudgetInputs cube = couples;
   cube.nozzle_torque_per_N = Torques(Cube(couples.arm_m));
   Maneuver hold;
