@@ -12,6 +12,7 @@
 #include <fmt/ranges.h>
 
 #include "models/errors.hpp"
+#include "scenario/scenario_rules.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "io/sizing_report.hpp"
 #include "scenario/suggestions.hpp"
@@ -367,15 +368,16 @@ std::vector<std::string> ScenarioStudy::OverridesAt(const std::vector<double>& x
 }
 
 Scenario ScenarioStudy::ScenarioAt(const std::vector<double>& x) const {
-  Scenario point = scenario_;  // as the sweep sets its points (studies/sweep.cpp): through the schema
+  std::vector<KeyValue> set;  // as the sweep sets its points (studies/sweep.cpp): through the schema
   for (std::size_t j = 0; j < free_.size(); ++j) {
     if (const auto refused = CheckKeyValue(*keys_[j], x[j])) {
       throw ScenarioError(fmt::format("{}: --free {}: {}", scenario_.path, free_[j].key, *refused));
     }
-    keys_[j]->set(point, x[j] * keys_[j]->si_per_file_unit);
+    set.push_back({free_[j].key, x[j]});
   }
-  if (const auto broken = CheckScenarioRules(point)) {
-    throw ScenarioError(fmt::format("{}: --free: {}", scenario_.path, *broken));
+  Scenario point = WithValues(scenario_, set);
+  if (const auto broken = BrokenScenarioRule(point)) {
+    throw ScenarioError(fmt::format("{}: --free: {}", scenario_.path, broken->Text()));
   }
   return point;
 }

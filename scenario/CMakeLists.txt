@@ -4,6 +4,8 @@
 add_library(coldgas_scenario
   scenario.cpp        # the reader: TOML scenario in, validated Scenario out (docs/scenario-format.md)
   scenario_schema.cpp # every key once: type, unit, default, range, meaning, typed access
+  choices.cpp         # the words of each choice key, one table per enum
+  scenario_rules.cpp  # the rules joining keys, once (the loader adds the file's line)
   scenario_text.cpp   # Scenario::text with the --set values written in
   suggestions.cpp     # "did you mean"
   input_hints.cpp     # warnings for likely unit slips (accepted values engineers rarely mean)

@@ -40,6 +40,8 @@
 #include "models/fluids/fluid.hpp"
 #include "models/rigid_body.hpp"
 #include "models/thruster_selection.hpp"
+#include "scenario/choices.hpp"
+#include "scenario/scenario_rules.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "scenario/scenario_text.hpp"
 #include "scenario/suggestions.hpp"
@@ -109,26 +111,24 @@ class Reader {
       return node != nullptr ? std::optional<std::string>(node->as_string()->get()) : std::nullopt;
     }
 
-    /// One of the named strings, `fallback` when left out.
+    /// One of the words of Enum's table (scenario/choices.hpp), `fallback` when left out.
+    template <typename Enum>
+    Enum Choice(std::string_view key, Enum fallback) const {
+      return OptionalChoice<Enum>(key).value_or(fallback);
+    }
+    /// One of the named strings, `fallback` when left out (tank.wall_model, until its call is
+    /// moved to its table: the block after it is being changed beside this one).
     template <typename Enum>
     Enum Choice(std::string_view key, std::initializer_list<std::pair<std::string_view, Enum>> choices,
                 Enum fallback) const {
-      return OptionalChoice(key, choices).value_or(fallback);
+      std::vector<coldgas::Choice<Enum>> table;
+      for (const auto& [word, value] : choices) table.push_back({word, value});
+      return ChoiceOf<Enum>(key, table).value_or(fallback);
     }
-    /// One of the named strings, empty when left out.
+    /// One of the words of Enum's table, empty when left out.
     template <typename Enum>
-    std::optional<Enum> OptionalChoice(std::string_view key,
-                                       std::initializer_list<std::pair<std::string_view, Enum>> choices) const {
-      std::string expected = "one of ";
-      for (const auto& [text, value] : choices) {
-        expected += fmt::format("{}\"{}\"", expected.ends_with(' ') ? "" : ", ", text);
-      }
-      const toml::node* node = reader_.Find(name_, key, ValueKind::kString, expected, false);
-      if (node == nullptr) return std::nullopt;
-      for (const auto& [text, value] : choices) {
-        if (node->as_string()->get() == text) return value;
-      }
-      reader_.Fail(Dotted(name_, key), node, "expected " + expected);
+    std::optional<Enum> OptionalChoice(std::string_view key) const {
+      return ChoiceOf<Enum>(key, Choices<Enum>());
     }
 
     /// One of the key's words ("optimal", ...) or a number in its bounds.
@@ -203,6 +203,20 @@ class Reader {
     const toml::node* Node(std::string_view key) const { return reader_.NodeOf(name_, key); }
 
    private:
+    template <typename Enum>
+    std::optional<Enum> ChoiceOf(std::string_view key, std::span<const coldgas::Choice<Enum>> choices) const {
+      std::string expected = "one of ";
+      for (const coldgas::Choice<Enum>& choice : choices) {
+        expected += fmt::format("{}\"{}\"", expected.ends_with(' ') ? "" : ", ", choice.word);
+      }
+      const toml::node* node = reader_.Find(name_, key, ValueKind::kString, expected, false);
+      if (node == nullptr) return std::nullopt;
+      for (const coldgas::Choice<Enum>& choice : choices) {
+        if (node->as_string()->get() == choice.word) return choice.value;
+      }
+      reader_.Fail(Dotted(name_, key), node, "expected " + expected);
+    }
+
     std::vector<double> ArrayNumbers(std::string_view key, const toml::node& node, int rows, int columns,
                                      const Bounds& bounds, const std::string& expected) const {
       std::vector<double> numbers;
@@ -548,10 +562,8 @@ void ReadNumericKeys(const Section& section, std::string_view name, Scenario& sc
 void ReadGas(const Section& gas, Scenario& scenario, GivenKeys& given) {
   scenario.gas.name = gas.OptionalString("name").value_or(scenario.gas.name);
   scenario.gas.model =
-      gas.Choice("model", {{"ideal", GasModel::kIdeal}, {"reference", GasModel::kReference}}, scenario.gas.model);
-  scenario.gas.reference_evaluation = gas.Choice(
-      "reference_evaluation", {{"direct", ReferenceEvaluation::kDirect}, {"tabulated", ReferenceEvaluation::kTabulated}},
-      scenario.gas.reference_evaluation);
+      gas.Choice("model", scenario.gas.model);
+  scenario.gas.reference_evaluation = gas.Choice("reference_evaluation", scenario.gas.reference_evaluation);
   ReadNumericKeys(gas, "gas", scenario, given);
   // A perfect gas: c_p = k R / (k - 1) unless given (1038.66 J/(kg K) for the report's nitrogen).
   if (!given.Has("gas.cp_J_per_kgK")) {
@@ -560,57 +572,17 @@ void ReadGas(const Section& gas, Scenario& scenario, GivenKeys& given) {
   }
 }
 
-/// gas.model = "reference" needs a gas the reference equations know (gas.name nitrogen, helium or
-/// argon; also N2, He, Ar), and a gas constant R within 1 % of that fluid's (the nozzles and the
-/// sizing use R: a helium equation with nitrogen's R would be two gases at once).
-void CheckReferenceGas(Reader& reader, const Section& gas, const Scenario& scenario) {
-  if (scenario.gas.model != GasModel::kReference) return;
-  const std::optional<Gas> known = GasFromName(scenario.gas.name);
-  if (!known) {
-    reader.FailAt("gas.model", gas.Node("model"),
-                  fmt::format("key 'gas.model' = \"reference\" needs a gas with a reference equation of state: "
-                              "'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" or \"argon\"",
-                              scenario.gas.name));
-  }
-  const Fluid& fluid = FluidOf(*known);
-  const double r = fluid.SpecificGasConstant_J_per_kgK();
-  if (std::fabs(scenario.gas.gas_constant_J_per_kgK - r) > 0.01 * r) {
-    reader.Fail("gas.gas_constant_J_per_kgK", gas.Node("gas_constant_J_per_kgK"),
-                fmt::format("expected a number within 1 % of {}'s R = {:.6g} J/(kg K) (gas.model = \"reference\")",
-                            fluid.name, r));
-  }
-}
-
-/// satellite.max_temperature_K (the criterion max_operating_pressure) needs a gas with a reference
-/// equation (the same rule as CheckScenarioRules in scenario/scenario_schema.cpp).
-void CheckMaxTemperature(const Reader& reader, const Scenario& scenario) {
-  if (!scenario.satellite.max_temperature_K || GasFromName(scenario.gas.name)) return;
-  reader.FailAt("satellite.max_temperature_K", reader.NodeOf("satellite", "max_temperature_K"),
-                fmt::format("key 'satellite.max_temperature_K' needs a gas with a reference equation of state (the "
-                            "criterion max_operating_pressure: the real gas's pressure of the load at that "
-                            "temperature): 'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" or \"argon\"",
-                            scenario.gas.name));
-}
-
-/// tank.heat_transfer = "wall" (the same rules as CheckScenarioRules in scenario/scenario_schema.cpp):
-/// a gas with transport correlations (the convection needs its viscosity and conductivity:
-/// nitrogen, helium or argon), and the rests re-warm by the wall's physics, so the prescribed
-/// Newton relaxation is refused (the default "equilibrium" is replaced).
-void CheckTankHeat(const Reader& reader, const Scenario& scenario) {
-  if (scenario.tank.heat_transfer != TankHeatTransfer::kWall) return;
-  if (!GasFromName(scenario.gas.name)) {
-    reader.FailAt("tank.heat_transfer", reader.NodeOf("tank", "heat_transfer"),
-                  fmt::format("key 'tank.heat_transfer' = \"wall\" needs a gas with transport correlations (the "
-                              "inner convection uses its viscosity and conductivity): 'gas.name' = \"{}\", expected "
-                              "\"nitrogen\", \"helium\" or \"argon\"",
-                              scenario.gas.name));
-  }
-  if (scenario.simulation.rewarming == RewarmingModel::kRelaxation) {
-    reader.FailAt("simulation.rewarming", reader.NodeOf("simulation", "rewarming"),
-                  "key 'simulation.rewarming' = \"relaxation\" with 'tank.heat_transfer' = \"wall\": the wall "
-                  "re-warms the rests by its own physics; leave simulation.rewarming out (or \"equilibrium\", "
-                  "which the wall replaces) or set tank.heat_transfer = \"adiabatic\"");
-  }
+/// The rules joining keys (scenario/scenario_rules.cpp), at the file's line of the first key the
+/// broken one names (of its --set, or of its section's header when the key is left out).
+void CheckRules(const Reader& reader, const Scenario& scenario) {
+  const std::optional<BrokenRule> broken = BrokenScenarioRule(scenario);
+  if (!broken) return;
+  const std::string& key = broken->keys.front();
+  const std::size_t dot = key.find('.');
+  const toml::node* node = dot == std::string::npos ? reader.NodeOf(key, "")
+                                                     : reader.NodeOf(key.substr(0, dot), key.substr(dot + 1));
+  if (broken->value.empty()) reader.FailAt(key, node, broken->message);
+  reader.Fail(key, node, broken->message);
 }
 
 /// simulation.hold_trace_day: a day of the mission that a hold of the timeline covers.
@@ -635,34 +607,9 @@ void CheckHoldTrace(const Reader& reader, const Scenario& scenario) {
   }
 }
 
-void CheckThrusters(Reader& reader, const Section& thrusters, const Scenario& scenario) {
-  // Half of them fire each way, as couples (report fig. 2.1), so the count is even.
-  if (scenario.thrusters.count % 2 != 0) {
-    reader.Fail("thrusters.count", thrusters.Node("count"),
-                "expected an even integer in [2, 64] (half of the thrusters fire each way, as couples)");
-  }
-  if (scenario.thrusters.axes == 2) {
-    reader.Fail("thrusters.axes", thrusters.Node("axes"),
-                "expected 1 (the couples about the maneuver axis, the report) or 3 (repeated about each body axis)");
-  }
-}
-
 /// The choice of t_1 from [design]: the firing time and the coast time are one choice, and a
 /// --set of one replaces the other in the file.
 void CheckDesign(Reader& reader, const Section& design, Scenario& scenario, const GivenKeys& given) {
-  if (const auto broken = CheckScenarioRules(scenario); broken && broken->starts_with("[design]")) {
-    std::string listed;
-    for (const char* name : {"design.thrust_N", "design.stagnation_pressure_Pa", "design.throat_diameter_m",
-                             "design.exit_diameter_m"}) {
-      if (given.Has(name)) listed += fmt::format("{}'{}'", listed.empty() ? "" : ", ", name);
-    }
-    std::string message = *broken;
-    if (!listed.empty()) {
-      const std::size_t colon = message.find(": give");
-      message.insert(colon, " (" + listed + ")");
-    }
-    reader.FailAt("design", design.Node(""), message);
-  }
   bool firing_given = given.Has("design.firing_time_s");
   bool coast_given = given.Has("design.coast_time_s");
   if (firing_given && coast_given) {
@@ -724,10 +671,7 @@ void CheckDesign(Reader& reader, const Section& design, Scenario& scenario, cons
 
 void ReadModel(const Section& model, Scenario& scenario) {
   const EquationSet equations =
-      model.Choice("equations",
-                   {{"report-text", EquationSet::kReportText},
-                    {"report-program", EquationSet::kReportProgram}},
-                   EquationSet::kReportText);
+      model.Choice("equations", EquationSet::kReportText);
   // The equation set gives every switch its value; a switch given on its own overrides it.
   ModelOptions options = ModelOptionsFor(equations);
   const std::pair<std::string_view, bool ModelOptions::*> switches[] = {
@@ -741,13 +685,6 @@ void ReadModel(const Section& model, Scenario& scenario) {
     if (const std::optional<bool> value = model.OptionalBoolean(key)) options.*field = *value;
   }
   scenario.model = options;
-}
-
-void CheckLimits(const Reader& reader, const Section& limits, const LimitParams& params) {
-  if (params.min_throat_diameter_m < params.max_throat_diameter_m) return;
-  reader.Fail("limits.min_throat_diameter_m", limits.Node("min_throat_diameter_m"),
-              fmt::format("expected less than 'limits.max_throat_diameter_m' = {}",
-                          params.max_throat_diameter_m));
 }
 
 /// The keys of the attitude in three axes (issue 10): the inertia tensor (symmetric positive
@@ -792,34 +729,16 @@ void ReadThreeAxisKeys(Reader& reader, Scenario& scenario) {
 
 void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& given) {
   SimulationParams& params = scenario.simulation;
-  params.mass_flow = simulation.Choice(
-      "mass_flow", {{"design", MassFlowModel::kDesign}, {"stagnation", MassFlowModel::kStagnation}},
-      params.mass_flow);
-  params.rewarming = simulation.Choice(
-      "rewarming",
-      {{"equilibrium", RewarmingModel::kEquilibrium}, {"relaxation", RewarmingModel::kRelaxation}},
-      params.rewarming);
+  params.mass_flow = simulation.Choice("mass_flow", params.mass_flow);
+  params.rewarming = simulation.Choice("rewarming", params.rewarming);
   params.continue_until_depleted =
       simulation.OptionalBoolean("continue_until_depleted").value_or(params.continue_until_depleted);
-  params.output = simulation.Choice(
-      "output", {{"corrections", OutputLevel::kCorrections}, {"full", OutputLevel::kFull}},
-      params.output);
-  params.inertia = simulation.Choice(
-      "inertia",
-      {{"satellite", InertiaModel::kSatellite}, {"with_nozzles", InertiaModel::kWithNozzles}},
-      params.inertia);
-  params.integrator = simulation.Choice("integrator",
-                                        {{"cvode-adams", IntegratorMethod::kCvodeAdams},
-                                         {"cvode-bdf", IntegratorMethod::kCvodeBdf},
-                                         {"arkode-erk", IntegratorMethod::kArkodeErk}},
-                                        params.integrator);
-  params.attitude = simulation.Choice(
-      "attitude", {{"single_axis", AttitudeModel::kSingleAxis}, {"three_axis", AttitudeModel::kThreeAxis}},
-      params.attitude);
-  params.control = simulation.Choice(
-      "control", {{"open_loop", ControlMode::kOpenLoop}, {"closed_loop", ControlMode::kClosedLoop}}, params.control);
-  params.rest_attitude = simulation.Choice(
-      "rest_attitude", {{"reset", RestAttitude::kReset}, {"free", RestAttitude::kFree}}, params.rest_attitude);
+  params.output = simulation.Choice("output", params.output);
+  params.inertia = simulation.Choice("inertia", params.inertia);
+  params.integrator = simulation.Choice("integrator", params.integrator);
+  params.attitude = simulation.Choice("attitude", params.attitude);
+  params.control = simulation.Choice("control", params.control);
+  params.rest_attitude = simulation.Choice("rest_attitude", params.rest_attitude);
   ReadNumericKeys(simulation, "simulation", scenario, given);
 }
 
@@ -830,11 +749,8 @@ void ReadSimulation(const Section& simulation, Scenario& scenario, GivenKeys& gi
 void ReadNozzles(Reader& reader, const toml::table& root, Scenario& scenario) {
   SimulationParams& params = scenario.simulation;
   const Section thrusters(reader, "thrusters");
-  params.layout = thrusters.Choice("layout", {{"couples", ThrusterLayout::kCouples}, {"explicit", ThrusterLayout::kExplicit}},
-                                   params.layout);
-  params.couple_axis = thrusters.Choice(
-      "couple_axis", {{"correction_axis", CoupleAxis::kCorrectionAxis}, {"inertia", CoupleAxis::kInertia}},
-      params.couple_axis);
+  params.layout = thrusters.Choice("layout", params.layout);
+  params.couple_axis = thrusters.Choice("couple_axis", params.couple_axis);
   if (params.couple_axis == CoupleAxis::kInertia && params.layout == ThrusterLayout::kExplicit) {
     reader.Fail("thrusters.couple_axis", thrusters.Node("couple_axis"),
                 "expected \"correction_axis\" with thrusters.layout = \"explicit\" (the nozzles' own positions and "
@@ -1432,34 +1348,15 @@ std::vector<WallLayer> ReadWallLayers(Reader& reader, const toml::table& root, s
 void ReadBlowdown(Reader& reader, const toml::table& root, const Section& blowdown, Scenario& scenario,
                   GivenKeys& given) {
   BlowdownInputs& params = scenario.blowdown;
-  params.gas = blowdown.Choice("gas", {{"nitrogen", Gas::kNitrogen}, {"helium", Gas::kHelium}, {"argon", Gas::kArgon}},
-                               params.gas);
-  params.gas_model = blowdown.Choice(
-      "gas_model", {{"ideal", BlowdownGasModel::kIdeal}, {"reference", BlowdownGasModel::kReference}}, params.gas_model);
-  params.heat_transfer = blowdown.Choice(
-      "heat_transfer", {{"adiabatic", BlowdownHeat::kAdiabatic}, {"wall", BlowdownHeat::kWall}}, params.heat_transfer);
-  params.vessel = blowdown.Choice("vessel",
-                                  {{"sized-sphere", VesselShape::kSizedSphere},
-                                   {"sphere", VesselShape::kSphere},
-                                   {"cylinder", VesselShape::kCylinder}},
-                                  params.vessel);
-  params.orientation = blowdown.Choice(
-      "orientation", {{"vertical", VesselOrientation::kVertical}, {"horizontal", VesselOrientation::kHorizontal}},
-      params.orientation);
-  params.wall_model = blowdown.Choice(
-      "wall_model", {{"lumped", BlowdownWallModel::kLumped}, {"conduction", BlowdownWallModel::kConduction}},
-      params.wall_model);
-  params.inner_convection = blowdown.Choice(
-      "inner_convection",
-      {{"geankoplis", InnerConvection::kGeankoplis}, {"churchill-chu", InnerConvection::kChurchillChu}},
-      params.inner_convection);
-  params.orifice = blowdown.Choice(
-      "orifice", {{"perfect_gas", BlowdownOrifice::kPerfectGas}, {"real_gas", BlowdownOrifice::kRealGas}},
-      params.orifice);
-  params.integrator = blowdown.OptionalChoice<BlowdownIntegrator>(
-      "integrator", {{"arkode-erk", BlowdownIntegrator::kArkodeErk},
-                     {"cvode-bdf", BlowdownIntegrator::kCvodeBdf},
-                     {"arkode-imex", BlowdownIntegrator::kArkodeImex}});
+  params.gas = blowdown.Choice("gas", params.gas);
+  params.gas_model = blowdown.Choice("gas_model", params.gas_model);
+  params.heat_transfer = blowdown.Choice("heat_transfer", params.heat_transfer);
+  params.vessel = blowdown.Choice("vessel", params.vessel);
+  params.orientation = blowdown.Choice("orientation", params.orientation);
+  params.wall_model = blowdown.Choice("wall_model", params.wall_model);
+  params.inner_convection = blowdown.Choice("inner_convection", params.inner_convection);
+  params.orifice = blowdown.Choice("orifice", params.orifice);
+  params.integrator = blowdown.OptionalChoice<BlowdownIntegrator>("integrator");
   ReadNumericKeys(blowdown, "blowdown", scenario, given);
   params.wall_layers = ReadWallLayers(reader, root, "blowdown");
 }
@@ -1559,21 +1456,14 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   for (const char* name : {"satellite", "thrusters", "feed_line", "tank", "mission", "costs"}) {
     const Section section(reader, name);
     ReadNumericKeys(section, name, scenario, given);
-    if (std::string_view(name) == "thrusters") CheckThrusters(reader, section, scenario);
     if (std::string_view(name) == "feed_line") {
-      scenario.feed_line.regulator = section.Choice(
-          "regulator", {{"isothermal", RegulatorModel::kIsothermal}, {"isenthalpic", RegulatorModel::kIsenthalpic}},
-          scenario.feed_line.regulator);
+      scenario.feed_line.regulator = section.Choice("regulator", scenario.feed_line.regulator);
     }
     if (std::string_view(name) == "tank") {
       scenario.tank.fill =
-          section.Choice("fill", {{"mass", TankFill::kMass}, {"pressure", TankFill::kPressure}}, scenario.tank.fill);
-      scenario.tank.heat_transfer = section.Choice(
-          "heat_transfer", {{"adiabatic", TankHeatTransfer::kAdiabatic}, {"wall", TankHeatTransfer::kWall}},
-          scenario.tank.heat_transfer);
-      scenario.tank.construction = section.Choice(
-          "construction", {{"metal", TankConstruction::kMetal}, {"copv", TankConstruction::kCopv}},
-          scenario.tank.construction);
+          section.Choice("fill", scenario.tank.fill);
+      scenario.tank.heat_transfer = section.Choice("heat_transfer", scenario.tank.heat_transfer);
+      scenario.tank.construction = section.Choice("construction", scenario.tank.construction);
       scenario.tank.wall_model = section.Choice(
           "wall_model", {{"lumped", TankWallModel::kLumped}, {"conduction", TankWallModel::kConduction}},
           scenario.tank.wall_model);
@@ -1601,12 +1491,9 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
   if (!blowdown_only) ReadBlowdown(reader, root, blowdown, scenario, given);
 
   reader.Finish();
-  CheckReferenceGas(reader, gas, scenario);
-  CheckTankHeat(reader, scenario);
-  CheckMaxTemperature(reader, scenario);
+  CheckRules(reader, scenario);
   CheckHoldTrace(reader, scenario);
   CheckDesign(reader, design, scenario, given);
-  CheckLimits(reader, limits, scenario.limits);
   if (blowdown_only) CheckBlowdown(reader, blowdown, scenario, given);
   scenario.text = ScenarioText(text, overrides, reader.edits(), root);
   return scenario;

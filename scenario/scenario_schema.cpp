@@ -16,6 +16,7 @@
 #include "models/budget.hpp"
 #include "models/fluids/fluid.hpp"
 #include "models/valve.hpp"
+#include "scenario/scenario_rules.hpp"
 
 namespace coldgas {
 
@@ -541,6 +542,15 @@ const ScenarioKey* FindScenarioKey(std::string_view dotted) {
   return nullptr;
 }
 
+Scenario WithValues(const Scenario& scenario, std::span<const KeyValue> values) {
+  Scenario with = scenario;
+  for (const KeyValue& value : values) {
+    const ScenarioKey& key = *FindScenarioKey(value.key);
+    key.set(with, value.file_value * key.si_per_file_unit);
+  }
+  return with;
+}
+
 std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_value) {
   const bool integer = key.type == KeyType::kInteger;
   if (!key.bounds.Contains(file_value) || (integer && file_value != std::floor(file_value))) {
@@ -773,67 +783,7 @@ void RequireTimelineFits(const Scenario& scenario, const TimelineSizing& sized) 
 }
 
 std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
-  const DesignVariables& design = scenario.design;
-  const int given = design.thrust_N.has_value() + design.stagnation_pressure_Pa.has_value() +
-                    design.throat_diameter_m.has_value() + design.exit_diameter_m.has_value();
-  if (given != 2 && given != 3) {
-    return fmt::format("[design] gives {} of the nozzle variables 'design.thrust_N', "
-                       "'design.stagnation_pressure_Pa', 'design.throat_diameter_m', "
-                       "'design.exit_diameter_m': give 2 (the exit Mach number is then optimised, "
-                       "eq. 4.1) or 3 (it is not)",
-                       given);
-  }
-  if (scenario.thrusters.count % 2 != 0) {
-    return fmt::format("key 'thrusters.count' = {}: expected an even integer (half of the thrusters "
-                       "fire each way, as couples)",
-                       scenario.thrusters.count);
-  }
-  if (scenario.thrusters.axes == 2) {
-    return "key 'thrusters.axes' = 2: expected 1 (the couples about the maneuver axis) or 3 (about each body axis)";
-  }
-  if (!(scenario.limits.min_throat_diameter_m < scenario.limits.max_throat_diameter_m)) {
-    return fmt::format("key 'limits.min_throat_diameter_m' = {}: expected less than "
-                       "'limits.max_throat_diameter_m' = {}",
-                       scenario.limits.min_throat_diameter_m, scenario.limits.max_throat_diameter_m);
-  }
-  // gas.model = "reference": a gas the reference equations know, with its R within 1 % (the
-  // loader says the same with the file's lines, scenario/scenario.cpp).
-  if (scenario.gas.model == GasModel::kReference) {
-    const std::optional<Gas> known = GasFromName(scenario.gas.name);
-    if (!known) {
-      return fmt::format("key 'gas.model' = \"reference\" needs a gas with a reference equation of state: "
-                         "'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" or \"argon\"",
-                         scenario.gas.name);
-    }
-    const Fluid& fluid = FluidOf(*known);
-    const double r = fluid.SpecificGasConstant_J_per_kgK();
-    if (std::fabs(scenario.gas.gas_constant_J_per_kgK - r) > 0.01 * r) {
-      return fmt::format("key 'gas.gas_constant_J_per_kgK' = {}: expected a number within 1 % of {}'s R = {:.6g} "
-                         "J/(kg K) (gas.model = \"reference\")",
-                         scenario.gas.gas_constant_J_per_kgK, fluid.name, r);
-    }
-  }
-  // satellite.max_temperature_K: the criterion max_operating_pressure takes the reference equation
-  // of gas.name (scenario/scenario.cpp, CheckMaxTemperature).
-  if (scenario.satellite.max_temperature_K && !GasFromName(scenario.gas.name)) {
-    return fmt::format("key 'satellite.max_temperature_K' needs a gas with a reference equation of state (the "
-                       "criterion max_operating_pressure): 'gas.name' = \"{}\", expected \"nitrogen\", \"helium\" "
-                       "or \"argon\"", scenario.gas.name);
-  }
-  // tank.heat_transfer = "wall": a gas with transport correlations, and no prescribed relaxation
-  // (scenario/scenario.cpp, CheckTankHeat).
-  if (scenario.tank.heat_transfer == TankHeatTransfer::kWall) {
-    if (!GasFromName(scenario.gas.name)) {
-      return fmt::format("key 'tank.heat_transfer' = \"wall\" needs a gas with transport correlations (the inner "
-                         "convection uses its viscosity and conductivity): 'gas.name' = \"{}\", expected "
-                         "\"nitrogen\", \"helium\" or \"argon\"",
-                         scenario.gas.name);
-    }
-    if (scenario.simulation.rewarming == RewarmingModel::kRelaxation) {
-      return "key 'simulation.rewarming' = \"relaxation\" with 'tank.heat_transfer' = \"wall\": the wall re-warms "
-             "the rests by its own physics";
-    }
-  }
+  if (const std::optional<BrokenRule> broken = BrokenScenarioRule(scenario)) return broken->Text();
   return std::nullopt;
 }
 

@@ -108,6 +108,17 @@ std::span<const ManeuverField> ManeuverFields();
 /// The key named `dotted` ("design.thrust_N"), or null.
 const ScenarioKey* FindScenarioKey(std::string_view dotted);
 
+/// A value for a numeric key of the table, in the key's file unit ("thrusters.count", 4).
+struct KeyValue {
+  std::string_view key;
+  double file_value;
+};
+
+/// `scenario` with each key set to its value, as --set KEY=value would set it (through the key
+/// table, in order): a sweep point, a Monte Carlo run, an optimiser's point. Unchecked: check the
+/// values first (CheckKeyValue) and the result's rules after (BrokenScenarioRule).
+Scenario WithValues(const Scenario& scenario, std::span<const KeyValue> values);
+
 /// The message when `file_value` (in the key's file unit) is not allowed for `key`, or empty:
 /// out of range, not finite, or not an integer for an integer key.
 std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_value);
@@ -151,8 +162,8 @@ void RequireSlewsApart(const Scenario& scenario, const TimelineSizing& sized);
 void RequireNoTimeline(const Scenario& scenario, std::string_view command);
 
 /// The rules that join several keys (two or three nozzle variables; the throat limits in order),
-/// on a typed scenario: the first broken one, named with its keys, or empty. The loader checks
-/// the same rules with file lines; a sweep or a Monte Carlo checks each point with this.
+/// on a typed scenario: the message of the first broken one (BrokenScenarioRule,
+/// scenario/scenario_rules.hpp), or empty. The loader cites the same rules at the file's lines.
 std::optional<std::string> CheckScenarioRules(const Scenario& scenario);
 
 }  // namespace coldgas

@@ -14,6 +14,7 @@
 #include "models/as_built.hpp"
 #include "models/errors.hpp"
 #include "studies/parallel_map.hpp"
+#include "scenario/scenario_rules.hpp"
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas::studies {
@@ -79,12 +80,9 @@ double DispersionMean(const Scenario& scenario, const DispersionSpec& spec) {
 }
 
 Scenario ScenarioWith(const Scenario& scenario, const std::vector<double>& values) {
-  Scenario s = scenario;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const ScenarioKey& key = *FindScenarioKey(scenario.dispersions[i].key);
-    key.set(s, values[i] * key.si_per_file_unit);
-  }
-  return s;
+  std::vector<KeyValue> set;
+  for (std::size_t i = 0; i < values.size(); ++i) set.push_back({scenario.dispersions[i].key, values[i]});
+  return WithValues(scenario, set);
 }
 
 RunInputs DrawRun(const Scenario& scenario, std::uint64_t seed, std::uint64_t run) {
@@ -121,17 +119,19 @@ RunInputs DrawRun(const Scenario& scenario, std::uint64_t seed, std::uint64_t ru
   for (std::size_t i = 0; i < n; ++i) draw(i);
   // A rule joining keys (an even thruster count, the throat limits in order) broken: draw the
   // whole run again from the next attempts.
-  // The message names the rule, at the line of the first entry whose key it names.
-  for (int round = 0; CheckScenarioRules(ScenarioWith(scenario, inputs.values)); ++round) {
+  // The message names the rule, at the line of the first entry whose key it joins.
+  for (int round = 0; BrokenScenarioRule(ScenarioWith(scenario, inputs.values)); ++round) {
     if (round >= kMaxDraws) {
-      const std::string rule = *CheckScenarioRules(ScenarioWith(scenario, inputs.values));
-      const auto named = std::find_if(scenario.dispersions.begin(), scenario.dispersions.end(),
-                                      [&](const DispersionSpec& spec) { return rule.find("'" + spec.key + "'") != std::string::npos; });
+      const BrokenRule rule = *BrokenScenarioRule(ScenarioWith(scenario, inputs.values));
+      const auto names = [&](const DispersionSpec& spec) {
+        return std::find(rule.keys.begin(), rule.keys.end(), spec.key) != rule.keys.end();
+      };
+      const auto named = std::find_if(scenario.dispersions.begin(), scenario.dispersions.end(), names);
       const std::string where = named == scenario.dispersions.end()
                                     ? fmt::format("{}: [[dispersion]] entries", scenario.path)
                                     : fmt::format("{}:{}: [[dispersion]] of '{}'", scenario.path, named->line, named->key);
       throw ScenarioError(fmt::format("{}: {} draws of run {} all break a rule joining the keys: {}", where, kMaxDraws,
-                                      run, rule));
+                                      run, rule.Text()));
     }
     ++inputs.redraws;
     for (std::size_t i = 0; i < n; ++i) {

@@ -11,6 +11,7 @@
 
 #include "models/errors.hpp"
 #include "studies/parallel_map.hpp"
+#include "scenario/scenario_rules.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "scenario/suggestions.hpp"
 
@@ -125,16 +126,16 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
 }
 
 Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes, const std::vector<double>& values) {
-  Scenario point = scenario;
+  std::vector<KeyValue> set;
   for (std::size_t a = 0; a < axes.size(); ++a) {
-    const ScenarioKey* key = FindScenarioKey(axes[a].key);
-    if (const auto refused = CheckKeyValue(*key, values[a])) {
+    if (const auto refused = CheckKeyValue(*FindScenarioKey(axes[a].key), values[a])) {
       throw ScenarioError(fmt::format("{}: swept {}: {}", scenario.path, axes[a].key, *refused));
     }
-    key->set(point, values[a] * key->si_per_file_unit);
+    set.push_back({axes[a].key, values[a]});
   }
-  if (const auto broken = CheckScenarioRules(point)) {
-    throw ScenarioError(fmt::format("{}: the swept values: {}", scenario.path, *broken));
+  Scenario point = WithValues(scenario, set);
+  if (const auto broken = BrokenScenarioRule(point)) {
+    throw ScenarioError(fmt::format("{}: the swept values: {}", scenario.path, broken->Text()));
   }
   return point;
 }
