@@ -9,28 +9,15 @@
 
 #include "sim/blowdown.hpp"
 #include "io/blowdown_file.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/blowdown_scenario.hpp"
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
 
-const char* BlowdownIntegratorName(BlowdownIntegrator integrator) {
-  switch (integrator) {
-    case BlowdownIntegrator::kArkodeErk: return "arkode-erk";
-    case BlowdownIntegrator::kCvodeBdf: return "cvode-bdf";
-    case BlowdownIntegrator::kArkodeImex: return "arkode-imex";
-  }
-  return "";
-}
+const char* BlowdownIntegratorName(BlowdownIntegrator integrator) { return ChoiceWord(integrator).data(); }
 
-const char* VesselName(VesselShape shape) {
-  switch (shape) {
-    case VesselShape::kSizedSphere: return "sized-sphere";
-    case VesselShape::kSphere: return "sphere";
-    case VesselShape::kCylinder: return "cylinder";
-  }
-  return "";
-}
+const char* VesselName(VesselShape shape) { return ChoiceWord(shape).data(); }
 
 namespace {
 
@@ -95,11 +82,11 @@ nlohmann::json BlowdownJson(const Scenario& scenario, const BlowdownRun& run, co
                       {"vessel", VesselName(scenario.blowdown.vessel)},
                       {"vessel_volume_m3", params.vessel.volume_m3},
                       {"wall_mass_kg", WallOf(params).mass_kg},
-                      {"wall_model", params.wall_model == BlowdownWallModel::kConduction ? "conduction" : "lumped"},
+                      {"wall_model", ChoiceWord(params.wall_model)},
                       {"wall_layers", params.wall_layers.size()},
                       {"wall_cells_per_layer", params.wall_cells_per_layer},
                       {"inner_convection",
-                       params.inner_convection == InnerConvection::kGeankoplis ? "geankoplis" : "churchill-chu"},
+                       ChoiceWord(params.inner_convection)},
                       {"integrator", BlowdownIntegratorName(params.integrator)},
                       {"orifice_diameter_m", params.orifice_diameter_m},
                       {"discharge_coefficient", params.discharge_coefficient},

@@ -39,6 +39,7 @@
 #include "sim/mission.hpp"
 #include "sim/recorder.hpp"
 #include "io/output_file.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "io/json_text.hpp"
@@ -239,7 +240,7 @@ std::string GmatExport(const std::string& scenario_path, const std::vector<std::
   line(fmt::format("%   m_i = {:.6g} kg of {} in V = {:.6g} m^3 at T_i = {:.6g} K, {} nozzles as couples ({} fire in each jet),",
                    loaded_kg, scenario.gas.name, design.tank_volume_m3, temperature_K, scenario.thrusters.count, per_jet));
   line(fmt::format("%   Isp = {:.6g} s regulated, mass flow model \"{}\", t_1 = {:.6g} s a jet",
-                   DesignIsp(law, temperature_K), scenario.simulation.mass_flow == MassFlowModel::kStagnation ? "stagnation" : "design",
+                   DesignIsp(law, temperature_K), ChoiceWord(scenario.simulation.mass_flow),
                    design.firing_time_s));
   line("%");
   line("% Use, as GMAT's sample Ex_FiniteBurn.script uses its tank and thruster (Sat and prop are yours):");

@@ -22,15 +22,14 @@
 #include "sim/records.hpp"
 #include "app/simulate_run.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
 
-const char* MassFlowName(MassFlowModel model) { return model == MassFlowModel::kDesign ? "design" : "stagnation"; }
-const char* RewarmingName(RewarmingModel model) {
-  return model == RewarmingModel::kEquilibrium ? "equilibrium" : "relaxation";
-}
+const char* MassFlowName(MassFlowModel model) { return ChoiceWord(model).data(); }
+const char* RewarmingName(RewarmingModel model) { return ChoiceWord(model).data(); }
 
 namespace {
 
@@ -46,11 +45,9 @@ std::string IntegratorDescription(IntegratorMethod method) {
   return "unknown";
 }
 
-const char* GasModelName(GasModel model) { return model == GasModel::kIdeal ? "ideal" : "reference"; }
-const char* RegulatorName(RegulatorModel model) {
-  return model == RegulatorModel::kIsothermal ? "isothermal" : "isenthalpic";
-}
-const char* FillName(TankFill fill) { return fill == TankFill::kMass ? "mass" : "pressure"; }
+const char* GasModelName(GasModel model) { return ChoiceWord(model).data(); }
+const char* RegulatorName(RegulatorModel model) { return ChoiceWord(model).data(); }
+const char* FillName(TankFill fill) { return ChoiceWord(fill).data(); }
 
 double RelativeDifference(double simulated, double reference) { return (simulated - reference) / reference; }
 
@@ -114,7 +111,7 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
       {"gas_model", GasModelName(scenario.gas.model)},
       {"regulator", RegulatorName(scenario.feed_line.regulator)},
       {"tank_fill", FillName(scenario.tank.fill)},
-      {"heat_transfer", scenario.tank.heat_transfer == TankHeatTransfer::kWall ? "wall" : "adiabatic"},
+      {"heat_transfer", ChoiceWord(scenario.tank.heat_transfer)},
       {"initial",
        {{"pressure_Pa", result.initial.pressure_Pa},
         {"temperature_K", result.initial.temperature_K},

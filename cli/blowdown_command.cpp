@@ -13,6 +13,7 @@
 
 #include "sim/blowdown.hpp"
 #include "io/blowdown_file.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/blowdown_scenario.hpp"
 #include "scenario/scenario.hpp"
 #include "io/json_text.hpp"
@@ -55,7 +56,7 @@ int RunBlowdownCommand(const BlowdownArgs& args) {
                             layer.thickness_m * 1e3);
     }
     std::cout << fmt::format("  wall: {} ({}{}), {} convection inside, {}\n",
-                             params.wall_model == BlowdownWallModel::kConduction ? "conduction" : "lumped", layers,
+                             ChoiceWord(params.wall_model), layers,
                              params.wall_model == BlowdownWallModel::kConduction
                                  ? fmt::format("; {} cells a layer", params.wall_cells_per_layer)
                                  : "",

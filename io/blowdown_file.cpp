@@ -13,6 +13,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "io/result_file.hpp"
+#include "scenario/choices.hpp"
 
 namespace coldgas {
 namespace {
@@ -74,8 +75,8 @@ std::optional<double> Number(const std::string& cell) {
 
 }  // namespace
 
-const char* GasModelName(BlowdownGasModel model) { return model == BlowdownGasModel::kIdeal ? "ideal" : "reference"; }
-const char* HeatTransferName(BlowdownHeat heat) { return heat == BlowdownHeat::kAdiabatic ? "adiabatic" : "wall"; }
+const char* GasModelName(BlowdownGasModel model) { return ChoiceWord(model).data(); }
+const char* HeatTransferName(BlowdownHeat heat) { return ChoiceWord(heat).data(); }
 
 PressureSeries ReadPressureSeries(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -130,8 +131,7 @@ void WriteBlowdownHdf5(const BlowdownFileContents& contents, const std::string& 
     WriteDoubleAttribute(file.get(), "back_pressure_Pa", params.back_pressure_Pa);
     WriteDoubleAttribute(file.get(), "vessel_volume_m3", params.vessel.volume_m3);
     WriteDoubleAttribute(file.get(), "wall_mass_kg", WallOf(params).mass_kg);
-    WriteStringAttribute(file.get(), "wall_model",
-                         params.wall_model == BlowdownWallModel::kConduction ? "conduction" : "lumped");
+    WriteStringAttribute(file.get(), "wall_model", std::string(ChoiceWord(params.wall_model)));
     WriteIntAttribute(file.get(), "wall_layers", static_cast<int>(params.wall_layers.size()));
     WriteIntAttribute(file.get(), "wall_cells_per_layer", params.wall_cells_per_layer);
     WriteDoubleAttribute(file.get(), "initial_pressure_Pa", params.initial_pressure_Pa);

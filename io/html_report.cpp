@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "models/tank.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "io/sizing_fields.hpp"
 #include "io/sizing_report.hpp"
@@ -136,7 +137,7 @@ std::string Header(const ReportInputs& in) {
   html += fmt::format(
       "<p class=\"meta\">scenario <code>{}</code> &middot; Table 4.2 case {} &middot; equations <code>{}</code> "
       "&middot; coldgas {} &middot; {}</p>\n",
-      E(s.path), r.solve_case, s.model.equations == EquationSet::kReportProgram ? "report-program" : "report-text",
+      E(s.path), r.solve_case, ChoiceWord(s.model.equations),
       E(in.version), E(in.created_utc));
   html += "<div class=\"summary\">\n";
   html += fmt::format("<div class=\"verdict {}\"><b>Sizing:</b> {}</div>\n", r.passes_all() ? "ok" : "bad",
@@ -413,9 +414,9 @@ std::string ReplaySection(const Scenario& s, const SizingResult& r, const Report
   }
   row("physics", fmt::format("mass flow <code>{}</code>, gas model <code>{}</code>, regulator <code>{}</code>, one "
                              "correction every {:.1f} s",
-                             s.simulation.mass_flow == MassFlowModel::kDesign ? "design" : "stagnation",
-                             s.gas.model == GasModel::kIdeal ? "ideal" : "reference",
-                             s.feed_line.regulator == RegulatorModel::kIsothermal ? "isothermal" : "isenthalpic",
+                             ChoiceWord(s.simulation.mass_flow),
+                             ChoiceWord(s.gas.model),
+                             ChoiceWord(s.feed_line.regulator),
                              m.correction_interval_s));
   row("integrator", fmt::format("{} steps, {} events, {:.3f} s wall time", m.counters.steps, m.events, replay.wall_time_s));
   html += "</table>\n";

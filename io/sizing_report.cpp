@@ -15,6 +15,7 @@
 #include "models/fluids/fluid.hpp"
 #include "models/real_gas.hpp"
 #include "models/tank.hpp"
+#include "scenario/choices.hpp"
 #include "scenario/input_hints.hpp"
 #include "io/sizing_fields.hpp"
 #include "io/sizing_report.hpp"
@@ -26,7 +27,7 @@ namespace {
 constexpr double kBar = 1e5;  // Pa; the report's daN/cm^2
 
 std::string EquationsName(EquationSet equations) {
-  return equations == EquationSet::kReportProgram ? "report-program" : "report-text";
+  return std::string(ChoiceWord(equations));
 }
 
 /// One quantity of a flow station (models/sizing.hpp Station), once for every writer: its name
@@ -344,7 +345,7 @@ nlohmann::json SizingJson(const Scenario& scenario, const SizingResult& r) {
       {"residual_fraction_from_initial_pressure", r.residual_fraction_from_initial_pressure},
       {"criteria", criteria},
       {"passes_all", r.passes_all()},
-      {"tank_construction", r.copv ? "copv" : "metal"},
+      {"tank_construction", ChoiceWord(r.copv ? TankConstruction::kCopv : TankConstruction::kMetal)},
       {"copv", r.copv ? nlohmann::json{{"liner_thickness_m", r.tank_liner_thickness_m},
                                        {"overwrap_thickness_m", r.tank_overwrap_thickness_m},
                                        {"liner_mass_kg", r.tank_liner_mass_kg},
