@@ -89,6 +89,7 @@ coldgas_test(test_io coldgas::io
   io/result_file_three_axis_test.cpp  # /timeseries/quaternion and body_rate_rad_per_s
   scenario/wall_heat_input_test.cpp   # tank.heat_transfer and the wall's keys (issue 9 sec. 3)
   scenario/timeline_input_test.cpp    # [[maneuver]]: the fields, each rejection rule, the doc's table (issue 21)
+  scenario/scenario_rules_test.cpp    # the rules joining keys once; the choice tables (issue 25)
 )
 coldgas_test(test_cli coldgas::cli
   cli/cli_test.cpp
