@@ -2,7 +2,10 @@
 // has always reported them, its wording the loader's.
 #include "scenario/scenario_rules.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -88,14 +91,12 @@ std::optional<BrokenRule> BrokenScenarioRule(const Scenario& scenario) {
       {"design.throat_diameter_m", design.throat_diameter_m.has_value()},
       {"design.exit_diameter_m", design.exit_diameter_m.has_value()},
   };
-  int given = 0;
-  std::string listed;
-  for (const auto& [name, has] : nozzle) {
-    if (!has) continue;
-    listed += fmt::format("{}'{}'", listed.empty() ? "" : ", ", name);
-    ++given;
-  }
+  const auto given = std::count_if(std::begin(nozzle), std::end(nozzle), [](const auto& n) { return n.second; });
   if (given != 2 && given != 3) {
+    std::string listed;
+    for (const auto& [name, has] : nozzle) {
+      if (has) listed += fmt::format("{}'{}'", listed.empty() ? "" : ", ", name);
+    }
     return BrokenRule{{"design", "design.thrust_N", "design.stagnation_pressure_Pa", "design.throat_diameter_m",
                        "design.exit_diameter_m"},
                       "",
