@@ -561,8 +561,7 @@ void ReadNumericKeys(const Section& section, std::string_view name, Scenario& sc
 
 void ReadGas(const Section& gas, Scenario& scenario, GivenKeys& given) {
   scenario.gas.name = gas.OptionalString("name").value_or(scenario.gas.name);
-  scenario.gas.model =
-      gas.Choice("model", scenario.gas.model);
+  scenario.gas.model = gas.Choice("model", scenario.gas.model);
   scenario.gas.reference_evaluation = gas.Choice("reference_evaluation", scenario.gas.reference_evaluation);
   ReadNumericKeys(gas, "gas", scenario, given);
   // A perfect gas: c_p = k R / (k - 1) unless given (1038.66 J/(kg K) for the report's nitrogen).
@@ -670,8 +669,7 @@ void CheckDesign(Reader& reader, const Section& design, Scenario& scenario, cons
 }
 
 void ReadModel(const Section& model, Scenario& scenario) {
-  const EquationSet equations =
-      model.Choice("equations", EquationSet::kReportText);
+  const EquationSet equations = model.Choice("equations", EquationSet::kReportText);
   // The equation set gives every switch its value; a switch given on its own overrides it.
   ModelOptions options = ModelOptionsFor(equations);
   const std::pair<std::string_view, bool ModelOptions::*> switches[] = {
@@ -1460,8 +1458,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
       scenario.feed_line.regulator = section.Choice("regulator", scenario.feed_line.regulator);
     }
     if (std::string_view(name) == "tank") {
-      scenario.tank.fill =
-          section.Choice("fill", scenario.tank.fill);
+      scenario.tank.fill = section.Choice("fill", scenario.tank.fill);
       scenario.tank.heat_transfer = section.Choice("heat_transfer", scenario.tank.heat_transfer);
       scenario.tank.construction = section.Choice("construction", scenario.tank.construction);
       scenario.tank.wall_model = section.Choice(
