@@ -122,6 +122,25 @@ TEST(ScenarioRules, TheNozzleVariablesRuleCitesTheDesignHeader) {
             kPath + ":" + std::to_string(line) + ": " + broken->Text());
 }
 
+// WithValues sets each key (in its file unit) as --set sets it: the same typed values, the day
+// and the degree converted to SI by the key table.
+TEST(WithValues, SetsEachKeyAsSetWould) {
+  const std::string text = DefaultText();
+  const Scenario set = ParseScenario(text, kPath, {"mission.duration_days=100", "mission.correction_angle_deg=30",
+                                                   "thrusters.count=6", "design.thrust_N=0.5"});
+  const KeyValue values[] = {{"mission.duration_days", 100.0},
+                             {"mission.correction_angle_deg", 30.0},
+                             {"thrusters.count", 6.0},
+                             {"design.thrust_N", 0.5}};
+  const Scenario with = WithValues(ParseScenario(text, kPath), values);
+  for (const KeyValue& value : values) {
+    const ScenarioKey& key = *FindScenarioKey(value.key);
+    EXPECT_EQ(key.get(with), key.get(set)) << value.key;
+  }
+  EXPECT_EQ(with.mission.duration_s, 100.0 * 86400.0);
+  EXPECT_EQ(with.thrusters.count, 6);
+}
+
 std::vector<std::string_view> Split(std::string_view text) {
   std::vector<std::string_view> words;
   for (std::size_t start = 0; start <= text.size();) {
