@@ -581,6 +581,8 @@ void CheckRules(const Reader& reader, const Scenario& scenario) {
   const toml::node* node = dot == std::string::npos ? reader.NodeOf(key, "")
                                                      : reader.NodeOf(key.substr(0, dot), key.substr(dot + 1));
   if (broken->value.empty()) reader.FailAt(key, node, broken->message);
+  // The key left out (NodeOf gives its section's table): the typed value, its default, at the section.
+  if (node != nullptr && node->is_table() && dot != std::string::npos) reader.FailAt(key, node, broken->Text());
   reader.Fail(key, node, broken->message);
 }
 

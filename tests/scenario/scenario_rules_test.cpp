@@ -49,6 +49,22 @@ struct RuleCase {
 // Each rule: the loader cites the --set of its first key, then the rule's text; the typed scenario
 // changed the same way breaks the same rule with the same keys. (Values chosen so that the file's
 // text of the number and fmt's shortest form agree: 3, 310.5, 0.003.)
+// A rule's first key left out of the file (its default in force): the message shows the typed
+// value, not the text of the section it would be in ("= a table" before), and cites the section.
+TEST(ScenarioRules, AFirstKeyLeftOutShowsItsValueNotItsSection) {
+  std::string text = DefaultText();
+  const std::string line = "min_throat_diameter_m = 0.8e-3       # 0.8 mm <= D_g\n";
+  ASSERT_NE(text.find(line), std::string::npos);
+  text.erase(text.find(line), line.size());
+  const std::string error = ErrorOf(text, {"limits.max_throat_diameter_m=5e-4"});
+  EXPECT_EQ(error.find("a table"), std::string::npos) << error;
+  Scenario typed = ParseScenario(text, kPath, {});
+  typed.limits.max_throat_diameter_m = 5e-4;
+  const std::optional<BrokenRule> broken = BrokenScenarioRule(typed);
+  ASSERT_TRUE(broken);
+  EXPECT_NE(error.find(broken->Text()), std::string::npos) << error << "\n" << broken->Text();
+}
+
 TEST(ScenarioRules, TheLoaderCitesTheFirstKeyOfTheRulesOwnText) {
   const std::vector<RuleCase> cases = {
       {{"thrusters.count=3"}, [](Scenario& s) { s.thrusters.count = 3; }, {"thrusters.count"}},
