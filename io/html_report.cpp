@@ -201,6 +201,8 @@ std::string GivenSection(const Scenario& s) {
     if (!v) continue;
     // thrusters.axes at the report's one set is left out, as size --json leaves out its sets' mass.
     if (key.key == "thrusters.axes" && *v == 1.0) continue;
+    // The conducting wall's cells only with that wall (the lumped wall's reports as they were).
+    if (key.key == "tank.wall_cells_per_layer" && s.tank.wall_model != TankWallModel::kConduction) continue;
     html += fmt::format("<tr><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
                         E(key.key), E(fmt::format("{:.6g}", *v)), E(key.unit == "1" ? "" : key.unit), E(key.meaning));
   }

@@ -318,6 +318,7 @@ struct ResultFileWriter::Impl {
   std::vector<Column*> slew_columns;  // a timeline: /corrections/entry, closed_form_gas_kg
   std::deque<MatrixColumn> sample_vectors;  // three axes: /timeseries/quaternion, body_rate_rad_per_s
   bool leak = false;  // tank.leak_rate_scc_per_s > 0: /corrections/leaked_gas_kg too
+  bool conducting_wall = false;  // tank.wall_model = "conduction": the wall's surfaces too
 
   bool CloseVectors() {
     bool ok = true;
@@ -370,7 +371,8 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
   const hsize_t chunk_rows = CorrectionChunkRows(sim::ScheduledCorrections(scenario, scenario.simulation));
   m.corrections = std::make_unique<Table>(file, "corrections", chunk_rows, true);
   m.leak = scenario.tank.leak_rate_scc_per_s > 0.0;
-  m.correction_columns = m.corrections->Columns(sim::CorrectionFields(m.leak));
+  m.conducting_wall = HasConductingWall(scenario.tank);
+  m.correction_columns = m.corrections->Columns(sim::CorrectionFields(m.leak, m.conducting_wall));
   if (!scenario.timeline.empty()) m.slew_columns = m.corrections->Columns(sim::TimelineSlewFields());
   m.closed_form = std::make_unique<Table>(file, "closed_form", chunk_rows, true);
   m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
@@ -378,7 +380,7 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
                        "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");
   if (scenario.simulation.output == OutputLevel::kFull) {
     m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
-    m.sample_columns = m.timeseries->Columns(sim::SampleFields());
+    m.sample_columns = m.timeseries->Columns(sim::SampleFields(m.conducting_wall));
     if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
       for (const auto& field : sim::SampleVectorFields()) {
         m.sample_vectors.emplace_back(file, m.timeseries->group(), field, kTimeseriesChunkRows);
@@ -412,7 +414,7 @@ const std::string& ResultFileWriter::temporary_path() const { return impl_->temp
 void ResultFileWriter::OnCorrection(const sim::CorrectionRecord& row) {
   Impl& m = *impl_;
   try {
-    Append(m.correction_columns, sim::CorrectionFields(m.leak), row);
+    Append(m.correction_columns, sim::CorrectionFields(m.leak, m.conducting_wall), row);
     if (!m.slew_columns.empty()) Append(m.slew_columns, sim::TimelineSlewFields(), row);
     Append(m.closed_form_columns, sim::ClosedFormFields(),
            sim::ClosedFormRow(row.index, m.initial_mass_kg, m.mass_per_correction_kg, m.initial_pressure_Pa,
@@ -448,7 +450,7 @@ void ResultFileWriter::OnActivity(const sim::ActivityOutcome& outcome) {
 void ResultFileWriter::OnSample(const sim::Sample& sample) {
   if (!impl_->timeseries) return;
   try {
-    Append(impl_->sample_columns, sim::SampleFields(), sample);
+    Append(impl_->sample_columns, sim::SampleFields(impl_->conducting_wall), sample);
     const auto fields = sim::SampleVectorFields();
     for (std::size_t i = 0; i < impl_->sample_vectors.size(); ++i) impl_->sample_vectors[i].Push(fields[i], sample);
   } catch (const FileWriteError& error) {

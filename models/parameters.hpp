@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "models/wall_conduction.hpp"
+
 namespace coldgas {
 
 /// The tank's equation of state in the replay (gas.model): the report's perfect gas, or the
@@ -31,8 +33,8 @@ enum class TankHeatTransfer { kAdiabatic, kWall };
 /// a composite-overwrapped pressure vessel (COPV) sphere, a liner of minimum gauge in a fibre
 /// overwrap sized by netting analysis at the burst pressure (models/tank.hpp, SizeCopvShell).
 enum class TankConstruction { kMetal, kCopv };
-/// The replay's wall model (tank.wall_model): today's lumped wall; "conduction" is the blowdown's
-/// for now (the mission replay refuses it: not yet).
+/// The replay's wall model (tank.wall_model): today's lumped wall, or 1-D conduction through the
+/// wall's layers (the sized tank's, or [[tank.wall_layer]]; sim/blocks/wall.hpp).
 enum class TankWallModel { kLumped, kConduction };
 
 struct GasParams {
@@ -88,7 +90,9 @@ struct TankParams {
   double wall_to_structure_W_per_K = 0.5;       // G from the wall to the structure at T_i ("wall")
   double inner_coefficient_scale = 1.0;         // times the natural-convection coefficient ("wall")
   double wall_conductivity_W_per_mK = 15.1;     // k of the metal shell (a conducting wall; AISI 302 at 300 K)
-  TankWallModel wall_model = TankWallModel::kLumped;  // the replay's wall ("conduction": not yet in the replay)
+  TankWallModel wall_model = TankWallModel::kLumped;  // the replay's wall: one temperature, or conduction through layers
+  std::vector<WallLayer> wall_layers;           // [[tank.wall_layer]] (conduction), from the gas outward; empty: the sized tank's
+  int wall_cells_per_layer = 20;                // the conducting wall's cells in each layer
   // A COPV (construction = kCopv): the defaults are an aluminium liner in a T700S carbon/epoxy overwrap.
   TankConstruction construction = TankConstruction::kMetal;
   double burst_factor = 1.5;                    // p_b = burst_factor p_i, the overwrap's design burst (AIAA S-081)
@@ -104,6 +108,11 @@ struct TankParams {
   double overwrap_conductivity_W_per_mK = 0.5;  // through the thickness
   double leak_rate_scc_per_s = 0.0;  // the system's leak at the initial state, standard cm^3/s (models/leak.hpp)
 };
+
+/// The replay's tank has the conducting wall (its records have the wall's surfaces).
+inline bool HasConductingWall(const TankParams& tank) {
+  return tank.heat_transfer == TankHeatTransfer::kWall && tank.wall_model == TankWallModel::kConduction;
+}
 
 struct MissionParams {
   int corrections = 1000;                            // N_c

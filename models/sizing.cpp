@@ -615,4 +615,18 @@ SizingResult SizeDesign(const SystemParams& s) {
   return r;
 }
 
+std::vector<WallLayer> SizedTankWallLayers(const TankParams& t, const SizingResult& design, const WallLayer& shell) {
+  if (design.copv) {
+    const double composite_density =
+        t.fibre_volume_fraction * t.fibre_density_kg_per_m3 + (1.0 - t.fibre_volume_fraction) * t.matrix_density_kg_per_m3;
+    return {{"liner", design.tank_liner_thickness_m, t.liner_density_kg_per_m3, t.liner_specific_heat_J_per_kgK,
+             t.liner_conductivity_W_per_mK},
+            {"overwrap", design.tank_overwrap_thickness_m, composite_density, t.overwrap_specific_heat_J_per_kgK,
+             t.overwrap_conductivity_W_per_mK}};
+  }
+  WallLayer layer = shell;
+  layer.thickness_m = design.tank_wall_thickness_m;
+  return {layer};
+}
+
 }  // namespace coldgas

@@ -10,6 +10,7 @@
 #include "models/cost.hpp"
 #include "models/criteria.hpp"
 #include "models/parameters.hpp"
+#include "models/wall_conduction.hpp"
 
 namespace coldgas {
 
@@ -144,5 +145,12 @@ void SizeForLoad(const SystemParams& scenario, const GasLoad& load, SizingResult
 /// C_o m_c + N_c C_m / T_m (t_1 + b/t_1) (t_1 + 2b/t_1 with the 1985 program's time term),
 /// C_o = costs.overwrap_per_kg (default C_r2).
 double CopvTotalCost(const SystemParams& scenario, const SizingResult& design, double timing_constant_s2);
+
+/// The sized tank's wall as layers from the gas outward (the conducting wall of the mission and of
+/// the blowdown of the sized tank): a COPV's liner and overwrap (tank.construction = "copv", the
+/// thicknesses of models/tank.hpp SizeCopvShell; the overwrap's density the rule of mixtures
+/// V_f rho_f + (1 - V_f) rho_m), or the metal sphere's shell of thickness e_p as one layer of
+/// `shell` (its material: the caller's).
+std::vector<WallLayer> SizedTankWallLayers(const TankParams& tank, const SizingResult& design, const WallLayer& shell);
 
 }  // namespace coldgas

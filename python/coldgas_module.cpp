@@ -278,7 +278,8 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
                                              design.initial_pressure_Pa, scenario.satellite.temperature_K,
                                              scenario.gas.heat_capacity_ratio));
   }
-  dict["corrections"] = Table(sim::CorrectionFields(scenario.tank.leak_rate_scc_per_s > 0.0), recorder->corrections);
+  dict["corrections"] = Table(sim::CorrectionFields(scenario.tank.leak_rate_scc_per_s > 0.0, HasConductingWall(scenario.tank)),
+                              recorder->corrections);
   dict["closed_form"] = Table(sim::ClosedFormFields(), closed_form);
   dict["event_table"] = Table(sim::EventFields(), recorder->events);
   // A timeline's holds and detumbles: the /hold/ and /detumble/ datasets, by the same names.
@@ -288,7 +289,7 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
   if (has(ManeuverKind::kHold)) dict["hold"] = Table(sim::HoldDayFields(scenario.tank.leak_rate_scc_per_s > 0.0), recorder->hold_days);
   if (has(ManeuverKind::kDetumble)) dict["detumble"] = Table(sim::DetumbleFields(scenario.tank.leak_rate_scc_per_s > 0.0), recorder->detumbles);
   if (scenario.simulation.output == OutputLevel::kFull) {
-    py::dict timeseries = Table(sim::SampleFields(), recorder->samples);
+    py::dict timeseries = Table(sim::SampleFields(HasConductingWall(scenario.tank)), recorder->samples);
     if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
       // The N x width columns (quaternion, body_rate_rad_per_s), as the HDF5 datasets.
       for (const auto& field : sim::SampleVectorFields()) {

@@ -30,23 +30,12 @@ BlowdownParams ResolveBlowdown(const Scenario& scenario) {
     RequireNoTimeline(scenario, "coldgas blowdown of the sized tank");
     const SizingResult design = SizeDesign(scenario);
     params.wall_density_kg_per_m3 = in.wall_density_kg_per_m3.value_or(scenario.tank.density_kg_per_m3);
-    if (design.copv) {
-      // The COPV's two layers as the sizing gives them (models/tank.hpp SizeCopvShell).
-      const TankParams& t = scenario.tank;
-      const double composite_density = t.fibre_volume_fraction * t.fibre_density_kg_per_m3 +
-                                       (1.0 - t.fibre_volume_fraction) * t.matrix_density_kg_per_m3;
-      params.wall_layers = {{"liner", design.tank_liner_thickness_m, t.liner_density_kg_per_m3,
-                             t.liner_specific_heat_J_per_kgK, t.liner_conductivity_W_per_mK},
-                            {"overwrap", design.tank_overwrap_thickness_m, composite_density,
-                             t.overwrap_specific_heat_J_per_kgK, t.overwrap_conductivity_W_per_mK}};
-    } else {
-      // The sized shell as one layer (its conductivity: blowdown.wall_conductivity_W_per_mK, else
-      // tank.wall_conductivity_W_per_mK).
-      params.wall_layers = {{"shell", design.tank_wall_thickness_m, params.wall_density_kg_per_m3,
-                             params.wall_specific_heat_J_per_kgK,
-                             in.wall_conductivity_W_per_mK > 0.0 ? in.wall_conductivity_W_per_mK
-                                                                 : scenario.tank.wall_conductivity_W_per_mK}};
-    }
+    // The COPV's two layers as the sizing gives them, or the sized shell as one layer (its
+    // conductivity: blowdown.wall_conductivity_W_per_mK, else tank.wall_conductivity_W_per_mK).
+    params.wall_layers = SizedTankWallLayers(
+        scenario.tank, design,
+        {"shell", 0.0, params.wall_density_kg_per_m3, params.wall_specific_heat_J_per_kgK,
+         in.wall_conductivity_W_per_mK > 0.0 ? in.wall_conductivity_W_per_mK : scenario.tank.wall_conductivity_W_per_mK});
     params.vessel = SphereGeometry(design.tank_diameter_m, design.tank_wall_thickness_m);
     params.initial_pressure_Pa = in.initial_pressure_Pa.value_or(design.initial_pressure_Pa);
     params.initial_temperature_K = in.initial_temperature_K.value_or(scenario.satellite.temperature_K);

@@ -1577,11 +1577,13 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
       scenario.tank.wall_model = section.Choice(
           "wall_model", {{"lumped", TankWallModel::kLumped}, {"conduction", TankWallModel::kConduction}},
           scenario.tank.wall_model);
-      if (scenario.tank.wall_model == TankWallModel::kConduction) {
-        scenario.replay_not_yet = fmt::format(
-            "{}: key 'tank.wall_model' = \"conduction\": not yet: the mission replay's wall is lumped for now "
-            "(1-D conduction through the wall's layers is the blowdown's, blowdown.wall_model); expected \"lumped\"",
-            reader.Where("tank.wall_model", section.Node("wall_model")));
+      // [[tank.wall_layer]]: the conducting wall's layers in place of the sized tank's (the lumped
+      // wall is the sized shell's one temperature: the layers are refused with it).
+      scenario.tank.wall_layers = ReadWallLayers(reader, root, "tank");
+      if (!scenario.tank.wall_layers.empty() && scenario.tank.wall_model != TankWallModel::kConduction) {
+        reader.FailAt("tank.wall_layer", reader.NodeOf("tank", "wall_layer"),
+                      "key 'tank.wall_layer' is only allowed with 'tank.wall_model' = \"conduction\" (the lumped "
+                      "wall is the sized shell's one temperature)");
       }
     }
   }

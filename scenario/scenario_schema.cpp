@@ -183,7 +183,8 @@ const ScenarioKey kKeys[] = {
      "times the inner natural-convection coefficient (heat_transfer = \"wall\")", {},
      COLDGAS_NUMBER(tank.inner_coefficient_scale)},
     {"tank.wall_model", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"lumped\"",
-     "the replay's wall: one temperature (\"conduction\": the blowdown's; the replay not yet)", "lumped, conduction"},
+     "the replay's wall: one temperature, or 1-D conduction through its layers (heat_transfer = \"wall\")",
+     "lumped, conduction"},
     {"tank.construction", K::kChoice, P::kDefault, "", 1.0, NoBounds(), "\"metal\"",
      "the report's metal sphere, or a composite-overwrapped sphere (liner and fibre overwrap)", "metal, copv"},
     {"tank.burst_factor", K::kNumber, P::kDefault, "1", 1.0, Closed(1.0, 10.0), "1.5",
@@ -211,8 +212,11 @@ const ScenarioKey kKeys[] = {
      "copv: the overwrap's conductivity through its thickness (its wall layer)", {},
      COLDGAS_NUMBER(tank.overwrap_conductivity_W_per_mK)},
     {"tank.wall_conductivity_W_per_mK", K::kNumber, P::kDefault, "W/(m K)", 1.0, Closed(1e-3, 1e4), "15.1",
-     "k of the metal shell (a conducting wall: the sized sphere's blowdown)", {},
+     "k of the metal shell (its conducting wall: the replay's and the sized sphere's blowdown)", {},
      COLDGAS_NUMBER(tank.wall_conductivity_W_per_mK)},
+    {"tank.wall_cells_per_layer", K::kInteger, P::kDefault, "1", 1.0, Closed(1.0, 1000.0), "20",
+     "the conducting wall's cells in each layer (nodes on the faces; wall_model = \"conduction\")", {},
+     COLDGAS_INTEGER(tank.wall_cells_per_layer)},
     // The leak (issue 22, models/leak.hpp). At most 1e3 scc/s (1.25 g/s of nitrogen): a leak
     // comparable to a jet's own flow is an open valve, not a leak.
     {"tank.leak_rate_scc_per_s", K::kNumber, P::kDefault, "scc/s", 1.0, Closed(0.0, 1e3), "0",

@@ -168,6 +168,14 @@ std::unique_ptr<AttitudeBlock> MakeAttitude(const SystemParams& params, const Si
   return rigid;
 }
 
+/// Whether the wall's rests and open-loop coasts are integrated: ReplayOptions::integrate_wall_rests
+/// (the closed forms' reference), and always for the conducting wall (the closed form is the
+/// lumped wall's two temperatures; its N + 1 nodes are integrated by CVODE BDF, stiff, banded).
+template <TankEquationOfState Gas>
+bool IntegratesWallRests(const Plant<Gas>& plant, const ReplayOptions& options) {
+  return options.integrate_wall_rests || (plant.wall && plant.wall->conducting());
+}
+
 /// The plant the replay integrates, from the scenario and the sizing (constant over the replay),
 /// its states declared with their absolute tolerances: each state's natural scale times the
 /// scenario's factor (for omega, which starts every correction at 0, the peak rate).
@@ -211,19 +219,25 @@ std::unique_ptr<Plant<Gas>> MakePlant(const Gas& gas, const SystemParams& params
     wall.perfect_gas_cp_J_per_kgK =
         params.gas.heat_capacity_ratio * params.gas.gas_constant_J_per_kgK / (params.gas.heat_capacity_ratio - 1.0);
     wall.perfect_gas_cv_J_per_kgK = params.gas.gas_constant_J_per_kgK / (params.gas.heat_capacity_ratio - 1.0);
+    if (params.tank.wall_model == TankWallModel::kConduction) {
+      // The layers: [[tank.wall_layer]], or the sized tank's (a COPV's liner and overwrap, the
+      // metal sphere's shell of rho_r, c_w and tank.wall_conductivity_W_per_mK).
+      const std::vector<WallLayer> layers =
+          !params.tank.wall_layers.empty()
+              ? params.tank.wall_layers
+              : SizedTankWallLayers(params.tank, design,
+                                    {"shell", 0.0, params.tank.density_kg_per_m3, params.tank.wall_specific_heat_J_per_kgK,
+                                     params.tank.wall_conductivity_W_per_mK});
+      wall.MakeConducting(diameter_m, layers, params.tank.wall_cells_per_layer);
+    }
   }
-  // The states, in the order of registration: the tank's gas, the attitude, the wall and its ledger.
   const double factor = simulation.absolute_tolerance_scale;
-  tank.Declare(plant->layout, factor * design.initial_gas_mass_kg, factor * params.satellite.temperature_K);
   // The impulse scales as a jet's: N_b/2 F_e t_1.
   const double impulse_scale_Ns = 0.5 * params.thrusters.count * design.thrust_N * design.firing_time_s;
-  plant->attitude->Declare(plant->layout, factor * angle_scale_rad, factor * rate_scale_rad_per_s, factor * impulse_scale_Ns);
-  if (plant->wall) {
-    // The ledger's scale: the energy of the load, m_i c_p T_i.
-    const double energy_scale_J = design.initial_gas_mass_kg * params.gas.cp_J_per_kgK * params.satellite.temperature_K;
-    plant->wall->Declare(plant->layout, factor * params.satellite.temperature_K, factor * energy_scale_J);
-  }
-  if (params.tank.leak_rate_scc_per_s > 0.0) {
+  // The ledger's scale: the energy of the load, m_i c_p T_i.
+  const double energy_scale_J = design.initial_gas_mass_kg * params.gas.cp_J_per_kgK * params.satellite.temperature_K;
+  const auto declare_leak = [&] {
+    if (!(params.tank.leak_rate_scc_per_s > 0.0)) return;
     // The leak (sim/blocks/leak.hpp): the key's standard cm^3/s at this equation of state's
     // standard density, proportional to p from the tank's pressure as loaded.
     LeakBlock& leak = plant->leak.emplace();
@@ -231,6 +245,29 @@ std::unique_ptr<Plant<Gas>> MakePlant(const Gas& gas, const SystemParams& params
     leak.reference_mass_flow_kg_per_s = LeakMassFlow(params.tank.leak_rate_scc_per_s, standard_density);
     leak.reference_pressure_Pa = TankPressure(gas, tank.initial_gas_mass_kg, start_temperature_K, tank.volume_m3);
     leak.Declare(plant->layout, factor * design.initial_gas_mass_kg);
+  };
+  if (plant->wall && plant->wall->conducting()) {
+    // The conducting wall's order (sim/blocks/wall.hpp), for CVODE BDF's banded solver: H_out,
+    // Q_wall, the leak, the attitude, m, T, T_0 .. T_N, Q_structure. Every rate then depends on
+    // states at most mu = (index of T) columns after it (H_out and Q_wall on m and T, the
+    // attitude's thrust on them) and ml before it: T_0 on m and T (2), Q_structure on T_N (1),
+    // the three-axis attitude on its own states (rotation, rate, impulse: its size - 1).
+    WallBlock<Gas>& wall = *plant->wall;
+    wall.DeclareConductingLedger(plant->layout, factor * energy_scale_J);
+    declare_leak();
+    const int attitude_first = plant->layout.size();
+    plant->attitude->Declare(plant->layout, factor * angle_scale_rad, factor * rate_scale_rad_per_s, factor * impulse_scale_Ns);
+    const int attitude_size = plant->layout.size() - attitude_first;
+    tank.Declare(plant->layout, factor * design.initial_gas_mass_kg, factor * params.satellite.temperature_K);
+    wall.DeclareConductingNodes(plant->layout, factor * params.satellite.temperature_K, factor * energy_scale_J);
+    plant->upper_bandwidth = tank.temperature;
+    plant->lower_bandwidth = std::max(2, attitude_size - 1);
+  } else {
+    // The states, in the order of registration: the tank's gas, the attitude, the wall and its ledger.
+    tank.Declare(plant->layout, factor * design.initial_gas_mass_kg, factor * params.satellite.temperature_K);
+    plant->attitude->Declare(plant->layout, factor * angle_scale_rad, factor * rate_scale_rad_per_s, factor * impulse_scale_Ns);
+    if (plant->wall) plant->wall->Declare(plant->layout, factor * params.satellite.temperature_K, factor * energy_scale_J);
+    declare_leak();
   }
   // A timeline's detumble brakes each axis to its momentum floor, a hold in three axes coasts to its
   // law's region (sim/profiles/detumble.hpp, hold.hpp): the activity's witnesses.
@@ -387,7 +424,8 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
   if (options.timeline_budget == nullptr) own_budget = SizeTimeline(params, simulation.inertia_tensor_kgm2).budget;
   const std::vector<BudgetLine>& budget = options.timeline_budget != nullptr ? *options.timeline_budget : own_budget;
   const Eigen::Vector3d mission_axis(simulation.correction_axis.data());
-  const RestOptions rest_options{simulation.rest_attitude == RestAttitude::kFree, options.integrate_wall_rests};
+  const bool integrate_wall_rests = IntegratesWallRests(plant, options);
+  const RestOptions rest_options{simulation.rest_attitude == RestAttitude::kFree, integrate_wall_rests};
   // The closed forms of the design the replay flies, for each /hold/ day's budget.
   const BudgetInputs budget_inputs = TimelineBudgetInputs(params, design, simulation.inertia_tensor_kgm2);
 
@@ -422,8 +460,7 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
       f.closed = closed.get();
       f.slew = std::move(closed);
     } else {
-      f.slew = std::make_unique<OpenLoopCorrection<Gas>>(simulator, rests, f.firing_s, f.coast_s,
-                                                         !options.integrate_wall_rests);
+      f.slew = std::make_unique<OpenLoopCorrection<Gas>>(simulator, rests, f.firing_s, f.coast_s, !integrate_wall_rests);
     }
   }
 
@@ -709,7 +746,9 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
   context.x[at(tank.mass)] = tank.initial_gas_mass_kg;
   context.x[at(tank.temperature)] = start_temperature_K;
   // The wall starts at the gas's start temperature (both loaded together); the ledger at 0.
-  if (plant->wall) context.x[at(plant->wall->temperature)] = start_temperature_K;
+  if (plant->wall) {
+    for (int i = 0; i < plant->wall->nodes(); ++i) context.x[at(plant->wall->temperature + i)] = start_temperature_K;
+  }
   // The start outside the equation of state's validity (the tank, or with the isenthalpic
   // regulator its gas throttled to p_0b) is no solution of the model for these variables (exit 3,
   // one classification for every command: issue 20 item 11), found before any phase.
@@ -726,6 +765,8 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
   simulator_options.integrator.relative_tolerance = simulation.relative_tolerance;
   simulator_options.integrator.method = options.method.value_or(simulation.integrator);
   simulator_options.integrator.one_step_phases = !options.every_step_by_arkode;
+  simulator_options.integrator.upper_bandwidth = plant->upper_bandwidth;  // the conducting wall's band (MakePlant)
+  simulator_options.integrator.lower_bandwidth = plant->lower_bandwidth;
   simulator_options.full_output = simulation.output == OutputLevel::kFull;
   simulator_options.closed_loop = closed_loop;
   simulator_options.open_ended_max_step_s = design.firing_time_s + design.coast_time_s;
@@ -733,7 +774,8 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
   simulator_options.hold_convection_side = !options.evaluate_convection_as_is;
   simulator_options.watch_only_what_can_cross = !options.watch_every_witness;
   Simulator<Gas> simulator(*plant, simulator_options, recorder);
-  Rests<Gas> rests(simulator, {simulation.rest_attitude == RestAttitude::kFree, options.integrate_wall_rests});
+  const bool integrate_wall_rests = IntegratesWallRests(*plant, options);
+  Rests<Gas> rests(simulator, {simulation.rest_attitude == RestAttitude::kFree, integrate_wall_rests});
   std::unique_ptr<CorrectionProfile<Gas>> profile;
   ClosedLoopCorrection<Gas>* closed = nullptr;
   if (!params.timeline.empty()) {
@@ -748,7 +790,7 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
     profile = std::move(closed_profile);
   } else {
     profile = std::make_unique<OpenLoopCorrection<Gas>>(simulator, rests, design.firing_time_s, design.coast_time_s,
-                                                        !options.integrate_wall_rests);
+                                                        !integrate_wall_rests);
   }
   simulator.Reinit(context, 0.0);
 

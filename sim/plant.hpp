@@ -66,6 +66,9 @@ class Plant final : public OdeSystem {
   bool activity_witnesses = false;  // a timeline's hold or detumble: activity_x.. (sim/profiles/hold.hpp, detumble.hpp)
   static constexpr int kActivityWitnesses = 3;
   StateLayout layout;
+  /// The Jacobian's bandwidths for CVODE BDF's banded solver (the conducting wall's layout,
+  /// sim/blocks/wall.hpp; -1: dense).
+  int upper_bandwidth = -1, lower_bandwidth = -1;
   std::vector<WitnessSlot> witnesses;
 
   /// The witnesses' table from the blocks (after the states are declared).
@@ -164,7 +167,11 @@ class Plant final : public OdeSystem {
   /// The tank (and wall) at x.
   TankState Tank(const double* x) const {
     TankState state{tank.Pressure(x), x[tank.temperature], x[tank.mass]};
-    if (wall) state.wall_temperature_K = x[wall->temperature];
+    if (wall) state.wall_temperature_K = wall->MeanTemperature_K(x);
+    if (wall && wall->conducting()) {
+      state.wall_inner_temperature_K = x[wall->temperature];
+      state.wall_outer_temperature_K = wall->OuterTemperature_K(x);
+    }
     return state;
   }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 namespace coldgas::sim {
 
@@ -48,6 +49,19 @@ constexpr RecordField<C> kCorrectionFields[] = {
      "the gas the leak took since the previous correction's end (tank.leak_rate_scc_per_s > 0 only)"},
 };
 
+// The conducting wall's surfaces (tank.wall_model = "conduction"; CorrectionFields(.., true)): after
+// every other column, the leak's included.
+constexpr RecordField<C> kConductingWallCorrectionFields[] = {
+    {"start_wall_inner_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.start.wall_inner_temperature_K; },
+     nullptr, "the conducting wall's inner surface T_0 at the start (tank.wall_model = \"conduction\" only)"},
+    {"end_wall_inner_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.end.wall_inner_temperature_K; },
+     nullptr, "the conducting wall's inner surface T_0 at the end of the second jet"},
+    {"start_wall_outer_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.start.wall_outer_temperature_K; },
+     nullptr, "the conducting wall's outer surface T_N at the start"},
+    {"end_wall_outer_temperature_K", "K", ColumnType::kReal, [](const C& r) { return r.end.wall_outer_temperature_K; },
+     nullptr, "the conducting wall's outer surface T_N at the end of the second jet"},
+};
+
 using F = ClosedFormRecord;
 constexpr RecordField<F> kClosedFormFields[] = {
     {"index", "1", ColumnType::kInt64, [](const F& r) { return double(r.index); }},
@@ -73,6 +87,21 @@ constexpr RecordField<S> kSampleFields[] = {
     {"wall_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.wall_temperature_K; }, nullptr,
      "the tank wall (tank.heat_transfer = \"wall\"; NaN without a wall)"},
 };
+
+constexpr RecordField<S> kConductingWallSampleFields[] = {
+    {"wall_inner_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.wall_inner_temperature_K; },
+     nullptr, "the conducting wall's inner surface T_0 (tank.wall_model = \"conduction\" only)"},
+    {"wall_outer_temperature_K", "K", ColumnType::kReal, [](const S& r) { return r.tank.wall_outer_temperature_K; },
+     nullptr, "the conducting wall's outer surface T_N (tank.wall_model = \"conduction\" only)"},
+};
+
+/// A table followed by another, as one list (built once).
+template <typename Record, std::size_t M>
+std::vector<RecordField<Record>> Joined(std::span<const RecordField<Record>> first, const RecordField<Record> (&more)[M]) {
+  std::vector<RecordField<Record>> all(first.begin(), first.end());
+  all.insert(all.end(), std::begin(more), std::end(more));
+  return all;
+}
 
 constexpr RecordVectorField<S> kSampleVectorFields[] = {
     {"quaternion", "1", 4, [](const S& r, double* out) { std::copy(r.quaternion.begin(), r.quaternion.end(), out); },
@@ -208,12 +237,20 @@ ClosedFormRecord ClosedFormRow(int index, double initial_mass_kg, double mass_pe
   return row;
 }
 
-std::span<const RecordField<CorrectionRecord>> CorrectionFields(bool leak) {
+std::span<const RecordField<CorrectionRecord>> CorrectionFields(bool leak, bool conducting_wall) {
   const std::span<const RecordField<CorrectionRecord>> all = kCorrectionFields;
-  return leak ? all : all.first(all.size() - 1);
+  if (!conducting_wall) return leak ? all : all.first(all.size() - 1);
+  static const std::vector<RecordField<C>> with_leak = Joined<C>(all, kConductingWallCorrectionFields);
+  static const std::vector<RecordField<C>> without_leak =
+      Joined<C>(all.first(all.size() - 1), kConductingWallCorrectionFields);
+  return leak ? with_leak : without_leak;
 }
 std::span<const RecordField<ClosedFormRecord>> ClosedFormFields() { return kClosedFormFields; }
-std::span<const RecordField<Sample>> SampleFields() { return kSampleFields; }
+std::span<const RecordField<Sample>> SampleFields(bool conducting_wall) {
+  if (!conducting_wall) return kSampleFields;
+  static const std::vector<RecordField<S>> conducting = Joined<S>(kSampleFields, kConductingWallSampleFields);
+  return conducting;
+}
 std::span<const RecordField<EventRecord>> EventFields() { return kEventFields; }
 std::span<const RecordVectorField<Sample>> SampleVectorFields() { return kSampleVectorFields; }
 std::span<const RecordField<HoldDayRow>> HoldDayFields(bool leak) {

@@ -27,6 +27,9 @@ struct TankState {
   double temperature_K = 0.0;
   double gas_mass_kg = 0.0;
   double wall_temperature_K = std::numeric_limits<double>::quiet_NaN();  // tank.heat_transfer = "wall"; NaN without a wall
+                                                                         // (the conducting wall: its mean, sum C_i T_i / sum C_i)
+  double wall_inner_temperature_K = std::numeric_limits<double>::quiet_NaN();  // the conducting wall's T_0 (NaN otherwise)
+  double wall_outer_temperature_K = std::numeric_limits<double>::quiet_NaN();  // the conducting wall's T_N (NaN otherwise)
 };
 
 /// One correction: the tank at its start (after the previous re-warming) and at the end of its
@@ -134,11 +137,15 @@ struct RecordVectorField {
   const char* description;
 };
 
-/// The columns of /corrections/; with `leak` (tank.leak_rate_scc_per_s > 0) also leaked_gas_kg,
-/// the last (the files of a replay without a leak are as they were before the leak existed).
-std::span<const RecordField<CorrectionRecord>> CorrectionFields(bool leak = false);
+/// The columns of /corrections/; with `leak` (tank.leak_rate_scc_per_s > 0) also leaked_gas_kg
+/// (the files of a replay without a leak are as they were before the leak existed); with
+/// `conducting_wall` (tank.wall_model = "conduction") then the wall's inner and outer surfaces at
+/// the start and end, the last.
+std::span<const RecordField<CorrectionRecord>> CorrectionFields(bool leak = false, bool conducting_wall = false);
 std::span<const RecordField<ClosedFormRecord>> ClosedFormFields();
-std::span<const RecordField<Sample>> SampleFields();
+/// The columns of /timeseries/; with `conducting_wall` also wall_inner_temperature_K and
+/// wall_outer_temperature_K, the last.
+std::span<const RecordField<Sample>> SampleFields(bool conducting_wall = false);
 std::span<const RecordField<EventRecord>> EventFields();
 /// The samples' vector columns, written only in three axes (Sample::three_axis).
 std::span<const RecordVectorField<Sample>> SampleVectorFields();

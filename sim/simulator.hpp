@@ -206,6 +206,13 @@ class Simulator {
 
   /// A closed-form wall rest's pieces, for its samples (sim/rests.hpp); cleared at its end.
   std::vector<WallRelaxationPiece>& wall_rest() { return wall_rest_; }
+  /// Whether the wall makes a phase of `span_s` from x stiff (kStiffTimeConstantFraction: the
+  /// conducting wall's cells, C_i / (G_(i-1) + G_i) ~ dx^2 / (2 alpha), make its rests stiff, and
+  /// its jets with cells of a few milliseconds or less); never with the tank held.
+  bool StiffWall(const ReplayContext& context, const double* x, double span_s) const {
+    if (!plant_.wall || context.hold_tank) return false;
+    return plant_.wall->FastestTimeConstant_s(plant_.tank, context, x) < kStiffTimeConstantFraction * span_s;
+  }
   void SetWallRestCapacity(double gas_heat_capacity_J_per_K) { wall_rest_gas_capacity_J_per_K_ = gas_heat_capacity_J_per_K; }
 
  private:
@@ -262,8 +269,12 @@ bool Simulator<Gas>::IntegratePhase(ReplayContext& context, Phase phase, double 
     // watching it, as before).
     if (ramp && !MassFloorMayCross(x.data(), t_end - t_begin)) plant_.UnwatchMassFloor();
   }
-  // The wall's jets and coasts (tank.heat_transfer = "wall"): the side of Ra = 1e9 held.
-  const bool wall_phase = plant_.wall && phase != Phase::kRest;
+  // The wall's jets and coasts (tank.heat_transfer = "wall"): the side of Ra = 1e9 held; the
+  // conducting wall's integrated rests too (with the jump inside its steps CVODE BDF took ~1630
+  // steps a rest of the default, ~390 with the side held; the inner surface, a cell's
+  // milliseconds from the wall behind it, then slides along Ra = 1e9 for a while and the side is
+  // held after kMaxConvectionSwitchesPerPhase).
+  const bool wall_phase = plant_.wall && (phase != Phase::kRest || plant_.wall->conducting());
   if (wall_phase && options_.hold_convection_side) plant_.HoldConvectionSide(x.data());
   if (options_.full_output) RecordSample(context, t_begin, x);
   next_sample_ = 1;
@@ -303,9 +314,7 @@ bool Simulator<Gas>::IntegratePhase(ReplayContext& context, Phase phase, double 
     // (Kept for the jet itself: a ramp integrated here neither reads nor writes it.)
     const double previous_first_s = context.wall_first_step_s[static_cast<std::size_t>(phase)];
     if (wall_phase && phase_start && !ramp && previous_first_s > 0.0) first = std::min(first, previous_first_s);
-    const bool stiff = plant_.wall && !context.hold_tank &&
-                       plant_.wall->FastestTimeConstant_s(plant_.tank, context, x.data()) <
-                           kStiffTimeConstantFraction * (t_end - t);
+    const bool stiff = StiffWall(context, x.data(), t_end - t);
     integrator_.UseStiffMethod(stiff);
     if (stiff) ++ledger_.stiff_phases;
     integrator_.Reinit(t, x, open_ended ? std::min(first, max_step) : first, max_step);
@@ -364,10 +373,7 @@ bool Simulator<Gas>::StepAcrossRamp(ReplayContext& context, double t_begin, doub
   if (options_.integrator.method != IntegratorMethod::kArkodeErk) return false;
   if (open_ended && !CanBrake(context.mode.feed)) return false;
   std::vector<double>& x = context.x;
-  if (plant_.wall && !context.hold_tank &&
-      plant_.wall->FastestTimeConstant_s(plant_.tank, context, x.data()) < kStiffTimeConstantFraction * (t_end - t_begin)) {
-    return false;
-  }
+  if (StiffWall(context, x.data(), t_end - t_begin)) return false;
   plant_.attitude->Rebase(context, x.data());
   const int witnesses = plant_.WatchesAny() ? static_cast<int>(plant_.witnesses.size()) : 0;
   if (!one_step_.Try(plant_, plant_.layout.states(), options_.integrator.relative_tolerance, witnesses, t_begin, t_end, x)) {

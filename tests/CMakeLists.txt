@@ -68,6 +68,7 @@ coldgas_test(test_sim "coldgas::scenario;coldgas::sim"
   sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
   sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
   sim/wall_heat_mission_test.cpp  # tank.heat_transfer = "wall": energy, the limits (issue 9 sec. 3)
+  sim/wall_conduction_mission_test.cpp  # tank.wall_model = "conduction": the lumped limit, energy, grid order, COPV (issue 23 sec. 2)
   sim/valve_leak_test.cpp         # valve ramps, the minimum impulse bit, the leak (issue 22)
   sim/one_step_phase_test.cpp     # the integrator's one-step phase: ARKODE's own replay, to the bit
   sim/mission_hold_test.cpp       # a timeline's hold in a deadband against its closed forms (issue 21)

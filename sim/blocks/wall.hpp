@@ -8,14 +8,28 @@
 /// States: T_w, then the ledger: heat from the structure, enthalpy carried out by the jets, heat
 /// into the gas (each since t = 0). Its witness convection_turbulent, Ra/1e9 - 1 either way, is
 /// watched while a phase holds one side of the correlation's jump (sim/simulator.hpp).
+///
+/// The conducting wall (tank.wall_model = "conduction"): the wall's layers (the sized sphere's,
+/// or [[tank.wall_layer]]) on the sized sphere's inner diameter, discretised by
+/// models/wall_conduction.hpp into nodes T_0 (the inner surface) .. T_N (the outer), each a state:
+///   C_0 dT_0/dt = -Q_wall + G_0 (T_1 - T_0),    Q_wall = s_h h A_in (T_0 - T), h at the inner surface
+///   C_N dT_N/dt = G_(N-1) (T_(N-1) - T_N) + G (T_i - T_N)
+/// (sum C_i = the layers' rho c V; one layer's equals the lumped m_r c_w of the metal sphere). Its
+/// states are laid out for a banded Jacobian (DeclareConducting): H_out and Q_wall, then whatever
+/// the plant puts between (the leak, the attitude), the tank's m and T, the nodes, Q_structure.
+/// `temperature` is node 0 (the surface the gas sees: the film, Ra and h read it).
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <optional>
+#include <span>
 
 #include "models/equation_of_state.hpp"
 #include "models/fluids/fluid.hpp"
 #include "models/reference_gas.hpp"
+#include "models/wall_conduction.hpp"
 #include "models/wall_heat.hpp"
 #include "sim/block.hpp"
 #include "sim/blocks/tank.hpp"
@@ -44,16 +58,59 @@ struct WallBlock {
   const Fluid* transport = nullptr;       // the perfect gas's film: the named gas's mu and k
   double perfect_gas_cp_J_per_kgK = 0.0;  // k R/(k-1), the perfect gas's film
   double perfect_gas_cv_J_per_kgK = 0.0;  // R/(k-1): the stiffness estimate's heat capacity
-  int temperature = -1;                   // T_w [K]
+  std::optional<ConductionWall> conduction;  // tank.wall_model = "conduction": the nodes (else lumped)
+  double fastest_node_s = HUGE_VAL;       // conduction: min C_i / (G_(i-1) + G_i), without the surfaces' exchange
+  int temperature = -1;                   // T_w [K]; conduction: T_0, the inner surface (the nodes follow it)
   int structure_heat = -1;                // heat from the structure into the wall since t = 0 [J]
   int enthalpy_out = -1;                  // enthalpy carried out by the jets since t = 0 [J]
   int heat_to_gas = -1;                   // heat from the wall into the gas since t = 0 [J]
+
+  bool conducting() const { return conduction.has_value(); }
+  int nodes() const { return conduction ? conduction->nodes() : 1; }
+  /// The wall's temperatures: T_w, or the nodes T_0 .. T_N.
+  std::span<const double> Nodes(const double* x) const {
+    return {x + temperature, static_cast<std::size_t>(nodes())};
+  }
+  /// The mean temperature the records give as the wall's: T_w, or sum C_i T_i / sum C_i.
+  double MeanTemperature_K(const double* x) const {
+    return conduction ? WallMeanTemperature_K(*conduction, Nodes(x)) : x[temperature];
+  }
+  /// The outer surface: T_w, or T_N.
+  double OuterTemperature_K(const double* x) const { return x[temperature + nodes() - 1]; }
 
   void Declare(StateLayout& layout, double temperature_scale_K, double energy_scale_J) {
     temperature = layout.Add("T_w", temperature_scale_K);
     structure_heat = layout.Add("Q_structure", energy_scale_J);
     enthalpy_out = layout.Add("H_out", energy_scale_J);
     heat_to_gas = layout.Add("Q_wall", energy_scale_J);
+  }
+  /// The conducting wall's states, in two parts around the plant's others (see the header): the
+  /// ledger's integrals of the gas first, the nodes and Q_structure after the tank.
+  void DeclareConductingLedger(StateLayout& layout, double energy_scale_J) {
+    enthalpy_out = layout.Add("H_out", energy_scale_J);
+    heat_to_gas = layout.Add("Q_wall", energy_scale_J);
+  }
+  void DeclareConductingNodes(StateLayout& layout, double temperature_scale_K, double energy_scale_J) {
+    for (int i = 0; i < conduction->nodes(); ++i) {
+      const int index = layout.Add("T_" + std::to_string(i), temperature_scale_K);
+      if (i == 0) temperature = index;
+    }
+    structure_heat = layout.Add("Q_structure", energy_scale_J);
+  }
+  /// The conducting wall's nodes from its layers and cells per layer on the sphere of inner
+  /// diameter D_r, with the fastest node's own time constant.
+  void MakeConducting(double inner_diameter_m, std::span<const WallLayer> layers, int cells_per_layer) {
+    conduction = DiscretiseWall(SphereWallShape(inner_diameter_m), layers, cells_per_layer);
+    const ConductionWall& wall = *conduction;
+    heat_capacity_J_per_K = 0.0;
+    for (const double c : wall.capacity_J_per_K) heat_capacity_J_per_K += c;
+    fastest_node_s = HUGE_VAL;
+    for (int i = 0; i < wall.nodes(); ++i) {
+      const std::size_t n = static_cast<std::size_t>(i);
+      const double g = (i > 0 ? wall.conductance_W_per_K[n - 1] : 0.0) +
+                       (i + 1 < wall.nodes() ? wall.conductance_W_per_K[n] : 0.0);
+      if (g > 0.0) fastest_node_s = std::min(fastest_node_s, wall.capacity_J_per_K[n] / g);
+    }
   }
 
   /// The film at the state x (the gas at the tank's pressure, (T_w + T)/2); throws NoSolutionError
@@ -84,15 +141,23 @@ struct WallBlock {
     if (inner.coefficient_scale > 0.0 && wall_K != temperature_K) {
       to_gas_W = Conductance_W_per_K(context, wall_K, temperature_K) * (wall_K - temperature_K);
     }
-    const double from_structure_W = wall_to_structure_W_per_K * (structure_temperature_K - wall_K);
-    xdot[temperature] = (from_structure_W - to_gas_W) / heat_capacity_J_per_K;
+    const double from_structure_W = wall_to_structure_W_per_K * (structure_temperature_K - OuterTemperature_K(x));
+    if (conduction) {
+      ConductionRates(*conduction, Nodes(x), -to_gas_W, from_structure_W,
+                      std::span<double>(xdot + temperature, static_cast<std::size_t>(nodes())));
+    } else {
+      xdot[temperature] = (from_structure_W - to_gas_W) / heat_capacity_J_per_K;
+    }
     xdot[structure_heat] = from_structure_W;
     xdot[enthalpy_out] = energy.enthalpy_J_per_kg * outflow_kg_per_s;
     xdot[heat_to_gas] = to_gas_W;
     return to_gas_W / energy.heat_capacity_J_per_K;
   }
   /// Nothing moves (a closed-form rest or coast holds the tank and the wall).
-  void Hold(double* xdot) const { xdot[temperature] = xdot[structure_heat] = xdot[enthalpy_out] = xdot[heat_to_gas] = 0.0; }
+  void Hold(double* xdot) const {
+    std::fill_n(xdot + temperature, nodes(), 0.0);
+    xdot[structure_heat] = xdot[enthalpy_out] = xdot[heat_to_gas] = 0.0;
+  }
 
   /// The fastest time constant of the exchange at x [s]: the gas against its wall, m c_v / H, or
   /// the wall against gas and structure, C_w / (H + G), H the conductance at x (the perfect gas's
@@ -103,6 +168,15 @@ struct WallBlock {
         inner.coefficient_scale > 0.0 ? Conductance_W_per_K(context, x[temperature], x[tank.temperature]) : 0.0;
     const double gas_J_per_K = x[tank.mass] * perfect_gas_cv_J_per_kgK;
     const double gas_s = conductance_W_per_K > 0.0 ? gas_J_per_K / conductance_W_per_K : HUGE_VAL;
+    if (conduction) {
+      // The surfaces' nodes against their exchange and their neighbour, the inner nodes' own.
+      const ConductionWall& wall = *conduction;
+      const double inner_W_per_K = conductance_W_per_K + (wall.nodes() > 1 ? wall.conductance_W_per_K.front() : 0.0);
+      const double outer_W_per_K = wall_to_structure_W_per_K + (wall.nodes() > 1 ? wall.conductance_W_per_K.back() : 0.0);
+      const double inner_s = inner_W_per_K > 0.0 ? wall.capacity_J_per_K.front() / inner_W_per_K : HUGE_VAL;
+      const double outer_s = outer_W_per_K > 0.0 ? wall.capacity_J_per_K.back() / outer_W_per_K : HUGE_VAL;
+      return std::min({gas_s, inner_s, outer_s, fastest_node_s});
+    }
     const double wall_W_per_K = conductance_W_per_K + wall_to_structure_W_per_K;
     const double wall_s = wall_W_per_K > 0.0 ? heat_capacity_J_per_K / wall_W_per_K : HUGE_VAL;
     return std::min(gas_s, wall_s);

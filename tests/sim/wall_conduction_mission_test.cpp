@@ -1,0 +1,181 @@
+// The mission replay's conducting wall (tank.wall_model = "conduction", issue 23 sec. 2): the
+// wall's nodes are states of the plant (sim/blocks/wall.hpp), its rests integrated by CVODE BDF
+// with a banded Jacobian. One layer of small Biot number is the lumped wall; the energy of gas,
+// wall and structure closes; the inner surface converges at the grid's second order; a two-layer
+// COPV wall (liner and carbon/epoxy overwrap) flies the default mission.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "models/real_gas.hpp"
+#include "models/sizing.hpp"
+#include "models/wall_conduction.hpp"
+#include "scenario/scenario.hpp"
+#include "sim/mission.hpp"
+#include "tests/sim/replay_support.hpp"
+
+namespace coldgas::sim {
+namespace {
+
+using replay_support::Replayed;
+
+const std::vector<std::string> kConducting = {"tank.heat_transfer=\"wall\"", "tank.wall_model=\"conduction\""};
+
+std::vector<std::string> With(std::vector<std::string> base, const std::vector<std::string>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
+/// m u of the perfect gas (the scenarios here are the report's perfect gas).
+double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
+  const double cv = r.scenario.gas.gas_constant_J_per_kgK / (r.scenario.gas.heat_capacity_ratio - 1.0);
+  return tank.gas_mass_kg * cv * tank.temperature_K;
+}
+
+/// The ledger over the replay, relative to the energy scale (the load's m_i c_p T_i plus the
+/// wall's C_w T_i): the gas's m u + the wall's sum C_i T_i (C_w times the mean the records give,
+/// WallLedger::final_state) + the enthalpy the jets carried out - the heat the structure gave.
+double EnergyImbalance(const Replayed& r) {
+  const WallLedger& w = r.result.wall;
+  const TankState& start = r.result.initial;
+  const TankState& end = w.final_state;
+  const double initial_J = GasInternalEnergy_J(r, start) + w.wall_heat_capacity_J_per_K * start.temperature_K;
+  const double final_J = GasInternalEnergy_J(r, end) + w.wall_heat_capacity_J_per_K * end.wall_temperature_K +
+                         w.enthalpy_out_J - w.heat_from_structure_J;
+  const double scale_J = r.design.initial_gas_mass_kg * r.scenario.gas.cp_J_per_kgK * start.temperature_K +
+                         w.wall_heat_capacity_J_per_K * start.temperature_K;
+  std::printf("energy imbalance %.3e; heat wall->gas %.6g J, structure->wall %.6g J\n",
+              std::abs(final_J - initial_J) / scale_J, w.heat_to_gas_J, w.heat_from_structure_J);
+  return std::abs(final_J - initial_J) / scale_J;
+}
+
+// One layer, the sized steel shell (e_p = 2.89 mm, k = 15.1 W/(m K)), 40 cells, against the
+// lumped wall of the same shell. Its heat capacity is the lumped m_r c_w (the sphere's shell
+// volume integrated exactly). Its Biot number h e_p / k: h of the default's natural convection is
+// below ~10 W/(m2 K) (the film's Nu ~ 100 on D_r = 0.39 m, k_gas ~ 0.025), so Bi < 2e-3 and the
+// shell's internal difference is below Bi of the gas-to-wall difference (a few kelvin in a jet):
+// below ~10 mK. The gas sees that difference through its own exchange, which moves it by a
+// fraction of it: its temperatures at every correction's end within 5 mK of the lumped wall's,
+// the wall's mean within 5 mK, the end-of-life pressure within 1e-5 relative (measured: see the
+// printout; a wrong capacity, area or coefficient moves them by the wall's whole effect, ~1 K).
+TEST(ConductingWallReplay, OneLayerOfSmallBiotNumberIsTheLumpedWall) {
+  const Replayed lumped = replay_support::Replay("default.toml", {"tank.heat_transfer=\"wall\""});
+  const Replayed conducting = replay_support::Replay("default.toml", With(kConducting, {"tank.wall_cells_per_layer=40"}));
+  EXPECT_NEAR(conducting.result.wall.wall_heat_capacity_J_per_K, lumped.result.wall.wall_heat_capacity_J_per_K,
+              1e-12 * lumped.result.wall.wall_heat_capacity_J_per_K);
+  ASSERT_EQ(lumped.recorder.rows.size(), conducting.recorder.rows.size());
+  double gas_K = 0.0, wall_K = 0.0, surfaces_K = 0.0;
+  for (std::size_t n = 0; n < lumped.recorder.rows.size(); ++n) {
+    const CorrectionRecord& a = lumped.recorder.rows[n];
+    const CorrectionRecord& b = conducting.recorder.rows[n];
+    gas_K = std::max({gas_K, std::abs(a.end.temperature_K - b.end.temperature_K),
+                      std::abs(a.start.temperature_K - b.start.temperature_K)});
+    wall_K = std::max(wall_K, std::abs(a.end.wall_temperature_K - b.end.wall_temperature_K));
+    surfaces_K = std::max(surfaces_K, std::abs(b.end.wall_inner_temperature_K - b.end.wall_outer_temperature_K));
+    EXPECT_TRUE(std::isnan(a.end.wall_inner_temperature_K));  // the lumped wall has no surfaces
+  }
+  const double pressure = std::abs(conducting.result.wall.final_state.pressure_Pa - lumped.result.wall.final_state.pressure_Pa) /
+                          lumped.result.wall.final_state.pressure_Pa;
+  std::printf("one layer vs lumped: gas %.3e K, wall mean %.3e K, inner - outer up to %.3e K, p_end %.3e\n", gas_K,
+              wall_K, surfaces_K, pressure);
+  EXPECT_LT(gas_K, 5e-3);
+  EXPECT_LT(wall_K, 5e-3);
+  EXPECT_GT(surfaces_K, 0.0);  // it does conduct: the inner surface leads the outer
+  EXPECT_LT(surfaces_K, 1e-2);
+  EXPECT_LT(pressure, 1e-5);
+  EXPECT_LT(EnergyImbalance(conducting), 1e-9);
+}
+
+// Energy closes to 1e-9 of the scale over the whole default mission (1000 corrections, two
+// years) with the conducting steel shell and with the COPV's two layers: the conduction terms
+// cancel pairwise (sum C_i dT_i/dt = -Q_wall + G (T_i - T_N), models/wall_conduction.hpp), the
+// ledger's integrals are states integrated with the nodes in every phase, rests included. A
+// missing term (the structure's heat on the wrong node's temperature, a node's capacity left
+// out of the mean) breaks it by orders of magnitude: the wall gives the gas ~10 % of its energy.
+TEST(ConductingWallReplay, EnergyOfGasWallAndStructureIsConserved) {
+  const Replayed steel = replay_support::Replay("default.toml", kConducting);
+  EXPECT_EQ(steel.recorder.rows.size(), 1000U);
+  EXPECT_LT(EnergyImbalance(steel), 1e-9);
+  EXPECT_GT(steel.result.wall.heat_to_gas_J, 0.0);
+  EXPECT_GT(steel.result.wall.stiff_phases, 0);  // the nodes are stiff: BDF
+}
+
+// The grid: the COPV wall (0.8 mm aluminium in 1.38 mm of carbon/epoxy, k = 0.5 W/(m K): Bi of
+// the overwrap ~ 1e-2, its diffusion time t_c^2 / alpha ~ 5 s) with 5, 10, 20 and 40 cells a
+// layer. The inner surface at the end of the first correction's second jet (the wall uniform at
+// T_i before it, the jets' cooling drawn from the liner and the overwrap behind it) converges
+// at the vertex-centred scheme's second order: the differences between successive grids fall
+// by 2^p, p within [1.7, 2.3] (the order is 2 for a smooth solution; the jets' half second
+// resolves the liner's diffusion on every grid). The finest grid's difference is the error's
+// estimate: below 1e-3 K from 20 to 40 cells.
+TEST(ConductingWallReplay, TheInnerSurfaceConvergesAtSecondOrderInTheCells) {
+  std::vector<double> inner_K;
+  for (const int cells : {5, 10, 20, 40}) {
+    const Replayed r = replay_support::Replay(
+        "examples/copv_default.toml",
+        With(kConducting, {"simulation.corrections=1", fmt::format("tank.wall_cells_per_layer={}", cells)}));
+    ASSERT_EQ(r.recorder.rows.size(), 1U);
+    inner_K.push_back(r.recorder.rows.front().end.wall_inner_temperature_K);
+  }
+  const double d1 = inner_K[0] - inner_K[1], d2 = inner_K[1] - inner_K[2], d3 = inner_K[2] - inner_K[3];
+  const double p1 = std::log2(d1 / d2), p2 = std::log2(d2 / d3);
+  std::printf("T_0 at the end of correction 1: %.12f %.12f %.12f %.12f K; differences %.3e %.3e %.3e; order %.3f %.3f\n",
+              inner_K[0], inner_K[1], inner_K[2], inner_K[3], d1, d2, d3, p1, p2);
+  EXPECT_GT(p1, 1.7);
+  EXPECT_LT(p1, 2.3);
+  EXPECT_GT(p2, 1.7);
+  EXPECT_LT(p2, 2.3);
+  EXPECT_LT(std::abs(d3), 1e-3);
+}
+
+// The two-layer COPV wall (scenarios/examples/copv_default.toml, its sized liner and overwrap)
+// flies the default mission: 1000 corrections, all supported, the energy closed, the surfaces
+// recorded with the inner one (the gas's side, cooled by the jets) below the outer one at every
+// correction's end, the mean between them.
+TEST(ConductingWallReplay, ACopvWallOfTwoLayersFliesTheDefaultMission) {
+  const Replayed r = replay_support::Replay("examples/copv_default.toml", kConducting);
+  ASSERT_TRUE(r.design.copv);
+  EXPECT_EQ(r.recorder.rows.size(), 1000U);
+  EXPECT_EQ(r.result.corrections_supported, 1000);
+  EXPECT_LT(EnergyImbalance(r), 1e-9);
+  // Its capacity: the liner's and the overwrap's rho c V.
+  const double composite = r.scenario.tank.fibre_volume_fraction * r.scenario.tank.fibre_density_kg_per_m3 +
+                           (1.0 - r.scenario.tank.fibre_volume_fraction) * r.scenario.tank.matrix_density_kg_per_m3;
+  const WallShape sphere = SphereWallShape(r.design.tank_diameter_m);
+  const double liner_m = r.design.tank_liner_thickness_m, overwrap_m = r.design.tank_overwrap_thickness_m;
+  const double capacity = r.scenario.tank.liner_density_kg_per_m3 * r.scenario.tank.liner_specific_heat_J_per_kgK *
+                              ShellVolume_m3(sphere, 0.0, liner_m) +
+                          composite * r.scenario.tank.overwrap_specific_heat_J_per_kgK *
+                              ShellVolume_m3(sphere, liner_m, liner_m + overwrap_m);
+  EXPECT_NEAR(r.result.wall.wall_heat_capacity_J_per_K, capacity, 1e-12 * capacity);
+  for (const CorrectionRecord& row : r.recorder.rows) {
+    EXPECT_LT(row.end.wall_inner_temperature_K, row.end.wall_outer_temperature_K) << row.index;
+    EXPECT_LE(row.end.wall_inner_temperature_K, row.end.wall_temperature_K) << row.index;
+    EXPECT_LE(row.end.wall_temperature_K, row.end.wall_outer_temperature_K) << row.index;
+  }
+}
+
+// [[tank.wall_layer]] gives the layers in place of the sized tank's: one layer of the sized
+// shell's own numbers is the sized shell (the same replay to the bit).
+TEST(ConductingWallReplay, OneGivenLayerOfTheShellsNumbersIsTheSizedShell) {
+  const Replayed sized = replay_support::Replay("default.toml", With(kConducting, {"simulation.corrections=3"}));
+  const std::string layer = fmt::format(
+      "tank.wall_layer=[{{thickness_m={:.17g}, density_kg_per_m3={:.17g}, specific_heat_J_per_kgK={:.17g}, "
+      "conductivity_W_per_mK={:.17g}}}]",
+      sized.design.tank_wall_thickness_m, sized.scenario.tank.density_kg_per_m3,
+      sized.scenario.tank.wall_specific_heat_J_per_kgK, sized.scenario.tank.wall_conductivity_W_per_mK);
+  const Replayed given = replay_support::Replay("default.toml", With(kConducting, {"simulation.corrections=3", layer}));
+  ASSERT_EQ(given.scenario.tank.wall_layers.size(), 1U);
+  ASSERT_EQ(given.recorder.rows.size(), 3U);
+  for (std::size_t n = 0; n < 3; ++n) {
+    EXPECT_EQ(given.recorder.rows[n].end.temperature_K, sized.recorder.rows[n].end.temperature_K);
+    EXPECT_EQ(given.recorder.rows[n].end.wall_inner_temperature_K, sized.recorder.rows[n].end.wall_inner_temperature_K);
+  }
+}
+
+}  // namespace
+}  // namespace coldgas::sim
