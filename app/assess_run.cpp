@@ -16,6 +16,16 @@ namespace {
 
 /// The wall of the wall heat exchange's rows, in one line.
 std::string WallHeatNote(const Scenario& scenario, const SizingResult& design) {
+  if (scenario.tank.wall_model == TankWallModel::kConduction) {
+    return fmt::format("wall heat exchange (tank.heat_transfer = \"wall\"): 1-D conduction through {} ({} cells a "
+                       "layer), G = {:g} W/K to the structure at T_i, natural convection inside at 1 g x {:g} "
+                       "(Geankoplis); the rests re-warm by the wall",
+                       !scenario.tank.wall_layers.empty()
+                           ? fmt::format("{} given layer(s)", scenario.tank.wall_layers.size())
+                           : (design.copv ? std::string("the COPV's liner and overwrap") : std::string("the sized shell")),
+                       scenario.tank.wall_cells_per_layer, scenario.tank.wall_to_structure_W_per_K,
+                       scenario.tank.inner_coefficient_scale);
+  }
   return fmt::format("wall heat exchange (tank.heat_transfer = \"wall\"): the sized shell m_r = {:.4f} kg, c_w = {:g} "
                      "J/(kg K), G = {:g} W/K to the structure at T_i, natural convection inside at 1 g x {:g} "
                      "(Geankoplis); the rests re-warm by the wall",

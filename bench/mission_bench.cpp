@@ -110,6 +110,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <utility>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -288,6 +289,38 @@ BENCHMARK(BM_ReplayDefaultClosedLoop)->Unit(benchmark::kMillisecond);
 
 void BM_ReplayValveRampsAndLeakClosedLoop(benchmark::State& state) { ReplayMissionOf(state, RampsAndLeakMission(true)); }
 BENCHMARK(BM_ReplayValveRampsAndLeakClosedLoop)->Unit(benchmark::kMillisecond);
+
+// Issue 23 sec. 2: the conducting wall's replay (tank.wall_model = "conduction", every node a
+// state, rests integrated by CVODE BDF with the banded Jacobian) against the lumped wall's (rests
+// in closed form), the goal within 3x: the COPV design of the default mission
+// (scenarios/examples/copv_default.toml: 0.8 mm aluminium liner, 1.38 mm carbon/epoxy overwrap,
+// 20 cells a layer, 41 nodes) and the default's steel shell (one layer, 21 nodes). Figures in
+// the conducting wall's note (docs/scenario-format.md, "The mission's conducting wall").
+const Mission& WallMission(const std::string& file, bool conducting) {
+  static std::map<std::pair<std::string, bool>, Mission> cache;
+  auto it = cache.find({file, conducting});
+  if (it == cache.end()) {
+    std::vector<std::string> overrides = {"tank.heat_transfer=wall"};
+    if (conducting) overrides.emplace_back("tank.wall_model=conduction");
+    const std::string directory = DefaultScenario().substr(0, DefaultScenario().size() - std::string("default.toml").size());
+    Scenario scenario = LoadScenario(directory + file, overrides);
+    SizingResult design = SizeDesign(scenario);
+    it = cache.emplace(std::make_pair(file, conducting), Mission{std::move(scenario), std::move(design)}).first;
+  }
+  return it->second;
+}
+void BM_ReplayCopvLumpedWall(benchmark::State& state) {
+  ReplayMissionOf(state, WallMission("examples/copv_default.toml", false));
+}
+BENCHMARK(BM_ReplayCopvLumpedWall)->Unit(benchmark::kMillisecond);
+void BM_ReplayCopvConductingWall(benchmark::State& state) {
+  ReplayMissionOf(state, WallMission("examples/copv_default.toml", true));
+}
+BENCHMARK(BM_ReplayCopvConductingWall)->Unit(benchmark::kMillisecond);
+void BM_ReplaySteelLumpedWall(benchmark::State& state) { ReplayMissionOf(state, WallMission("default.toml", false)); }
+BENCHMARK(BM_ReplaySteelLumpedWall)->Unit(benchmark::kMillisecond);
+void BM_ReplaySteelConductingWall(benchmark::State& state) { ReplayMissionOf(state, WallMission("default.toml", true)); }
+BENCHMARK(BM_ReplaySteelConductingWall)->Unit(benchmark::kMillisecond);
 
 // The reference of issue 15: the default mission's replay written by hand with Boost.odeint (a
 // controlled Dormand-Prince 5(4) at rtol = atol = 1e-12, one integrate_adaptive call per phase

@@ -92,6 +92,7 @@ Examples:
   coldgas simulate scenarios/default.toml --set thrusters.valve_opening_time_s=0.003 --set thrusters.valve_closing_time_s=0.005 --set simulation.control=closed_loop
   coldgas simulate scenarios/default.toml --json --set tank.leak_rate_scc_per_s=1e-3 --set as_built.leak_rate_scale=2
   coldgas simulate scenarios/examples/timeline_slews.toml --json   # a [[maneuver]] timeline of slews
+  coldgas simulate scenarios/examples/copv_default.toml --set tank.heat_transfer=wall --set tank.wall_model=conduction
   tools/plot_pressure_decay.py run.h5 -o pressure.png --no-timeseries
 Valve ramps are phases of each jet (its closing ramp past the close command); a leak
 (tank.leak_rate_scc_per_s) empties the tank in every phase, /corrections/leaked_gas_kg and --json
@@ -99,7 +100,10 @@ leaked_gas_kg say how much. A [[maneuver]] timeline's slews fly in time order, e
 t_1, angle and axis: one /corrections/ row per slew, and per entry the replay's gas against its closed
 form (--json budget); its holds and detumbles fly on every body axis (/hold/, /detumble/), with
 thrusters.layout = "explicit" on the nozzles whose torque r x d has a positive component along the
-commanded torque (docs/scenario-format.md, "The thruster selection").)";
+commanded torque (docs/scenario-format.md, "The thruster selection"). tank.wall_model = "conduction"
+(with tank.heat_transfer = "wall") conducts through the wall's layers (the sized shell, a COPV's
+liner and overwrap, or [[tank.wall_layer]]), each node a state; /corrections/ and /timeseries/ add
+its inner and outer surfaces.)";
 
 const char* const kSweepExamples = R"(
 Examples:

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -209,21 +210,55 @@ TEST_F(BlowdownCommand, BadWallLayersAreExitTwo) {
   EXPECT_NE(keys.errors.find("missing key 'blowdown.wall_conductivity_W_per_mK'"), std::string::npos) << keys.errors;
 }
 
-// The mission replay's conducting wall is not there yet (the lead's): exit 2 naming the key and
-// its line; size accepts the key.
-TEST_F(BlowdownCommand, TheMissionReplaysConductingWallIsNotYet) {
+// The mission replay's conducting wall (issue 23 sec. 2) flies (simulate exit 0, the surfaces in
+// --json's absence as in the records); its [[tank.wall_layer]] entries are bad input (exit 2)
+// naming the file, the entry's line, the field and the value, and are refused with the lumped wall.
+TEST_F(BlowdownCommand, TheMissionReplaysConductingWallFliesAndItsLayersAreChecked) {
   const auto status = [&](const std::string& command) {
     const int raw = std::system(fmt::format("'{}' {} >'{}' 2>'{}'", kColdgas, command, File("o.txt"), File("e.txt")).c_str());
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   };
+  const auto errors = [&] {
+    std::ifstream in(File("e.txt"));
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
   const std::string scenario = kSource + "/scenarios/default.toml";
-  EXPECT_EQ(status(fmt::format("simulate '{}' --set tank.wall_model=conduction", scenario)), 2);
-  std::ifstream in(File("e.txt"));
-  const std::string errors((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_NE(errors.find(scenario + ": --set tank.wall_model=conduction: key 'tank.wall_model' = \"conduction\": not yet"),
-            std::string::npos) << errors;
+  EXPECT_EQ(status(fmt::format("simulate '{}' -q --set tank.heat_transfer=wall --set tank.wall_model=conduction "
+                               "--set simulation.corrections=2",
+                               scenario)),
+            0)
+      << errors();
   EXPECT_EQ(status(fmt::format("size '{}' --set tank.wall_model=conduction", scenario)), 0);
-  EXPECT_EQ(status(fmt::format("simulate '{}' --set tank.wall_model=lumped --set simulation.corrections=2", scenario)), 0);
+  std::ifstream in(scenario);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  // A layer of negative thickness: its line is the field's, the file's last lines.
+  std::ofstream(File("thin_layer.toml")) << text << "\n[[tank.wall_layer]]\nthickness_m = -0.001\n"
+                                         << "density_kg_per_m3 = 7800\nspecific_heat_J_per_kgK = 500\nconductivity_W_per_mK = 45\n";
+  EXPECT_EQ(status(fmt::format("simulate '{}' -q --set tank.heat_transfer=wall --set tank.wall_model=conduction",
+                               File("thin_layer.toml"))),
+            2);
+  EXPECT_NE(errors().find(fmt::format("thin_layer.toml:{}: key 'tank.wall_layer.thickness_m' = -0.001: expected a number "
+                                      "in (0, 10]",
+                                      lines + 3)),
+            std::string::npos)
+      << errors();
+  std::ofstream(File("no_k.toml")) << text << "\n[[tank.wall_layer]]\nthickness_m = 0.001\n"
+                                   << "density_kg_per_m3 = 7800\nspecific_heat_J_per_kgK = 500\n";
+  EXPECT_EQ(status(fmt::format("simulate '{}' -q --set tank.heat_transfer=wall --set tank.wall_model=conduction",
+                               File("no_k.toml"))),
+            2);
+  EXPECT_NE(errors().find("without 'tank.wall_layer.conductivity_W_per_mK'"), std::string::npos) << errors();
+  // The layers with the lumped wall: refused, naming the key and its line.
+  std::ofstream(File("lumped_layer.toml")) << text << "\n[[tank.wall_layer]]\nthickness_m = 0.001\n"
+                                           << "density_kg_per_m3 = 7800\nspecific_heat_J_per_kgK = 500\n"
+                                           << "conductivity_W_per_mK = 45\n";
+  EXPECT_EQ(status(fmt::format("simulate '{}' -q --set tank.heat_transfer=wall", File("lumped_layer.toml"))), 2);
+  EXPECT_NE(errors().find(fmt::format("lumped_layer.toml:{}: key 'tank.wall_layer' is only allowed with "
+                                      "'tank.wall_model' = \"conduction\"",
+                                      lines + 2)),
+            std::string::npos)
+      << errors();
 }
 
 TEST_F(BlowdownCommand, BadInputIsExitTwoWithTheFileAndLine) {

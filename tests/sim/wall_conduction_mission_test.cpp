@@ -5,9 +5,13 @@
 // COPV wall (liner and carbon/epoxy overwrap) flies the default mission.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,6 +32,28 @@ const std::vector<std::string> kConducting = {"tank.heat_transfer=\"wall\"", "ta
 std::vector<std::string> With(std::vector<std::string> base, const std::vector<std::string>& more) {
   base.insert(base.end(), more.begin(), more.end());
   return base;
+}
+
+/// scenarios/NAME with [[tank.wall_layer]] entries appended (`layers`: their TOML; --set does not
+/// take an array of tables), the overrides, sized and replayed.
+Replayed ReplayWithLayers(const std::string& name, const std::string& layers, const std::vector<std::string>& overrides) {
+  std::ifstream in(replay_support::ScenarioPath(name));
+  std::ostringstream text;
+  text << in.rdbuf() << "\n" << layers;
+  const std::string path = testing::TempDir() + "/with_layers.toml";
+  std::ofstream(path) << text.str();
+  Replayed r;
+  r.scenario = LoadScenario(path, overrides);
+  r.design = SizeDesign(r.scenario);
+  r.result = ReplayMission(r.scenario, r.scenario.simulation, r.design, r.recorder);
+  return r;
+}
+
+/// One [[tank.wall_layer]] entry.
+std::string Layer(double thickness_m, double density_kg_per_m3, double specific_heat_J_per_kgK, double conductivity_W_per_mK) {
+  return fmt::format("[[tank.wall_layer]]\nname = \"shell\"\nthickness_m = {:.17g}\ndensity_kg_per_m3 = {:.17g}\n"
+                     "specific_heat_J_per_kgK = {:.17g}\nconductivity_W_per_mK = {:.17g}\n",
+                     thickness_m, density_kg_per_m3, specific_heat_J_per_kgK, conductivity_W_per_mK);
 }
 
 /// m u of the perfect gas (the scenarios here are the report's perfect gas).
@@ -54,17 +80,28 @@ double EnergyImbalance(const Replayed& r) {
 }
 
 // One layer, the sized steel shell (e_p = 2.89 mm, k = 15.1 W/(m K)), 40 cells, against the
-// lumped wall of the same shell. Its heat capacity is the lumped m_r c_w (the sphere's shell
-// volume integrated exactly). Its Biot number h e_p / k: h of the default's natural convection is
-// below ~10 W/(m2 K) (the film's Nu ~ 100 on D_r = 0.39 m, k_gas ~ 0.025), so Bi < 2e-3 and the
+// lumped wall of the same shell. The lumped wall's m_r is the 1985 program's first-order shell
+// rho pi e_p D_r^2 (eq. 3.29 without its higher terms), 2.1 % below the exact shell volume the
+// conducting wall integrates (the sized shell's own conducting wall has the exact one: below),
+// so the layer here is given with the density m_r / V_shell: the same heat capacity to rounding,
+// the Biot number alone between the two. Bi = h e_p / k: h of the default's natural convection
+// is below ~10 W/(m2 K) (Nu ~ 100 on D_r = 0.27 m, k_gas ~ 0.025 W/(m K)), so Bi < 2e-3 and the
 // shell's internal difference is below Bi of the gas-to-wall difference (a few kelvin in a jet):
-// below ~10 mK. The gas sees that difference through its own exchange, which moves it by a
-// fraction of it: its temperatures at every correction's end within 5 mK of the lumped wall's,
-// the wall's mean within 5 mK, the end-of-life pressure within 1e-5 relative (measured: see the
-// printout; a wrong capacity, area or coefficient moves them by the wall's whole effect, ~1 K).
+// ~10 mK at most. The gas sees that difference through its exchange, which moves it by a
+// fraction of it: its temperatures at every correction's start and end within 1 mK of the
+// lumped wall's, the wall's mean within 1 mK, the end-of-life pressure within 1e-6 relative
+// (measured over the first 100 corrections: 2.9e-5 K, 1.1e-6 K and 1.1e-7, the surfaces up to
+// 2.2 mK apart; a wrong area or coefficient moves them by the wall's whole effect, ~1 K).
 TEST(ConductingWallReplay, OneLayerOfSmallBiotNumberIsTheLumpedWall) {
-  const Replayed lumped = replay_support::Replay("default.toml", {"tank.heat_transfer=\"wall\""});
-  const Replayed conducting = replay_support::Replay("default.toml", With(kConducting, {"tank.wall_cells_per_layer=40"}));
+  const Replayed lumped =
+      replay_support::Replay("default.toml", {"tank.heat_transfer=\"wall\"", "simulation.corrections=100"});
+  const SizingResult& d = lumped.design;
+  const double shell_m3 = ShellVolume_m3(SphereWallShape(d.tank_diameter_m), 0.0, d.tank_wall_thickness_m);
+  const Replayed conducting =
+      ReplayWithLayers("default.toml",
+                       Layer(d.tank_wall_thickness_m, d.tank_mass_kg / shell_m3,
+                             lumped.scenario.tank.wall_specific_heat_J_per_kgK, lumped.scenario.tank.wall_conductivity_W_per_mK),
+                       With(kConducting, {"tank.wall_cells_per_layer=40", "simulation.corrections=100"}));
   EXPECT_NEAR(conducting.result.wall.wall_heat_capacity_J_per_K, lumped.result.wall.wall_heat_capacity_J_per_K,
               1e-12 * lumped.result.wall.wall_heat_capacity_J_per_K);
   ASSERT_EQ(lumped.recorder.rows.size(), conducting.recorder.rows.size());
@@ -82,11 +119,11 @@ TEST(ConductingWallReplay, OneLayerOfSmallBiotNumberIsTheLumpedWall) {
                           lumped.result.wall.final_state.pressure_Pa;
   std::printf("one layer vs lumped: gas %.3e K, wall mean %.3e K, inner - outer up to %.3e K, p_end %.3e\n", gas_K,
               wall_K, surfaces_K, pressure);
-  EXPECT_LT(gas_K, 5e-3);
-  EXPECT_LT(wall_K, 5e-3);
+  EXPECT_LT(gas_K, 1e-3);
+  EXPECT_LT(wall_K, 1e-3);
   EXPECT_GT(surfaces_K, 0.0);  // it does conduct: the inner surface leads the outer
   EXPECT_LT(surfaces_K, 1e-2);
-  EXPECT_LT(pressure, 1e-5);
+  EXPECT_LT(pressure, 1e-6);
   EXPECT_LT(EnergyImbalance(conducting), 1e-9);
 }
 
@@ -99,6 +136,11 @@ TEST(ConductingWallReplay, OneLayerOfSmallBiotNumberIsTheLumpedWall) {
 TEST(ConductingWallReplay, EnergyOfGasWallAndStructureIsConserved) {
   const Replayed steel = replay_support::Replay("default.toml", kConducting);
   EXPECT_EQ(steel.recorder.rows.size(), 1000U);
+  // The sized shell's conducting wall: rho c_w times the exact shell volume.
+  const double shell_m3 =
+      ShellVolume_m3(SphereWallShape(steel.design.tank_diameter_m), 0.0, steel.design.tank_wall_thickness_m);
+  const double capacity = steel.scenario.tank.density_kg_per_m3 * steel.scenario.tank.wall_specific_heat_J_per_kgK * shell_m3;
+  EXPECT_NEAR(steel.result.wall.wall_heat_capacity_J_per_K, capacity, 1e-12 * capacity);
   EXPECT_LT(EnergyImbalance(steel), 1e-9);
   EXPECT_GT(steel.result.wall.heat_to_gas_J, 0.0);
   EXPECT_GT(steel.result.wall.stiff_phases, 0);  // the nodes are stiff: BDF
@@ -111,7 +153,8 @@ TEST(ConductingWallReplay, EnergyOfGasWallAndStructureIsConserved) {
 // at the vertex-centred scheme's second order: the differences between successive grids fall
 // by 2^p, p within [1.7, 2.3] (the order is 2 for a smooth solution; the jets' half second
 // resolves the liner's diffusion on every grid). The finest grid's difference is the error's
-// estimate: below 1e-3 K from 20 to 40 cells.
+// estimate (Richardson: the 40 cells' error is d3 / 3): below 1e-6 K from 20 to 40 cells
+// (measured 3.8e-7 K on a cooling of the surface by 4.6e-4 K in the jets).
 TEST(ConductingWallReplay, TheInnerSurfaceConvergesAtSecondOrderInTheCells) {
   std::vector<double> inner_K;
   for (const int cells : {5, 10, 20, 40}) {
@@ -129,7 +172,7 @@ TEST(ConductingWallReplay, TheInnerSurfaceConvergesAtSecondOrderInTheCells) {
   EXPECT_LT(p1, 2.3);
   EXPECT_GT(p2, 1.7);
   EXPECT_LT(p2, 2.3);
-  EXPECT_LT(std::abs(d3), 1e-3);
+  EXPECT_LT(std::abs(d3), 1e-6);
 }
 
 // The two-layer COPV wall (scenarios/examples/copv_default.toml, its sized liner and overwrap)
@@ -163,12 +206,11 @@ TEST(ConductingWallReplay, ACopvWallOfTwoLayersFliesTheDefaultMission) {
 // shell's own numbers is the sized shell (the same replay to the bit).
 TEST(ConductingWallReplay, OneGivenLayerOfTheShellsNumbersIsTheSizedShell) {
   const Replayed sized = replay_support::Replay("default.toml", With(kConducting, {"simulation.corrections=3"}));
-  const std::string layer = fmt::format(
-      "tank.wall_layer=[{{thickness_m={:.17g}, density_kg_per_m3={:.17g}, specific_heat_J_per_kgK={:.17g}, "
-      "conductivity_W_per_mK={:.17g}}}]",
-      sized.design.tank_wall_thickness_m, sized.scenario.tank.density_kg_per_m3,
-      sized.scenario.tank.wall_specific_heat_J_per_kgK, sized.scenario.tank.wall_conductivity_W_per_mK);
-  const Replayed given = replay_support::Replay("default.toml", With(kConducting, {"simulation.corrections=3", layer}));
+  const Replayed given = ReplayWithLayers(
+      "default.toml",
+      Layer(sized.design.tank_wall_thickness_m, sized.scenario.tank.density_kg_per_m3,
+            sized.scenario.tank.wall_specific_heat_J_per_kgK, sized.scenario.tank.wall_conductivity_W_per_mK),
+      With(kConducting, {"simulation.corrections=3"}));
   ASSERT_EQ(given.scenario.tank.wall_layers.size(), 1U);
   ASSERT_EQ(given.recorder.rows.size(), 3U);
   for (std::size_t n = 0; n < 3; ++n) {
