@@ -212,7 +212,7 @@ const ScenarioKey kKeys[] = {
      "copv: the overwrap's conductivity through its thickness (its wall layer)", {},
      COLDGAS_NUMBER(tank.overwrap_conductivity_W_per_mK)},
     {"tank.wall_conductivity_W_per_mK", K::kNumber, P::kDefault, "W/(m K)", 1.0, Closed(1e-3, 1e4), "15.1",
-     "k of the metal shell (its conducting wall: the replay's and the sized sphere's blowdown)", {},
+     "k of the metal shell (a conducting wall: the sized sphere's blowdown)", {},
      COLDGAS_NUMBER(tank.wall_conductivity_W_per_mK)},
     {"tank.wall_cells_per_layer", K::kInteger, P::kDefault, "1", 1.0, Closed(1.0, 1000.0), "20",
      "the conducting wall's cells in each layer (nodes on the faces; wall_model = \"conduction\")", {},

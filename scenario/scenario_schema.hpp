@@ -126,7 +126,7 @@ std::optional<std::string> ValidateScenario(const Scenario& scenario);
 /// (times as_built.leak_rate_scale) that would take the whole load as built out within one interval.
 void RequireCorrectionFitsInterval(const Scenario& scenario, const SizingResult& design);
 /// Bad input for the mission replay (ScenarioError, exit 2): what it cannot fly yet
-/// (Scenario::replay_not_yet: tank.wall_model = "conduction"), then RequireCorrectionFitsInterval.
+/// (Scenario::replay_not_yet, set by the loader; none today), then RequireCorrectionFitsInterval.
 void RequireReplayable(const Scenario& scenario, const SizingResult& design);
 
 /// thrusters.min_on_time_s at most the sized t_1 (`coldgas size` checks this alone). Throws ScenarioError.

@@ -191,6 +191,29 @@ def test_valve_ramps_and_a_leak_equal_the_command_line_and_the_file(tmp_path):
     assert abs(leaked.sum() - result["leaked_gas_kg"]) <= 1e-12 * result["leaked_gas_kg"]
 
 
+def test_the_conducting_wall_equals_the_command_line_and_the_file(tmp_path):
+    """Issue 23: with tank.wall_model = "conduction" the dict is `simulate --json`, and its
+    corrections' and timeseries' wall surfaces are the file's /corrections/ and /timeseries/
+    datasets (io/result_file.cpp writes them; read here by h5py); the mean lies between them."""
+    sets = {"tank.heat_transfer": "wall", "tank.wall_model": "conduction", "simulation.corrections": 3}
+    args = [x for k, v in sets.items() for x in ("--set", f"{k}={v}")] + ["--set", "simulation.output=full"]
+    expected = cli_json("simulate", DEFAULT, *args)
+    del expected["wall_time_s"]
+    result = coldgas.simulate(DEFAULT, set=sets, output="full")
+    assert summary(result) == expected
+    target = tmp_path / "run.h5"
+    run_cli("simulate", DEFAULT, *args, "-o", str(target))
+    with h5py.File(target, "r") as f:
+        for name in ("start_wall_inner_temperature_K", "end_wall_inner_temperature_K",
+                     "start_wall_outer_temperature_K", "end_wall_outer_temperature_K"):
+            assert np.array_equal(f["corrections/" + name][:], result["corrections"][name]), name
+        for name in ("wall_inner_temperature_K", "wall_outer_temperature_K"):
+            assert np.array_equal(f["timeseries/" + name][:], result["timeseries"][name]), name
+    c = result["corrections"]
+    assert np.all(c["end_wall_inner_temperature_K"] <= c["end_wall_temperature_K"])
+    assert np.all(c["end_wall_temperature_K"] <= c["end_wall_outer_temperature_K"])
+
+
 def test_a_timeline_of_slews_flies_as_the_command_line():
     # scenarios/examples/timeline_slews.toml goes through the same app/simulate_run pipeline:
     # the dict is `coldgas simulate --json` (its `budget` included), one corrections row per slew.
