@@ -294,8 +294,18 @@ BENCHMARK(BM_ReplayValveRampsAndLeakClosedLoop)->Unit(benchmark::kMillisecond);
 // state, rests integrated by CVODE BDF with the banded Jacobian) against the lumped wall's (rests
 // in closed form), the goal within 3x: the COPV design of the default mission
 // (scenarios/examples/copv_default.toml: 0.8 mm aluminium liner, 1.38 mm carbon/epoxy overwrap,
-// 20 cells a layer, 41 nodes) and the default's steel shell (one layer, 21 nodes). Figures in
-// the conducting wall's note (docs/scenario-format.md, "The mission's conducting wall").
+// 20 cells a layer, 41 nodes) and the default's steel shell (one layer, 21 nodes). Measured
+// 2026-12-24 (cond31, load ~13, medians of 3, CPU): COPV lumped 10.7 ms, conducting 2246 ms
+// (210x; the goal of 3x is NOT met); steel lumped 10.6 ms, conducting 1356 ms (128x). Callgrind
+// of `simulate -q` (the whole process) on the COPV: lumped 108.2 M, conducting 31,991 M. Where it
+// goes (20 corrections): CVODE's banded solve and factorisation 42 %, its vector kernels ~25 %,
+// the band matrix's copies 11 %, the wall's rates 2 %: the rests' ~400 (steel) to ~600 (COPV) BDF
+// steps at rtol 1e-12, several Newton iterations each. The jets by ERK where not stiff
+// (the default) or all by BDF (simulation.integrator = "cvode-bdf"), 100 corrections: steel
+// 0.13 s against 0.16 s, COPV 0.26 s against 0.25 s (its aluminium liner's cells make every
+// phase stiff: the same BDF). What would close the gap: the rests in closed form as the lumped
+// wall's are (the gas and the nodes a linear system once h is held over a piece, its modes from
+// the symmetric generalised eigenproblem K v = lambda C v).
 const Mission& WallMission(const std::string& file, bool conducting) {
   static std::map<std::pair<std::string, bool>, Mission> cache;
   auto it = cache.find({file, conducting});
