@@ -304,9 +304,15 @@ class Reader {
   const std::vector<TextEdit>& edits() const { return edits_; }
 
   /// Makes a top-level key known (the [[dispersion]] array, read on its own).
-  void MarkKnown(std::string_view key) { known_[""].insert(std::string(key)); }
+  void MarkKnown(std::string_view key) {
+    known_[""].insert(std::string(key));
+    arrays_of_tables_.insert(std::string(key));
+  }
   /// The same for a key of a section ([[thrusters.nozzle]]).
-  void MarkKnown(std::string_view section, std::string_view key) { known_[std::string(section)].insert(std::string(key)); }
+  void MarkKnown(std::string_view section, std::string_view key) {
+    known_[std::string(section)].insert(std::string(key));
+    arrays_of_tables_.insert(Dotted(section, key));
+  }
   const std::string& path() const { return path_; }
   /// A required key that another input replaces (mission.corrections with [[maneuver]]).
   void Unrequire(std::string_view section, std::string_view key) {
@@ -472,6 +478,11 @@ class Reader {
   void RejectUnknownOverrides() const {
     for (const auto& [dotted, override] : overrides_) {
       if (override.used) continue;
+      if (arrays_of_tables_.contains(dotted)) {
+        throw ScenarioError(fmt::format("{}: --set {}: key '{}' is an array of tables ([[{}]]), which --set cannot give: "
+                                        "write its entries in the file",
+                                        path_, override.text, dotted, dotted));
+      }
       throw ScenarioError(fmt::format("{}: --set {}: unknown key '{}'{}", path_, override.text, dotted,
                                       DidYouMean(dotted, KnownKeys(), false)));
     }
@@ -503,6 +514,7 @@ class Reader {
   std::vector<TextEdit> edits_;                                // the overrides applied, in order
   std::map<std::string, Override> overrides_;                  // by dotted key
   std::map<std::string, std::set<std::string>> known_;         // section ("" top level) -> keys read
+  std::set<std::string> arrays_of_tables_;                     // dotted names of the [[...]] arrays read (MarkKnown)
   std::vector<MissingKey> missing_;                            // in the order they were read
 };
 
@@ -1463,9 +1475,7 @@ Scenario ReadScenario(const std::string& text, toml::table& root, const std::str
       scenario.tank.fill = section.Choice("fill", scenario.tank.fill);
       scenario.tank.heat_transfer = section.Choice("heat_transfer", scenario.tank.heat_transfer);
       scenario.tank.construction = section.Choice("construction", scenario.tank.construction);
-      scenario.tank.wall_model = section.Choice(
-          "wall_model", {{"lumped", TankWallModel::kLumped}, {"conduction", TankWallModel::kConduction}},
-          scenario.tank.wall_model);
+      scenario.tank.wall_model = section.Choice("wall_model", scenario.tank.wall_model);
       // [[tank.wall_layer]]: the conducting wall's layers in place of the sized tank's (the lumped
       // wall is the sized shell's one temperature: the layers are refused with it).
       scenario.tank.wall_layers = ReadWallLayers(reader, root, "tank");

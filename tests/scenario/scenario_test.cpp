@@ -413,6 +413,15 @@ TEST(ScenarioRejects, SetUnknownKeyWithoutSection) {
   EXPECT_CONTAINS(ErrorOf(kMinimal, {"thrust_N=1"}), "--set thrust_N=1: unknown key 'thrust_N': did you mean 'design.thrust_N'?");
 }
 
+// An array of tables ([[tank.wall_layer]], [[maneuver]]) is not a key --set can give: say so,
+// not "did you mean" the same name.
+TEST(ScenarioRejects, SetOfAnArrayOfTablesSaysToWriteItInTheFile) {
+  const std::string error = ErrorOf(kMinimal, {"tank.wall_layer=[{thickness_m = 0.001}]"});
+  EXPECT_EQ(error.find("did you mean 'tank.wall_layer'"), std::string::npos) << error;
+  EXPECT_CONTAINS(error, kPath + ": --set tank.wall_layer=[{thickness_m = 0.001}]: key 'tank.wall_layer' is an array "
+                         "of tables ([[tank.wall_layer]]), which --set cannot give: write its entries in the file");
+}
+
 TEST(ScenarioRejects, SetValueOfTheWrongType) {
   EXPECT_EQ(ErrorOf(kMinimal, {"design.thrust_N=fast"}),
             kPath + ": --set design.thrust_N=fast: key 'design.thrust_N' = fast: expected a number in [1e-06, 10000]");
