@@ -131,7 +131,10 @@ double HoldGas(const BudgetInputs& in, const Maneuver& hold);
 double HoldExcessGas(const BudgetInputs& in, const Maneuver& hold);
 /// HoldExcessGas's term of one body axis (0, 1, 2).
 double HoldAxisExcessGas(const BudgetInputs& in, const Maneuver& hold, int axis);
-/// Detumble: sum over the axes of (|H_i| - I_ii omega_th)^+ / (R_a c), H = I omega_0.
+/// Detumble: sum over the axes of (|H_i| - I_ii omega_th)^+ / (R_a c), H = I omega_0. With valve
+/// ramps the same: each axis's couple removes n F R_a t_e of momentum for n mdot t_e of gas, t_e its
+/// jets' effective time (models/valve.hpp), so the gas per momentum is 1 / (R_a c) whatever the
+/// ramps; they change when the momentum is removed, not its gas.
 double DetumbleGas(const BudgetInputs& in, const Maneuver& detumble);
 
 /// The leak over a timeline (tank.leak_rate_scc_per_s, models/leak.hpp), in closed form for the

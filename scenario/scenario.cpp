@@ -1314,21 +1314,6 @@ void ReadTimeline(Reader& reader, const toml::table& root, Scenario& scenario, c
                                     "\"slew\"",
                                     where(*node)));
   }
-  // Valve ramps (issue 22) on a timeline: the slews and holds fly them and their budget carries
-  // them (models/budget.hpp BudgetInputs::valve); a detumble's jets are flown with instantaneous
-  // valves (sim/profiles/detumble.hpp), so a timeline with a detumble refuses them.
-  const auto detumble = std::find_if(scenario.timeline.begin(), scenario.timeline.end(),
-                                     [](const Maneuver& m) { return m.kind == ManeuverKind::kDetumble; });
-  for (const std::string_view key : {"thrusters.valve_opening_time_s", "thrusters.valve_closing_time_s"}) {
-    const auto value = given.values_si.find(key);
-    if (detumble == scenario.timeline.end() || value == given.values_si.end() || value->second == 0.0) continue;
-    const std::size_t dot = key.find('.');
-    reader.FailAt(std::string(key), reader.NodeOf(key.substr(0, dot), key.substr(dot + 1)),
-                  fmt::format("key '{}' = {} with a [[maneuver]] detumble (entry {}, line {}): not yet (a detumble's "
-                              "jets are replayed with instantaneous valves; the timeline's slews and holds fly the "
-                              "ramps, issue 22); expected 0 or left out, or a timeline without a detumble",
-                              key, value->second, detumble - scenario.timeline.begin(), detumble->line));
-  }
   // The report's N_c and delta psi: the timeline's slews and its first slew's angle (the sizing's reference).
   scenario.mission.corrections = 0;
   for (const Maneuver& m : scenario.timeline) {

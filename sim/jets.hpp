@@ -84,35 +84,64 @@ JetOutcome FlyJet(Simulator<Gas>& simulator, ReplayContext& context, Phase phase
   return outcome;
 }
 
-/// Closed loop's second jet: commanded open at on_s, told to close by the control (or at cap_s,
-/// the turn then not stopped). The caller clears the simulator's control event first.
+/// A jet commanded open at on_s and told to close by a stop witness that ends its phase (closed
+/// loop's turn_stopped, a detumble's momentum floors: the simulator's control_event()), or at
+/// cap_s (then not stopped); its closing ramp follows, from the fraction reached. The witness
+/// predicts the closing ramp (sim/plant.hpp BrakingWitness, FloorMomentum), so the jet stops where
+/// what that ramp still does brings the turn to rest or the axis to its floor. The caller clears
+/// the simulator's control event first. Instantaneous valves: the one phase [on_s, the stop or
+/// cap_s].
 template <TankEquationOfState Gas>
-JetOutcome FlyBrakingJet(Simulator<Gas>& simulator, ReplayContext& context, double on_s, double cap_s) {
+JetOutcome FlyJetUntilStopped(Simulator<Gas>& simulator, ReplayContext& context, Phase phase, double on_s,
+                              double cap_s) {
   const ValveBlock& valve = simulator.plant().valve;
   if (valve.instantaneous()) {
-    const bool regulated = simulator.RunPhase(context, Phase::kSecondJet, on_s, cap_s);
+    const bool regulated = simulator.RunPhase(context, phase, on_s, cap_s);
     return {regulated, simulator.phase_end_s(), simulator.control_event()};
   }
   JetOutcome outcome;
   double off_s = cap_s, fraction = 1.0;
   const double open_s = std::min(cap_s, on_s + valve.timing.opening_time_s);
+  const ValveState opening{ValveState::Ramp::kOpening, on_s, 0.0};
   bool closing = false;
-  if (valve.timing.opening_time_s > 0.0 && jets_detail::IsPhase(on_s, open_s)) {
-    const ValveState opening{ValveState::Ramp::kOpening, on_s, 0.0};
-    jets_detail::RunPiece(simulator, context, Phase::kSecondJet, opening, on_s, open_s, outcome);
-    if (simulator.control_event() || simulator.phase_end_s() < open_s) {  // told to close on the ramp
-      off_s = simulator.phase_end_s();
-      fraction = valve.Fraction(opening, off_s);
-      closing = true;
+  // Without an opening ramp the valve is open at once, and its closing ramp alone removes a t_c / 2
+  // of the open jet's: where that is already past the stop, the valve closes at once (the shortest
+  // jet there is; with t_o > 0 the witness starts above zero, a = 0).
+  if (valve.timing.opening_time_s == 0.0 && valve.timing.closing_time_s > 0.0) {
+    context.mode = Mode{phase, simulator.FeedAt(context.x.data())};
+    if (simulator.plant().StopReached(context, on_s, context.x.data())) {
+      outcome.stopped = true;
+      jets_detail::Close(simulator, context, phase, on_s, 1.0, outcome);
+      return outcome;
     }
   }
-  if (!closing && jets_detail::IsPhase(open_s, cap_s)) {
-    jets_detail::RunPiece(simulator, context, Phase::kSecondJet, ValveState{}, open_s, cap_s, outcome);
-    off_s = simulator.phase_end_s();
+  // One stretch of the jet on the valve's `state` over [begin_s, end_s]: false once the jet is
+  // told to close (off_s, fraction set).
+  const auto fly = [&](const ValveState& state, double begin_s, double end_s) {
+    if (!jets_detail::IsPhase(begin_s, end_s)) return true;
+    jets_detail::RunPiece(simulator, context, phase, state, begin_s, end_s, outcome);
+    if (simulator.control_event() || simulator.phase_end_s() < end_s) {  // told to close (or cannot go on)
+      off_s = simulator.phase_end_s();
+      fraction = valve.Fraction(state, off_s);
+      outcome.stopped = simulator.control_event();
+      return false;
+    }
+    return true;
+  };
+  if (valve.timing.opening_time_s > 0.0) closing = !fly(opening, on_s, open_s);
+  if (!closing) {
+    const double from_s = valve.timing.opening_time_s > 0.0 ? open_s : on_s;
+    if (fly(ValveState{}, from_s, cap_s)) outcome.stopped = false;
   }
-  outcome.stopped = simulator.control_event();
-  jets_detail::Close(simulator, context, Phase::kSecondJet, off_s, fraction, outcome);
+  jets_detail::Close(simulator, context, phase, off_s, fraction, outcome);
   return outcome;
+}
+
+/// Closed loop's second jet: commanded open at on_s, told to close by the control's turn_stopped
+/// (or at cap_s, the turn then not stopped; FlyJetUntilStopped).
+template <TankEquationOfState Gas>
+JetOutcome FlyBrakingJet(Simulator<Gas>& simulator, ReplayContext& context, double on_s, double cap_s) {
+  return FlyJetUntilStopped(simulator, context, Phase::kSecondJet, on_s, cap_s);
 }
 
 }  // namespace coldgas::sim

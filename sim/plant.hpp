@@ -195,6 +195,23 @@ class Plant final : public OdeSystem {
     return {motion.twist_rad, motion.axis_rate_rad_per_s};
   }
 
+  /// Whether the stop witness of the context's jet is at or past zero at (t, x): closed loop's
+  /// turn_stopped, or any firing axis's momentum floor of a detumble's jet (sim/jets.hpp
+  /// FlyJetUntilStopped, at a jet's open command without an opening ramp).
+  bool StopReached(ReplayContext& context, double t, const double* x) {
+    Bind(context);
+    const ActivityJets& jets = context.activity;
+    if (jets.active) {
+      if (jets.watch != ActivityJets::Watch::kMomentumFloor || activity_witness_ < 0) return false;
+      if (valve.timing.closing_time_s != 0.0) floor_momentum_ = FloorMomentum(t, x);
+      for (int i = 0; i < kActivityWitnesses; ++i) {
+        if (jets.couple_sign[static_cast<std::size_t>(i)] != 0.0 && ActivityWitness(i, x) <= 0.0) return true;
+      }
+      return false;
+    }
+    return control_witness_ >= 0 && BrakingWitness(t, x) <= 0.0;
+  }
+
   /// Why the last right-hand side was refused (a state outside the equation of state's validity), or "".
   const std::string& invalid_state() const { return invalid_state_; }
   void ClearInvalidState() { invalid_state_.clear(); }
@@ -285,6 +302,11 @@ class Plant final : public OdeSystem {
       hold_error_ = attitude->HoldError(*context_, x);
       hold_rate_ = attitude->BodyRate(x);
     }
+    // A detumble's jet with a closing ramp: the momentum that ramp leaves, once for the three axes.
+    if (activity_witness_ >= 0 && context_->activity.watch == ActivityJets::Watch::kMomentumFloor &&
+        valve.timing.closing_time_s != 0.0) {
+      floor_momentum_ = FloorMomentum(t, x);
+    }
     for (std::size_t i = 0; i < count; ++i) g[i] = watched_[i] ? Value(static_cast<int>(i), t, x) : 1.0;
     return 0;
   }
@@ -321,6 +343,23 @@ class Plant final : public OdeSystem {
     return rate + jet * a * closing_s / 2.0 + disturbance * closing_s;
   }
 
+  /// A detumble's jet with a closing time t_c: the body momentum H (body frame) the jet leaves if
+  /// its valve is told to close now, as BrakingWitness's rate: closing from the fraction a over
+  /// a t_c, the couples' torque T (the jet's at the open valve's thrust now) at the falling
+  /// fraction and the rest of dH/dt (the disturbances, - omega x H) held: H + T a^2 t_c / 2 +
+  /// (dH/dt - T) a t_c. Exact in one axis with the regulated (constant) thrust and a constant
+  /// disturbance; in three axes the ramp's few milliseconds of change in omega x H are left out.
+  std::array<double, 3> FloorMomentum(double t, const double* x) const {
+    std::array<double, 3> h = attitude->BodyMomentum(x);
+    const double a = ValveFraction(*context_, t);
+    const double closing_s = a * valve.timing.closing_time_s;
+    const double thrust_N = JetFlow(context_->mode.feed, x).thrust_N;
+    const std::array<double, 3> shut = attitude->ActivityMomentumRate(*context_, t, x, 0.0);
+    const std::array<double, 3> open = attitude->ActivityMomentumRate(*context_, t, x, thrust_N);
+    for (std::size_t i = 0; i < 3; ++i) h[i] += (open[i] - shut[i]) * a * closing_s / 2.0 + shut[i] * closing_s;
+    return h;
+  }
+
   /// The activity's witnesses (ActivityJets::Watch), local 0-2 per body axis i:
   ///   kMomentumFloor  the part of |H_i| above I_ii omega_th, the couple braking it (sign s_i against
   ///                   H_i): (-s_i H_i - floor_i) / scale_i, falling through zero;
@@ -330,7 +369,8 @@ class Plant final : public OdeSystem {
     const ActivityJets& jets = context_->activity;
     const std::size_t axis = static_cast<std::size_t>(local);
     if (jets.watch == ActivityJets::Watch::kMomentumFloor) {
-      return (-jets.couple_sign[axis] * attitude->BodyMomentum(x)[axis] - jets.floor_Nms[axis]) / jets.scale_Nms[axis];
+      const double h_Nms = valve.timing.closing_time_s == 0.0 ? attitude->BodyMomentum(x)[axis] : floor_momentum_[axis];
+      return (-jets.couple_sign[axis] * h_Nms - jets.floor_Nms[axis]) / jets.scale_Nms[axis];
     }
     const DeadbandLaw law{jets.deadband_rad, jets.rate_limit_rad_per_s};
     return FiringRegionWitness(law, {hold_error_[axis], hold_rate_[axis]});  // Witnesses took them at x
@@ -344,7 +384,10 @@ class Plant final : public OdeSystem {
     const bool jet = phase == Phase::kFirstJet || phase == Phase::kSecondJet;
     for (std::size_t i = 0; i < 3; ++i) {
       const std::size_t first = static_cast<std::size_t>(activity_witness_) + i;
-      if (jets.watch == ActivityJets::Watch::kMomentumFloor) watched_[first] = jet && jets.couple_sign[i] != 0.0;
+      // A detumble's jet until its valve is told to close (the floor then predicted, FloorMomentum).
+      if (jets.watch == ActivityJets::Watch::kMomentumFloor) {
+        watched_[first] = jet && jets.couple_sign[i] != 0.0 && context_->valve.ramp != ValveState::Ramp::kClosing;
+      }
       if (jets.watch == ActivityJets::Watch::kDeadband) watched_[first] = phase == Phase::kCoast;
     }
   }
@@ -413,6 +456,7 @@ class Plant final : public OdeSystem {
   int wall_witness_ = -1;                             // convection_turbulent's index, if declared
   int activity_witness_ = -1;                         // activity_x's index, if declared
   std::array<double, 3> hold_error_{}, hold_rate_{};  // a hold's coast: the state's, for its witnesses
+  std::array<double, 3> floor_momentum_{};            // a detumble's jet with ramps: FloorMomentum at the state
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   OutletGuess saved_outlet_guess_;  // SaveScratch's
   std::string invalid_state_;  // why the last right-hand side was refused

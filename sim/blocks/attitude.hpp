@@ -92,6 +92,11 @@ class AttitudeBlock {
   /// ActivityJets) with the plant's own.
   virtual void ActivityRates(const ReplayContext& context, double t, const double* x, double thrust_N,
                              double* xdot) const = 0;
+  /// dH/dt of the body momentum H = I omega (body frame; one axis: [0], I domega/dt) under a hold's
+  /// or a detumble's jet of one nozzle's thrust_N (0: shut) at local time t: ActivityRates's
+  /// torque, less omega x H in three axes.
+  virtual std::array<double, 3> ActivityMomentumRate(const ReplayContext& context, double t, const double* x,
+                                                     double thrust_N) const = 0;
   /// A hold's pointing error per body axis (one axis: [0] = psi; three axes: the small-angle
   /// rotation vector 2 vec(q_ref^-1 (x) q), q_ref = context.hold_reference) and the body rate.
   virtual std::array<double, 3> HoldError(const ReplayContext& context, const double* x) const = 0;
@@ -152,12 +157,19 @@ class SingleAxisBlock final : public AttitudeBlock {
   std::array<double, 3> BodyMomentum(const double* x) const override { return {axis.inertia_kgm2 * x[rate], 0.0, 0.0}; }
   void ActivityRates(const ReplayContext& context, double t, const double* x, double thrust_N,
                      double* xdot) const override {
-    const ActivityJets& jets = context.activity;
-    const double torque = JetTorque(jets.couple_sign[0], nozzles_per_jet, thrust_N, arm_m, disturbance_torque_Nm) +
-                          ActivityDisturbance(jets, 0, context.correction_start_s + t);
-    const SingleAxisRates rates = AttitudeRates(axis, x[rate], torque);
+    const SingleAxisRates rates = AttitudeRates(axis, x[rate], ActivityTorque(context, t, thrust_N));
     xdot[angle] = rates.angle_rad_per_s;
     xdot[rate] = rates.rate_rad_per_s2;
+  }
+  std::array<double, 3> ActivityMomentumRate(const ReplayContext& context, double t, const double*,
+                                             double thrust_N) const override {
+    return {ActivityTorque(context, t, thrust_N), 0.0, 0.0};
+  }
+  /// The torque of a hold's or a detumble's jet (or coast, thrust 0) about the axis.
+  double ActivityTorque(const ReplayContext& context, double t, double thrust_N) const {
+    const ActivityJets& jets = context.activity;
+    return JetTorque(jets.couple_sign[0], nozzles_per_jet, thrust_N, arm_m, disturbance_torque_Nm) +
+           ActivityDisturbance(jets, 0, context.correction_start_s + t);
   }
   std::array<double, 3> HoldError(const ReplayContext&, const double* x) const override { return {x[angle], 0.0, 0.0}; }
   std::array<double, 3> BodyRate(const double* x) const override { return {x[rate], 0.0, 0.0}; }
@@ -272,6 +284,18 @@ class RigidBodyBlock final : public AttitudeBlock {
     // A couple about each firing body axis, or ("explicit") the selected nozzles' torque: it acts
     // on every axis. Their net force is left out (J's rate 0: a hold's or a detumble's records
     // have no delta-v, and the next correction starts J at 0).
+    Rates(x, ActivityTorque(context, t, thrust_N), xdot);
+    if (explicit_layout) for (int i = 0; i < 3; ++i) xdot[impulse + i] = 0.0;
+  }
+  std::array<double, 3> ActivityMomentumRate(const ReplayContext& context, double t, const double* x,
+                                             double thrust_N) const override {
+    const Eigen::Vector3d omega(x + body_rate);
+    const Eigen::Vector3d rate = ActivityTorque(context, t, thrust_N) - omega.cross(body.inertia_kgm2 * omega);
+    return {rate[0], rate[1], rate[2]};
+  }
+  /// The torque of a hold's or a detumble's jet (or coast, thrust 0), body frame: the couples of
+  /// context.activity (or the selected nozzles) and the disturbances.
+  Eigen::Vector3d ActivityTorque(const ReplayContext& context, double t, double thrust_N) const {
     const ActivityJets& jets = context.activity;
     const double mission_s = context.correction_start_s + t;
     Eigen::Vector3d torque_Nm = jets.selected_nozzles > 0
@@ -280,8 +304,7 @@ class RigidBodyBlock final : public AttitudeBlock {
                                                       disturbance_body_Nm);
     const double cycle = ActivityCycle(jets, mission_s);  // one sine for the three axes
     for (int i = 0; i < 3; ++i) torque_Nm[i] += ActivityDisturbanceAt(jets, static_cast<std::size_t>(i), cycle);
-    Rates(x, torque_Nm, xdot);
-    if (explicit_layout) for (int i = 0; i < 3; ++i) xdot[impulse + i] = 0.0;
+    return torque_Nm;
   }
   std::array<double, 3> HoldError(const ReplayContext& context, const double* x) const override {
     Quaternion error = RelativeRotation(context.hold_reference, Attitude(context, x));

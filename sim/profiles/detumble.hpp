@@ -13,8 +13,12 @@
 /// (at most kMaxDetumbleJets jets). At the end |H_i| <= I_ii omega_th on every axis, so
 /// |H| <= omega_th sqrt(sum I_ii^2); one axis: |omega| = omega_th. The closed form it spends,
 /// models/budget.hpp DetumbleGas: sum_i (|H_i| - I_ii omega_th)^+ / (R_a c).
-/// The jets are the tank's (the plant's jet, the feed's events), with instantaneous valves (ramps:
-/// not yet, refused).
+/// The jets are the tank's (the plant's jet, the feed's events), through the valve (sim/jets.hpp
+/// FlyJetUntilStopped, thrusters.valve_*_time_s): a jet opens over t_o and is told to close where
+/// its closing ramp (a_c t_c from the fraction a_c reached) still removes what is left to the
+/// floor (the witness predicts it, sim/plant.hpp FloorMomentum), so the ramps change the jets'
+/// timing, not the momentum removed or its gas (each couple's impulse and gas are F and mdot
+/// times the same a(t)); a jet's closing ramp ends before end_s.
 /// With thrusters.layout = "explicit" a jet fires, in place of the couples, the nozzles the thruster
 /// selection picks for the command sum_i s_i e_i, s_i = -sign(H_i) on each axis above its floor
 /// (the momentum to remove, axis by axis; models/thruster_selection.hpp): their torque F sum r_k x
@@ -47,6 +51,7 @@
 #include "models/parameters.hpp"
 #include "models/thruster_selection.hpp"
 #include "sim/context.hpp"
+#include "sim/jets.hpp"
 #include "sim/profiles/activity.hpp"
 #include "sim/simulator.hpp"
 
@@ -67,9 +72,6 @@ class DetumbleProfile {
     const Plant<Gas>& plant = simulator.plant();
     if (!plant.activity_witnesses) {
       throw std::logic_error("sim/profiles/detumble.hpp: a plant without the activity witnesses");
-    }
-    if (!plant.valve.instantaneous()) {
-      throw NoSolutionError("thrusters.valve_opening_time_s", "a detumble with valve ramps is not replayed yet");
     }
     if (const auto* rigid = dynamic_cast<const RigidBodyBlock*>(plant.attitude.get()); rigid && rigid->explicit_layout) {
       nozzle_torque_per_N_ = rigid->nozzle_torque_per_N;
@@ -140,18 +142,27 @@ class DetumbleProfile {
         break;
       }
       // The cap: twice the time the design's thrust takes to remove the largest excess (the
-      // event ends it first), within the window.
-      const double cap_s = std::min(end_s - t, 2.0 * longest_s / (cap_couple_per_N * thrust_N) + 1e-3);
+      // event ends it first), and the opening ramp t_o, within the window less the closing ramp
+      // t_c that follows the close command (0 and 0 without ramps).
+      const ValveTiming& valve = plant.valve.timing;
+      const double cap_s = std::min(end_s - t - valve.closing_time_s,
+                                    2.0 * longest_s / (cap_couple_per_N * thrust_N) + 1e-3 + valve.opening_time_s);
+      if (!(cap_s > 0.0)) {
+        out.completed = false;
+        break;
+      }
       context.correction_start_s = t;
       context.activity = jets;
       const double mass_kg = x[at(plant.tank.mass)];
       const double leaked_kg = plant.leak ? x[at(plant.leak->leaked)] : 0.0;
       simulator_.ClearControlEvent();
-      const bool regulated = simulator_.RunPhase(context, Phase::kFirstJet, 0.0, cap_s);
+      // Told to close by the floors' witness, which predicts the closing ramp (sim/plant.hpp FloorMomentum).
+      const JetOutcome jet = FlyJetUntilStopped(simulator_, context, Phase::kFirstJet, 0.0, cap_s);
+      const bool regulated = jet.regulated;
       context.activity = ActivityJets{};
       ++out.pulses;
       out.gas_kg += (mass_kg - x[at(plant.tank.mass)]) - ((plant.leak ? x[at(plant.leak->leaked)] : 0.0) - leaked_kg);
-      t += simulator_.phase_end_s();
+      t += jet.end_s;
       h = attitude.BodyMomentum(x.data());
       // A jet not regulated through (the tank at the design's residual) or the tank exhausted ends it.
       if (!regulated || context.mode.feed == Feed::kExhausted) {

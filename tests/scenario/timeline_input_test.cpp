@@ -201,13 +201,12 @@ TEST(TimelineInput, ATimelineNeedsASlewAndNoLeastCost) {
   EXPECT_NE(error.find("'design.firing_time_s' = \"least_cost\" with [[maneuver]]: not yet"), std::string::npos) << error;
 }
 
-// Valve ramps on a timeline (issue 22): its slews and holds fly them and the budget carries them
-// (models/budget.hpp BudgetInputs::valve), so a timeline of slews and a hold accepts them; a
-// detumble's jets are replayed with instantaneous valves, so a timeline with a detumble refuses
-// them (not yet), naming the key, its line and the detumble's entry; 0 is the default and is
-// accepted. A leak is budgeted (models/budget.hpp TimelineLeakGas) and accepted; a negative one
-// exits 2 naming the key.
-TEST(TimelineInput, ValveRampsWithATimelineAreFlownNotYetWithADetumbleALeakIsAccepted) {
+// Valve ramps on a timeline (issue 22): its slews, holds and detumbles fly them and the budget
+// carries them (models/budget.hpp BudgetInputs::valve), so a timeline of slews, a hold and a
+// detumble accepts them (a detumble with ramps was refused until issue 22's detumble ramps); 0
+// is the default and is accepted. A leak is budgeted (models/budget.hpp TimelineLeakGas) and
+// accepted; a negative one exits 2 naming the key.
+TEST(TimelineInput, ValveRampsWithATimelineAreFlownWithADetumbleTooALeakIsAccepted) {
   const std::string leaky =
       Replaced(WithTimeline(kSlew), "[tank]", "[tank]\nleak_rate_scc_per_s = 0.003\n#");
   EXPECT_EQ(ErrorOf(leaky), "");
@@ -221,13 +220,8 @@ TEST(TimelineInput, ValveRampsWithATimelineAreFlownNotYetWithADetumbleALeakIsAcc
       return Replaced(WithTimeline(tail), "[thrusters]", std::string("[thrusters]\n") + key + " = " + value + "\n#");
     };
     EXPECT_EQ(ErrorOf(with(std::string(kSlew) + hold, "0.003")), "") << key;
-    const std::string given = with(std::string(kSlew) + detumble, "0.003");
-    const std::string error = ErrorOf(given);
-    EXPECT_NE(error.find(fmt::format("t.toml:{}", LineOf(given, key))), std::string::npos) << error;
-    EXPECT_NE(error.find(fmt::format("= 0.003 with a [[maneuver]] detumble (entry 1, line {}): not yet",
-                                     LineOf(given, "[[maneuver]]\nkind = \"detumble\""))),
-              std::string::npos)
-        << error;
+    EXPECT_EQ(ErrorOf(with(std::string(kSlew) + detumble, "0.003")), "") << key;
+    EXPECT_EQ(ErrorOf(with(std::string(kSlew) + hold + detumble, "0.003")), "") << key;
     EXPECT_EQ(ErrorOf(with(std::string(kSlew) + detumble, "0.0")), "") << key;
   }
 }

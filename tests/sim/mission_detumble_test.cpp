@@ -55,6 +55,101 @@ TEST(MissionDetumble, SingleAxisSpendsTheMomentumRemoved) {
   EXPECT_FALSE(flight->context.activity.active);
 }
 
+// Valve ramps (issue 22; thrusters.valve_opening_time_s t_o = 3 ms, valve_closing_time_s t_c =
+// 5 ms): the jet opens over t_o and is told to close where its closing ramp still removes what is
+// left to the floor (sim/plant.hpp FloorMomentum: exact in one axis, the regulated thrust constant,
+// no disturbance). Its impulse and gas follow the same a(t), so the closed form does not change
+// (models/budget.hpp DetumbleGas; the budget's N_b/2 mdot t_e with t_e the removed momentum over
+// the couple's torque): the gas against it within 1 % as without ramps (the jet's c against the
+// design's), and against the same detumble flown without ramps within 1e-6 (the same momentum at
+// the same c: only the integrator's error, ~1e-7 here, differs); the rate left on the threshold to
+// 1e-6 as without ramps (a closing ramp not predicted leaves the 5 ms ramp's ~0.1 deg/s removed
+// past it: the rate reverses). The time: one command t_cmd >= t_o whose t_e = t_cmd - t_o/2 +
+// t_c/2 is the time without ramps T_0, closed at t_cmd + t_c: T_0 + t_o/2 + t_c/2, to 1e-9 s (the
+// regulated thrust, the witness's root). A short detumble (T_0 = 1 ms < t_o) closes on the opening
+// ramp from a_c = t_cmd / t_o, t_e = t_cmd^2 / (2 t_o) (1 + t_c / t_o) = T_0 (models/valve.hpp):
+// it lasts t_cmd (1 + t_c / t_o).
+TEST(MissionDetumble, SingleAxisWithValveRampsStopsOnTheClosingRampsPrediction) {
+  const std::array<double, 3> axis{0.0, 0.0, 1.0};
+  const std::vector<std::string> ramps = {"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"};
+  const double t_o = 0.003, t_c = 0.005;
+  const auto fly = [&](const std::vector<std::string>& overrides, double rate_deg_per_s) {
+    auto flight = MakeFlight(overrides, {Detumble({0.0, 0.0, rate_deg_per_s}, 0.05)});
+    DetumbleProfile<IdealGas> profile(*flight->simulator, flight->scenario.timeline[0], 0, axis);
+    const ActivityOutcome out = profile.Fly(flight->context, 100.0, 1e4);
+    return std::make_pair(std::move(flight), out);
+  };
+  const auto [flight, out] = fly(ramps, 2.0);
+  const auto [instantaneous, without] = fly({}, 2.0);
+  const Maneuver& detumble = flight->scenario.timeline[0];
+  const double inertia = flight->plant->attitude->AxisInertia()[0];
+  const double removed_Nms = inertia * (detumble.initial_rate_rad_per_s[2] - detumble.rate_threshold_rad_per_s);
+  const double expected_kg = removed_Nms / (flight->scenario.satellite.thruster_arm_m * flight->ExhaustVelocity());
+  ASSERT_TRUE(out.completed);
+  ASSERT_TRUE(without.completed);
+  EXPECT_NEAR(out.gas_kg / expected_kg, 1.0, 0.01) << out.gas_kg << " kg against " << expected_kg << " kg";
+  EXPECT_NEAR(out.gas_kg / without.gas_kg, 1.0, 1e-6) << out.gas_kg << " kg against " << without.gas_kg << " kg";
+  EXPECT_NEAR(out.final_rate_rad_per_s[0] / detumble.rate_threshold_rad_per_s, 1.0, 1e-6);
+  EXPECT_EQ(out.pulses, 1);
+  EXPECT_NEAR(out.time_to_threshold_s, without.time_to_threshold_s + t_o / 2.0 + t_c / 2.0, 1e-9);
+  std::printf("detumble with ramps, one axis: %.12g kg against %.12g kg without ramps (ratio %.12f), %.9f s "
+              "against %.9f s, rate %.12f of the threshold\n",
+              out.gas_kg, without.gas_kg, out.gas_kg / without.gas_kg, out.time_to_threshold_s,
+              without.time_to_threshold_s, out.final_rate_rad_per_s[0] / detumble.rate_threshold_rad_per_s);
+  // The short one: T_0 = 1 ms of the couple's torque above the threshold.
+  const double torque_Nm = flight->CouplePerNewton() * flight->design.thrust_N;
+  const double short_deg_per_s = 0.05 + torque_Nm * 1e-3 / inertia / kDeg;
+  const auto [short_flight, brief] = fly(ramps, short_deg_per_s);
+  const auto [short_instantaneous, brief_without] = fly({}, short_deg_per_s);
+  ASSERT_TRUE(brief.completed);
+  const double t_0 = brief_without.time_to_threshold_s;
+  const double t_cmd = std::sqrt(2.0 * t_0 * t_o * t_o / (t_o + t_c));
+  ASSERT_LT(t_cmd, t_o);
+  EXPECT_NEAR(brief.time_to_threshold_s, t_cmd * (1.0 + t_c / t_o), 1e-9);
+  EXPECT_NEAR(brief.final_rate_rad_per_s[0] / detumble.rate_threshold_rad_per_s, 1.0, 1e-6);
+  EXPECT_NEAR(brief.gas_kg / brief_without.gas_kg, 1.0, 1e-6);
+  std::printf("short detumble with ramps: %.9f s against t_cmd (1 + t_c/t_o) = %.9f s, gas ratio %.12f\n",
+              brief.time_to_threshold_s, t_cmd * (1.0 + t_c / t_o), brief.gas_kg / brief_without.gas_kg);
+}
+
+// Three axes, the full tensor of ThreeAxesFullTensorRemoveTheMomentum, with 3 ms / 5 ms ramps:
+// the couples close together at the first axis's predicted floor and re-open for the others (a
+// jet an axis), each axis at or below its floor at the end, the gas against DetumbleGas within
+// 1 % as without ramps, and against the same detumble without ramps within 1e-5 (measured 3.3e-6:
+// the ramps' ~8 ms a jet more of the body's turning moves H between the axes by ~1e-5 of itself,
+// and the prediction holds omega x H over a closing ramp).
+TEST(MissionDetumble, ThreeAxesWithValveRampsRemoveTheMomentum) {
+  const std::string tensor = "satellite.inertia_tensor_kgm2=[[9.7, 0.2, 0.3], [0.2, 8, -0.1], [0.3, -0.1, 11]]";
+  const auto fly = [&](std::vector<std::string> overrides) {
+    overrides.insert(overrides.end(), {"simulation.attitude=three_axis", tensor});
+    auto flight = MakeFlight(overrides, {Detumble({2.0, -1.5, 1.0}, 0.05)});
+    DetumbleProfile<IdealGas> profile(*flight->simulator, flight->scenario.timeline[0], 0,
+                                      flight->scenario.simulation.correction_axis);
+    const ActivityOutcome out = profile.Fly(flight->context, 0.0, 1e4);
+    return std::make_pair(std::move(flight), out);
+  };
+  const auto [flight, out] = fly({"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"});
+  const auto [instantaneous, without] = fly({});
+  BudgetInputs in;
+  in.inertia_kgm2 = *flight->scenario.simulation.inertia_tensor_kgm2;
+  in.arm_m = flight->scenario.satellite.thruster_arm_m;
+  in.nozzles = flight->scenario.thrusters.count;
+  in.thrust_N = flight->design.thrust_N;
+  in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  in.valve = {0.003, 0.005};
+  const double expected_kg = DetumbleGas(in, flight->scenario.timeline[0]);
+  ASSERT_TRUE(out.completed);
+  EXPECT_NEAR(out.gas_kg / expected_kg, 1.0, 0.01) << out.gas_kg << " kg against " << expected_kg << " kg";
+  EXPECT_NEAR(out.gas_kg / without.gas_kg, 1.0, 1e-5) << out.gas_kg << " kg against " << without.gas_kg << " kg";
+  std::printf("detumble with ramps, three axes: %.9g kg against %.9g kg without (ratio %.9f), %ld jets (%ld without)\n",
+              out.gas_kg, without.gas_kg, out.gas_kg / without.gas_kg, out.pulses, without.pulses);
+  const std::array<double, 3> diagonal = flight->plant->attitude->AxisInertia();
+  const std::array<double, 3> h = flight->plant->attitude->BodyMomentum(flight->context.x.data());
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LE(std::abs(h[i]), diagonal[i] * 0.05 * kDeg * (1.0 + 1e-6)) << "axis " << i;
+  }
+}
+
 // Three axes with a full tensor: each body axis braked to |H_i| <= I_ii omega_th, all at once,
 // the tank feeding a couple per firing axis. Against DetumbleGas within 1 %: the body turns by
 // |omega| T ~ 0.5 deg over the jet of T ~ 0.3 s, so H moves between the body axes by ~1e-2 of
