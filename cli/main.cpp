@@ -94,7 +94,8 @@ Examples:
   coldgas simulate scenarios/examples/timeline_slews.toml --json   # a [[maneuver]] timeline of slews
   tools/plot_pressure_decay.py run.h5 -o pressure.png --no-timeseries
 Valve ramps are phases of each jet (its closing ramp past the close command), a timeline's slews',
-holds' and detumbles' too; a leak
+holds' and detumbles' too; a jet the control ends (closed loop's braking, a detumble's) is held to
+thrusters.min_on_time_s at least; a leak
 (tank.leak_rate_scc_per_s) empties the tank in every phase, /corrections/leaked_gas_kg and --json
 leaked_gas_kg say how much. A [[maneuver]] timeline's slews fly in time order, each at its entry's
 t_1, angle and axis: one /corrections/ row per slew, and per entry the replay's gas against its closed

@@ -88,14 +88,20 @@ JetOutcome FlyJet(Simulator<Gas>& simulator, ReplayContext& context, Phase phase
 /// loop's turn_stopped, a detumble's momentum floors: the simulator's control_event()), or at
 /// cap_s (then not stopped); its closing ramp follows, from the fraction reached. The witness
 /// predicts the closing ramp (sim/plant.hpp BrakingWitness, FloorMomentum), so the jet stops where
-/// what that ramp still does brings the turn to rest or the axis to its floor. The caller clears
-/// the simulator's control event first. Instantaneous valves: the one phase [on_s, the stop or
-/// cap_s].
+/// what that ramp still does brings the turn to rest or the axis to its floor.
+/// thrusters.min_on_time_s (t_min, the shortest command the valve driver accepts): a stop before
+/// on_s + t_min is not accepted; the jet is held open (its ramp flown) to on_s + t_min unwatched
+/// (ValveState::held), and closes there if the stop witness is at or past zero (stopped: the turn
+/// braked past rest, the axis past its floor, by what the longer command did), else flies on,
+/// watched. The caller clears the simulator's control event first. Instantaneous valves and
+/// t_min = 0: the one phase [on_s, the stop or cap_s].
 template <TankEquationOfState Gas>
 JetOutcome FlyJetUntilStopped(Simulator<Gas>& simulator, ReplayContext& context, Phase phase, double on_s,
                               double cap_s) {
   const ValveBlock& valve = simulator.plant().valve;
-  if (valve.instantaneous()) {
+  const double held_s = std::min(cap_s, on_s + valve.min_on_time_s);  // the driver's shortest command's end
+  const bool held = held_s > on_s;
+  if (valve.instantaneous() && !held) {
     const bool regulated = simulator.RunPhase(context, phase, on_s, cap_s);
     return {regulated, simulator.phase_end_s(), simulator.control_event()};
   }
@@ -107,7 +113,7 @@ JetOutcome FlyJetUntilStopped(Simulator<Gas>& simulator, ReplayContext& context,
   // Without an opening ramp the valve is open at once, and its closing ramp alone removes a t_c / 2
   // of the open jet's: where that is already past the stop, the valve closes at once (the shortest
   // jet there is; with t_o > 0 the witness starts above zero, a = 0).
-  if (valve.timing.opening_time_s == 0.0 && valve.timing.closing_time_s > 0.0) {
+  if (valve.timing.opening_time_s == 0.0 && valve.timing.closing_time_s > 0.0 && !held) {
     context.mode = Mode{phase, simulator.FeedAt(context.x.data())};
     if (simulator.plant().StopReached(context, on_s, context.x.data())) {
       outcome.stopped = true;
@@ -115,10 +121,31 @@ JetOutcome FlyJetUntilStopped(Simulator<Gas>& simulator, ReplayContext& context,
       return outcome;
     }
   }
-  // One stretch of the jet on the valve's `state` over [begin_s, end_s]: false once the jet is
-  // told to close (off_s, fraction set).
+  // One stretch of the jet on the valve's `state` over [begin_s, end_s], split at held_s: false
+  // once the jet is told to close (off_s, fraction set).
   const auto fly = [&](const ValveState& state, double begin_s, double end_s) {
     if (!jets_detail::IsPhase(begin_s, end_s)) return true;
+    if (held && begin_s < held_s) {
+      ValveState held_state = state;
+      held_state.held = true;
+      const double until_s = std::min(end_s, held_s);
+      if (jets_detail::IsPhase(begin_s, until_s)) {
+        jets_detail::RunPiece(simulator, context, phase, held_state, begin_s, until_s, outcome);
+        if (simulator.phase_end_s() < until_s) {  // it cannot go on (a second jet that cannot brake)
+          off_s = simulator.phase_end_s();
+          fraction = valve.Fraction(state, off_s);
+          return false;
+        }
+      }
+      if (until_s == held_s && simulator.plant().StopReached(context, held_s, context.x.data())) {
+        off_s = held_s;
+        fraction = valve.Fraction(state, held_s);
+        outcome.stopped = true;
+        return false;
+      }
+      begin_s = until_s;
+      if (!jets_detail::IsPhase(begin_s, end_s)) return true;
+    }
     jets_detail::RunPiece(simulator, context, phase, state, begin_s, end_s, outcome);
     if (simulator.control_event() || simulator.phase_end_s() < end_s) {  // told to close (or cannot go on)
       off_s = simulator.phase_end_s();

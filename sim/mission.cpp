@@ -192,6 +192,7 @@ std::unique_ptr<Plant<Gas>> MakePlant(const Gas& gas, const SystemParams& params
   plant->feed.cutoff_pressure_Pa = CutoffPressure(plant->nozzle.law);
   plant->attitude = MakeAttitude(params, simulation, design);
   plant->valve.timing = {params.thrusters.valve_opening_time_s, params.thrusters.valve_closing_time_s};
+  plant->valve.min_on_time_s = params.thrusters.min_on_time_s;
   plant->free_rest = simulation.rest_attitude == RestAttitude::kFree;
   plant->relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant->rewarming_time_constant_s = simulation.rewarming_time_constant_s;

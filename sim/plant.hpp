@@ -115,10 +115,12 @@ class Plant final : public OdeSystem {
     const std::array<bool, FeedBlock::kWitnessCount> fed = feed.Watched(mode.feed);
     std::copy(fed.begin(), fed.end(), watched_.begin());
     if (context_->activity.active) return;  // an activity's jet: the correction's control is not in it
-    // The control watches the second jet until its valve is told to close (its closing ramp is the jet's end).
+    // The control watches the second jet until its valve is told to close (its closing ramp is the
+    // jet's end), not while the driver's minimum on-time holds it (ValveState::held).
     if (control_witness_ >= 0) {
-      watched_[static_cast<std::size_t>(control_witness_)] =
-          mode.phase == Phase::kSecondJet && context_->valve.ramp != ValveState::Ramp::kClosing;
+      watched_[static_cast<std::size_t>(control_witness_)] = mode.phase == Phase::kSecondJet &&
+                                                             context_->valve.ramp != ValveState::Ramp::kClosing &&
+                                                             !context_->valve.held;
     }
   }
   bool WatchesAny() const { return std::find(watched_.begin(), watched_.end(), true) != watched_.end(); }
@@ -197,7 +199,8 @@ class Plant final : public OdeSystem {
 
   /// Whether the stop witness of the context's jet is at or past zero at (t, x): closed loop's
   /// turn_stopped, or any firing axis's momentum floor of a detumble's jet (sim/jets.hpp
-  /// FlyJetUntilStopped, at a jet's open command without an opening ramp).
+  /// FlyJetUntilStopped: at a jet's open command without an opening ramp, and at the end of the
+  /// driver's minimum on-time).
   bool StopReached(ReplayContext& context, double t, const double* x) {
     Bind(context);
     const ActivityJets& jets = context.activity;
@@ -384,9 +387,11 @@ class Plant final : public OdeSystem {
     const bool jet = phase == Phase::kFirstJet || phase == Phase::kSecondJet;
     for (std::size_t i = 0; i < 3; ++i) {
       const std::size_t first = static_cast<std::size_t>(activity_witness_) + i;
-      // A detumble's jet until its valve is told to close (the floor then predicted, FloorMomentum).
+      // A detumble's jet until its valve is told to close (the floor then predicted, FloorMomentum),
+      // not while the driver's minimum on-time holds it.
       if (jets.watch == ActivityJets::Watch::kMomentumFloor) {
-        watched_[first] = jet && jets.couple_sign[i] != 0.0 && context_->valve.ramp != ValveState::Ramp::kClosing;
+        watched_[first] = jet && jets.couple_sign[i] != 0.0 && context_->valve.ramp != ValveState::Ramp::kClosing &&
+                          !context_->valve.held;
       }
       if (jets.watch == ActivityJets::Watch::kDeadband) watched_[first] = phase == Phase::kCoast;
     }

@@ -18,10 +18,15 @@ struct ValveState {
   Ramp ramp = Ramp::kOpen;
   double start_s = 0.0;          // the ramp's start
   double start_fraction = 1.0;   // closing: the fraction it closes from, a_c
+  /// thrusters.min_on_time_s still running on a jet told to close by a witness (sim/jets.hpp
+  /// FlyJetUntilStopped): the driver does not accept the close command yet, so the stop witness
+  /// (closed loop's turn_stopped, a detumble's momentum floors) is not watched.
+  bool held = false;
 };
 
 struct ValveBlock {
   ValveTiming timing;
+  double min_on_time_s = 0.0;  // thrusters.min_on_time_s: the shortest command the driver accepts
 
   bool instantaneous() const { return timing.instantaneous(); }
 

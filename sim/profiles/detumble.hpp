@@ -18,7 +18,9 @@
 /// its closing ramp (a_c t_c from the fraction a_c reached) still removes what is left to the
 /// floor (the witness predicts it, sim/plant.hpp FloorMomentum), so the ramps change the jets'
 /// timing, not the momentum removed or its gas (each couple's impulse and gas are F and mdot
-/// times the same a(t)); a jet's closing ramp ends before end_s.
+/// times the same a(t)); a jet's closing ramp ends before end_s. A command shorter than
+/// thrusters.min_on_time_s is held to it (the axis braked past its floor by what the longer
+/// command did).
 /// With thrusters.layout = "explicit" a jet fires, in place of the couples, the nozzles the thruster
 /// selection picks for the command sum_i s_i e_i, s_i = -sign(H_i) on each axis above its floor
 /// (the momentum to remove, axis by axis; models/thruster_selection.hpp): their torque F sum r_k x

@@ -150,6 +150,32 @@ TEST(MissionDetumble, ThreeAxesWithValveRampsRemoveTheMomentum) {
   }
 }
 
+// thrusters.min_on_time_s t_min (sim/jets.hpp FlyJetUntilStopped): a detumble whose jet the floor
+// would stop after T_0 = 1 ms is held to t_min = 3 ms, the driver accepting no shorter command: one
+// jet of t_min (instantaneous valves), its gas (N_b/2) mdot t_min, the axis braked past its floor to
+// omega_th - alpha (t_min - T_0), alpha = (N_b/2) F_e R_a / I (1e-9: the regulated thrust, the
+// design's flow), still above -omega_th, so no jet follows.
+TEST(MissionDetumble, AJetShorterThanTheMinimumOnTimeIsHeldToIt) {
+  const std::array<double, 3> axis{0.0, 0.0, 1.0};
+  const double t_min = 0.003, t_0 = 0.001;
+  auto probe = MakeFlight({}, {Detumble({0.0, 0.0, 1.0}, 0.05)});
+  const double inertia = probe->plant->attitude->AxisInertia()[0];
+  const double alpha = probe->CouplePerNewton() * probe->design.thrust_N / inertia;
+  const double rate_deg_per_s = 0.05 + alpha * t_0 / kDeg;
+  auto flight = MakeFlight({"thrusters.min_on_time_s=0.003"}, {Detumble({0.0, 0.0, rate_deg_per_s}, 0.05)});
+  DetumbleProfile<IdealGas> profile(*flight->simulator, flight->scenario.timeline[0], 0, axis);
+  const ActivityOutcome out = profile.Fly(flight->context, 0.0, 1e4);
+  ASSERT_TRUE(out.completed);
+  EXPECT_EQ(out.pulses, 1);
+  EXPECT_NEAR(out.time_to_threshold_s, t_min, 1e-12);
+  const double gas_kg = 0.5 * flight->scenario.thrusters.count * flight->design.mass_flow_kg_per_s * t_min;
+  EXPECT_NEAR(out.gas_kg, gas_kg, 1e-9 * gas_kg);
+  const double rate = 0.05 * kDeg - alpha * (t_min - t_0);
+  EXPECT_NEAR(out.final_rate_rad_per_s[0], rate, 1e-9 * 0.05 * kDeg);
+  std::printf("detumble held to t_min: %.9f s, gas %.9g kg (of %.9g), rate %.9f deg/s (expected %.9f)\n",
+              out.time_to_threshold_s, out.gas_kg, gas_kg, out.final_rate_rad_per_s[0] / kDeg, rate / kDeg);
+}
+
 // Three axes with a full tensor: each body axis braked to |H_i| <= I_ii omega_th, all at once,
 // the tank feeding a couple per firing axis. Against DetumbleGas within 1 %: the body turns by
 // |omega| T ~ 0.5 deg over the jet of T ~ 0.3 s, so H moves between the body axes by ~1e-2 of

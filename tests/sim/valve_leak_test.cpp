@@ -9,7 +9,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "models/sizing.hpp"
+#include "models/valve.hpp"
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
 #include "tests/sim/replay_support.hpp"
@@ -116,6 +119,49 @@ TEST(ValveRamps, OpenLoopMissesByTheRampsAndClosedLoopStopsOnTheAngle) {
   }
   EXPECT_LT(worst_deg, 1e-9);
   EXPECT_LT(worst_rate_deg_per_s, 1e-12);
+}
+
+// thrusters.min_on_time_s t_min and closed loop's braking jet (sim/jets.hpp FlyJetUntilStopped):
+// the load checks the first jet's t_1 >= t_min; the second jet's command ends where the control's
+// turn_stopped says, which can be shorter than t_1. A disturbance of 10 % of the couple's torque
+// against the turn brakes it too, so the jet that stops it is commanded ~t_1 (1 - 0.1) / (1 + 0.1).
+// With t_min = t_1 the driver holds that command to t_min (the stop not accepted before it): the
+// second jet flows t_e(t_min) = t_e(t_1) as the first (each correction N_b mdot t_e(t_1), 1e-9:
+// simulation.mass_flow = "design", mdot constant while open); the braking start is found with the
+// held jet (the shadow flies the same), so the turn still ends on delta psi (1e-9 deg), braked
+// past rest: the jets' impulses cancel, and the rate left is the disturbance's impulse over the
+// correction, -d (t_1 + t_d + t_min + a_c t_c) / I (1e-9 relative), against the turn. Before the
+// hold the second jet was commanded ~0.82 t_1 (the correction 9 % less gas) and stopped the turn at rest.
+// Instantaneous valves, and 3 ms / 5 ms ramps.
+TEST(ValveRamps, ClosedLoopsBrakingJetIsHeldToTheMinimumOnTime) {
+  const Scenario nominal = LoadScenario(replay_support::ScenarioPath("default.toml"));
+  const SizingResult sized = SizeDesign(nominal);
+  const double couple_Nm = 0.5 * nominal.thrusters.count * sized.thrust_N * nominal.satellite.thruster_arm_m;
+  const double disturbance_Nm = -0.1 * couple_Nm;
+  for (const bool ramps : {false, true}) {
+    SCOPED_TRACE(ramps ? "3 ms / 5 ms ramps" : "instantaneous valves");
+    std::vector<std::string> overrides = {"simulation.control=closed_loop", "simulation.mass_flow=design",
+                                          "simulation.corrections=20",
+                                          fmt::format("simulation.disturbance_torque_Nm={:.17g}", disturbance_Nm),
+                                          fmt::format("thrusters.min_on_time_s={:.17g}", sized.firing_time_s)};
+    if (ramps) overrides.insert(overrides.end(), {"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"});
+    const Replayed r = Replay("default.toml", overrides);
+    const ValveTiming valve{ramps ? 0.003 : 0.0, ramps ? 0.005 : 0.0};
+    const double t_1 = r.design.firing_time_s, t_e = PulseEffectiveTime(valve, t_1);
+    ASSERT_EQ(r.scenario.thrusters.min_on_time_s, t_1);
+    ASSERT_EQ(r.recorder.rows.size(), 20U);
+    const double gas_kg = r.scenario.thrusters.count * r.design.mass_flow_kg_per_s * t_e;
+    for (const CorrectionRecord& row : r.recorder.rows) {
+      ASSERT_TRUE(row.regulated) << row.index;
+      EXPECT_NEAR(row.gas_used_kg, gas_kg, 1e-9 * gas_kg) << row.index;
+      EXPECT_NEAR(row.achieved_angle_rad * kDegreesPerRadian, 1.0, 1e-9) << row.index;
+      const double duration_s = t_1 + row.coast_time_s + t_1 + ClosingDuration(valve, t_1);
+      const double rate = disturbance_Nm * duration_s / r.scenario.satellite.inertia_kgm2;
+      EXPECT_NEAR(row.end_rate_rad_per_s, rate, 1e-9 * std::abs(rate)) << row.index;
+    }
+    std::printf("braking held to t_min = t_1 = %.9f s: gas %.12g kg of N_b mdot t_e %.12g kg, rate left %.9g deg/s\n",
+                t_1, r.recorder.rows[0].gas_used_kg, gas_kg, r.recorder.rows[0].end_rate_rad_per_s * kDegreesPerRadian);
+  }
 }
 
 /// The same rows, events and end of life to the bit; fewer witness evaluations in `lean`.
