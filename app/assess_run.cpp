@@ -55,6 +55,10 @@ std::string TimelineTable(const Scenario& scenario, const studies::Assessment& a
   line("  detumble the tank cannot finish ends the timeline there); gas end, p end: the tank when the timeline ended;");
   line("  end - m_f: that gas above the design's residual. A timeline is not replayed until depleted, and the load");
   line("  for exactly N_c (m_i for N_c of the report's table) is not computed: each try is the whole timeline.");
+  line("  Valve ramps: the valves open in 3 ms and close in 5 ms (thrusters.valve_*_time_s): each slew's jet");
+  line("  commanded for t_1 flows t_1 + 1 ms open, each hold pulse of pulse_s flows its t_e (models/valve.hpp),");
+  line("  and a detumble's jets close where their closing ramp leaves each axis on its floor (the same momentum,");
+  line("  so the same gas, later by the ramps); the nominal budget's commands, as in every row.");
   return out;
 }
 

@@ -324,7 +324,8 @@ Rows: {}.
 Each: corrections supported, gas left and tank pressure at correction N_c, and the initial load that
 supports exactly N_c. A [[maneuver]] timeline: each row flies the whole timeline once (slews
 supported, completed or the entry that failed, the gas at its end against m_f, each kind's gas; no
-load for exactly N_c); the valve ramps' row is not applicable to a timeline and says so.
+load for exactly N_c); the valve ramps' row flies its slews, holds and detumbles with the ramps
+(not applicable, saying why, where in open loop a slew's closing ramp outlasts its coast).
 Examples:
   coldgas assess scenarios/default.toml
   coldgas assess scenarios/default.toml --json)", coldgas::AssessRowsText()));

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "models/errors.hpp"
+#include "models/valve.hpp"
 #include "models/fluids/fluid.hpp"
 #include "models/reference_gas.hpp"
 #include "models/roots.hpp"
@@ -101,13 +102,32 @@ sim::MissionResult Replay(const Scenario& scenario, const SizingResult& design, 
   return sim::ReplayMission(scenario, simulation, design, recorder, options);
 }
 
+/// Why the nominal budget's slews cannot fly the scenario's valve ramps, or nothing: in open loop a
+/// slew whose first jet's closing ramp a_c t_c outlasts its coast t_d (the jets would overlap; the
+/// loader refuses such a timeline given with the ramps, scenario_schema.cpp RequireTimelineFits).
+std::optional<std::string> RampsDoNotFit(const Scenario& scenario, const std::vector<BudgetLine>* budget) {
+  const ValveTiming valve{scenario.thrusters.valve_opening_time_s, scenario.thrusters.valve_closing_time_s};
+  if (budget == nullptr || valve.instantaneous() || scenario.simulation.control != ControlMode::kOpenLoop) return {};
+  for (const BudgetLine& line : *budget) {
+    if (line.kind != ManeuverKind::kSlew) continue;
+    const double closing_s = ClosingDuration(valve, line.firing_time_s);
+    if (closing_s > line.coast_time_s) {
+      return fmt::format("entry {}'s slews coast t_d = {:.4g} s, shorter than the closing ramp a_c t_c = {:.4g} s: in "
+                         "open loop its jets would overlap (closed loop coasts from the ramp's end)",
+                         line.entry, line.coast_time_s, closing_s);
+    }
+  }
+  return {};
+}
+
 /// A timeline's row: the whole timeline flown once under the departure (studies/assess.hpp).
 AssessRow AssessTimeline(const Scenario& scenario, const SizingResult& design, const Departure& departure,
                          const std::vector<BudgetLine>* timeline_budget, AssessRow row) {
   row.required_initial_gas_mass_kg = row.required_over_sized = NAN;  // not computed for a timeline
-  if (departure.not_for_timeline != nullptr) {
+  const std::optional<std::string> ramps_do_not_fit = RampsDoNotFit(scenario, timeline_budget);
+  if (departure.not_for_timeline != nullptr || ramps_do_not_fit) {
     row.applies = false;
-    row.not_applicable = departure.not_for_timeline;
+    row.not_applicable = ramps_do_not_fit ? *ramps_do_not_fit : departure.not_for_timeline;
     row.gas_left_kg = row.tank_pressure_Pa = row.end_gas_kg = row.end_pressure_Pa = NAN;
     row.slew_gas_kg = row.hold_gas_kg = row.detumble_gas_kg = NAN;
     return row;
@@ -147,8 +167,8 @@ const std::vector<Departure>& AssessedDepartures() {
        "tank.heat_transfer = \"wall\"",
        AllOn},
       // After "all together" (the four of the report's gas and tank physics), so that their rows stay as they were.
-      {"valve ramps", "thrusters.valve_opening_time_s = 0.003, thrusters.valve_closing_time_s = 0.005", ValveRampsOn,
-       "a timeline's budget and its detumble are for instantaneous valves (issue 21: not yet)"},
+      // A timeline flies it too (its slews, holds and detumbles fly the ramps, issue 22).
+      {"valve ramps", "thrusters.valve_opening_time_s = 0.003, thrusters.valve_closing_time_s = 0.005", ValveRampsOn},
   };
   return departures;
 }

@@ -27,9 +27,11 @@
 /// pressure when the timeline ended (the mission's end, or where the tank could not finish an
 /// activity) against the design's residual m_f, and each kind's replay gas. A timeline is not flown
 /// until depleted (the timeline schedules the replay), and the load for exactly N_c (a root over
-/// the load, a dozen replays of the whole timeline) is not computed. A row whose departure a
-/// timeline cannot fly (valve ramps: the timeline's budget and its detumble are for instantaneous
-/// valves) is in the table, marked not applicable with the reason.
+/// the load, a dozen replays of the whole timeline) is not computed. The valve ramps' row flies
+/// the timeline with its ramps, slews, holds and detumbles (not applicable to any timeline until
+/// issue 22's detumble ramps); a row whose departure the timeline cannot fly is in the table,
+/// marked not applicable with the reason: the ramps where, in open loop, a slew's closing ramp
+/// outlasts its coast t_d (the jets would overlap), or a Departure::not_for_timeline.
 
 #include <string>
 #include <vector>

@@ -25,12 +25,12 @@ def test_assess_equals_the_command_line():
 
 def test_assess_of_a_timeline_equals_the_command_line():
     # tests/data/timeline_one_axis.toml (four days in one axis): each row the timeline flown once;
-    # the valve ramps' row is in the table, not applicable (app/assess_run.cpp, AssessJson).
+    # the valve ramps' row flies it too (its detumble with the ramps since issue 22; app/assess_run.cpp, AssessJson).
     timeline = str(SOURCE_DIR / "tests" / "data" / "timeline_one_axis.toml")
     result = coldgas.assess(timeline)
     assert without_times(result) == without_times(cli_json("assess", timeline))
     assert result["timeline"] is True
-    assert [row["applies"] for row in result["rows"]] == [True] * 7 + [False]
+    assert [row["applies"] for row in result["rows"]] == [True] * 8
 
 
 def test_assess_with_set_equals_dash_dash_set():

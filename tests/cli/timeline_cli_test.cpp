@@ -494,8 +494,12 @@ TEST_F(TimelineCli, ExplicitNozzlesFlyTheHoldAndTheDetumbleWithinTheirBudget) {
 //  - every row flown: the gas at the timeline's end is the load less each kind's gas (the jets are
 //    the only way out; 1e-12 of m_i, the rounding of ~10^4 pulses' sums), and the timeline completes
 //    (the sized load with its 10 % margin; the stagnation flow spends less here);
-//  - "valve ramps": in the table, not applicable (a timeline's budget and detumble are for
-//    instantaneous valves), its numbers null.
+//  - "valve ramps" (3 ms / 5 ms; not applicable to any timeline until issue 22's detumble ramps, its
+//    numbers null): completed as every row; each slew's gas the report row's times t_e / t_1 (each
+//    jet commanded t_1 flows t_e = t_1 + (t_c - t_o)/2, models/valve.hpp; 1e-9 as the rows above
+//    with the design's m_dot), the detumble's the report row's within 1e-6 (the same momentum
+//    removed at the same c, sim/profiles/detumble.hpp: the integrator's error), the hold's a limit
+//    cycle of other pulses (t_e(pulse_s)); the text says the ramp times and what they do.
 // The wall's rows once failed here (exit 4): the detumble at t = 0 ran with the wall's film unset.
 TEST_F(TimelineCli, AssessFliesTheTimelineInEveryRow) {
   const std::string path = kSource + "/tests/data/timeline_one_axis.toml";
@@ -514,7 +518,6 @@ TEST_F(TimelineCli, AssessFliesTheTimelineInEveryRow) {
   ASSERT_EQ(rows.size(), 8u);
   const char* kinds[] = {"slew_gas_kg", "hold_gas_kg", "detumble_gas_kg"};
   for (const auto& [physics, row] : rows) {
-    if (physics == "valve ramps") continue;
     EXPECT_EQ(row["applies"], true) << physics;
     EXPECT_EQ(row["timeline_completed"], true) << physics;
     EXPECT_EQ(row["failed_entry"], -1) << physics;
@@ -540,17 +543,62 @@ TEST_F(TimelineCli, AssessFliesTheTimelineInEveryRow) {
     }
   }
   const nlohmann::json& ramps = rows["valve ramps"];
-  EXPECT_EQ(ramps["applies"], false);
-  EXPECT_NE(ramps["not_applicable"].get<std::string>().find("instantaneous valves"), std::string::npos);
-  EXPECT_TRUE(ramps["end_gas_kg"].is_null());
-  EXPECT_TRUE(ramps["corrections_supported"].is_null());
-  // The text: every row, the valve ramps' as not applicable.
+  EXPECT_TRUE(ramps["not_applicable"].is_null());
+  const CommandResult sized = Run("size " + path + " --json");
+  ASSERT_EQ(sized.status, 0) << sized.err;
+  const double t_1 = nlohmann::json::parse(sized.out)["firing_time_s"].get<double>();
+  const double t_e = t_1 + (0.005 - 0.003) / 2.0;  // t_cmd - t_o/2 + t_c/2 (t_1 >= t_o)
+  EXPECT_NEAR(ramps["slew_gas_kg"].get<double>(), report["slew_gas_kg"].get<double>() * t_e / t_1,
+              1e-9 * report["slew_gas_kg"].get<double>());
+  EXPECT_NEAR(ramps["detumble_gas_kg"].get<double>(), report["detumble_gas_kg"].get<double>(),
+              1e-6 * report["detumble_gas_kg"].get<double>());
+  EXPECT_GT(ramps["hold_gas_kg"].get<double>(), 0.0);
+  std::printf("assess, valve ramps on a timeline: slews %.9g kg (report %.9g, t_e/t_1 %.9f), detumble %.12g kg "
+              "(report %.12g), hold %.9g kg (report %.9g)\n",
+              ramps["slew_gas_kg"].get<double>(), report["slew_gas_kg"].get<double>(), t_e / t_1,
+              ramps["detumble_gas_kg"].get<double>(), report["detumble_gas_kg"].get<double>(),
+              ramps["hold_gas_kg"].get<double>(), report["hold_gas_kg"].get<double>());
+  // The text: every row flown, the valve ramps' too, and what the ramps are and do.
   const CommandResult text = Run("assess " + path);
   ASSERT_EQ(text.status, 0) << text.err;
   for (const auto& [physics, row] : rows) EXPECT_NE(text.out.find("  " + physics + " "), std::string::npos) << physics;
-  EXPECT_NE(text.out.find("valve ramps                      not applicable: a timeline's budget"), std::string::npos)
+  EXPECT_EQ(text.out.find("not applicable"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(fmt::format("  {:<32} {:>9} {:>22}", "valve ramps", "4/4", "completed")), std::string::npos)
       << text.out;
+  EXPECT_NE(text.out.find("Valve ramps: the valves open in 3 ms and close in 5 ms"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("4/4              completed"), std::string::npos) << text.out;
+}
+
+// The valve ramps' row of `coldgas assess` where a timeline cannot fly them in open loop (issue
+// 22): tests/data/timeline_one_axis.toml over half a day, whose cost-optimal slews coast t_d ~1 ms,
+// shorter than the 5 ms closing ramp (the jets would overlap; the loader refuses the timeline given
+// with those ramps): the row is not applicable and says why, naming the entry, t_d and a_c t_c,
+// its numbers null (AssessFliesTheTimelineInEveryRow: flown where they fit).
+TEST_F(TimelineCli, AssessSaysWhyATimelineCannotFlyTheValveRamps) {
+  const std::string path = kSource + "/tests/data/timeline_one_axis.toml --set mission.duration_days=0.5";
+  const auto rows_of = [&](const std::string& extra) {
+    const CommandResult run = Run("assess " + path + extra + " --json");
+    EXPECT_EQ(run.status, 0) << run.err;
+    const nlohmann::json assess = nlohmann::json::parse(run.out);
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : assess["rows"]) rows[row["physics"]] = row;
+    return rows;
+  };
+  std::map<std::string, nlohmann::json> rows = rows_of("");
+  const nlohmann::json& refused = rows["valve ramps"];
+  EXPECT_EQ(refused["applies"], false);
+  EXPECT_NE(refused["not_applicable"].get<std::string>().find(
+                "entry 1's slews coast t_d = 0.0009683 s, shorter than the closing ramp a_c t_c = 0.005 s: in open "
+                "loop its jets would overlap"),
+            std::string::npos)
+      << refused["not_applicable"];
+  EXPECT_TRUE(refused["end_gas_kg"].is_null());
+  EXPECT_EQ(rows["report"]["applies"], true);
+  const CommandResult text = Run("assess " + path);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("  valve ramps                      not applicable: entry 1's slews coast t_d"),
+            std::string::npos)
+      << text.out;
 }
 
 // The replay of a sized timeline supports it, and 5 % less load fails in the kind that runs out
