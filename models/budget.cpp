@@ -227,6 +227,26 @@ double DetumbleGas(const BudgetInputs& in, const Maneuver& detumble) {
   return in.nozzle_torque_per_N.empty() ? momentum_Nms * GasPerMomentum(in) : gas_kg;
 }
 
+double DetumbleDuration(const BudgetInputs& in, const Maneuver& detumble) {
+  std::array<double, 3> needed_s{};  // T_i: each axis's effective time
+  for (int i = 0; i < 3; ++i) {
+    double h_i = 0.0;  // H = I omega_0, body frame
+    for (int j = 0; j < 3; ++j) h_i += in.inertia_kgm2[static_cast<std::size_t>(3 * i + j)] * detumble.initial_rate_rad_per_s[static_cast<std::size_t>(j)];
+    const double removed_Nms = std::max(0.0, std::fabs(h_i) - Diagonal(in, i) * detumble.rate_threshold_rad_per_s);
+    if (!(removed_Nms > 0.0)) continue;
+    const AxisPulse pulse = PulseAbout(in, i, h_i > 0.0 ? -1.0 : 1.0);
+    needed_s[static_cast<std::size_t>(i)] = removed_Nms / (pulse.nozzles * in.thrust_N * pulse.arm_m);
+  }
+  std::sort(needed_s.begin(), needed_s.end());
+  double duration_s = 0.0, done_s = 0.0;
+  for (const double t_i : needed_s) {
+    if (!(t_i > done_s)) continue;
+    duration_s += PulseDuration(in.valve, t_i - done_s);
+    done_s = t_i;
+  }
+  return duration_s;
+}
+
 AxisPulse PulseAbout(const BudgetInputs& in, int axis, double sign) {
   if (in.nozzle_torque_per_N.empty()) return {in.nozzles / 2, in.arm_m};
   const AxisSelection set = SelectAboutAxis(in.nozzle_torque_per_N, axis, sign);
@@ -351,7 +371,7 @@ TimelineSizing SizeTimeline(const SystemParams& s, const std::optional<std::arra
         break;
       case ManeuverKind::kDetumble:
         line.gas_kg = DetumbleGas(in, m);
-        spent.push_back({m.start_s, line.gas_kg});
+        spent.push_back({m.start_s + DetumbleDuration(in, m), line.gas_kg});  // by its end (TimelineLeakGas)
         break;
     }
     load.gas_used_kg += line.gas_kg;

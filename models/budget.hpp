@@ -134,16 +134,26 @@ double HoldAxisExcessGas(const BudgetInputs& in, const Maneuver& hold, int axis)
 /// Detumble: sum over the axes of (|H_i| - I_ii omega_th)^+ / (R_a c), H = I omega_0. With valve
 /// ramps the same: each axis's couple removes n F R_a t_e of momentum for n mdot t_e of gas, t_e its
 /// jets' effective time (models/valve.hpp), so the gas per momentum is 1 / (R_a c) whatever the
-/// ramps; they change when the momentum is removed, not its gas.
+/// ramps; they change when the momentum is removed (DetumbleDuration), not its gas.
 double DetumbleGas(const BudgetInputs& in, const Maneuver& detumble);
+/// Detumble: how long its jets take from its start. Each body axis needs the effective time T_i =
+/// (|H_i| - I_ii omega_th)^+ / (n_i F R_i) of its couple (or "explicit" set, PulseAbout); the couples
+/// fire at once, all close at the first axis's floor and the others re-open (sim/profiles/
+/// detumble.hpp), so with the T_i sorted the jets' effective times are T_(k) - T_(k-1), each lasting
+/// its command and its closing ramp (models/valve.hpp PulseDuration): sum_k PulseDuration(T_(k) -
+/// T_(k-1)); max_i T_i without ramps. Exact without cross-axis coupling (one axis, or a diagonal
+/// tensor's axes with the body's rotation about one), at the design's thrust F = F_e.
+double DetumbleDuration(const BudgetInputs& in, const Maneuver& detumble);
 
 /// The leak over a timeline (tank.leak_rate_scc_per_s, models/leak.hpp), in closed form for the
 /// report's isothermal-rest tank: between the activities the gas re-warms to T_i, so p = m R T_i / V
 /// and the leak is lambda m, lambda = mdot_0 / m_i (p_0 = p_i). With the activities' gas g(t),
 ///   dm/dt = -lambda m - g(t):   m(T) = m_i exp(-lambda T) - int_0^T g(s) exp(-lambda (T - s)) ds.
 /// The budget spends each entry's gas at the latest time it can be spent (TimedGas): a slew's m_s
-/// at its end t_k + t_f, a hold's line at its window's end, a detumble's at its start (its own
-/// seconds left out: lambda t g, ~1e-9 of g). Gas spent later leaks longer before it goes, so
+/// at its end t_k + t_f (+ a_c t_c, its last closing ramp), a hold's line at its window's end, a
+/// detumble's at its end, its start + DetumbleDuration (until issue 22's detumble ramps at its
+/// start: gas spent before it goes leaks less, so its own seconds were under-counted, lambda t g
+/// of the leak). Gas spent later leaks longer before it goes, so
 ///   m(T) >= m_i exp(-lambda T) - sum_k g_k exp(-lambda (T - t_k))          (GasLeftWithLeak)
 /// (and a jet's cold tank, at a lower pressure than T_i's, leaks less). The load with the leak is
 /// the m_i = (G + L) / (1 - x_m) (eq. 4.51 with G + L, G = sum g_k) that leaves x_m m_i at T by it:

@@ -34,6 +34,7 @@
 /// alpha (int s a_2 - int s a_1) once both pulses are over and their areas equal.)
 
 #include <algorithm>
+#include <cmath>
 
 namespace coldgas {
 
@@ -68,6 +69,23 @@ inline double PulseEffectiveTime(const ValveTiming& valve, double command_s) {
   const double t_o = valve.opening_time_s, t_c = valve.closing_time_s;
   if (command_s >= t_o) return command_s - 0.5 * t_o + 0.5 * t_c;
   return command_s * command_s / (2.0 * t_o) * (1.0 + t_c / t_o);
+}
+
+/// The command t_cmd whose pulse has the effective time t_e (PulseEffectiveTime's inverse): t_e >=
+/// (t_o + t_c)/2 (t_cmd >= t_o): t_e + t_o/2 - t_c/2; below: t_o sqrt(2 t_e / (t_o + t_c)). With t_o =
+/// 0 no pulse is shorter than the closing ramp's t_c/2: 0 below it.
+inline double CommandForEffectiveTime(const ValveTiming& valve, double effective_s) {
+  const double t_o = valve.opening_time_s, t_c = valve.closing_time_s;
+  if (effective_s >= 0.5 * (t_o + t_c)) return effective_s + 0.5 * t_o - 0.5 * t_c;
+  if (t_o == 0.0) return 0.0;
+  return t_o * std::sqrt(2.0 * effective_s / (t_o + t_c));
+}
+
+/// How long a pulse of effective time t_e lasts, from its open command to the valve shut: its
+/// command and its closing ramp, t_cmd + a_c t_c (t_e itself with instantaneous valves).
+inline double PulseDuration(const ValveTiming& valve, double effective_s) {
+  const double command_s = CommandForEffectiveTime(valve, effective_s);
+  return command_s + ClosingDuration(valve, command_s);
 }
 
 /// A nozzle's impulse over one pulse of t_cmd at thrust F [N s]: F t_e.

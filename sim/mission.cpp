@@ -580,7 +580,8 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
       // The wall's film at the detumble's start (a detumble at t = 0 follows no gap that set it).
       if (plant.wall) context.film = plant.wall->Film(plant.tank, context.x.data());
       const ActivityOutcome outcome = f.activity->Fly(context, event.start_s, next_s);
-      spent.push_back({event.start_s, budget[static_cast<std::size_t>(event.entry)].gas_kg});
+      // By its end (the budget's: start + DetumbleDuration, models/budget.hpp TimelineLeakGas).
+      spent.push_back({event.start_s + DetumbleDuration(budget_inputs, m), budget[static_cast<std::size_t>(event.entry)].gas_kg});
       tally(event.entry, outcome);
       if (ran_out) break;
       hold_where_it_is();
@@ -667,7 +668,7 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
   if (plant.leak) {
     // With the leak, the budget's bound (models/budget.hpp TimelineLeakGas): the load decays as
     // m_0 exp(-mdot_0 t / m_0) at T_i, each closed form flown spent at the latest time it can be
-    // (a slew's at its end, a hold's at its window's end or the timeline's, a detumble's at its start).
+    // (a slew's at its end, a hold's at its window's end or the timeline's, a detumble's at its end).
     for (std::size_t e = 0; e < timeline.size(); ++e) {
       const Maneuver& m = timeline[e];
       if (m.kind != ManeuverKind::kHold || !(m.start_s < end.time_s)) continue;

@@ -419,6 +419,59 @@ TEST(TimelineReplay, ALeakOnlyTimelineEndsWithTheExponential) {
   }
 }
 
+// A detumble's gas in the leak's budget (models/budget.hpp TimelineLeakGas, issue 22): spent by its
+// end, start + DetumbleDuration, as a slew's m_s by its end and a hold's line by its window's end.
+// A detumble at t = 0 of 20 deg/s about the axis to 0.05 deg/s (T_d = I delta_omega / ((N_b/2) F_e
+// R_a) ~ 60 s, g = 15 g), then four slews, a leak of 0.05 scc/s over half a day, no margin; with
+// valve ramps of 0.3 ms / 0.5 ms too (this hardware's coast t_d is ~1 ms: the closing ramp must
+// end before the second jet opens). The
+// flown detumble ends at the budget's time within 1e-6 of it (the regulated thrust is the
+// design's F_e: only the witness's root and, with ramps, the closed form's jets). Between the
+// activities the replay's tank is at T_i ("equilibrium" re-warming), so the budget's bound
+// (timeline_end's closed form, models/budget.hpp GasLeftWithLeak) differs from the replay only over
+// the jets, where the replay spends its gas along them and its cold tank leaks less (p ~ m^k
+// while a jet expands it): the replay leaks about lambda T_d (m_0 - (k/2) g) over the detumble,
+// the budget lambda T_d m_0. So the replay is at or above the bound, within lambda T_d g + mdot_0
+// sum t_f of it (the detumble's over-count and the slews'), and its leak at most the budget's L
+// (design.leaked_gas_kg). Spent at its start (until issue 22's detumble ramps), the budget leaked
+// lambda T_d (m_0 - g) over it, below the replay's: the replay ~0.3 lambda T_d g below the bound
+// and above L (the build before: 5.1e-7 kg below it, its leak 3.9804e-4 kg above L = 3.9754e-4 kg;
+// now 1.39e-6 kg above it, against lambda T_d g = 2.1e-6 kg, the leak 3.982e-4 kg of L = 3.996e-4 kg).
+TEST(TimelineReplay, ADetumbleSpendsItsGasByItsEndInTheLeaksBudget) {
+  const std::string entries =
+      "[[maneuver]]\nkind = \"detumble\"\ninitial_rate_deg_per_s = [0.0, 0.0, 20.0]\nrate_threshold_deg_per_s = 0.05\n"
+      "[[maneuver]]\nkind = \"slew\"\nangle_deg = 10.0\ncount = 4\nstart_day = 0.1\ninterval_s = 3600.0\n";
+  const std::vector<std::string> leak = {"tank.leak_rate_scc_per_s=0.05", "mission.duration_days=0.5",
+                                         "mission.gas_margin_fraction=0"};
+  std::vector<std::string> ramps = leak;
+  ramps.insert(ramps.end(), {"thrusters.valve_opening_time_s=0.0003", "thrusters.valve_closing_time_s=0.0005"});
+  for (const std::vector<std::string>& overrides : {leak, ramps}) {
+    SCOPED_TRACE(overrides.size() == leak.size() ? "instantaneous valves" : "valve ramps");
+    const Flown f = FlyTimelineText(OneAxisHardwareWith(entries), overrides);
+    ASSERT_EQ(f.result.termination, Termination::kScheduleCompleted) << f.result.termination_message;
+    ASSERT_EQ(f.recorder.activities.size(), 1u);
+    const ActivityOutcome& detumble = f.recorder.activities[0];
+    ASSERT_TRUE(detumble.completed);
+    const BudgetInputs in = TimelineBudgetInputs(f.scenario, f.design, f.scenario.simulation.inertia_tensor_kgm2);
+    const double budget_s = DetumbleDuration(in, f.scenario.timeline[0]);
+    EXPECT_NEAR(detumble.time_to_threshold_s / budget_s, 1.0, 1e-6) << detumble.time_to_threshold_s << " s vs " << budget_s;
+    const double m0_kg = f.result.initial.gas_mass_kg, end_kg = f.result.end_state.gas_mass_kg;
+    const double mdot0 = LeakMassFlow(0.05, PerfectGasStandardDensity(f.scenario.gas.gas_constant_J_per_kgK));
+    const double lambda = mdot0 / m0_kg;
+    double slews_s = 0.0;
+    for (const CorrectionRecord& row : f.recorder.rows) slews_s += 2.0 * row.firing_time_s + row.coast_time_s;
+    ASSERT_TRUE(f.result.timeline_end.has_value());
+    const double bound_kg = f.result.timeline_end->closed_form_gas_mass_kg;
+    EXPECT_GE(end_kg, bound_kg);
+    EXPECT_LE(end_kg - bound_kg, lambda * budget_s * detumble.gas_kg + mdot0 * slews_s);
+    EXPECT_LE(f.result.leaked_gas_kg, f.design.leaked_gas_kg);
+    std::printf("detumble in the leak's budget: T_d %.9f s (budget %.9f s), g %.6g kg, end %.12g kg, bound %.12g kg "
+                "(end - bound %.3g kg, lambda T_d g %.3g kg), leaked %.9g kg of L %.9g kg\n",
+                detumble.time_to_threshold_s, budget_s, detumble.gas_kg, end_kg, bound_kg, end_kg - bound_kg,
+                lambda * budget_s * detumble.gas_kg, f.result.leaked_gas_kg, f.design.leaked_gas_kg);
+  }
+}
+
 // A timeline sized with a leak is supported, and flown with twice the leak it is not (issue 22;
 // models/budget.hpp TimelineLeakGas). timeline_slews.toml (three years, 1406 slews, whose closed
 // form is the replay's to 1e-9) with 0.005 scc/s and no margin: the budget's leak L = 0.28 kg of
