@@ -17,8 +17,9 @@
 /// mass_floor, thrust_cutoff; closed loop's turn_stopped (the rate about the axis falling through
 /// zero in the second jet; with a closing ramp, the rate the ramp would leave: see
 /// BrakingWitness); the wall's convection_turbulent; with a timeline's hold or detumble
-/// (activity_witnesses), the activity's three, one per body axis (a detumble's momentum floor, a
-/// hold's firing region: ActivityWitness).
+/// (activity_witnesses), the activity's three, one per body axis (a detumble's momentum floor, with
+/// a closing ramp the momentum the ramp would leave: FloorMomentum; a hold's firing region:
+/// ActivityWitness).
 ///
 /// A hold's or a detumble's jet or coast (context.activity active, sim/context.hpp ActivityJets):
 /// the couples about the firing body axes instead of the correction's, the tank's outflow that
@@ -305,10 +306,14 @@ class Plant final : public OdeSystem {
       hold_error_ = attitude->HoldError(*context_, x);
       hold_rate_ = attitude->BodyRate(x);
     }
-    // A detumble's jet with a closing ramp: the momentum that ramp leaves, once for the three axes.
+    // A detumble's jet with a closing ramp: the momentum that ramp leaves, once for the three axes
+    // (where any of them is watched: not on the closing ramp itself).
     if (activity_witness_ >= 0 && context_->activity.watch == ActivityJets::Watch::kMomentumFloor &&
         valve.timing.closing_time_s != 0.0) {
-      floor_momentum_ = FloorMomentum(t, x);
+      const auto first = watched_.begin() + activity_witness_;
+      if (std::find(first, first + kActivityWitnesses, true) != first + kActivityWitnesses) {
+        floor_momentum_ = FloorMomentum(t, x);
+      }
     }
     for (std::size_t i = 0; i < count; ++i) g[i] = watched_[i] ? Value(static_cast<int>(i), t, x) : 1.0;
     return 0;
