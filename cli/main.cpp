@@ -94,7 +94,9 @@ Examples:
   coldgas simulate scenarios/examples/timeline_slews.toml --json   # a [[maneuver]] timeline of slews
   coldgas simulate scenarios/examples/copv_default.toml --set tank.heat_transfer=wall --set tank.wall_model=conduction
   tools/plot_pressure_decay.py run.h5 -o pressure.png --no-timeseries
-Valve ramps are phases of each jet (its closing ramp past the close command); a leak
+Valve ramps are phases of each jet (its closing ramp past the close command), a timeline's slews',
+holds' and detumbles' too; a jet the control ends (closed loop's braking, a detumble's) is held to
+thrusters.min_on_time_s at least; a leak
 (tank.leak_rate_scc_per_s) empties the tank in every phase, /corrections/leaked_gas_kg and --json
 leaked_gas_kg say how much. A [[maneuver]] timeline's slews fly in time order, each at its entry's
 t_1, angle and axis: one /corrections/ row per slew, and per entry the replay's gas against its closed
@@ -326,7 +328,8 @@ Rows: {}.
 Each: corrections supported, gas left and tank pressure at correction N_c, and the initial load that
 supports exactly N_c. A [[maneuver]] timeline: each row flies the whole timeline once (slews
 supported, completed or the entry that failed, the gas at its end against m_f, each kind's gas; no
-load for exactly N_c); the valve ramps' row is not applicable to a timeline and says so.
+load for exactly N_c); the valve ramps' row flies its slews, holds and detumbles with the ramps
+(not applicable, saying why, where in open loop a slew's closing ramp outlasts its coast).
 Examples:
   coldgas assess scenarios/default.toml
   coldgas assess scenarios/default.toml --json)", coldgas::AssessRowsText()));

@@ -200,6 +200,7 @@ std::unique_ptr<Plant<Gas>> MakePlant(const Gas& gas, const SystemParams& params
   plant->feed.cutoff_pressure_Pa = CutoffPressure(plant->nozzle.law);
   plant->attitude = MakeAttitude(params, simulation, design);
   plant->valve.timing = {params.thrusters.valve_opening_time_s, params.thrusters.valve_closing_time_s};
+  plant->valve.min_on_time_s = params.thrusters.min_on_time_s;
   plant->free_rest = simulation.rest_attitude == RestAttitude::kFree;
   plant->relaxation = simulation.rewarming == RewarmingModel::kRelaxation;
   plant->rewarming_time_constant_s = simulation.rewarming_time_constant_s;
@@ -616,7 +617,8 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
       // The wall's film at the detumble's start (a detumble at t = 0 follows no gap that set it).
       if (plant.wall) context.film = plant.wall->Film(plant.tank, context.x.data());
       const ActivityOutcome outcome = f.activity->Fly(context, event.start_s, next_s);
-      spent.push_back({event.start_s, budget[static_cast<std::size_t>(event.entry)].gas_kg});
+      // By its end (the budget's: start + DetumbleDuration, models/budget.hpp TimelineLeakGas).
+      spent.push_back({event.start_s + DetumbleDuration(budget_inputs, m), budget[static_cast<std::size_t>(event.entry)].gas_kg});
       tally(event.entry, outcome);
       if (ran_out) break;
       hold_where_it_is();
@@ -703,7 +705,7 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
   if (plant.leak) {
     // With the leak, the budget's bound (models/budget.hpp TimelineLeakGas): the load decays as
     // m_0 exp(-mdot_0 t / m_0) at T_i, each closed form flown spent at the latest time it can be
-    // (a slew's at its end, a hold's at its window's end or the timeline's, a detumble's at its start).
+    // (a slew's at its end, a hold's at its window's end or the timeline's, a detumble's at its end).
     for (std::size_t e = 0; e < timeline.size(); ++e) {
       const Maneuver& m = timeline[e];
       if (m.kind != ManeuverKind::kHold || !(m.start_s < end.time_s)) continue;
