@@ -158,8 +158,9 @@ double DetumbleDuration(const BudgetInputs& in, const Maneuver& detumble);
 /// (and a jet's cold tank, at a lower pressure than T_i's, leaks less). The load with the leak is
 /// the m_i = (G + L) / (1 - x_m) (eq. 4.51 with G + L, G = sum g_k) that leaves x_m m_i at T by it:
 /// the root L in (0, mdot_0 T] (at L = 0 the right side is below x_m m_i, at L = mdot_0 T above,
-/// since m_i exp(-lambda T) >= m_i - mdot_0 T). With a margin, m_i (1 + margin) leaks less than L
-/// (lambda = mdot_0 / m_i smaller). 0 without a leak.
+/// since m_i exp(-lambda T) >= m_i - mdot_0 T). With a margin, m_i (1 + margin) leaks more than L
+/// (lambda = mdot_0 / m_i smaller: its pressure, and the leak with it, falls slower; at most
+/// mdot_0 T), which the margin's own gas covers. 0 without a leak.
 struct TimedGas {
   double time_s = 0.0;  // mission time it is spent by
   double gas_kg = 0.0;
