@@ -28,6 +28,7 @@ endif()
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # zlib1g-dev: HDF5's deflate, and io/hdf5_file.cpp's chunks
 # Static HDF5 and SUNDIALS in the executables (issue 24): Debian's libhdf5.so brings ~30 libraries
 # (libcurl, OpenSSL, GnuTLS, Kerberos, LDAP, ... for the read-only S3 driver, which coldgas never
 # uses) that every process would load and relocate; the archives of libhdf5-dev and

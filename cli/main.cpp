@@ -5,8 +5,6 @@
 ///   command line, an -o path that cannot be written), 3 no solution of the model, 4 numerical
 ///   failure, 1 anything else: a file or standard output that could not be written.
 
-#include <malloc.h>
-
 #include <cerrno>
 #include <charconv>
 #include <cstdint>
@@ -498,13 +496,8 @@ Examples:
 }  // namespace
 
 int main(int argc, char** argv) {
-  // HDF5 compresses each chunk of a result file with zlib's compress2(), which takes about 256 KB
-  // of working memory and frees it again; with glibc's default trim threshold (128 KB) every free
-  // gave that memory back to the kernel and the next chunk faulted it in anew: at 10^5
-  // corrections 21 000 page faults and 0.6 s of system time, 2/3 of the writing. Keep up to
-  // 64 MB of freed heap instead (bench/process_bench.sh).
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   coldgas::RemoveTemporariesOnSignals();  // SIGINT, SIGTERM, SIGHUP during a write leave no .tmp
   coldgas::IgnoreFileSizeSignal();        // past ulimit -f a write fails (exit 1), no .tmp left
+  coldgas::SkipHdf5CloseAtExit();         // every file is closed before its rename
   return FinishStandardOutput(Run(argc, argv));
 }

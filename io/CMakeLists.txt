@@ -2,18 +2,19 @@
 # the size JSON and report, the HTML report and its SVG plots, output paths that are complete or
 # absent (docs/results-format.md).
 # HDF5 for the writers (CMakeLists.txt, COLDGAS_STATIC_DEPENDENCIES): the archive where an
-# executable links them, the shared library elsewhere (the Python module).
+# executable links them, the shared library elsewhere (the Python module); with it zlib, which
+# io/hdf5_file.cpp (ChunkWriter) calls itself to deflate the chunks HDF5's filter would.
 add_library(coldgas_hdf5 INTERFACE)
 add_library(coldgas::hdf5 ALIAS coldgas_hdf5)
 if(COLDGAS_STATIC_DEPENDENCIES)
   set(coldgas_executable "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
   target_link_libraries(coldgas_hdf5 INTERFACE
     "$<${coldgas_executable}:${coldgas_hdf5_archive};${coldgas_sz_archive};${coldgas_aec_archive};${coldgas_z_archive};${CMAKE_DL_LIBS};m>"
-    "$<$<NOT:${coldgas_executable}>:hdf5::hdf5>" Threads::Threads)
+    "$<$<NOT:${coldgas_executable}>:hdf5::hdf5;ZLIB::ZLIB>" Threads::Threads)
   target_include_directories(coldgas_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS})
   target_compile_definitions(coldgas_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 else()
-  target_link_libraries(coldgas_hdf5 INTERFACE hdf5::hdf5)
+  target_link_libraries(coldgas_hdf5 INTERFACE hdf5::hdf5 ZLIB::ZLIB)
 endif()
 
 add_library(coldgas_io

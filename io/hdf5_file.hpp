@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/output_file.hpp"
@@ -43,8 +44,9 @@ class Handle {
 /// succeeds. Create every dataset with CreateDataset, and Close() after every other object.
 class Hdf5File {
  public:
-  /// Creates `path`, which must not exist (a temporary), with the file access properties `access`.
-  explicit Hdf5File(const std::string& path, hid_t access = H5P_DEFAULT);
+  /// Creates `path`, which must not exist (a temporary), with the file access properties `access`
+  /// and the file creation properties `create`.
+  explicit Hdf5File(const std::string& path, hid_t access = H5P_DEFAULT, hid_t create = H5P_DEFAULT);
   Hdf5File(const Hdf5File&) = delete;
   Hdf5File& operator=(const Hdf5File&) = delete;
   ~Hdf5File() { Close(); }
@@ -59,13 +61,53 @@ class Hdf5File {
   /// converted in strips of this size.
   hid_t transfer() const { return transfer_.get(); }
   static constexpr std::size_t kConversionBufferBytes = 64 * 1024;
+  /// A scalar dataspace, and the fixed-length UTF-8 string type of `size` bytes, made once for
+  /// the file's many scalar datasets and attributes (each made anew was 1.4 M of the default
+  /// mission's 48 M instructions, issue 24). Not file objects: they may outlive the file.
+  hid_t scalar_space();
+  hid_t string_type(std::size_t size);
   /// Closes the file; false when HDF5 could not write all of it.
   bool Close();
 
  private:
   Handle transfer_;
+  Handle scalar_space_;
+  std::vector<std::pair<std::size_t, Handle>> string_types_;  // by size
   Handle file_;
   Handle keeper_;  // the first dataset, again: its close is the file's real close
+};
+
+/// Writes whole chunks of chunked datasets with H5Dwrite_chunk, each chunk made here as HDF5's
+/// filter pipeline makes it (issue 24): the values converted to the file type by HDF5 (H5Tconvert,
+/// as H5Dwrite converts them), the elements past the end filled with zero bytes (HDF5's default
+/// fill value), then, for a compressed dataset, byte-shuffled as HDF5's shuffle filter does
+/// (H5Zshuffle.c) and deflated as its deflate filter does (H5Zdeflate.c: zlib's compress2 at the
+/// dataset's level, into ceil(1.001 n) + 12 bytes, the filter skipped where that is too small).
+/// The same bytes reach the file; what changes is the cost: one zlib stream, reset for each chunk
+/// (deflateReset: "equivalent to deflateEnd followed by deflateInit", zlib.h), instead of
+/// compress2's 256 KiB allocated and cleared for each chunk, and no pass through HDF5's chunk
+/// cache and filter pipeline. Throws FileWriteError.
+class ChunkWriter {
+ public:
+  /// `deflate_level`: the level the compressed datasets' creation properties give H5Pset_deflate.
+  explicit ChunkWriter(int deflate_level);
+  ~ChunkWriter();
+  ChunkWriter(const ChunkWriter&) = delete;
+  ChunkWriter& operator=(const ChunkWriter&) = delete;
+  /// Writes `count` values of `memory_type` at `values` as the chunk of `chunk_elements` elements
+  /// (in row-major order) at `offset` (a chunk's first element) of `dataset`, whose type is
+  /// `file_type`, whose extent already takes them in, and whose filters are shuffle then deflate
+  /// at this writer's level (`compressed`) or none.
+  void Write(hid_t dataset, hid_t file_type, hid_t memory_type, const hsize_t* offset, std::size_t chunk_elements,
+             const void* values, std::size_t count, bool compressed, const std::string& name);
+
+ private:
+  struct Stream;
+  /// Deflates `bytes` bytes at `chunk` into deflated_: the size, or 0 where they do not fit.
+  std::size_t Deflate(const unsigned char* chunk, std::size_t bytes, const std::string& name);
+  int level_;
+  Stream* stream_ = nullptr;  // zlib's, made at the first compressed chunk
+  std::vector<unsigned char> converted_, shuffled_, deflated_;
 };
 
 /// Silences HDF5's own error-stack printing while it lives, and for good when it ends by an
@@ -97,6 +139,8 @@ hid_t Check(hid_t result, const char* call, const std::string& what);
 
 Handle MakeGroup(hid_t parent, const std::string& name);
 void WriteStringAttribute(hid_t object, const std::string& name, const std::string& value);
+/// The same, with the scalar space and the string type of `file` (Hdf5File::string_type).
+void WriteStringAttribute(Hdf5File& file, hid_t object, const std::string& name, const std::string& value);
 void WriteStringsAttribute(hid_t object, const std::string& name, const std::vector<std::string>& values);
 void WriteIntAttribute(hid_t object, const std::string& name, std::int64_t value);  // 64-bit scalar
 void WriteRealAttribute(hid_t object, const std::string& name, double value);  // 64-bit IEEE scalar

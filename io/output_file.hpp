@@ -60,6 +60,14 @@ void IgnoreFileSizeSignal();
 /// then end the process by the same signal. Called once by main().
 void RemoveTemporariesOnSignals();
 
+/// From now on HDF5 does not close itself when the process exits (H5dont_atexit, in
+/// io/hdf5_file.cpp): called once by main(), before HDF5's first use. Every file is closed
+/// before it is renamed into place, so what the exit handler did besides was give HDF5's memory
+/// back just before the process does (1.8 M of the default simulate -o's 48 M instructions,
+/// issue 24); and a file whose close failed, which HDF5 1.10 keeps open, is no longer closed a
+/// second time at exit.
+void SkipHdf5CloseAtExit();
+
 /// A temporary name beside the file `target` names (ResolveOutputPath), .NAME.PID.N.tmp, to write
 /// to. Commit() renames it onto that file; the destructor removes it unless committed. Creating
 /// one removes the stale temporaries of the same file (see above).

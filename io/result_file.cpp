@@ -31,14 +31,18 @@ constexpr hsize_t kTimeseriesChunkRows = 16384;
 // the raw size against 17.8 % at level 4, for half the instructions (4.9 k a correction instead
 // of 9.7 k, callgrind, simulate -o of the default mission; bench/mission_bench.cpp).
 constexpr unsigned kDeflateLevel = 1;
+constexpr std::size_t kMetadataCacheBytes = 32 * 1024;  // see FileAccess
+// The chunk index's B-tree nodes hold 2 x 4 chunks instead of HDF5's 2 x 32 (H5Pset_istore_k): a
+// table of the default mission has one chunk, and each node is allocated, cleared and kept at its
+// full size (~10 KiB at 32). A 10^5-correction table (25 chunks of 4096 rows) is two levels deep.
+constexpr unsigned kChunkIndexHalfNode = 4;
 
 template <typename T>
 void WriteScalar(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
                  const std::string& unit) {
-  Handle space(Check(H5Screate(H5S_SCALAR), "H5Screate", "create a scalar space"), H5Sclose);
-  Handle dataset = file.CreateDataset(group, name, file_type, space.get());
+  Handle dataset = file.CreateDataset(group, name, file_type, file.scalar_space());
   Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, file.transfer(), &value), "H5Dwrite", "write dataset " + name);
-  WriteStringAttribute(dataset.get(), "unit", unit);
+  WriteStringAttribute(file, dataset.get(), "unit", unit);
 }
 
 /// The chunk of the per-correction tables: the power of two at or above the scheduled
@@ -56,13 +60,14 @@ class Column {
  public:
   /// `create` and `access`: the table's dataset creation (chunks, filters) and access properties.
   Column(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, bool integer, const std::string& unit,
-         hsize_t chunk_rows, hid_t create, hid_t access)
-      : name_(name), integer_(integer), chunk_rows_(chunk_rows), transfer_(file.transfer()) {
+         hsize_t chunk_rows, hid_t create, ChunkWriter& chunks, bool compressed)
+      : name_(name), file_type_(file_type), integer_(integer), compressed_(compressed), chunk_rows_(chunk_rows),
+        chunks_(chunks) {
     const hsize_t initial = 0;
     const hsize_t maximum = H5S_UNLIMITED;
     Handle space(Check(H5Screate_simple(1, &initial, &maximum), "H5Screate_simple", "create a space"), H5Sclose);
-    dataset_ = file.CreateDataset(group, name, file_type, space.get(), create, access);
-    WriteStringAttribute(dataset_.get(), "unit", unit);
+    dataset_ = file.CreateDataset(group, name, file_type, space.get(), create);
+    WriteStringAttribute(file, dataset_.get(), "unit", unit);
     if (integer_) integers_.reserve(chunk_rows_); else reals_.reserve(chunk_rows_);
   }
 
@@ -76,20 +81,20 @@ class Column {
     if (integers_.size() >= chunk_rows_) Flush();
   }
 
+  /// Writes the rows pushed since the last flush as one chunk (a whole one but for the last).
   /// Throws FileWriteError: it runs inside OnCorrection, OnEvent and OnSample too.
   void Flush() {
     const hsize_t count = integer_ ? integers_.size() : reals_.size();
     if (count == 0) return;
     const hsize_t size = written_ + count;
     Check(H5Dset_extent(dataset_.get(), &size), "H5Dset_extent", "extend " + name_);
-    Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
-    Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written_, nullptr, &count, nullptr),
-          "H5Sselect_hyperslab", "select in " + name_);
-    Handle memory_space(Check(H5Screate_simple(1, &count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
-    const herr_t status =
-        integer_ ? H5Dwrite(dataset_.get(), H5T_NATIVE_INT64, memory_space.get(), file_space.get(), transfer_, integers_.data())
-                 : H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), transfer_, reals_.data());
-    Check(status, "H5Dwrite", "write " + name_);
+    if (integer_) {
+      chunks_.Write(dataset_.get(), file_type_, H5T_NATIVE_INT64, &written_, chunk_rows_, integers_.data(), count,
+                    compressed_, name_);
+    } else {
+      chunks_.Write(dataset_.get(), file_type_, H5T_NATIVE_DOUBLE, &written_, chunk_rows_, reals_.data(), count,
+                    compressed_, name_);
+    }
     written_ = size;
     integers_.clear();
     reals_.clear();
@@ -98,10 +103,12 @@ class Column {
 
  private:
   std::string name_;
+  hid_t file_type_;
   bool integer_;
+  bool compressed_;  // shuffle + deflate
   hsize_t chunk_rows_;
-  hid_t transfer_;  // the file's (Hdf5File::transfer)
-  hsize_t written_ = 0;
+  ChunkWriter& chunks_;
+  hsize_t written_ = 0;  // always a multiple of chunk_rows_ until the last flush
   Handle dataset_;
   std::vector<double> reals_;
   std::vector<std::int64_t> integers_;
@@ -110,21 +117,23 @@ class Column {
 /// One extendible N x width dataset of reals (the samples' vector fields), a chunk at a time.
 class MatrixColumn {
  public:
-  MatrixColumn(Hdf5File& file, hid_t group, const sim::RecordVectorField<sim::Sample>& field, hsize_t chunk_rows)
-      : name_(field.name), width_(static_cast<hsize_t>(field.width)), chunk_rows_(chunk_rows) {
+  MatrixColumn(Hdf5File& file, ChunkWriter& chunks, hid_t group, const sim::RecordVectorField<sim::Sample>& field,
+               hsize_t chunk_rows)
+      : name_(field.name), width_(static_cast<hsize_t>(field.width)), chunk_rows_(chunk_rows), chunks_(chunks) {
     const hsize_t initial[2] = {0, width_};
     const hsize_t maximum[2] = {H5S_UNLIMITED, width_};
     Handle space(Check(H5Screate_simple(2, initial, maximum), "H5Screate_simple", "create a space"), H5Sclose);
     Handle create(Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose);
     const hsize_t chunk[2] = {chunk_rows_, width_};
     Check(H5Pset_chunk(create.get(), 2, chunk), "H5Pset_chunk", "chunk " + name_);
-    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    compressed_ = H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0;
+    if (compressed_) {
       Check(H5Pset_shuffle(create.get()), "H5Pset_shuffle", "shuffle " + name_);
       Check(H5Pset_deflate(create.get(), kDeflateLevel), "H5Pset_deflate", "compress " + name_);
     }
     dataset_ = file.CreateDataset(group, name_, H5T_IEEE_F64LE, space.get(), create.get());
-    WriteStringAttribute(dataset_.get(), "unit", field.unit);
-    if (field.description != nullptr) WriteStringAttribute(dataset_.get(), "description", field.description);
+    WriteStringAttribute(file, dataset_.get(), "unit", field.unit);
+    if (field.description != nullptr) WriteStringAttribute(file, dataset_.get(), "description", field.description);
     values_.reserve(chunk_rows_ * width_);
   }
   void Push(const sim::RecordVectorField<sim::Sample>& field, const sim::Sample& sample) {
@@ -132,19 +141,15 @@ class MatrixColumn {
     field.values(sample, values_.data() + values_.size() - width_);
     if (values_.size() >= chunk_rows_ * width_) Flush();
   }
+  /// The rows pushed since the last flush as one chunk, as Column::Flush.
   void Flush() {
     const hsize_t rows = values_.size() / width_;
     if (rows == 0) return;
     const hsize_t size[2] = {written_ + rows, width_};
     Check(H5Dset_extent(dataset_.get(), size), "H5Dset_extent", "extend " + name_);
-    Handle file_space(Check(H5Dget_space(dataset_.get()), "H5Dget_space", "get the space of " + name_), H5Sclose);
-    const hsize_t start[2] = {written_, 0};
-    const hsize_t count[2] = {rows, width_};
-    Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "H5Sselect_hyperslab",
-          "select in " + name_);
-    Handle memory_space(Check(H5Screate_simple(2, count, nullptr), "H5Screate_simple", "create a space"), H5Sclose);
-    Check(H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, values_.data()),
-          "H5Dwrite", "write " + name_);
+    const hsize_t offset[2] = {written_, 0};
+    chunks_.Write(dataset_.get(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, offset, chunk_rows_ * width_, values_.data(),
+                  values_.size(), compressed_, name_);
     written_ += rows;
     values_.clear();
   }
@@ -154,6 +159,8 @@ class MatrixColumn {
   std::string name_;
   hsize_t width_;
   hsize_t chunk_rows_;
+  ChunkWriter& chunks_;
+  bool compressed_ = false;  // shuffle + deflate
   hsize_t written_ = 0;
   Handle dataset_;
   std::vector<double> values_;
@@ -183,25 +190,23 @@ void Append(const std::vector<Column*>& columns, std::span<const sim::RecordFiel
 /// A group of equal-length columns.
 class Table {
  public:
-  Table(Hdf5File& file, const std::string& group, hsize_t chunk_rows, bool compress)
-      : file_(file), group_(MakeGroup(file.get(), group)), chunk_rows_(chunk_rows) {
+  Table(Hdf5File& file, ChunkWriter& chunks, const std::string& group, hsize_t chunk_rows, bool compress)
+      : file_(file), chunks_(chunks), group_(MakeGroup(file.get(), group)), chunk_rows_(chunk_rows),
+        compressed_(compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
     // One set of properties for all the table's columns.
     Check(H5Pset_chunk(create_.get(), 1, &chunk_rows), "H5Pset_chunk", "chunk " + group);
-    if (compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    if (compressed_) {
       Check(H5Pset_shuffle(create_.get()), "H5Pset_shuffle", "shuffle " + group);
       Check(H5Pset_deflate(create_.get(), kDeflateLevel), "H5Pset_deflate", "compress " + group);
     }
-    // Every chunk is written once, whole: a chunk cache would only hold memory (1 MB a dataset).
-    Check(H5Pset_chunk_cache(access_.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
-          "H5Pset_chunk_cache", "set the chunk cache of " + group);
   }
   Column& Real(const std::string& name, const std::string& unit) {
     return columns_.emplace_back(file_, group_.get(), name, H5T_IEEE_F64LE, false, unit, chunk_rows_, create_.get(),
-                                 access_.get());
+                                 chunks_, compressed_);
   }
   Column& Integer(const std::string& name, hid_t file_type, const std::string& unit) {
-    return columns_.emplace_back(file_, group_.get(), name, file_type, true, unit, chunk_rows_, create_.get(),
-                                 access_.get());
+    return columns_.emplace_back(file_, group_.get(), name, file_type, true, unit, chunk_rows_, create_.get(), chunks_,
+                                 compressed_);
   }
   /// One column per field of a record, in the table's order (sim/records.hpp).
   template <typename Record>
@@ -211,8 +216,8 @@ class Table {
       Column& column = field.type == sim::ColumnType::kReal
                            ? Real(field.name, field.unit)
                            : Integer(field.name, IntegerFileType(field.type), field.unit);
-      if (field.codes != nullptr) WriteStringAttribute(column.id(), "codes", field.codes);
-      if (field.description != nullptr) WriteStringAttribute(column.id(), "description", field.description);
+      if (field.codes != nullptr) WriteStringAttribute(file_, column.id(), "codes", field.codes);
+      if (field.description != nullptr) WriteStringAttribute(file_, column.id(), "description", field.description);
       columns.push_back(&column);
     }
     return columns;
@@ -229,12 +234,40 @@ class Table {
 
  private:
   Hdf5File& file_;
+  ChunkWriter& chunks_;
   Handle group_;
   hsize_t chunk_rows_;
+  bool compressed_;
   Handle create_{Check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", "create properties"), H5Pclose};
-  Handle access_{Check(H5Pcreate(H5P_DATASET_ACCESS), "H5Pcreate", "create properties"), H5Pclose};
   std::deque<Column> columns_;  // a deque: the Column& handed out stay valid as it grows
 };
+
+/// The file access properties (issue 24: each measured by bench/process_bench.sh). A reader sees
+/// the same file; what changes is what HDF5 keeps in memory while writing it, whose first touch
+/// of each page is a page fault:
+/// - A metadata cache of kMetadataCacheBytes, fixed, instead of HDF5's adaptive one of 2 MiB: with
+///   that, every object header, B-tree node and local heap written stays in memory, decoded, until
+///   the file closes (some 3 MiB for the default mission's ~180 objects). A /sizing/ dataset is
+///   written once and never read back, so it can leave the cache as soon as the next ones need
+///   the room; 32 KiB still holds every table's header and chunk index between two chunks (a
+///   10^5-correction replay reads none back).
+/// - No chunk cache (0 bytes): every chunk is written once, whole, by ChunkWriter.
+Handle FileAccess() {
+  Handle access(Check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "make access properties"), H5Pclose);
+  Check(H5Pset_cache(access.get(), 0, 0, 0, 0.75), "H5Pset_cache", "set the chunk cache");
+  H5AC_cache_config_t cache{};
+  cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  Check(H5Pget_mdc_config(access.get(), &cache), "H5Pget_mdc_config", "read the metadata cache");
+  cache.set_initial_size = true;
+  cache.initial_size = kMetadataCacheBytes;
+  cache.min_size = kMetadataCacheBytes;
+  cache.max_size = kMetadataCacheBytes;
+  cache.incr_mode = H5C_incr__off;
+  cache.flash_incr_mode = H5C_flash_incr__off;
+  cache.decr_mode = H5C_decr__off;
+  Check(H5Pset_mdc_config(access.get(), &cache), "H5Pset_mdc_config", "size the metadata cache");
+  return access;
+}
 
 /// The unit of a criterion's value and limit, from the criteria table (models/criteria.hpp).
 std::string CriterionUnit(const std::string& criterion) {
@@ -265,9 +298,9 @@ void WriteJsonGroup(Hdf5File& file, hid_t group, const nlohmann::json& object, c
         if (!joined.empty()) joined.push_back('\n');
         joined.append(item.is_string() ? item.get<std::string>() : JsonText(item));
       }
-      WriteStringAttribute(group, key, joined);
+      WriteStringAttribute(file, group, key, joined);
     } else if (value.is_string()) {
-      WriteStringAttribute(group, key, value.get<std::string>());
+      WriteStringAttribute(file, group, key, value.get<std::string>());
     } else if (value.is_boolean()) {
       WriteScalar<std::int8_t>(file, group, key, H5T_STD_I8LE, H5T_NATIVE_INT8, value.get<bool>() ? 1 : 0, "1");
     } else if (value.is_number_integer()) {
@@ -307,6 +340,7 @@ struct ResultFileWriter::Impl {
   // last, see Hdf5File), then the temporary is removed unless committed.
   TemporaryFile temporary;
   std::unique_ptr<Hdf5File> file;
+  ChunkWriter chunks{kDeflateLevel};  // every table's chunks
   std::unique_ptr<Table> corrections, closed_form, timeseries, events;
   std::unique_ptr<Table> hold, detumble;  // a timeline with a hold, with a detumble ([[maneuver]])
   std::unique_ptr<Table> hold_trace;      // simulation.hold_trace_day
@@ -354,7 +388,12 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
 
 void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& design, const nlohmann::json& sizing_json) {
   Impl& m = *impl_;
-  m.file = std::make_unique<Hdf5File>(m.temporary.path());
+  {
+    const Handle access = FileAccess();
+    const Handle create(Check(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate", "make creation properties"), H5Pclose);
+    Check(H5Pset_istore_k(create.get(), kChunkIndexHalfNode), "H5Pset_istore_k", "set the chunk index");
+    m.file = std::make_unique<Hdf5File>(m.temporary.path(), access.get(), create.get());
+  }
   m.initial_mass_kg = design.initial_gas_mass_kg;
   m.mass_per_correction_kg = design.gas_per_correction_kg;
   m.initial_pressure_Pa = design.initial_pressure_Pa;
@@ -368,39 +407,39 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
   }
 
   const hsize_t chunk_rows = CorrectionChunkRows(sim::ScheduledCorrections(scenario, scenario.simulation));
-  m.corrections = std::make_unique<Table>(file, "corrections", chunk_rows, true);
+  m.corrections = std::make_unique<Table>(file, m.chunks, "corrections", chunk_rows, true);
   m.leak = scenario.tank.leak_rate_scc_per_s > 0.0;
   m.correction_columns = m.corrections->Columns(sim::CorrectionFields(m.leak));
   if (!scenario.timeline.empty()) m.slew_columns = m.corrections->Columns(sim::TimelineSlewFields());
-  m.closed_form = std::make_unique<Table>(file, "closed_form", chunk_rows, true);
+  m.closed_form = std::make_unique<Table>(file, m.chunks, "closed_form", chunk_rows, true);
   m.closed_form_columns = m.closed_form->Columns(sim::ClosedFormFields());
-  WriteStringAttribute(m.closed_form->group(), "equations",
+  WriteStringAttribute(file, m.closed_form->group(), "equations",
                        "eq. 2.35-2.39 of INPE-3638 at each n; NaN where m_i - n m_s <= 0 (no gas left in the closed form)");
   if (scenario.simulation.output == OutputLevel::kFull) {
-    m.timeseries = std::make_unique<Table>(file, "timeseries", kTimeseriesChunkRows, true);
+    m.timeseries = std::make_unique<Table>(file, m.chunks, "timeseries", kTimeseriesChunkRows, true);
     m.sample_columns = m.timeseries->Columns(sim::SampleFields());
     if (scenario.simulation.attitude == AttitudeModel::kThreeAxis) {
       for (const auto& field : sim::SampleVectorFields()) {
-        m.sample_vectors.emplace_back(file, m.timeseries->group(), field, kTimeseriesChunkRows);
+        m.sample_vectors.emplace_back(file, m.chunks, m.timeseries->group(), field, kTimeseriesChunkRows);
       }
     }
   }
-  m.events = std::make_unique<Table>(file, "events", 256, false);
+  m.events = std::make_unique<Table>(file, m.chunks, "events", 256, false);
   m.event_columns = m.events->Columns(sim::EventFields());
   // A timeline's holds and detumbles (docs/results-format.md): only when it has them.
   const auto has = [&](ManeuverKind kind) {
     return std::any_of(scenario.timeline.begin(), scenario.timeline.end(), [&](const Maneuver& m) { return m.kind == kind; });
   };
   if (has(ManeuverKind::kHold)) {
-    m.hold = std::make_unique<Table>(file, "hold", 1024, true);
+    m.hold = std::make_unique<Table>(file, m.chunks, "hold", 1024, true);
     m.hold_columns = m.hold->Columns(sim::HoldDayFields(m.leak));
     if (scenario.simulation.hold_trace_day) {
-      m.hold_trace = std::make_unique<Table>(file, "hold_trace", 1024, true);
+      m.hold_trace = std::make_unique<Table>(file, m.chunks, "hold_trace", 1024, true);
       m.hold_trace_columns = m.hold_trace->Columns(sim::HoldTraceFields());
     }
   }
   if (has(ManeuverKind::kDetumble)) {
-    m.detumble = std::make_unique<Table>(file, "detumble", 16, false);
+    m.detumble = std::make_unique<Table>(file, m.chunks, "detumble", 16, false);
     m.detumble_columns = m.detumble->Columns(sim::DetumbleFields(m.leak));
   }
 }
