@@ -34,6 +34,21 @@
 # HDF5's 1 MiB saved 243 faults. Tried and not kept (no gain, callgrind and perf stat): the
 # core driver (one write at close), libver bounds 1.8 and 1.10, compact scalar datasets, no
 # object times, HDF5 free-list limits, glibc's hugetlb, top pad and mmap/trim thresholds.
+# Then (6ead792 -> h5w31), simulate -o of the default, callgrind and perf stat (a load of 9-14 on
+# the 2 cores, so instructions and page faults are the figures): 52.9 M instructions, 1149 faults
+# -> 46.8 M, ~850. Bought by, each measured alone on top of the previous: the chunks written whole
+# with H5Dwrite_chunk, shuffled and deflated by io/hdf5_file.cpp (ChunkWriter) with one zlib
+# stream reset per chunk, the same bytes as HDF5's filters (-1.6 M, -84 faults; compress2 had
+# 26 x 256 KiB to allocate and clear); the shuffle as word reads (-0.5 M); a 32 KiB metadata
+# cache instead of HDF5's 2 MiB one, which kept every object header, decoded, to the close
+# (-0.6 M, -150 faults; 8 KiB saves 70 faults more but re-reads the chunk indexes at 10^5
+# corrections, 1774 preads); chunk-index B-tree nodes of 8 chunks, not 64 (-118 faults); no chunk
+# cache through the file access properties rather than a copied access list a column (-0.8 M);
+# one scalar space and string type a size for the ~300 scalars and attributes (-1.4 M); no HDF5
+# close at exit (-1.8 M). Tried and not kept: evict-on-close (-175 faults but +3.3 M: its
+# per-close flush walks every cache entry), the core driver (+0.8 M, +60..280 faults: the image is
+# zeroed as it grows), meta/small-data block sizes (no change), libver 1.8 (+4 M), sym_k (none),
+# libdeflate 1.14 at level 1 for zlib (-3.1 M, but another dependency and other compressed bytes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
