@@ -80,6 +80,7 @@ coldgas_test(test_io coldgas::io
   scenario/scenario_schema_test.cpp
   scenario/scenario_bounds_test.cpp
   io/result_file_test.cpp
+  io/chunk_writer_test.cpp  # ChunkWriter's chunks against HDF5's own shuffle and deflate
   io/output_file_test.cpp
   scenario/toml_input_test.cpp
   io/sizing_report_test.cpp  # warnings (unit slips, real gas, thin wall) and criterion drivers
