@@ -23,6 +23,14 @@ if(COLDGAS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(COLDGAS_SANITIZE OR COLDGAS_FUZZ)
+  # The instrumented executables are not position-independent: a PIE's relative relocations
+  # (ASan's metadata of every global, the vtables) are applied by the dynamic loader at every
+  # start, about a third of the ~0.2 s of CPU an empty test process takes here, and ctest starts
+  # one process per test, and most CLI tests start the coldgas executable too. Same code, fixed
+  # addresses (the Release tree stays PIE).
+  add_link_options("$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>")
+endif()
 
 # Every dependency is a Debian 12 package (tools/setup.sh installs them); nothing is fetched.
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)

@@ -13,7 +13,7 @@ endforeach()
 function(coldgas_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)  # its own sources too (free_fuzzer's)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)  # the harness itself too
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -23,12 +23,18 @@ coldgas_fuzzer(set_fuzzer coldgas::scenario)
 coldgas_fuzzer(vary_fuzzer coldgas::studies)
 coldgas_fuzzer(blowdown_fuzzer coldgas::scenario)
 # The --free parser and its checks (app/optimize_study.cpp) without the rest of the command
-# line: its two sources and what they call, not coldgas::cli (HDF5, MPI and every command compiled
-# instrumented for one parser).
-coldgas_fuzzer(free_fuzzer coldgas::studies coldgas::spdlog nlohmann_json::nlohmann_json)
-target_sources(free_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/app/optimize_study.cpp
-               ${PROJECT_SOURCE_DIR}/app/arguments.cpp ${PROJECT_SOURCE_DIR}/io/sizing_report.cpp
-               ${PROJECT_SOURCE_DIR}/io/sizing_fields.cpp ${PROJECT_SOURCE_DIR}/app/optimize_run.cpp
-               ${PROJECT_SOURCE_DIR}/app/simulate_run.cpp)
-target_compile_definitions(free_fuzzer PRIVATE COLDGAS_VERSION="${PROJECT_VERSION}")
+# line: the application library's objects it calls, not coldgas::cli (every command linked for one
+# parser). Those six files carry the fuzzer's coverage in coldgas_app and coldgas_io themselves,
+# so they are compiled once in this tree (the tests link the same objects, the coverage hooks
+# no-ops there), not a second time for the harness; the linker takes from the two archives only
+# the objects they reach.
+set(coldgas_free_fuzzer_app_sources optimize_study.cpp arguments.cpp optimize_run.cpp simulate_run.cpp)
+set(coldgas_free_fuzzer_io_sources sizing_report.cpp sizing_fields.cpp)
+list(TRANSFORM coldgas_free_fuzzer_app_sources PREPEND ${PROJECT_SOURCE_DIR}/app/)
+list(TRANSFORM coldgas_free_fuzzer_io_sources PREPEND ${PROJECT_SOURCE_DIR}/io/)
+set_source_files_properties(${coldgas_free_fuzzer_app_sources} TARGET_DIRECTORY coldgas_app
+  PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+set_source_files_properties(${coldgas_free_fuzzer_io_sources} TARGET_DIRECTORY coldgas_io
+  PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+coldgas_fuzzer(free_fuzzer coldgas::app)
 add_custom_target(fuzzers DEPENDS scenario_fuzzer set_fuzzer vary_fuzzer blowdown_fuzzer free_fuzzer)

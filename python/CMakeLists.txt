@@ -10,6 +10,11 @@ endif()
 set_target_properties(coldgas_fmt coldgas_spdlog coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies coldgas_io coldgas_app
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Without pybind11's link-time optimisation (it adds -flto to a Release module when
+# CMAKE_INTERPROCEDURAL_OPTIMIZATION is not set): it would optimise only this binding file across
+# itself, the libraries below are compiled without it, and it costs CI's build its time twice
+# (the intermediate code, then the optimisation at the link).
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(coldgas_python MODULE coldgas_module.cpp)
 set_target_properties(coldgas_python PROPERTIES OUTPUT_NAME coldgas
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -10,6 +10,10 @@ function(coldgas_test name library)
   # 5.0 s instead of 10.4 s (Release) and in 7.5 s instead of 15.6 s (ASan + UBSan); the suites
   # are about half of each CI build.
   target_compile_options(${name} PRIVATE -O0)
+  # Unity batches: a suite's files compiled a few at a time as one translation unit, so the
+  # headers they share (the layers', GoogleTest's, fmt's, the JSON library's) are parsed and their
+  # inline functions and templates instantiated and emitted once per batch, not once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${COLDGAS_TEST_UNITY_BATCH})
   # GoogleTest, fmt and nlohmann_json parsed once per suite, not once per file (a precompiled
   # header; the suites include them in most files): the suites are about half of each CI build.
   target_precompile_headers(${name} PRIVATE ${coldgas_test_headers})
@@ -24,6 +28,7 @@ function(coldgas_test name library)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 include(GoogleTest)
+set(COLDGAS_TEST_UNITY_BATCH 8 CACHE STRING "Test files per unity batch (0: a suite in one)")
 set(coldgas_test_headers <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp>
   <algorithm> <cmath> <filesystem> <fstream> <sstream> <string> <vector>)
 

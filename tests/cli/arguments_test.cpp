@@ -19,7 +19,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace arguments_test {
 
 std::string Refusal(const IntegerArgument& argument, ArgumentSource source, const std::string& text) {
   try {

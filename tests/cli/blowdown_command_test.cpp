@@ -23,7 +23,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace blowdown_command_test {
 
 namespace fs = std::filesystem;
 

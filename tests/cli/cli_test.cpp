@@ -17,7 +17,7 @@
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
-namespace {
+namespace cli_test {
 
 struct RunResult {
   int status = -1;      // the exit status

@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-namespace {
+namespace command_line_numbers_test {
 
 struct RunResult {
   int status = -1;

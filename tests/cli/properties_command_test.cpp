@@ -19,7 +19,7 @@
 #include "models/real_gas.hpp"
 
 namespace coldgas {
-namespace {
+namespace properties_command_test {
 
 struct Outcome {
   int status = -1;

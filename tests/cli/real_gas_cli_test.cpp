@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-namespace {
+namespace real_gas_cli_test {
 
 struct RunResult {
   int status = -1;

@@ -24,7 +24,7 @@
 
 #include "io/html_report.hpp"
 
-namespace {
+namespace report_command_test {
 
 namespace fs = std::filesystem;
 

@@ -16,7 +16,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace size_command_test {
 
 const std::string kDefault = std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml";
 

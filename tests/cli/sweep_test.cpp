@@ -26,7 +26,7 @@
 #include "io/sweep_file.hpp"
 
 namespace coldgas {
-namespace {
+namespace sweep_test {
 
 namespace fs = std::filesystem;
 

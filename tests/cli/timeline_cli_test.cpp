@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 
 namespace coldgas {
-namespace {
+namespace timeline_cli_test {
 
 namespace fs = std::filesystem;
 const std::string kSource = COLDGAS_SOURCE_DIR;

@@ -17,7 +17,7 @@
 #include "io/output_file.hpp"
 
 namespace coldgas {
-namespace {
+namespace output_file_test {
 
 namespace fs = std::filesystem;
 

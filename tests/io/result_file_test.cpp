@@ -27,7 +27,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace result_file_test {
 
 namespace fs = std::filesystem;
 

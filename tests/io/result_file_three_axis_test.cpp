@@ -20,7 +20,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace result_file_three_axis_test {
 
 /// The dims of a dataset, and its values as doubles (row-major).
 std::vector<hsize_t> Dims(hid_t file, const char* path, std::vector<double>* values = nullptr) {

@@ -23,7 +23,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace sizing_report_test {
 
 const std::string kDefault = COLDGAS_SOURCE_DIR "/scenarios/default.toml";
 const std::string kMicrosat = COLDGAS_SOURCE_DIR "/scenarios/examples/microsat60.toml";
@@ -187,7 +187,7 @@ TEST(CriterionDriver, PassingCriteriaHaveNone) {
 }  // namespace coldgas
 
 namespace coldgas {
-namespace {
+namespace sizing_report_test {
 
 // The tank-diameter driver when the fill pressure is given (issue 26): it must not advise x_m
 // (a --set of x_m replaces the given p_i) nor p_0b (with p_i given, p_0b moves x_m and m_i, and

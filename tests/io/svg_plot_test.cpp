@@ -11,7 +11,7 @@
 #include <string>
 
 namespace coldgas {
-namespace {
+namespace svg_plot_test {
 
 std::size_t Count(const std::string& text, const std::string& part) {
   std::size_t n = 0;

@@ -17,7 +17,7 @@
 #include "models/real_gas.hpp"
 
 namespace coldgas {
-namespace {
+namespace blowdown_model_test {
 
 nlohmann::json HaqueData() {
   std::ifstream in(std::string(COLDGAS_SOURCE_DIR) + "/tests/data/haque1992_I1.json");
@@ -104,7 +104,7 @@ TEST(BlowdownModel, RatesCloseTheEnergyBalance) {
 }  // namespace coldgas
 
 namespace coldgas {
-namespace {
+namespace blowdown_model_test {
 
 /// The real gas's isentropic choked mass flux from (rho_0, T_0): the largest rho sqrt(2 (h_0 - h))
 /// along the isentrope s = s_0 (T from (rho, s) by the equation of state), by golden section

@@ -11,7 +11,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace budget_test {
 
 const std::string kSource = COLDGAS_SOURCE_DIR;
 constexpr double kPi = std::numbers::pi;

@@ -10,7 +10,7 @@
 #include "models/sizing.hpp"
 
 namespace coldgas {
-namespace {
+namespace cost_test {
 
 // The report's selected design (Table 5.1 case 8: F_e = 0.8 N, p_0b = 3 daN/cm2); the SystemParams
 // defaults are the chapter-5 inputs.

@@ -43,7 +43,7 @@
 #include "models/real_gas.hpp"
 
 namespace coldgas {
-namespace {
+namespace critical_point_test {
 
 struct CriticalCase {
   const Fluid& fluid;

@@ -10,7 +10,7 @@
 #include "models/feed_line.hpp"
 
 namespace coldgas {
-namespace {
+namespace feed_line_test {
 
 constexpr double k = 1.4;
 constexpr double kTextbook = 0.5 * (k + 1.0);  // (k+1)/2, eq. 4.7 as derived in app. C

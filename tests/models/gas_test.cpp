@@ -10,7 +10,7 @@
 #include "models/gas.hpp"
 
 namespace coldgas {
-namespace {
+namespace gas_test {
 
 constexpr double k = 1.4;
 

@@ -23,16 +23,12 @@
 #include "models/fluids/fluid.hpp"
 #include "models/real_gas.hpp"
 #include "models/roots.hpp"
+#include "tests/models/fluid_data.hpp"
 
 namespace coldgas {
-namespace {
+namespace helmholtz_test {
 
-nlohmann::json ReadData(const std::string& file) {
-  const std::string path = std::string(COLDGAS_SOURCE_DIR) + "/models/fluids/data/" + file;
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  return nlohmann::json::parse(in);
-}
+using test_fluids::ReadData;
 
 struct FluidData {
   const Fluid& fluid;

@@ -7,7 +7,9 @@
 
 #include "models/fluids/fluid.hpp"
 
-namespace coldgas::testing {
+// (coldgas::test_fluids, not coldgas::testing: that would hide GoogleTest's ::testing in every
+// file of namespace coldgas compiled after it, in a unity batch of the suite)
+namespace coldgas::test_fluids {
 
 inline Fluid IdealGasFluid(double gas_constant_J_per_kgK, double heat_capacity_ratio) {
   return Fluid{
@@ -35,4 +37,4 @@ inline Fluid IdealGasFluid(double gas_constant_J_per_kgK, double heat_capacity_r
   };
 }
 
-}  // namespace coldgas::testing
+}  // namespace coldgas::test_fluids

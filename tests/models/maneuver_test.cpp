@@ -9,7 +9,7 @@
 #include "models/maneuver.hpp"
 
 namespace coldgas {
-namespace {
+namespace maneuver_test {
 
 const double kAngle = M_PI / 180.0;  // 1 degree
 

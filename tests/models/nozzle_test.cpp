@@ -12,7 +12,7 @@
 #include "models/roots.hpp"
 
 namespace coldgas {
-namespace {
+namespace nozzle_test {
 
 constexpr double k = 1.4, R = 296.76;
 const double kTheta = 15.0 * std::numbers::pi / 180.0;

@@ -23,7 +23,7 @@
 #include "models/real_gas_nozzle.hpp"
 
 namespace coldgas {
-namespace {
+namespace real_gas_nozzle_test {
 
 /// The largest rho sqrt(2 (h_0 - h)) along s = s_0, by golden section over rho in
 /// [0.2 rho_0, rho_0] to 1e-12 of rho_0 (T from (rho, s) by the equation of state): another

@@ -14,7 +14,7 @@
 #include "tests/models/ideal_gas_fluid.hpp"
 
 namespace coldgas {
-namespace {
+namespace reference_gas_test {
 
 const ReferenceGas kNitrogen{&Nitrogen()};
 
@@ -68,7 +68,7 @@ TEST(ReferenceGasTank, AdiabaticExpansionIsIsentropic) {
 // The perfect gas written as a Helmholtz fluid: the same first law gives (k-1) T (dm/dt)/m, the
 // IdealGas rate, to rounding (1e-14 relative: a few operations in another order).
 TEST(ReferenceGasTank, PerfectGasFluidGivesTheIdealGasRate) {
-  const Fluid ideal = testing::IdealGasFluid(296.76, 1.4);
+  const Fluid ideal = test_fluids::IdealGasFluid(296.76, 1.4);
   const ReferenceGas as_fluid{&ideal};
   const IdealGas perfect{296.76, 1.4};
   for (double t : {80.0, 200.0, 273.0, 400.0}) {

@@ -23,7 +23,7 @@
 #include "tests/models/ideal_gas_fluid.hpp"
 
 namespace coldgas {
-namespace {
+namespace reference_table_test {
 
 double Relative(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
 

@@ -14,7 +14,7 @@
 #include "models/tank.hpp"
 
 namespace coldgas {
-namespace {
+namespace replay_blocks_test {
 
 const IdealGas kNitrogen{296.76, 1.4};
 

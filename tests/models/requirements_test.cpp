@@ -16,7 +16,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace requirements_test {
 
 const std::string kDefault = COLDGAS_SOURCE_DIR "/scenarios/default.toml";
 
@@ -151,7 +151,7 @@ TEST(GasMargin, ScalesTheLoadAndTheTankAndCostsItsGasAndShell) {
 }  // namespace coldgas
 
 namespace coldgas {
-namespace {
+namespace requirements_test {
 
 // design.firing_time_s = "least_cost" (issue 26): the least C_T over t_1 in [limits.min_firing_time_s,
 // sqrt(b)]. The default equation set ("report-program") solves eq. 4.46 without its "1 +" and prices
@@ -204,7 +204,7 @@ TEST(LeastCostFiringTime, NoFiringTimeBetweenItsLimitsIsNoSolution) {
 }  // namespace coldgas
 
 namespace coldgas {
-namespace {
+namespace requirements_test {
 
 // residual_fraction is x_m, not m_f / m_i, once a gas margin g is carried (issue 26): the margin's
 // gas is left too, so m_f / m_i = (x_m + g) / (1 + g) exactly (eq. 4.51-4.52 with the margin's load;

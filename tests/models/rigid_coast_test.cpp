@@ -17,7 +17,7 @@
 #include "models/rigid_coast.hpp"
 
 namespace coldgas {
-namespace {
+namespace rigid_coast_test {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 

@@ -17,7 +17,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace sizing_test {
 
 Scenario Given(std::optional<double> f, std::optional<double> p0, std::optional<double> dg, std::optional<double> ds,
                double ambient_Pa) {

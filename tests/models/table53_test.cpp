@@ -20,7 +20,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace table53_test {
 
 nlohmann::json ReadTable53() {
   std::ifstream in(std::string(COLDGAS_SOURCE_DIR) + "/tests/data/table53_printed.json");

@@ -10,7 +10,7 @@
 #include "models/tank.hpp"
 
 namespace coldgas {
-namespace {
+namespace tank_test {
 
 constexpr double k = 1.4;
 

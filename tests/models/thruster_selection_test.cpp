@@ -14,7 +14,7 @@
 #include "models/thruster_selection.hpp"
 
 namespace coldgas {
-namespace {
+namespace thruster_selection_test {
 
 using Vector = std::array<double, 3>;
 

@@ -22,19 +22,15 @@
 #include "models/fluids/fluid.hpp"
 #include "models/helium_transport.hpp"
 #include "models/real_gas.hpp"
+#include "tests/models/fluid_data.hpp"
 
 namespace coldgas {
-namespace {
+namespace transport_test {
 
-nlohmann::json ReadData(const std::string& file) {
-  const std::string path = std::string(COLDGAS_SOURCE_DIR) + "/models/fluids/data/" + file;
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  return nlohmann::json::parse(in);
-}
+using test_fluids::ReadData;
 
 /// |ours - printed| in half units of the printed value's last decimal (<= 1: the printed digits).
-double InHalfUnits(double ours, double printed, int decimals) {
+double InPrintedHalfUnits(double ours, double printed, int decimals) {
   return std::fabs(ours - printed) / (0.5 * std::pow(10.0, -decimals) + 1e-12 * std::fabs(printed));
 }
 
@@ -62,8 +58,8 @@ TEST(ArgonTransport, LemmonJacobsen2004TableV) {
     SCOPED_TRACE(testing::Message() << t << " K, " << row["rho_mol_per_dm3"] << " mol/dm3");
     const TransportProperties tp = TransportFromDensityTemperature(ar, rho, t);
     const double eta = tp.viscosity_Pa_s * 1e6, lambda = tp.thermal_conductivity_W_per_mK * 1e3;
-    const double eta_units = InHalfUnits(eta, row["eta_uPa_s"], row["decimals"]["eta_uPa_s"]);
-    const double lambda_units = InHalfUnits(lambda, row["lambda_mW_per_m_K"], row["decimals"]["lambda_mW_per_m_K"]);
+    const double eta_units = InPrintedHalfUnits(eta, row["eta_uPa_s"], row["decimals"]["eta_uPa_s"]);
+    const double lambda_units = InPrintedHalfUnits(lambda, row["lambda_mW_per_m_K"], row["decimals"]["lambda_mW_per_m_K"]);
     EXPECT_LE(eta_units, 1.0) << "eta " << eta << " uPa s";
     EXPECT_LE(lambda_units, 1.0) << "lambda " << lambda << " mW/(m K)";
     worst = std::max({worst, eta_units, lambda_units});
@@ -169,14 +165,14 @@ void ExpectPublishedRow(const nlohmann::json& row, double ours, const std::strin
   const int decimals = row["decimals"].get<int>();
   const double value = ours * to_printed_unit;
   if (row["reproducible_with_helium_eos"].get<bool>()) {
-    EXPECT_LE(InHalfUnits(value, printed, decimals), 1.0) << key << " " << value << " (printed " << printed << ")";
+    EXPECT_LE(InPrintedHalfUnits(value, printed, decimals), 1.0) << key << " " << value << " (printed " << printed << ")";
     std::printf("  %6.2f K %5.2f MPa: %s %.6g (printed %s)\n", row["T_K"].get<double>(), row["p_MPa"].get<double>(),
                 key.c_str(), value, row[key].dump().c_str());
     return;
   }
   const StatedDeviation stated = NoteDeviation(row["note"].get<std::string>());
   const double percent = 100.0 * (value - printed) / printed;
-  EXPECT_LE(InHalfUnits(percent, stated.percent, stated.decimals), 1.0)
+  EXPECT_LE(InPrintedHalfUnits(percent, stated.percent, stated.decimals), 1.0)
       << key << " " << value << " is " << percent << " % off the printed " << printed << "; the note says "
       << stated.percent << " %";
   std::printf("  %6.2f K %5.2f MPa: %s %.6g (printed %s): %+.3f %% (note: %+.*f %%)\n", row["T_K"].get<double>(),
@@ -215,9 +211,9 @@ TEST(HeliumTransport, ViscosityStepsDownAcross100K) {
   const Fluid& he = Helium();
   const double below = TransportFromDensityTemperature(he, 0.0, 100.0).viscosity_Pa_s;
   const double above = TransportFromDensityTemperature(he, 0.0, std::nextafter(100.0, 200.0)).viscosity_Pa_s;
-  EXPECT_LE(InHalfUnits(below * 1e7, 97.650, 3), 1.0) << below * 1e7;
-  EXPECT_LE(InHalfUnits(above * 1e7, 95.682, 3), 1.0) << above * 1e7;
-  EXPECT_LE(InHalfUnits(100.0 * (above - below) / below, -2.0, 1), 1.0);
+  EXPECT_LE(InPrintedHalfUnits(below * 1e7, 97.650, 3), 1.0) << below * 1e7;
+  EXPECT_LE(InPrintedHalfUnits(above * 1e7, 95.682, 3), 1.0) << above * 1e7;
+  EXPECT_LE(InPrintedHalfUnits(100.0 * (above - below) / below, -2.0, 1), 1.0);
 }
 
 }  // namespace

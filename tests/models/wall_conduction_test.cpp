@@ -26,7 +26,7 @@
 #include "models/wall_conduction.hpp"
 
 namespace coldgas {
-namespace {
+namespace wall_conduction_test {
 
 constexpr double kPi = std::numbers::pi;
 

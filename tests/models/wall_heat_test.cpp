@@ -14,7 +14,7 @@
 #include "tests/models/ideal_gas_fluid.hpp"
 
 namespace coldgas {
-namespace {
+namespace wall_heat_test {
 
 FilmProperties HandFilm() {
   FilmProperties film;
@@ -121,7 +121,7 @@ TEST(WallHeat, BlendedGeankoplisIsContinuousAndTheCorrelationOutside) {
 TEST(WallHeat, NoTransportDataIsNamed) {
   // Every reference fluid has transport correlations now (issue 23); a fluid without them (the
   // tests' perfect gas as a Helmholtz fluid) is refused with NoSolutionError.
-  EXPECT_THROW(RealGasFilm(testing::IdealGasFluid(296.8, 1.4), 1e6, 300.0), NoSolutionError);
+  EXPECT_THROW(RealGasFilm(test_fluids::IdealGasFluid(296.8, 1.4), 1e6, 300.0), NoSolutionError);
   EXPECT_NO_THROW(RealGasFilm(Helium(), 1e6, 300.0));
   EXPECT_NO_THROW(RealGasFilm(Argon(), 1e6, 300.0));
 }

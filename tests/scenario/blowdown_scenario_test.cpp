@@ -13,7 +13,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace blowdown_scenario_test {
 
 const std::string kPath = "scenarios/b.toml";
 

@@ -12,7 +12,7 @@
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas {
-namespace {
+namespace real_gas_input_test {
 
 const std::string kPath = "scenarios/x.toml";
 

@@ -21,7 +21,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace scenario_bounds_test {
 
 std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
 

@@ -17,7 +17,7 @@
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas {
-namespace {
+namespace scenario_schema_test {
 
 std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
 
@@ -196,7 +196,7 @@ TEST(ScenarioSchema, CheckKeyValueNamesKeyValueAndRange) {
 }  // namespace coldgas
 
 namespace coldgas {
-namespace {
+namespace scenario_schema_test {
 
 // The criteria table (models/criteria.hpp) against the loader's key table: every limit key is a
 // numeric key the loader reads, in the criterion's unit (issue 26 item 3: optimize named

@@ -18,7 +18,7 @@
 #include <toml++/toml.h>
 
 namespace coldgas {
-namespace {
+namespace scenario_test {
 
 /// EXPECT_CONTAINS(text, part): `part` is a substring of `text` (shows both when it is not).
 ::testing::AssertionResult Contains(const char* text_expression, const char* part_expression,

@@ -13,7 +13,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace scenario_three_axis_test {
 
 std::string DefaultPath() { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml"; }
 

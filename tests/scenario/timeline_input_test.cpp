@@ -21,7 +21,7 @@
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas {
-namespace {
+namespace timeline_input_test {
 
 const std::string kSource = COLDGAS_SOURCE_DIR;
 

@@ -12,7 +12,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace toml_input_test {
 
 void ExpectRefused(const std::string& text) {
   try {

@@ -11,7 +11,7 @@
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas {
-namespace {
+namespace wall_heat_input_test {
 
 const std::string kPath = "scenarios/x.toml";
 

@@ -29,7 +29,7 @@
 #include "sim/simulator.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace blocks_test {
 
 // The default design (scenarios/default.toml sized: `coldgas size --json`), as plain numbers.
 constexpr double kVolume_m3 = 0.010277816406354723;

@@ -27,7 +27,7 @@
 #include "models/errors.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace blowdown_test {
 
 std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
 

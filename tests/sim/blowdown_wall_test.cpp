@@ -30,7 +30,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace blowdown_wall_test {
 
 std::string SourcePath(const std::string& relative) { return std::string(COLDGAS_SOURCE_DIR) + "/" + relative; }
 

@@ -30,7 +30,7 @@
 #include "tests/sim/activity_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace hold_budget_test {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kDay_s = 86400.0;

@@ -18,7 +18,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_closed_loop_test {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 

@@ -14,7 +14,7 @@
 #include "tests/sim/activity_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_detumble_test {
 
 using activity_support::MakeFlight;
 

@@ -18,7 +18,7 @@
 #include "tests/sim/activity_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_explicit_test {
 
 using activity_support::Flight;
 using activity_support::MakeFlight;

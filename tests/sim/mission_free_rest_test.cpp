@@ -14,7 +14,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_free_rest_test {
 
 struct Replayed {
   Scenario scenario;

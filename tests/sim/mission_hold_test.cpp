@@ -16,7 +16,7 @@
 #include "tests/sim/activity_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_hold_test {
 
 using activity_support::Flight;
 using activity_support::MakeFlight;

@@ -21,7 +21,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_test {
 
 using replay_support::MemoryRecorder;
 using replay_support::Replayed;

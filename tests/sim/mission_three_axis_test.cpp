@@ -14,7 +14,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace mission_three_axis_test {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 

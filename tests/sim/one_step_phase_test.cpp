@@ -23,7 +23,7 @@
 #include "tests/sim/replay_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace one_step_phase_test {
 
 using replay_support::Replay;
 using replay_support::Replayed;

@@ -18,7 +18,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace real_gas_mission_test {
 
 using replay_support::MemoryRecorder;
 using replay_support::Replayed;
@@ -65,7 +65,7 @@ TEST(EnergyBalanceReplay, PerfectGasFluidReproducesTodaysReplayOnTheReportCases)
       const Replayed today = Replay(name, stagnation ? std::vector<std::string>{"simulation.mass_flow=stagnation"}
                                                      : std::vector<std::string>{});
       const Scenario scenario = LoadScenario(ScenarioPath(name));
-      const Fluid fluid = testing::IdealGasFluid(scenario.gas.gas_constant_J_per_kgK, scenario.gas.heat_capacity_ratio);
+      const Fluid fluid = test_fluids::IdealGasFluid(scenario.gas.gas_constant_J_per_kgK, scenario.gas.heat_capacity_ratio);
       ReplayOptions options;
       options.reference_fluid = &fluid;
       const Replayed balance = Replay(name, overrides, options);

@@ -21,7 +21,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace report_cases_golden_test {
 
 /// FNV-1a (64 bit) over every column of every row, in order.
 class DigestRecorder final : public MissionRecorder {

@@ -11,7 +11,7 @@
 #include "sim/ode_integrator.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace rigid_body_test {
 
 /// Torque-free rigid body: q (4), omega (3). Witness: the body rate about `watched_axis`
 /// (a unit vector of the body frame; zero: nothing is watched, the witness stays 1).

@@ -27,7 +27,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace timeline_replay_test {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
@@ -338,7 +338,7 @@ TEST(TimelineReplay, ASizedTimelineSupportsItsSlewsAndFivePercentLessDoesNot) {
 }  // namespace coldgas::sim
 
 namespace coldgas::sim {
-namespace {
+namespace timeline_replay_test {
 
 /// tests/data/timeline_one_axis.toml's hardware with `entries` for its [[maneuver]] array (and no
 /// [[dispersion]]).

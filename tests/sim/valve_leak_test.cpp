@@ -16,7 +16,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace valve_leak_test {
 
 using replay_support::Replay;
 using replay_support::Replayed;

@@ -17,7 +17,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace wall_heat_mission_test {
 
 using replay_support::MemoryRecorder;
 using replay_support::Replayed;

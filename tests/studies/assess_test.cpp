@@ -19,7 +19,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::studies {
-namespace {
+namespace assess_test {
 
 std::string ScenarioPath(const std::string& name) { return std::string(COLDGAS_SOURCE_DIR) + "/scenarios/" + name; }
 

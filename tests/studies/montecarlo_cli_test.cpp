@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace {
+namespace montecarlo_cli_test {
 
 const std::string kScenario = COLDGAS_SOURCE_DIR "/scenarios/montecarlo.toml";
 const std::string kColdgas = COLDGAS_BINARY;

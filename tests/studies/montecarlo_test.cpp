@@ -28,7 +28,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas::studies {
-namespace {
+namespace montecarlo_test {
 
 const std::string kMonteCarlo = COLDGAS_SOURCE_DIR "/scenarios/montecarlo.toml";
 

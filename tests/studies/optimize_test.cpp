@@ -36,7 +36,7 @@
 #include "io/sizing_report.hpp"
 
 namespace coldgas {
-namespace {
+namespace optimize_test {
 
 const std::string kScenario = COLDGAS_SOURCE_DIR "/scenarios/default.toml";
 const std::string kColdgas = COLDGAS_BINARY;

@@ -13,7 +13,7 @@
 #include <iterator>
 #include <string>
 
-namespace {
+namespace plot_attitude_test {
 
 namespace fs = std::filesystem;
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace {
+namespace plot_test {
 
 namespace fs = std::filesystem;
 
