@@ -18,3 +18,5 @@ add_library(coldgas_app
 )
 add_library(coldgas::app ALIAS coldgas_app)
 target_link_libraries(coldgas_app PUBLIC coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
+# The JSON library, fmt and spdlog parsed once for the library (io/CMakeLists.txt).
+target_precompile_headers(coldgas_app PRIVATE <nlohmann/json.hpp> <fmt/format.h> <spdlog/spdlog.h> <string> <vector>)

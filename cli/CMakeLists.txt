@@ -17,6 +17,8 @@ add_library(coldgas_cli
 add_library(coldgas::cli ALIAS coldgas_cli)
 target_link_libraries(coldgas_cli PUBLIC coldgas::app coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
 target_link_libraries(coldgas_cli PRIVATE ${CMAKE_DL_LIBS})
+# The JSON library, fmt and spdlog parsed once for the library (io/CMakeLists.txt).
+target_precompile_headers(coldgas_cli PRIVATE <nlohmann/json.hpp> <fmt/format.h> <spdlog/spdlog.h> <string> <vector>)
 
 add_executable(coldgas main.cpp)
 target_link_libraries(coldgas PRIVATE coldgas::cli CLI11::CLI11)

@@ -33,3 +33,6 @@ target_include_directories(coldgas_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 target_link_libraries(coldgas_io PUBLIC coldgas::scenario coldgas::studies coldgas::sim
   nlohmann_json::nlohmann_json coldgas::fmt coldgas::hdf5)
 target_compile_definitions(coldgas_io PUBLIC COLDGAS_VERSION="${PROJECT_VERSION}")
+# The JSON library and fmt parsed once for the library, not once per file (a precompiled header:
+# measured, they are about a third of a writer's or a command's compile; cli/ and app/ the same).
+target_precompile_headers(coldgas_io PRIVATE <nlohmann/json.hpp> <fmt/format.h> <string> <vector>)
