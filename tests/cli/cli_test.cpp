@@ -158,9 +158,6 @@ TEST_F(CliTest, VersionExitsZero) {
   EXPECT_EQ(run.output, std::string("coldgas ") + COLDGAS_VERSION + "\n");
 }
 
-}  // namespace
-
-
 // Issue 8, item 8: a correction interval shorter than one correction (the default's t_f is about
 // 0.9 s) was exit 3 after the sizing; it is bad input, exit 2, named, and no file is started.
 TEST_F(CliTest, CorrectionIntervalShorterThanOneCorrectionIsBadInput) {
@@ -248,3 +245,5 @@ TEST_F(CliTest, SweepOnOneAndTwoMpiProcessesWritesTheSameFile) {
   }
 #endif
 }
+
+}  // namespace cli_test
