@@ -13,6 +13,10 @@ function(coldgas_test name library)
   # Unity batches: a suite's files compiled a few at a time as one translation unit, so the
   # headers they share (the layers', GoogleTest's, fmt's, the JSON library's) are parsed and their
   # inline functions and templates instantiated and emitted once per batch, not once per file.
+  # A batch is one translation unit: each test file keeps its helpers in a namespace named after
+  # the file (`namespace sweep_test {`), not an anonymous one, so that two files' helpers of the
+  # same name do not meet. Measured (clean Release tree, no ccache, load ~10): 718 s of CPU
+  # before this and the libraries' precompiled headers, 547 s after.
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${COLDGAS_TEST_UNITY_BATCH})
   # GoogleTest, fmt and nlohmann_json parsed once per suite, not once per file (a precompiled
   # header; the suites include them in most files): the suites are about half of each CI build.
