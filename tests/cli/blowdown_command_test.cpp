@@ -24,7 +24,7 @@
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
-namespace {
+namespace blowdown_command_test {
 
 namespace fs = std::filesystem;
 

@@ -12,7 +12,7 @@
 #include "tests/models/round_budget.hpp"
 
 namespace coldgas {
-namespace {
+namespace budget_test {
 
 const std::string kSource = COLDGAS_SOURCE_DIR;
 constexpr double kPi = std::numbers::pi;

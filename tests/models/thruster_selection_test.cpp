@@ -15,7 +15,7 @@
 #include "tests/models/round_budget.hpp"
 
 namespace coldgas {
-namespace {
+namespace thruster_selection_test {
 
 using Vector = std::array<double, 3>;
 
