@@ -21,7 +21,7 @@
 #include "io/hdf5_file.hpp"
 
 namespace coldgas {
-namespace {
+namespace chunk_writer_test {
 
 namespace fs = std::filesystem;
 
@@ -115,5 +115,5 @@ TEST(ChunkWriter, IntegerColumnsConvertAsHdf5Does) {
   ExpectSameChunks("int32_plain", H5T_STD_I32LE, H5T_NATIVE_INT64, codes, 256, false);
 }
 
-}  // namespace
+}  // namespace chunk_writer_test
 }  // namespace coldgas

@@ -19,7 +19,7 @@
 #include "scenario/scenario_schema.hpp"
 
 namespace coldgas {
-namespace {
+namespace scenario_rules_test {
 
 const std::string kPath = "scenarios/x.toml";
 
@@ -211,5 +211,5 @@ TEST(ChoiceTables, ChoiceWordIsTheTablesWord) {
   EXPECT_EQ(ChoiceWord(IntegratorMethod::kArkodeImex), "");  // no choice key takes it
 }
 
-}  // namespace
+}  // namespace scenario_rules_test
 }  // namespace coldgas

@@ -23,7 +23,7 @@
 #include "tests/sim/replay_support.hpp"
 
 namespace coldgas::sim {
-namespace {
+namespace wall_conduction_mission_test {
 
 using replay_support::Replayed;
 
@@ -219,5 +219,5 @@ TEST(ConductingWallReplay, OneGivenLayerOfTheShellsNumbersIsTheSizedShell) {
   }
 }
 
-}  // namespace
+}  // namespace wall_conduction_mission_test
 }  // namespace coldgas::sim
