@@ -49,6 +49,12 @@
 # per-close flush walks every cache entry), the core driver (+0.8 M, +60..280 faults: the image is
 # zeroed as it grows), meta/small-data block sizes (no change), libver 1.8 (+4 M), sym_k (none),
 # libdeflate 1.14 at level 1 for zlib (-3.1 M, but another dependency and other compressed bytes).
+# Measured on the quiet machine after the merge (2026-12-24, load 1.4, hyperfine -N, medians of 20,
+# one run): /bin/true 1.92 ms; --version +2.11 -> +1.85 ms; size --json +2.94 -> +3.05 ms;
+# simulate -o of the default +19.00 -> +15.29 ms (6ead792 -> f944210; two more runs of 10: +15.9,
+# +16.5), against the goal of 15; callgrind 46.3 M. Also tried then and not kept: the /sizing/
+# scalars in the compact layout (+3.7 M) or without their times (H5Pset_obj_track_times off,
+# +3.6 M): any dataset creation list of our own costs more than HDF5's default one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}

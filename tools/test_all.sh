@@ -14,7 +14,7 @@
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
 # The Release tests run beside the sanitizer build's compile, the fuzz run beside the sanitizer
 # tests (below). Each stage prints the seconds since the start and the CPU seconds (user + sys)
-# of the processes it waited for. From a fresh clone (2026-12-24): 1551 s of CPU, about 13 minutes
+# of the processes it waited for. From a fresh clone (2026-12-24, f944210): 1338 s of CPU, 11.5 minutes
 # on a quiet 2-core machine (17.6 minutes and 2047 s with a third tree for the fuzzer); README's
 # command 2 has the stages.
 set -euo pipefail
