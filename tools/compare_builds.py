@@ -44,9 +44,9 @@ one dataset element and one JSON number perturbed in a copy (differs). ctest run
 
 Cases are data (tools/compare_cases.toml): a new switch is a line in [variants]; a new command or
 output a [[command]] entry; the file's header says how. --list prints the expanded cases and
-their command lines. The default set: 395 cases (9 of them a [[maneuver]] timeline), 32 s of CPU per build (3 min wall on the
+their command lines. The default set: 438 cases (10 of them a [[maneuver]] timeline), 33 s of CPU per build (3 min wall on the
 shared 2-core machine under a load of 9); --quick (each command on the first scenario of each of
-its groups, the variants and calls marked quick: 105 cases with the Python calls) a third of that.
+its groups, the variants and calls marked quick: 120 cases with the Python calls) a third of that.
 --only REGEX keeps the cases whose name it finds (`--only '^simulate-o/'`, `--only python/`).
 """
 
