@@ -55,6 +55,11 @@
 # +16.5), against the goal of 15; callgrind 46.3 M. Also tried then and not kept: the /sizing/
 # scalars in the compact layout (+3.7 M) or without their times (H5Pset_obj_track_times off,
 # +3.6 M): any dataset creation list of our own costs more than HDF5's default one.
+# Then the small result files assembled in memory (io/result_file.cpp InMemory: HDF5's core driver
+# with a backing store, the corrections level of at most 20,000 corrections without a timeline):
+# 384 pwrite64 calls -> 3, system time -1.7 ms, the whole process -0.6 to -1.1 ms in the same run
+# (medians of 20-30 at a load of 1.4-2), ~1 M instructions more; +15.76 -> +14.67 ms and
+# +15.59 -> +14.98 ms (unconditional core driver) against /bin/true, so about the goal of 15.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}

@@ -47,7 +47,7 @@ Handle TransferProperties() {
 
 Hdf5File::Hdf5File(const std::string& path, hid_t access, hid_t create)
     : transfer_(TransferProperties()),
-      file_(Check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, create, access), "H5Fcreate", "create " + path),
+      file_(Check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, create, access), "H5Fcreate", "create the file"),
             H5Fclose) {}
 
 Handle Hdf5File::CreateDataset(hid_t location, const std::string& name, hid_t type, hid_t space, hid_t create,

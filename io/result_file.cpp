@@ -36,6 +36,8 @@ constexpr std::size_t kMetadataCacheBytes = 32 * 1024;  // see FileAccess
 // table of the default mission has one chunk, and each node is allocated, cleared and kept at its
 // full size (~10 KiB at 32). A 10^5-correction table (25 chunks of 4096 rows) is two levels deep.
 constexpr unsigned kChunkIndexHalfNode = 4;
+constexpr int kInMemoryCorrections = 20000;            // see InMemory
+constexpr std::size_t kInMemoryIncrementBytes = 256 * 1024;  // the core driver's growth step
 
 template <typename T>
 void WriteScalar(Hdf5File& file, hid_t group, const std::string& name, hid_t file_type, hid_t memory_type, T value,
@@ -242,6 +244,15 @@ class Table {
   std::deque<Column> columns_;  // a deque: the Column& handed out stay valid as it grows
 };
 
+/// Whether a result file is small enough to assemble in memory (FileAccess): the corrections
+/// level of a mission of at most kInMemoryCorrections scheduled corrections and no [[maneuver]]
+/// timeline (whose /hold/ rows grow with the years held): ~100 bytes a correction compressed, so
+/// at most ~2 MiB.
+bool InMemory(const Scenario& scenario) {
+  return scenario.simulation.output == OutputLevel::kCorrections && scenario.timeline.empty() &&
+         sim::ScheduledCorrections(scenario, scenario.simulation) <= kInMemoryCorrections;
+}
+
 /// The file access properties (issue 24: each measured by bench/process_bench.sh). A reader sees
 /// the same file; what changes is what HDF5 keeps in memory while writing it, whose first touch
 /// of each page is a page fault:
@@ -252,8 +263,13 @@ class Table {
 ///   the room; 32 KiB still holds every table's header and chunk index between two chunks (a
 ///   10^5-correction replay reads none back).
 /// - No chunk cache (0 bytes): every chunk is written once, whole, by ChunkWriter.
-Handle FileAccess() {
+/// - `in_memory`: the file assembled in memory and written at its close (HDF5's core driver with a
+///   backing store): the default mission's ~380 small pwrites become a few, -1.7 ms of system
+///   time and -1.1 ms of the whole `simulate -o` for ~1 M more instructions (bench/process_bench.sh).
+///   Only for a file known to be small (InMemory); a long or full-output replay streams.
+Handle FileAccess(bool in_memory) {
   Handle access(Check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "make access properties"), H5Pclose);
+  if (in_memory) Check(H5Pset_fapl_core(access.get(), kInMemoryIncrementBytes, true), "H5Pset_fapl_core", "keep the file in memory");
   Check(H5Pset_cache(access.get(), 0, 0, 0, 0.75), "H5Pset_cache", "set the chunk cache");
   H5AC_cache_config_t cache{};
   cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
@@ -390,7 +406,7 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
 void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& design, const nlohmann::json& sizing_json) {
   Impl& m = *impl_;
   {
-    const Handle access = FileAccess();
+    const Handle access = FileAccess(InMemory(scenario));
     const Handle create(Check(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate", "make creation properties"), H5Pclose);
     Check(H5Pset_istore_k(create.get(), kChunkIndexHalfNode), "H5Pset_istore_k", "set the chunk index");
     m.file = std::make_unique<Hdf5File>(m.temporary.path(), access.get(), create.get());
