@@ -10,18 +10,13 @@
 
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_schema.hpp"
+#include "tests/scenario/loader_support.hpp"
 
 namespace coldgas {
 namespace real_gas_input_test {
 
-const std::string kPath = "scenarios/x.toml";
-
-std::string DefaultText() {
-  std::ifstream file(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using test_scenario::kPath;
+using test_scenario::DefaultText;
 
 /// The default scenario with `line` added right after the section header `[section]`, and the
 /// 1-based line number it lands on.
@@ -40,15 +35,7 @@ Edited WithLine(const std::string& section, const std::string& line) {
   return {text, number};
 }
 
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    ParseScenario(text, kPath, overrides);
-  } catch (const ScenarioError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no ScenarioError";
-  return "";
-}
+using test_scenario::ErrorOf;
 
 TEST(RealGasKeys, DefaultsAreTheReports) {
   const Scenario scenario = ParseScenario(DefaultText(), kPath);

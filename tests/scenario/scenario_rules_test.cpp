@@ -17,28 +17,15 @@
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_rules.hpp"
 #include "scenario/scenario_schema.hpp"
+#include "tests/scenario/loader_support.hpp"
 
 namespace coldgas {
 namespace scenario_rules_test {
 
-const std::string kPath = "scenarios/x.toml";
+using test_scenario::kPath;
+using test_scenario::DefaultText;
 
-std::string DefaultText() {
-  std::ifstream file(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides) {
-  try {
-    ParseScenario(text, kPath, overrides);
-  } catch (const ScenarioError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no ScenarioError";
-  return "";
-}
+using test_scenario::ErrorOf;
 
 struct RuleCase {
   std::vector<std::string> overrides;  // through the loader; the first sets the rule's first key
@@ -113,7 +100,7 @@ TEST(ScenarioRules, TheLoaderCitesTheFirstKeyOfTheRulesOwnText) {
     ASSERT_TRUE(broken.has_value()) << c.overrides.front();
     EXPECT_EQ(broken->keys, c.keys) << c.overrides.front();
     EXPECT_EQ(ErrorOf(text, c.overrides), kPath + ": --set " + c.overrides.front() + ": " + broken->Text());
-    EXPECT_EQ(CheckScenarioRules(typed), broken->Text());
+    EXPECT_EQ(ValidateScenario(typed), broken->Text());
   }
 }
 

@@ -9,18 +9,13 @@
 
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_schema.hpp"
+#include "tests/scenario/loader_support.hpp"
 
 namespace coldgas {
 namespace wall_heat_input_test {
 
-const std::string kPath = "scenarios/x.toml";
-
-std::string DefaultText() {
-  std::ifstream file(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using test_scenario::kPath;
+using test_scenario::DefaultText;
 
 /// The default scenario with `line` right after `[section]`, and the line number it lands on.
 struct Edited {
@@ -38,15 +33,7 @@ Edited WithLine(const std::string& section, const std::string& line) {
   return {text, number};
 }
 
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    ParseScenario(text, kPath, overrides);
-  } catch (const ScenarioError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no ScenarioError";
-  return "";
-}
+using test_scenario::ErrorOf;
 
 TEST(WallHeatKeys, DefaultsAreTheReportsAndTheDocumentedValues) {
   const Scenario scenario = ParseScenario(DefaultText(), kPath);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "models/budget.hpp"
 #include "models/equation_of_state.hpp"
 #include "models/sizing.hpp"
 #include "sim/plant_factory.hpp"
@@ -27,6 +28,17 @@ struct Flight {
   double CouplePerNewton() const { return 0.5 * scenario.thrusters.count * scenario.satellite.thruster_arm_m; }
   /// c = F_e / mdot of one nozzle, the design's (models/budget.hpp's 1 / (R_a c) per momentum).
   double ExhaustVelocity() const { return design.thrust_N / design.mass_flow_kg_per_s; }
+  /// The closed forms' inputs (models/budget.hpp) for this flight: its inertia tensor, arm, nozzles
+  /// and the design's thrust and mass flow (instantaneous valves).
+  BudgetInputs Budget() const {
+    BudgetInputs in;
+    in.inertia_kgm2 = *scenario.simulation.inertia_tensor_kgm2;
+    in.arm_m = scenario.satellite.thruster_arm_m;
+    in.nozzles = scenario.thrusters.count;
+    in.thrust_N = design.thrust_N;
+    in.mass_flow_kg_per_s = design.mass_flow_kg_per_s;
+    return in;
+  }
 };
 
 /// scenarios/default.toml with the overrides, sized as the report's mission, the plant made with

@@ -130,12 +130,7 @@ TEST(MissionDetumble, ThreeAxesWithValveRampsRemoveTheMomentum) {
   };
   const auto [flight, out] = fly({"thrusters.valve_opening_time_s=0.003", "thrusters.valve_closing_time_s=0.005"});
   const auto [instantaneous, without] = fly({});
-  BudgetInputs in;
-  in.inertia_kgm2 = *flight->scenario.simulation.inertia_tensor_kgm2;
-  in.arm_m = flight->scenario.satellite.thruster_arm_m;
-  in.nozzles = flight->scenario.thrusters.count;
-  in.thrust_N = flight->design.thrust_N;
-  in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  BudgetInputs in = flight->Budget();
   in.valve = {0.003, 0.005};
   const double expected_kg = DetumbleGas(in, flight->scenario.timeline[0]);
   ASSERT_TRUE(out.completed);
@@ -188,12 +183,7 @@ TEST(MissionDetumble, ThreeAxesFullTensorRemoveTheMomentum) {
   const Maneuver& detumble = flight->scenario.timeline[0];
   DetumbleProfile<IdealGas> profile(*flight->simulator, detumble, 0, flight->scenario.simulation.correction_axis);
   const ActivityOutcome out = profile.Fly(flight->context, 0.0, 1e4);
-  BudgetInputs in;
-  in.inertia_kgm2 = *flight->scenario.simulation.inertia_tensor_kgm2;
-  in.arm_m = flight->scenario.satellite.thruster_arm_m;
-  in.nozzles = flight->scenario.thrusters.count;
-  in.thrust_N = flight->design.thrust_N;
-  in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  const BudgetInputs in = flight->Budget();
   const double expected_kg = DetumbleGas(in, detumble);
   EXPECT_TRUE(out.completed);
   EXPECT_NEAR(out.gas_kg / expected_kg, 1.0, 0.01) << out.gas_kg << " kg against " << expected_kg << " kg";
@@ -251,12 +241,7 @@ TEST(MissionDetumble, ThenAHoldFromWhereItLeftTheBody) {
   EXPECT_EQ(outside_law, 0);
   EXPECT_NEAR(mass_kg - flight->context.x[static_cast<std::size_t>(flight->plant->tank.mass)], second.gas_kg,
               1e-9 * second.gas_kg);
-  BudgetInputs in;
-  in.inertia_kgm2 = *flight->scenario.simulation.inertia_tensor_kgm2;
-  in.arm_m = flight->scenario.satellite.thruster_arm_m;
-  in.nozzles = flight->scenario.thrusters.count;
-  in.thrust_N = flight->design.thrust_N;
-  in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  const BudgetInputs in = flight->Budget();
   // The momentum the hold removes: the disturbance's over the day, and the detumble's remainder.
   const double expected_kg = HoldOneSidedGas(in, hold) + remainder_Nms / (in.arm_m * flight->ExhaustVelocity());
   std::printf("detumble then hold: %ld pulses, %.9g kg against %.9g kg (ratio %.6f)\n", second.pulses, second.gas_kg,

@@ -272,12 +272,7 @@ TEST(MissionHold, ThreeAxesFullTensorSpendTheMomentumPerAxis) {
     }
   });
   const ActivityOutcome out = profile.Fly(flight->context, 0.0, window_s);
-  BudgetInputs in;
-  in.inertia_kgm2 = *flight->scenario.simulation.inertia_tensor_kgm2;
-  in.arm_m = flight->scenario.satellite.thruster_arm_m;
-  in.nozzles = flight->scenario.thrusters.count;
-  in.thrust_N = flight->design.thrust_N;
-  in.mass_flow_kg_per_s = flight->design.mass_flow_kg_per_s;
+  const BudgetInputs in = flight->Budget();
   const double expected_kg = HoldOneSidedGas(in, hold);
   std::printf("hold, three axes: %ld pulses, %.9g kg against %.9g kg (ratio %.9f), max theta %.6g %.6g %.6g rad\n",
               out.pulses, out.gas_kg, expected_kg, out.gas_kg / expected_kg, out.max_abs_angle_rad[0],

@@ -16,18 +16,14 @@
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
 #include "scenario/scenario.hpp"
+#include "tests/scenario/loader_support.hpp"
 
 namespace coldgas::sim {
 namespace mission_nozzles_test {
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
-std::string DefaultText() {
-  std::ifstream file(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using test_scenario::DefaultText;
 
 /// Case 8 (scenarios/default.toml: N_b = 4, R_a = 0.5 m) with its couples written out as nozzles
 /// at (+-R_a, 0, 0) firing along -+y, the first jet's nozzle at +R_a tilted by `tilt_rad` out of

@@ -56,27 +56,13 @@ std::string Layer(double thickness_m, double density_kg_per_m3, double specific_
                      thickness_m, density_kg_per_m3, specific_heat_J_per_kgK, conductivity_W_per_mK);
 }
 
-/// m u of the perfect gas (the scenarios here are the report's perfect gas).
-double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
-  const double cv = r.scenario.gas.gas_constant_J_per_kgK / (r.scenario.gas.heat_capacity_ratio - 1.0);
-  return tank.gas_mass_kg * cv * tank.temperature_K;
-}
-
-/// The ledger over the replay, relative to the energy scale (the load's m_i c_p T_i plus the
-/// wall's C_w T_i): the gas's m u + the wall's sum C_i T_i (C_w times the mean the records give,
-/// WallLedger::final_state) + the enthalpy the jets carried out - the heat the structure gave.
+/// The wall's energy ledger (replay_support.hpp WallEnergyLedger), printed.
 double EnergyImbalance(const Replayed& r) {
   const WallLedger& w = r.result.wall;
-  const TankState& start = r.result.initial;
-  const TankState& end = w.final_state;
-  const double initial_J = GasInternalEnergy_J(r, start) + w.wall_heat_capacity_J_per_K * start.temperature_K;
-  const double final_J = GasInternalEnergy_J(r, end) + w.wall_heat_capacity_J_per_K * end.wall_temperature_K +
-                         w.enthalpy_out_J - w.heat_from_structure_J;
-  const double scale_J = r.design.initial_gas_mass_kg * r.scenario.gas.cp_J_per_kgK * start.temperature_K +
-                         w.wall_heat_capacity_J_per_K * start.temperature_K;
-  std::printf("energy imbalance %.3e; heat wall->gas %.6g J, structure->wall %.6g J\n",
-              std::abs(final_J - initial_J) / scale_J, w.heat_to_gas_J, w.heat_from_structure_J);
-  return std::abs(final_J - initial_J) / scale_J;
+  const double imbalance = replay_support::WallEnergyLedger(r).imbalance;
+  std::printf("energy imbalance %.3e; heat wall->gas %.6g J, structure->wall %.6g J\n", imbalance, w.heat_to_gas_J,
+              w.heat_from_structure_J);
+  return imbalance;
 }
 
 // One layer, the sized steel shell (e_p = 2.89 mm, k = 15.1 W/(m K)), 40 cells, against the

@@ -28,17 +28,6 @@ Replayed Replay(const std::vector<std::string>& overrides) { return replay_suppo
 
 double Relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 
-/// m u of the tank's gas: the perfect gas's c_v T, or the reference equation's u(rho, T).
-double GasInternalEnergy_J(const Replayed& r, const TankState& tank) {
-  if (r.scenario.gas.model == GasModel::kIdeal) {
-    const double cv = r.scenario.gas.gas_constant_J_per_kgK / (r.scenario.gas.heat_capacity_ratio - 1.0);
-    return tank.gas_mass_kg * cv * tank.temperature_K;
-  }
-  const FluidState s = StateFromDensityTemperature(FluidOf(*GasFromName(r.scenario.gas.name)),
-                                                   tank.gas_mass_kg / r.design.tank_volume_m3, tank.temperature_K);
-  return tank.gas_mass_kg * s.internal_energy_J_per_kg;
-}
-
 // Energy conservation over the whole default mission (1000 corrections, two years): the gas's
 // m u + the wall's C_w T_w + the enthalpy the jets carried out - the heat the structure gave is
 // what it was at t = 0, to 1e-9 of the energy scale (the load's m_i c_p T_i plus the wall's
@@ -53,14 +42,7 @@ void ExpectEnergyConserved(const std::vector<std::string>& overrides, std::size_
   const Replayed r = Replay(overrides);
   const WallLedger& w = r.result.wall;
   ASSERT_GT(w.wall_heat_capacity_J_per_K, 0.0);
-  const TankState& start = r.result.initial;
-  const TankState& end = w.final_state;
-  const double initial_J = GasInternalEnergy_J(r, start) + w.wall_heat_capacity_J_per_K * start.temperature_K;
-  const double final_J = GasInternalEnergy_J(r, end) + w.wall_heat_capacity_J_per_K * end.wall_temperature_K +
-                         w.enthalpy_out_J - w.heat_from_structure_J;
-  const double scale_J = r.design.initial_gas_mass_kg * r.scenario.gas.cp_J_per_kgK * start.temperature_K +
-                         w.wall_heat_capacity_J_per_K * start.temperature_K;
-  const double imbalance = std::abs(final_J - initial_J) / scale_J;
+  const auto [imbalance, scale_J] = replay_support::WallEnergyLedger(r);
   std::printf("energy imbalance %.3e of %.6g J; heat wall->gas %.6g J, structure->wall %.6g J, enthalpy out %.6g J\n",
               imbalance, scale_J, w.heat_to_gas_J, w.heat_from_structure_J, w.enthalpy_out_J);
   EXPECT_LT(imbalance, 1e-9);
