@@ -248,9 +248,9 @@ class Table {
 /// level of a mission of at most kInMemoryCorrections scheduled corrections and no [[maneuver]]
 /// timeline (whose /hold/ rows grow with the years held): ~100 bytes a correction compressed, so
 /// at most ~2 MiB.
-bool InMemory(const Scenario& scenario) {
+bool InMemory(const Scenario& scenario, int scheduled_corrections) {
   return scenario.simulation.output == OutputLevel::kCorrections && scenario.timeline.empty() &&
-         sim::ScheduledCorrections(scenario, scenario.simulation) <= kInMemoryCorrections;
+         scheduled_corrections <= kInMemoryCorrections;
 }
 
 /// The file access properties (issue 24: each measured by bench/process_bench.sh). A reader sees
@@ -269,7 +269,9 @@ bool InMemory(const Scenario& scenario) {
 ///   Only for a file known to be small (InMemory); a long or full-output replay streams.
 Handle FileAccess(bool in_memory) {
   Handle access(Check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "make access properties"), H5Pclose);
-  if (in_memory) Check(H5Pset_fapl_core(access.get(), kInMemoryIncrementBytes, true), "H5Pset_fapl_core", "keep the file in memory");
+  if (in_memory) {
+    Check(H5Pset_fapl_core(access.get(), kInMemoryIncrementBytes, true), "H5Pset_fapl_core", "keep the file in memory");
+  }
   Check(H5Pset_cache(access.get(), 0, 0, 0, 0.75), "H5Pset_cache", "set the chunk cache");
   H5AC_cache_config_t cache{};
   cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
@@ -405,8 +407,9 @@ ResultFileWriter::ResultFileWriter(const std::string& path, const Scenario& scen
 
 void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& design, const nlohmann::json& sizing_json) {
   Impl& m = *impl_;
+  const int scheduled = sim::ScheduledCorrections(scenario, scenario.simulation);
   {
-    const Handle access = FileAccess(InMemory(scenario));
+    const Handle access = FileAccess(InMemory(scenario, scheduled));
     const Handle create(Check(H5Pcreate(H5P_FILE_CREATE), "H5Pcreate", "make creation properties"), H5Pclose);
     Check(H5Pset_istore_k(create.get(), kChunkIndexHalfNode), "H5Pset_istore_k", "set the chunk index");
     m.file = std::make_unique<Hdf5File>(m.temporary.path(), access.get(), create.get());
@@ -423,7 +426,7 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
     WriteJsonGroup(file, sizing.get(), sizing_json, "");
   }
 
-  const hsize_t chunk_rows = CorrectionChunkRows(sim::ScheduledCorrections(scenario, scenario.simulation));
+  const hsize_t chunk_rows = CorrectionChunkRows(scheduled);
   m.corrections = std::make_unique<Table>(file, m.chunks, "corrections", chunk_rows, true);
   m.leak = scenario.tank.leak_rate_scc_per_s > 0.0;
   m.conducting_wall = HasConductingWall(scenario.tank);

@@ -570,7 +570,8 @@ std::optional<std::string> ValidateScenario(const Scenario& scenario) {
     if (!value) continue;
     if (auto refused = CheckKeyValue(key, *value / key.si_per_file_unit)) return refused;
   }
-  return CheckScenarioRules(scenario);
+  if (const std::optional<BrokenRule> broken = BrokenScenarioRule(scenario)) return broken->Text();
+  return std::nullopt;
 }
 
 void RequireMinimumOnTime(const Scenario& scenario, const SizingResult& design) {
@@ -784,11 +785,6 @@ void RequireTimelineFits(const Scenario& scenario, const TimelineSizing& sized) 
       }
     }
   }
-}
-
-std::optional<std::string> CheckScenarioRules(const Scenario& scenario) {
-  if (const std::optional<BrokenRule> broken = BrokenScenarioRule(scenario)) return broken->Text();
-  return std::nullopt;
 }
 
 }  // namespace coldgas

@@ -125,7 +125,7 @@ std::optional<std::string> CheckKeyValue(const ScenarioKey& key, double file_val
 
 /// Whether a typed scenario is one the loader would have accepted (as a Ceres options struct
 /// says whether it is valid): every numeric key's value in its range (CheckKeyValue) and the
-/// rules joining keys (CheckScenarioRules). The first problem, named with its key, or empty. A
+/// rules joining keys (BrokenScenarioRule, scenario/scenario_rules.hpp). The first problem, named with its key, or empty. A
 /// scenario changed in code (a sweep point, a Monte Carlo run) is checked with this.
 std::optional<std::string> ValidateScenario(const Scenario& scenario);
 
@@ -160,10 +160,5 @@ void RequireSlewsApart(const Scenario& scenario, const TimelineSizing& sized);
 /// a scenario with [[maneuver]] is refused, ScenarioError (exit 2) naming the file, the first entry's
 /// line and `command`: not yet (issue 21); `coldgas size` budgets and sizes it.
 void RequireNoTimeline(const Scenario& scenario, std::string_view command);
-
-/// The rules that join several keys (two or three nozzle variables; the throat limits in order),
-/// on a typed scenario: the message of the first broken one (BrokenScenarioRule,
-/// scenario/scenario_rules.hpp), or empty. The loader cites the same rules at the file's lines.
-std::optional<std::string> CheckScenarioRules(const Scenario& scenario);
 
 }  // namespace coldgas
