@@ -7,6 +7,8 @@ add_library(coldgas_app
   simulate_run.cpp      # load, size, check the interval, replay the as-built system (simulate, montecarlo --run, Python)
   size_run.cpp          # load, size, refuse what the sizing alone can tell (coldgas size, Python's size)
   assess_run.cpp        # load, size, assess (studies/assess.hpp)
+  montecarlo_run.cpp    # load, size, the nominal run, every run into the summary (coldgas montecarlo, Python's montecarlo)
+  sweep_run.cpp         # the axes, load, size every grid point (coldgas sweep, Python's sweep)
   report_run.cpp        # the design report's results (coldgas report, Python's report; the page: io/html_report.hpp)
   optimize_study.cpp    # optimize's study: the free keys, the evaluator, the shadow prices in limit units
   optimize_run.cpp      # load, free the box's keys, optimise (coldgas optimize, Python's optimize)

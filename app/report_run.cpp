@@ -56,7 +56,7 @@ std::string NowUtc() {
   return text;
 }
 
-ReportStudy<ReportMonteCarlo> MonteCarloStudy(const ReportRequest& args, const Scenario& scenario, const SizingResult& design) {
+ReportStudy<ReportMonteCarlo> MonteCarloOfReport(const ReportRequest& args, const Scenario& scenario, const SizingResult& design) {
   ReportStudy<ReportMonteCarlo> study;
   const std::string command = fmt::format("coldgas montecarlo {} --runs N", scenario.path);
   if (scenario.dispersions.empty()) {
@@ -201,7 +201,7 @@ ReportOutcome RunReport(const ReportRequest& args) {
   } else {
     in.assessment.note = fmt::format("Left out (--no-studies): `{}` gives it.", assess_command);
   }
-  in.montecarlo = MonteCarloStudy(args, scenario, design);
+  in.montecarlo = MonteCarloOfReport(args, scenario, design);
   in.optimum = OptimumStudy(args, scenario);
 
   return in;

@@ -74,6 +74,16 @@ SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderF
   return outcome;
 }
 
+ClosedFormStart ClosedFormStartOf(const Scenario& scenario, const SizingResult& design) {
+  return {design.initial_gas_mass_kg, design.gas_per_correction_kg, design.initial_pressure_Pa,
+          scenario.satellite.temperature_K, scenario.gas.heat_capacity_ratio};
+}
+
+sim::ClosedFormRecord ClosedFormStart::Row(int index) const {
+  return sim::ClosedFormRow(index, initial_mass_kg, mass_per_correction_kg, initial_pressure_Pa, initial_temperature_K,
+                            heat_capacity_ratio);
+}
+
 EndOfLifeComparison CompareEndOfLife(const Scenario& scenario, const SizingResult& design, const sim::MissionResult& result) {
   EndOfLifeComparison c{};
   // A timeline: its slews' closed-form gas (sum of N m_s, eq. 4.50) spread evenly over its slews

@@ -16,6 +16,7 @@
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
 #include "sim/recorder.hpp"
+#include "sim/records.hpp"
 #include "scenario/scenario.hpp"
 
 namespace coldgas {
@@ -73,6 +74,18 @@ using RecorderFor = std::function<sim::MissionRecorder&(const Scenario& flown, c
 /// Load, size, check the interval (bad input, ScenarioError), replay the as-built system.
 /// Throws what the loader and the models throw: ScenarioError, NoSolutionError, NumericalError.
 SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderFor& recorder_for);
+
+/// What the closed forms beside a replay's corrections start from (eq. 2.35-2.39): the sizing's
+/// m_i, m_s and p_i, the scenario's T_i and k. The result file's /closed_form/ rows
+/// (io/result_file.cpp), Python's closed_form arrays and the report's pressure plots
+/// (io/html_report.cpp) are its rows.
+struct ClosedFormStart {
+  double initial_mass_kg = 0.0, mass_per_correction_kg = 0.0, initial_pressure_Pa = 0.0, initial_temperature_K = 0.0,
+         heat_capacity_ratio = 0.0;
+  /// The closed-form row of correction `index` (sim::ClosedFormRow).
+  sim::ClosedFormRecord Row(int index) const;
+};
+ClosedFormStart ClosedFormStartOf(const Scenario& scenario, const SizingResult& design);
 
 /// The end of life the closed forms give: eq. 2.37-2.39 at n = N_c (= 2.40-2.42).
 struct EndOfLifeComparison {

@@ -2,20 +2,21 @@
 add_library(coldgas_cli
   size_command.cpp      # coldgas size / select: readable and JSON reports of the sizing
   simulate_command.cpp  # coldgas simulate: replay, comparison, JSON
-  sweep_command.cpp     # coldgas sweep
+  sweep_command.cpp     # coldgas sweep (app/sweep_run.hpp), over MPI processes when built with it
   optimize_command.cpp  # coldgas optimize (app/optimize_run.hpp)
   export_command.cpp    # coldgas export gmat|basilisk (app/exports.hpp)
-  montecarlo_command.cpp  # coldgas montecarlo (studies/montecarlo.hpp), over MPI processes when built with it
+  montecarlo_command.cpp  # coldgas montecarlo (app/montecarlo_run.hpp), over MPI processes when built with it
   processes.cpp         # the processes of an MPI launch: blocks, gathers (montecarlo, sweep)
   sweep_wire.cpp        # sweep points as bytes between processes (CBOR)
-  assess_command.cpp    # coldgas assess (studies/assess.hpp): what each of the report's assumptions costs
+  assess_command.cpp    # coldgas assess (app/assess_run.hpp): what each of the report's assumptions costs
   blowdown_command.cpp  # coldgas blowdown: a vessel through an orifice, --calibrate C_d
   properties_command.cpp  # coldgas properties: the reference equations of state at (p, T)
   report_command.cpp    # coldgas report: the design report, one self-contained HTML file
   progress_bar.cpp      # the progress bar on a terminal (simulate, blowdown)
 )
 add_library(coldgas::cli ALIAS coldgas_cli)
-target_link_libraries(coldgas_cli PUBLIC coldgas::app coldgas::io coldgas::studies coldgas::spdlog Threads::Threads)
+# The studies come through app (the front ends include app/, io/ and their types: tests/layering_test.cpp).
+target_link_libraries(coldgas_cli PUBLIC coldgas::app coldgas::io coldgas::spdlog Threads::Threads)
 target_link_libraries(coldgas_cli PRIVATE ${CMAKE_DL_LIBS})
 # The JSON library, fmt and spdlog parsed once for the library (io/CMakeLists.txt).
 target_precompile_headers(coldgas_cli PRIVATE <nlohmann/json.hpp> <fmt/format.h> <spdlog/spdlog.h> <string> <vector>)

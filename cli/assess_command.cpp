@@ -4,7 +4,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "studies/assess.hpp"
 #include "app/assess_run.hpp"
 #include "io/assess_report.hpp"
 #include "cli/commands.hpp"

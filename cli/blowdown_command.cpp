@@ -11,7 +11,6 @@
 
 #include <fmt/format.h>
 
-#include "sim/blowdown.hpp"
 #include "io/blowdown_file.hpp"
 #include "io/blowdown_json.hpp"
 #include "scenario/choices.hpp"

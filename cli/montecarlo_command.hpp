@@ -1,6 +1,7 @@
 #pragma once
 /// coldgas montecarlo: the as-built system under the scenario's [[dispersion]] entries
-/// (studies/montecarlo.hpp), its report or JSON summary and its file (io/montecarlo_file.hpp).
+/// (app/montecarlo_run.hpp), its report or JSON summary (io/montecarlo_report.hpp,
+/// io/montecarlo_json.hpp) and its file (io/montecarlo_file.hpp).
 /// Built with MPI (COLDGAS_HAVE_MPI) and launched by mpirun, the runs are split over the
 /// processes a batch at a time (studies::kBatchRuns runs a process, threads within each); rank 0
 /// gathers each batch raw (bit for bit) and streams it into the file and the summary: the file is
@@ -10,9 +11,7 @@
 #include <optional>
 #include <string>
 
-#include "studies/montecarlo.hpp"
 #include "app/arguments.hpp"
-#include "io/montecarlo_json.hpp"
 #include "cli/commands.hpp"
 
 namespace coldgas {

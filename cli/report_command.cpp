@@ -14,11 +14,6 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
-#include "studies/assess.hpp"
-#include "studies/montecarlo.hpp"
-#include "studies/optimize.hpp"
-#include "cli/montecarlo_command.hpp"
-#include "cli/optimize_command.hpp"
 #include "io/html_report.hpp"
 #include "io/output_file.hpp"
 #include "scenario/scenario.hpp"

@@ -14,7 +14,6 @@
 #include <spdlog/spdlog.h>
 
 #include "models/sizing.hpp"
-#include "sim/mission.hpp"
 #include "io/simulate_json.hpp"
 #include "app/simulate_run.hpp"
 #include "cli/commands.hpp"

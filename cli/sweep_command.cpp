@@ -1,4 +1,4 @@
-// coldgas sweep: the chapter-4 sizing over a grid of one or two scenario keys (studies/sweep.hpp),
+// coldgas sweep: the chapter-4 sizing over a grid of one or two scenario keys (app/sweep_run.hpp),
 // its summary (text or JSON, io/sweep_summary.hpp) and its file (io/sweep_file.hpp).
 
 #include <fmt/format.h>
@@ -13,20 +13,16 @@
 #include <vector>
 #include <string>
 
-#include "studies/parallel_map.hpp"
-#include "studies/sweep.hpp"
 #include "app/arguments.hpp"
-#include "io/sweep_summary.hpp"
-#include "cli/commands.hpp"
 #include "app/optimize_study.hpp"
+#include "app/sweep_run.hpp"
+#include "cli/commands.hpp"
 #include "cli/processes.hpp"
 #include "cli/sweep_wire.hpp"
-#include "io/result_file.hpp"
-#include "scenario/scenario.hpp"
-#include "scenario/scenario_schema.hpp"
-#include "io/sizing_report.hpp"
-#include "io/sweep_file.hpp"
 #include "io/json_text.hpp"
+#include "io/sweep_file.hpp"
+#include "io/sweep_summary.hpp"
+#include "scenario/scenario.hpp"
 
 namespace coldgas {
 namespace {
@@ -54,6 +50,31 @@ std::function<void(std::size_t, std::size_t)> SweepProgressBar() {
   };
 }
 
+/// Every point of `study` over several processes (SweepSplit::size_all): each sizes its
+/// contiguous block of the grid; rank 0 gathers the points (sweep_wire.hpp, bit for bit). As in
+/// montecarlo, a process that throws must not leave the others waiting in the gather: the failing
+/// one rethrows, the others return false (exit status 2, silently).
+bool SizeOverProcesses(const SweepStudy& study, const Processes& processes, std::vector<SweepPoint>& points) {
+  const std::size_t first = BlockStart(study.points, processes.rank, processes.size);
+  const std::size_t count = BlockStart(study.points, processes.rank + 1, processes.size) - first;
+  std::exception_ptr failure;
+  try {
+    points = SizeSweepPoints(study, first, count);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const bool any_failed = AnyProcessFailed(failure != nullptr, processes);
+  if (failure) std::rethrow_exception(failure);
+  if (any_failed) return false;
+  const auto buffers = GatherBytes(SweepPointsToBytes(points), processes);
+  points.clear();
+  for (const auto& buffer : buffers) {  // rank 0's: every block, in rank order
+    std::vector<SweepPoint> block = SweepPointsFromBytes(buffer);
+    points.insert(points.end(), std::make_move_iterator(block.begin()), std::make_move_iterator(block.end()));
+  }
+  return true;
+}
+
 }  // namespace
 
 int RunSweep(const SweepArgs& args) {
@@ -70,45 +91,25 @@ int RunSweep(const SweepArgs& args) {
   }
   CheckIntegerArgument(kThreadsArgument, ArgumentSource::kCommandLine, args.threads);  // as Python's sweep()
   const OptimizeObjective objective = ParseObjective(args.objective);
-  std::vector<SweepAxis> axes;
-  for (const auto& spec : args.vary) axes.push_back(ParseSweepAxis(spec));
-
-  const Scenario scenario = LoadScenario(args.scenario.path, args.scenario.overrides);
-  RequireNoTimeline(scenario, "coldgas sweep");
-  SweepOptions options{args.threads, {}};
-  if (args.progress && processes.rank == 0 && isatty(STDERR_FILENO)) options.progress = SweepProgressBar();
-  const std::size_t total = SweepPointCount(axes, options);
-  // Under mpirun each process sizes its contiguous block of the grid; rank 0 gathers the points
-  // (sweep_wire.hpp, bit for bit), and summarises and writes as one process does.
-  const std::size_t first = BlockStart(total, processes.rank, processes.size);
-  const std::size_t count = BlockStart(total, processes.rank + 1, processes.size) - first;
-  const auto start = Clock::now();
-  std::vector<SweepPoint> points;
+  // The pipeline Python's sweep() calls (app/sweep_run.hpp); here its progress bar on rank 0 and
+  // the split of the grid over the processes, each a contiguous block of it.
+  SweepRequest request{{args.scenario.path, std::nullopt, args.scenario.overrides}, args.vary, args.threads};
+  if (args.progress && processes.rank == 0 && isatty(STDERR_FILENO)) request.progress = SweepProgressBar();
+  SweepSplit split;
+  split.processes = processes.size;
+  split.assembles = processes.rank == 0;
+  split.own_points = [&processes](std::size_t total) {
+    return BlockStart(total, processes.rank + 1, processes.size) - BlockStart(total, processes.rank, processes.size);
+  };
   if (processes.size > 1) {
-    // As in montecarlo: a process that throws must not leave the others waiting in the gather.
-    std::exception_ptr failure;
-    try {
-      points = SweepBlock(scenario, axes, first, count, options);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    const bool any_failed = AnyProcessFailed(failure != nullptr, processes);
-    if (failure) std::rethrow_exception(failure);
-    if (any_failed) return 2;
-    const auto buffers = GatherBytes(SweepPointsToBytes(points), processes);
-    if (processes.rank != 0) return 0;
-    points.clear();
-    for (const auto& buffer : buffers) {
-      std::vector<SweepPoint> block = SweepPointsFromBytes(buffer);
-      points.insert(points.end(), std::make_move_iterator(block.begin()), std::make_move_iterator(block.end()));
-    }
-  } else {
-    points = SweepBlock(scenario, axes, first, count, options);
+    split.size_all = [&processes](const SweepStudy& study, std::vector<SweepPoint>& points) {
+      return SizeOverProcesses(study, processes, points);
+    };
   }
-  Sweep sweep = AssembleSweep(scenario, axes, std::move(points));
-  sweep.threads = studies::ThreadsFor(std::max<std::size_t>(count, 1), args.threads);
-  sweep.processes = processes.size;
-  sweep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  SweepOutcome outcome = SweepScenario(request, split);
+  if (outcome.abandoned) return 2;
+  if (!outcome.sweep) return 0;  // a rank above 0: its points are in rank 0's sweep
+  const Sweep& sweep = *outcome.sweep;
   try {
     if (hdf5) WriteSweepHdf5(sweep, output, ObjectiveName(objective));
     if (!hdf5 && !output.empty()) WriteSweepCsv(sweep, output);

@@ -5,7 +5,7 @@
 
 namespace coldgas {
 
-// Every member, in declaration order (models/sizing.hpp, studies/sweep.hpp). A member left out
+// Every member, in declaration order (models/sizing.hpp, studies/sweep.hpp through app/sweep_run.hpp). A member left out
 // here is lost between processes: tests/cli/cli_test.cpp compares the sweep files and JSON
 // summaries of 1 and 2 processes bit for bit (and fails with total_cost left out, tried).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Station, mach, velocity_m_per_s, sound_speed_m_per_s, diameter_m, pressure_Pa,

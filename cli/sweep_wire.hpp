@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "studies/sweep.hpp"
+#include "app/sweep_run.hpp"  // SweepPoint
 
 namespace coldgas {
 

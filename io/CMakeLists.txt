@@ -34,6 +34,7 @@ add_library(coldgas_io
   blowdown_json.cpp  # the blowdown JSON
   sweep_summary.cpp  # the sweep's summary, text and JSON
   montecarlo_json.cpp # the Monte Carlo's JSON summary
+  montecarlo_report.cpp # the Monte Carlo's readable report
   properties_json.cpp # the reference equations of state at (p, T), as JSON
   export_text.cpp    # the exports' texts: GMAT script, Basilisk JSON and Python module
 )

@@ -10,6 +10,7 @@
 
 #include "models/tank.hpp"
 #include "scenario/choices.hpp"
+#include "app/simulate_run.hpp"
 #include "scenario/scenario_schema.hpp"
 #include "io/sizing_fields.hpp"
 #include "io/sizing_report.hpp"
@@ -440,7 +441,7 @@ std::string ReplaySection(const Scenario& s, const SizingResult& r, const Report
 
 std::string PressureSection(const Scenario& s, const SizingResult& r, const ReportReplay& replay) {
   const auto& rows = replay.corrections;
-  const double T_i = s.satellite.temperature_K, k = s.gas.heat_capacity_ratio;
+  const ClosedFormStart closed_form = ClosedFormStartOf(s, r);
   LinePlot plot;
   plot.title = "Tank pressure at the end of each correction";
   plot.x_label = "correction";
@@ -454,8 +455,7 @@ std::string PressureSection(const Scenario& s, const SizingResult& r, const Repo
   plot.series.push_back(Thinned(
       rows.size(),
       [&](std::size_t i) {
-        const sim::ClosedFormRecord c =
-            sim::ClosedFormRow(rows[i].index, r.initial_gas_mass_kg, r.gas_per_correction_kg, r.initial_pressure_Pa, T_i, k);
+        const sim::ClosedFormRecord c = closed_form.Row(rows[i].index);
         return std::pair{double(rows[i].index), c.defined ? c.tank.end_pressure_Pa / kPascalPerBar : std::nan("")};
       },
       Line("closed form (eq. 2.37)", kClosedFormColor, true, 1.8)));
@@ -481,8 +481,7 @@ std::string PressureSection(const Scenario& s, const SizingResult& r, const Repo
   difference.series.push_back(Thinned(
       rows.size(),
       [&](std::size_t i) {
-        const sim::ClosedFormRecord c =
-            sim::ClosedFormRow(rows[i].index, r.initial_gas_mass_kg, r.gas_per_correction_kg, r.initial_pressure_Pa, T_i, k);
+        const sim::ClosedFormRecord c = closed_form.Row(rows[i].index);
         return std::pair{double(rows[i].index),
                          c.defined ? (rows[i].end.pressure_Pa - c.tank.end_pressure_Pa) / kPascalPerBar : std::nan("")};
       },

@@ -82,4 +82,9 @@ nlohmann::json MonteCarloJson(const Scenario& scenario, const studies::MonteCarl
   return json;
 }
 
+nlohmann::json MonteCarloJson(const MonteCarloOutcome& outcome, const std::string& output_path) {
+  return MonteCarloJson(outcome.scenario, *outcome.summary, outcome.nominal, outcome.seed, outcome.runs, output_path,
+                        outcome.wall_time_s, outcome.processes, outcome.threads, outcome.design.residual_gas_mass_kg);
+}
+
 }  // namespace coldgas

@@ -1,6 +1,7 @@
 #pragma once
 /// The `coldgas montecarlo --json` summary (docs/results-format.md, "montecarlo --json"): the
-/// command (cli/montecarlo_command.cpp) and the Python module's montecarlo build it here.
+/// command (cli/montecarlo_command.cpp) and the Python module's montecarlo build it here, of the
+/// outcome of app/montecarlo_run.hpp.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/montecarlo_run.hpp"
 #include "studies/montecarlo.hpp"
 #include "scenario/scenario.hpp"
 
@@ -18,5 +20,9 @@ nlohmann::json MonteCarloJson(const Scenario& scenario, const studies::MonteCarl
                               const studies::RunOutcome& nominal, std::uint64_t seed, std::size_t runs,
                               const std::string& output_path, double wall_time_s, int processes, int threads,
                               double residual_gas_mass_kg);  // the design's m_f (a timeline's JSON `timeline`)
+
+/// The same of an outcome with its summary (the process that summarised); `output_path`: the
+/// Monte Carlo file written (empty: none).
+nlohmann::json MonteCarloJson(const MonteCarloOutcome& outcome, const std::string& output_path);
 
 }  // namespace coldgas

@@ -18,6 +18,7 @@
 
 #include "models/tank.hpp"
 #include "sim/mission.hpp"
+#include "app/simulate_run.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/json_text.hpp"
 
@@ -362,8 +363,7 @@ struct ResultFileWriter::Impl {
   std::unique_ptr<result_file::Table> corrections, closed_form, timeseries, events;
   std::unique_ptr<result_file::Table> hold, detumble;  // a timeline with a hold, with a detumble ([[maneuver]])
   std::unique_ptr<result_file::Table> hold_trace;      // simulation.hold_trace_day
-  // Closed-form inputs (eq. 2.35-2.39)
-  double initial_mass_kg = 0, mass_per_correction_kg = 0, initial_pressure_Pa = 0, initial_temperature_K = 0, k = 0;
+  ClosedFormStart closed_form_start;  // the /closed_form/ rows' inputs (eq. 2.35-2.39, app/simulate_run.hpp)
   // One column per field of each record, in the order of its field table.
   std::vector<result_file::Column*> correction_columns, closed_form_columns, sample_columns, event_columns;
   std::vector<result_file::Column*> hold_columns, detumble_columns, hold_trace_columns;
@@ -414,11 +414,7 @@ void ResultFileWriter::Create(const Scenario& scenario, const SizingResult& desi
     Check(H5Pset_istore_k(create.get(), result_file::kChunkIndexHalfNode), "H5Pset_istore_k", "set the chunk index");
     m.file = std::make_unique<Hdf5File>(m.temporary.path(), access.get(), create.get());
   }
-  m.initial_mass_kg = design.initial_gas_mass_kg;
-  m.mass_per_correction_kg = design.gas_per_correction_kg;
-  m.initial_pressure_Pa = design.initial_pressure_Pa;
-  m.initial_temperature_K = scenario.satellite.temperature_K;
-  m.k = scenario.gas.heat_capacity_ratio;
+  m.closed_form_start = ClosedFormStartOf(scenario, design);
   Hdf5File& file = *m.file;
   WriteScenarioAttributes(file.get(), scenario.text, scenario.path, scenario.title, kResultSchemaVersion);
   {
@@ -474,9 +470,7 @@ void ResultFileWriter::OnCorrection(const sim::CorrectionRecord& row) {
   try {
     result_file::Append(m.correction_columns, sim::CorrectionFields(m.leak, m.conducting_wall), row);
     if (!m.slew_columns.empty()) result_file::Append(m.slew_columns, sim::TimelineSlewFields(), row);
-    result_file::Append(m.closed_form_columns, sim::ClosedFormFields(),
-           sim::ClosedFormRow(row.index, m.initial_mass_kg, m.mass_per_correction_kg, m.initial_pressure_Pa,
-                              m.initial_temperature_K, m.k));
+    result_file::Append(m.closed_form_columns, sim::ClosedFormFields(), m.closed_form_start.Row(row.index));
   } catch (const FileWriteError& error) {
     throw m.temporary.Failure(error.what());
   }

@@ -6,7 +6,6 @@
 // exports, the integer arguments' ranges) and io/, never cli/ (issue 25), so the
 // two front ends cannot drift.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <cstdint>
@@ -24,16 +23,15 @@
 
 #include "models/errors.hpp"
 #include "models/sizing.hpp"
-#include "sim/mission.hpp"
 #include "sim/records.hpp"
 #include "sim/recorder.hpp"
-#include "studies/sweep.hpp"
 #include "app/assess_run.hpp"
 #include "io/assess_report.hpp"
 #include "app/blowdown_run.hpp"
 #include "io/blowdown_file.hpp"
 #include "io/blowdown_json.hpp"
 #include "app/exports.hpp"
+#include "app/montecarlo_run.hpp"
 #include "io/export_text.hpp"
 #include "io/montecarlo_json.hpp"
 #include "app/optimize_run.hpp"
@@ -44,13 +42,12 @@
 #include "io/simulate_json.hpp"
 #include "app/simulate_run.hpp"
 #include "app/size_run.hpp"
+#include "app/sweep_run.hpp"
 #include "io/sweep_summary.hpp"
 #include "io/output_file.hpp"
 #include "io/result_file.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_schema.hpp"
-#include "studies/montecarlo.hpp"
-#include "studies/parallel_map.hpp"
 #include "io/sizing_fields.hpp"
 #include "io/sizing_report.hpp"
 #include "python/arguments.hpp"
@@ -271,13 +268,11 @@ py::dict Simulate(const py::object& scenario_arg, const py::object& set, const p
   if (file) file->Commit(summary);
 
   py::dict dict = ToPython(summary);
+  // The result file's /closed_form/ rows, from the same function (app/simulate_run.hpp).
+  const ClosedFormStart closed_form_start = ClosedFormStartOf(scenario, design);
   std::vector<sim::ClosedFormRecord> closed_form;
   closed_form.reserve(recorder->corrections.size());
-  for (const auto& row : recorder->corrections) {
-    closed_form.push_back(sim::ClosedFormRow(row.index, design.initial_gas_mass_kg, design.gas_per_correction_kg,
-                                             design.initial_pressure_Pa, scenario.satellite.temperature_K,
-                                             scenario.gas.heat_capacity_ratio));
-  }
+  for (const auto& row : recorder->corrections) closed_form.push_back(closed_form_start.Row(row.index));
   dict["corrections"] = Table(sim::CorrectionFields(scenario.tank.leak_rate_scc_per_s > 0.0, HasConductingWall(scenario.tank)),
                               recorder->corrections);
   dict["closed_form"] = Table(sim::ClosedFormFields(), closed_form);
@@ -313,35 +308,22 @@ py::dict MonteCarlo(const py::object& scenario_arg, const py::object& runs_arg, 
   const auto runs = static_cast<long long>(python::IntegerArgumentValue(runs_arg, kRunsArgument));
   const std::uint64_t seed = python::IntegerArgumentValue(seed_arg, kSeedArgument);
   const auto threads = static_cast<int>(python::IntegerArgumentValue(threads_arg, kThreadsArgument));
-  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
-  for (const DispersionSpec& spec : scenario.dispersions) {
-    if (spec.distribution == Distribution::kNormal) (void)studies::DispersionMean(scenario, spec);  // refused up front
-  }
-  std::vector<studies::RunOutcome> outcomes;
-  studies::RunOutcome nominal;
-  std::optional<studies::MonteCarloSummary> summary;
-  double wall_time_s = 0.0;
-  int used_threads = 1;
-  double residual_gas_mass_kg = 0.0;
+  MonteCarloRequest request{SourceOf(scenario_arg, Overrides(set)), static_cast<std::size_t>(runs), seed, threads};
+  request.progress = python::CheckPythonSignals;  // ^C stops between runs (KeyboardInterrupt)
+  std::vector<studies::RunOutcome> outcomes;      // every run, for the run table
+  request.consumer_for = [&outcomes](const Scenario&) -> RunBatchConsumer {
+    return [&outcomes](const std::vector<studies::RunOutcome>& batch) {
+      outcomes.insert(outcomes.end(), batch.begin(), batch.end());
+    };
+  };
+  std::optional<MonteCarloOutcome> outcome;
   {
     py::gil_scoped_release release;  // the runs touch no Python object
-    // The nominal sizing as `coldgas montecarlo` sizes it (a timeline's: its budget too, which every run flies).
-    const ReplayDesign sized = SizeForReplay(scenario);
-    residual_gas_mass_kg = sized.design.residual_gas_mass_kg;
-    nominal = studies::RunNominal(scenario, sized.design, sized.timeline_budget());  // its failure is the study's
-    studies::MonteCarloOptions options;
-    options.timeline_budget = sized.timeline_budget();
-    options.seed = seed;
-    options.threads = threads;
-    options.progress = python::CheckPythonSignals;  // ^C stops between runs (KeyboardInterrupt)
-    used_threads = studies::ThreadsFor(static_cast<std::size_t>(runs), threads);
-    const auto start = std::chrono::steady_clock::now();
-    outcomes = studies::RunRange(scenario, sized.design, options, 0, static_cast<std::size_t>(runs));
-    wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    summary = studies::SummarizeRuns(scenario, outcomes);
+    // The command line's pipeline (app/montecarlo_run.hpp), in this process.
+    outcome = MonteCarloScenario(request);
   }
-  py::dict dict = ToPython(MonteCarloJson(scenario, *summary, nominal, seed, static_cast<std::size_t>(runs), "",
-                                          wall_time_s, 1, used_threads, residual_gas_mass_kg));
+  const Scenario& scenario = outcome->scenario;
+  py::dict dict = ToPython(MonteCarloJson(*outcome, ""));
   const auto n = static_cast<py::ssize_t>(outcomes.size());
   const auto column = [&](auto value) {
     py::array_t<double> array(n);
@@ -372,8 +354,8 @@ py::dict MonteCarlo(const py::object& scenario_arg, const py::object& runs_arg, 
   return dict;
 }
 
-py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_arg, const py::object& set,
-                       const py::object& threads_arg) {
+py::dict SweepGrid(const py::object& scenario_arg, const py::object& vary_arg, const py::object& set,
+                   const py::object& threads_arg) {
   const auto threads = static_cast<int>(python::IntegerArgumentValue(threads_arg, kThreadsArgument));
   std::vector<std::string> vary;
   const auto refuse = [&vary_arg]() {
@@ -389,16 +371,15 @@ py::dict SweepScenario(const py::object& scenario_arg, const py::object& vary_ar
   } else {
     throw refuse();
   }
-  if (vary.empty() || vary.size() > 2) throw ScenarioError("coldgas sweep: give one or two --vary KEY=LO:HI:N");
-  std::vector<SweepAxis> axes;
-  for (const auto& spec : vary) axes.push_back(ParseSweepAxis(spec));
-  const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
-  RequireNoTimeline(scenario, "sweep");
+  (void)SweepAxesOf(vary);  // the axes refused before the scenario argument is read, as ever
+  SweepRequest request{SourceOf(scenario_arg, Overrides(set)), vary, threads, python::CheckPythonSignals, "sweep"};
   std::optional<Sweep> sweep;
   {
     py::gil_scoped_release release;  // the points run on worker threads, no Python object touched
-    sweep = SweepDesigns(scenario, axes, SweepOptions{threads, python::CheckPythonSignals});  // ^C stops it
+    // The command line's pipeline (app/sweep_run.hpp), in this process; ^C stops it.
+    sweep = std::move(SweepScenario(request).sweep);
   }
+  const std::vector<SweepAxis>& axes = sweep->axes;
   py::dict dict = ToPython(SweepSummaryJson(*sweep, ""));
   // The grid as the sweep file's columns: the axes' values, solved, feasible, the sizing fields
   // (NaN where a point has no solution).
@@ -693,7 +674,7 @@ PYBIND11_MODULE(coldgas, m) {
         py::arg("path") = py::none(),
         "`coldgas export gmat|basilisk SCENARIO`: the text it prints, or with path= the file it writes\n"
         "(written, then returned).");
-  m.def("sweep", &SweepScenario, py::arg("scenario"), py::arg("vary"), py::arg("set") = py::none(),
+  m.def("sweep", &SweepGrid, py::arg("scenario"), py::arg("vary"), py::arg("set") = py::none(),
         py::arg("threads") = 0,
         "Size a grid of designs as `coldgas sweep --json` does; vary= 'KEY=LO:HI:N' or a list of\n"
         "one or two. Returns the sweep JSON object as a dict, plus 'grid': numpy arrays of the\n"

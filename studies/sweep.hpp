@@ -3,8 +3,8 @@
 /// scenario keys. Every point is the scenario with the varied keys set through the schema
 /// (scenario/scenario_schema.hpp), checked as the loader checks them, and sized, in parallel
 /// (studies/parallel_map.hpp); the result does not depend on the thread count. The points carry
-/// the typed sizing; the sweep file (io/sweep_file.hpp) and the command
-/// (cli/sweep_command.cpp) read it.
+/// the typed sizing; the job (app/sweep_run.hpp), the sweep file (io/sweep_file.hpp) and the
+/// summaries (io/sweep_summary.hpp) read it.
 
 #include <cstddef>
 #include <functional>
@@ -70,7 +70,8 @@ Scenario ScenarioAt(const Scenario& scenario, const std::vector<SweepAxis>& axes
 /// is refused as input); a point alone that fails is recorded, not thrown.
 Sweep SweepDesigns(const Scenario& scenario, const std::vector<SweepAxis>& axes, const SweepOptions& options);
 
-// SweepDesigns in its three steps, for a sweep split over processes (cli/sweep_command.cpp):
+// SweepDesigns in its three steps, for a sweep split over processes (app/sweep_run.hpp
+// SweepScenario, which the command line hands the split over its MPI processes):
 /// The grid's point count, after checking the axes and options (throws ScenarioError).
 std::size_t SweepPointCount(const std::vector<SweepAxis>& axes, const SweepOptions& options);
 /// Points [first, first + count) of the grid, sized in parallel; each is what SweepDesigns gives

@@ -41,8 +41,14 @@ const std::vector<Layer>& Layers() {
       // they are handed. io sits above it: the JSON objects, reports and files of those outcomes.
       {"app", {"app", "studies", "scenario", "sim", "models"}},
       {"io", {"io", "app", "scenario", "studies", "sim", "models"}},
-      {"cli", {"cli", "app", "io", "scenario", "studies", "sim", "models"}},
-      {"python", {"python", "app", "io", "scenario", "studies", "sim", "models"}},
+      // The front ends (issue 25: thin, so that one cannot drift from the other): the jobs (app),
+      // the writers (io), the scenario, the models' plain structs and errors, and of sim/ only the
+      // recorder interface and the records' types and field tables (a recorder of their own, the
+      // arrays of Python). No computation of studies/ or sim/: a studies type a front end needs
+      // as data (studies::RunOutcome, SweepPoint, the summaries), or sim's results
+      // (sim::MissionResult, sim::BlowdownResult), come through the app header of their job.
+      {"cli", {"cli", "app", "io", "scenario", "models", "sim/recorder.hpp", "sim/records.hpp"}},
+      {"python", {"python", "app", "io", "scenario", "models", "sim/recorder.hpp", "sim/records.hpp"}},
       {"tests", {"*"}},
       {"bench", {"*"}},
       {"fuzz", {"*"}},
@@ -68,13 +74,16 @@ std::string_view LayerOf(std::string_view path) {
 }
 
 /// Arrows issue 25 forbids for good: no row of Layers() may allow them and no known deviation may
-/// excuse them. The front ends call app/ and io/, never each other, so they cannot drift.
+/// excuse them. The front ends call app/ and io/, never each other nor the studies, so they
+/// cannot drift. (The front ends' arrow to sim/ is not here: two of its headers are theirs.)
 struct Arrow {
   std::string_view from;
   std::string_view to;
 };
 constexpr Arrow kForbiddenArrows[] = {
     {"python", "cli"},
+    {"python", "studies"},
+    {"cli", "studies"},
     {"app", "cli"},
     {"app", "io"},
     {"io", "cli"},
