@@ -176,6 +176,7 @@ coldgas_test(test_cli coldgas::cli
   tools/plot_attitude_test.cpp  # tools/plot_attitude.py: angle and cross-axis error per correction
   cli/optimize_command_test.cpp  # optimize on the default scenario (app/optimize_study.hpp) and the command
   cli/montecarlo_cli_test.cpp  # coldgas montecarlo: files, threads, MPI processes, bad input
+  cli/montecarlo_run_test.cpp  # app/montecarlo_run.hpp, app/sweep_run.hpp: a split handed in is one process's result
 )
 # coldgas report (issue 14 sec. 6): the command end to end with a headless chromium render (a suite
 # of its own, so that it builds without the other CLI suites).
