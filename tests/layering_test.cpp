@@ -44,9 +44,9 @@ const std::vector<Layer>& Layers() {
       // The front ends (issue 25: thin, so that one cannot drift from the other): the jobs (app),
       // the writers (io), the scenario, the models' plain structs and errors, and of sim/ only the
       // recorder interface and the records' types and field tables (a recorder of their own, the
-      // arrays of Python). No computation of studies/ or sim/: a studies type a front end needs
-      // as data (studies::RunOutcome, SweepPoint, the summaries), or sim's results
-      // (sim::MissionResult, sim::BlowdownResult), come through the app header of their job.
+      // arrays of Python). No computation of studies/ or sim/: the studies types a front end needs
+      // as data (studies::RunOutcome, SweepPoint, the summaries) and sim's results
+      // (sim::MissionResult, sim::BlowdownResult) come through the app header of their job.
       {"cli", {"cli", "app", "io", "scenario", "models", "sim/recorder.hpp", "sim/records.hpp"}},
       {"python", {"python", "app", "io", "scenario", "models", "sim/recorder.hpp", "sim/records.hpp"}},
       {"tests", {"*"}},
