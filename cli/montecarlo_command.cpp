@@ -30,7 +30,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// A progress bar on stderr, drawn once the runs have taken a second, and closed at the end. Its
-/// clock starts at its first call (the runs', 50 ms in: not the sizing nor the nominal run).
+/// clock starts at its first call, the runs' first tick (made before the job sizes the design and
+/// flies the nominal run, it must not count them).
 std::function<void(std::size_t, std::size_t)> MonteCarloProgressBar(int processes) {
   return [start = std::optional<Clock::time_point>(), processes, drawn = false](std::size_t done,
                                                                                 std::size_t total) mutable {
