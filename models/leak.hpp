@@ -15,11 +15,16 @@
 /// For the perfect gas p = m R T / V, so the mass decays exponentially, exactly:
 ///   m(t) = m exp(-t mdot_0 R T / (p_0 V))     (= m exp(-t mdot_0/m_0) at p_0 = m_0 R T / V).
 /// For another equation of state p/m moves with m (nitrogen's Z = p/(rho R T) by ~1e-4 over a
-/// rest); MassAfterIsothermalLeak then takes the exponential midpoint rule over pieces of at most
-/// kLeakPieceDecay of decay: m' = m exp(-h k z(m_mid)), z = p/m, m_mid = m exp(-h k z(m)/2), k =
-/// mdot_0/p_0, second order in the decay of a piece and exact where z is constant. Its error over a
-/// piece is ~ (d ln z/d ln m) (h k z)^3 / 24 relative: below 1e-12 relative over a rest of the
-/// default mission (one piece of 4e-5 decay).
+/// rest); IsothermalLeakOver then takes Simpson's rule on ln m, d ln m/dt = -k z(m), z = p/m,
+/// k = mdot_0/p_0, over pieces of at most kLeakPieceDecay of decay:
+///   ln(m'/m) = -(h/6) (f(m) + 4 f(m_mid) + f(m_end)),   f = k z,
+/// its inner states by exponential midpoint rules (error (h f)^3 (d ln z/d ln m)/24 in ln m each):
+/// m_mid = m exp(-(h/2) f(m exp(-h f(m)/4))), m_end = m exp(-h f(m_mid)). Exact where z is
+/// constant; its error is ~ (d ln z/d ln m)^2 (h f)^3 / 200 of a piece's leak: measured 3.3e-13 at
+/// pieces of 1e-3 (nitrogen at 273 K and 160 bar, d ln z/d ln m ~ 0.3), so pieces of at most 1e-4,
+/// below 1e-15; one piece over a rest of the default mission (4e-5 of decay, ~2e-17). (The
+/// midpoint rule of before erred (d ln z/d ln m) (h f)^2 / 24 of the leak, 2e-11 there.) The leak
+/// then is -m expm1(ln(m'/m)) (IsothermalLeak).
 ///
 /// The sizing's budget, closed form over the mission (LoadWithLeak): the report's tank re-warms to
 /// T_i between corrections (fig. 2.5), so there p = m R T_i / V and the leak is lambda m with
@@ -52,8 +57,8 @@ namespace coldgas {
 inline constexpr double kStandardTemperature_K = 273.15;  // the "standard" of scc: 0 degC
 inline constexpr double kStandardPressure_Pa = 101325.0;  // and 1 atm
 inline constexpr double kCubicMetresPerCubicCentimetre = 1e-6;
-/// The largest decay exp(-h k z) of one piece of MassAfterIsothermalLeak's midpoint rule.
-inline constexpr double kLeakPieceDecay = 1e-3;
+/// The largest decay h k z of one piece of IsothermalLeakOver's Simpson rule.
+inline constexpr double kLeakPieceDecay = 1e-4;
 
 /// mdot_0 [kg/s] of a leak of Q_scc standard cm^3/s, the gas's standard density given.
 inline double LeakMassFlow(double leak_rate_scc_per_s, double standard_density_kg_per_m3) {
@@ -65,29 +70,45 @@ inline double PerfectGasStandardDensity(double gas_constant_J_per_kgK) {
   return kStandardPressure_Pa / (gas_constant_J_per_kgK * kStandardTemperature_K);
 }
 
-/// The gas left after a rest of `duration_s` at constant temperature T in V, leaking
+/// A rest's leak at constant temperature: the gas left and the gas leaked, each to its own
+/// digits. The leaked gas is -m expm1(-u), not m - m exp(-u): at the default rest's decay u ~ 4e-5
+/// the difference of the two masses keeps only the last ~12 of m's 16 digits (a rounding of m,
+/// 1e-16 of it, is ~3e-12 of m u).
+struct IsothermalLeak {
+  double left_kg = 0.0;    // m exp(-u)
+  double leaked_kg = 0.0;  // m (1 - exp(-u)) = -m expm1(-u)
+};
+
+/// The leak over a rest of `duration_s` at constant temperature T in V, leaking
 /// (mdot_0 / p_0) p(m, T): the perfect gas's exponential, exactly.
-inline double MassAfterIsothermalLeak(const IdealGas& gas, double volume_m3, double temperature_K, double mass_kg,
-                                      double leak_per_Pa, double duration_s) {
+inline IsothermalLeak IsothermalLeakOver(const IdealGas& gas, double volume_m3, double temperature_K, double mass_kg,
+                                         double leak_per_Pa, double duration_s) {
   const double rate_per_s = leak_per_Pa * gas.gas_constant_J_per_kgK * temperature_K / volume_m3;
-  return mass_kg * std::exp(-rate_per_s * duration_s);
+  const double decay = rate_per_s * duration_s;
+  return {mass_kg * std::exp(-decay), -mass_kg * std::expm1(-decay)};
 }
 
-/// The same for any equation of state: the exponential midpoint rule over pieces of at most
-/// kLeakPieceDecay of decay (see above).
+/// The same for any equation of state: Simpson's rule on ln m over pieces of at most
+/// kLeakPieceDecay of decay (see above), each piece's leak -m expm1(-decay).
 template <TankEquationOfState Gas>
-double MassAfterIsothermalLeak(const Gas& gas, double volume_m3, double temperature_K, double mass_kg,
-                               double leak_per_Pa, double duration_s) {
+IsothermalLeak IsothermalLeakOver(const Gas& gas, double volume_m3, double temperature_K, double mass_kg,
+                                  double leak_per_Pa, double duration_s) {
   const auto rate_per_s = [&](double m) { return leak_per_Pa * TankPressure(gas, m, temperature_K, volume_m3) / m; };
   const double first_rate = rate_per_s(mass_kg);
   const int pieces = std::max(1, static_cast<int>(std::ceil(first_rate * duration_s / kLeakPieceDecay)));
   const double h = duration_s / pieces;
-  double m = mass_kg;
+  IsothermalLeak out{mass_kg, 0.0};
+  double& m = out.left_kg;
   for (int i = 0; i < pieces; ++i) {
-    const double middle = m * std::exp(-0.5 * h * (i == 0 ? first_rate : rate_per_s(m)));
-    m *= std::exp(-h * rate_per_s(middle));
+    const double start_rate = i == 0 ? first_rate : rate_per_s(m);
+    const double middle = m * std::exp(-0.5 * h * rate_per_s(m * std::exp(-0.25 * h * start_rate)));
+    const double middle_rate = rate_per_s(middle);
+    const double end_rate = rate_per_s(m * std::exp(-h * middle_rate));
+    const double decay = h * (start_rate + 4.0 * middle_rate + end_rate) / 6.0;
+    out.leaked_kg -= m * std::expm1(-decay);
+    m *= std::exp(-decay);
   }
-  return m;
+  return out;
 }
 
 /// The sizing's load with the leak, and the gas the leak takes over the mission (from t = 0 to

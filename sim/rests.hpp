@@ -18,7 +18,8 @@
 ///   "equilibrium"   the rest is at T_i (the model's re-warmed tank): the gas leaks at T_i over
 ///                   the whole rest, in closed form (models/leak.hpp: the perfect gas's
 ///                   exponential m exp(-t mdot_0 R T_i / (p_0 V)), exact; the reference gas's
-///                   midpoint rule, within 1e-12 relative);
+///                   Simpson rule on ln m, within 1e-15 of the leak; the leaked gas -m expm1(-u),
+///                   not m - m exp(-u), which kept ~12 of its digits at u ~ 4e-5);
 ///   "relaxation"    integrated with the re-warming (the plant's rest), then at T_i in closed form
 ///                   for what is left of the rest;
 ///   the wall        the closed form's (LeakAtWallRestEnd): the gas leaks at the relaxation's end
@@ -229,17 +230,18 @@ class Rests {
   }
 
   /// The leak over `duration_s` at the constant temperature T (the tank held there): the closed
-  /// form (models/leak.hpp) into the gas and the leak's ledger. Nothing without a leak.
-  void LeakAtConstantTemperature(ReplayContext& context, double temperature_K, double duration_s) {
+  /// form (models/leak.hpp) into the gas and the leak's ledger; the gas leaked (its own digits,
+  /// IsothermalLeak, not the difference of the masses). Nothing without a leak.
+  double LeakAtConstantTemperature(ReplayContext& context, double temperature_K, double duration_s) {
     const Plant<Gas>& plant = simulator_.plant();
-    if (!plant.leak || !(duration_s > 0.0)) return;
+    if (!plant.leak || !(duration_s > 0.0)) return 0.0;
     std::vector<double>& x = context.x;
     const auto at = [](int index) { return static_cast<std::size_t>(index); };
-    const double mass_kg = x[at(plant.tank.mass)];
-    const double left_kg = MassAfterIsothermalLeak(plant.tank.gas, plant.tank.volume_m3, temperature_K, mass_kg,
-                                                   plant.leak->PerPascal(), duration_s);
-    x[at(plant.tank.mass)] = left_kg;
-    x[at(plant.leak->leaked)] += mass_kg - left_kg;
+    const IsothermalLeak leak = IsothermalLeakOver(plant.tank.gas, plant.tank.volume_m3, temperature_K,
+                                                   x[at(plant.tank.mass)], plant.leak->PerPascal(), duration_s);
+    x[at(plant.tank.mass)] = leak.left_kg;
+    x[at(plant.leak->leaked)] += leak.leaked_kg;
+    return leak.leaked_kg;
   }
 
   /// The wall's closed-form rest or coast with the leak: the gas leaks at the relaxation's end
@@ -254,10 +256,10 @@ class Rests {
     const double mass_kg = x[at(plant.tank.mass)];
     const double temperature_K = x[at(plant.tank.temperature)];
     const TankEnergy before = TankEnergyTerms(plant.tank.gas, mass_kg, temperature_K, plant.tank.volume_m3);
-    LeakAtConstantTemperature(context, temperature_K, duration_s);
+    const double leaked_kg = LeakAtConstantTemperature(context, temperature_K, duration_s);
     const double left_kg = x[at(plant.tank.mass)];
     const TankEnergy after = TankEnergyTerms(plant.tank.gas, left_kg, temperature_K, plant.tank.volume_m3);
-    const double carried_J = before.enthalpy_J_per_kg * (mass_kg - left_kg);
+    const double carried_J = before.enthalpy_J_per_kg * leaked_kg;
     const double heat_J = after.internal_energy_J - before.internal_energy_J + carried_J;
     if (!std::isfinite(heat_J)) {
       throw NumericalError(fmt::format("correction {}, {}: the leak's state at m = {} kg, T = {} K is outside the "

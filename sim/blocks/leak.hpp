@@ -7,7 +7,7 @@
 /// rests. The gas it takes is the tank's outflow beside the jets' (dm/dt, the first law's
 /// expansion, the wall's enthalpy ledger); its state is the gas leaked since t = 0. Where a closed
 /// form holds the tank (a rest, sim/rests.hpp), it takes the closed form's leak instead
-/// (MassAfterIsothermalLeak at the rest's temperature); in a coast of the perfect gas without the
+/// (IsothermalLeakOver at the rest's temperature); in a coast of the perfect gas without the
 /// wall the tank's isentropic discharge (sim/plant.hpp LeakCoastInClosedForm), on a ramp the
 /// ramp's trapezoid (RampInClosedForm).
 

@@ -421,6 +421,90 @@ TEST(Blocks, ALeakingCoastsClosedFormIsTheIsentropicDischarge) {
   }
 }
 
+// A rest's leak ("equilibrium": at T_i over the whole rest, sim/rests.hpp LeakAtConstantTemperature)
+// on the hand-composed plant, against the exact solution m' = m exp(-u), u = t (mdot_0/p_0) R T/V,
+// written out in long double (64-bit mantissa, 5e-20 relative): the leak's ledger (the state
+// m_leak) is -m expm1l(-u), at the default's 1e-3 scc/s over a rest of the default mission (u =
+// 3.9e-5), a short rest of 0.17 s (u = 1e-10) and a long one of 185 days (u = 1e-2). Tolerance 2e-15
+// of the leak: u in double is 6 roundings (the rest's t_end - t_begin, mdot_0/p_0, R, T, V, t: 3
+// ulps), expm1 and the product one and a half, 4.5 ulps = 1e-15 at most. Before the fix the ledger was m - m exp(-u): a rounding of m (2.2e-16 of
+// 2 kg) against m u, 5e-12 of the leak at u = 4e-5 (seen failing), 1e-6 at u = 1e-10. The gas
+// left within 2 ulps of m exp(-u) (its exp and product, 1.5 ulps), and m' + leak = m to 2 ulps.
+TEST(Blocks, ARestsLeakKeepsItsDigits) {
+  std::unique_ptr<Plant<IdealGas>> plant = DefaultPlant();
+  LeakBlock& leak = plant->leak.emplace();
+  leak.Declare(plant->layout, 1e-12 * kInitialMass_kg);
+  leak.reference_mass_flow_kg_per_s = 1.25e-9;  // 1e-3 scc/s of nitrogen
+  leak.reference_pressure_Pa = kInitialMass_kg * kGasConstant * kTemperature_K / kVolume_m3;
+  MemoryRecorder recorder;
+  SimulatorOptions options;
+  Simulator<IdealGas> simulator(*plant, options, recorder);
+  Rests<IdealGas> rests(simulator, {});
+  const double correction_s = 2.0 * kFiring_s + kCoast_s;
+  for (const double rest_s : {63072.0 - correction_s, 0.17, 1.6e7}) {
+    SCOPED_TRACE(rest_s);
+    ReplayContext context;
+    context.x = {kInitialMass_kg, kTemperature_K, 0.0, 0.0, 0.0};
+    rests.Fly(context, correction_s, correction_s + rest_s);
+    const long double duration = static_cast<long double>(correction_s + rest_s) - correction_s;
+    const long double u = static_cast<long double>(leak.reference_mass_flow_kg_per_s) / leak.reference_pressure_Pa *
+                          kGasConstant * kTemperature_K / kVolume_m3 * duration;
+    const long double leaked = -static_cast<long double>(kInitialMass_kg) * std::expm1l(-u);
+    EXPECT_LT(std::abs(static_cast<long double>(context.x[4]) / leaked - 1.0L), 2e-15L) << "u = " << static_cast<double>(u);
+    EXPECT_LE(std::abs(static_cast<long double>(context.x[0]) - kInitialMass_kg * std::exp(-u)), 2.0L * Ulp(kInitialMass_kg));
+    EXPECT_LE(std::abs(static_cast<long double>(context.x[0]) + context.x[4] - kInitialMass_kg), 2.0L * Ulp(kInitialMass_kg));
+    EXPECT_EQ(context.x[1], kTemperature_K);
+  }
+}
+
+// The reference gas's rest (models/leak.hpp IsothermalLeakOver: Simpson's rule on ln m) against
+// the exact solution of dm/dt = -k p(m, T) at constant T: the leak L with int_0^L ds / (k p(m - s))
+// = t, the integral by 8-point Gauss-Legendre in long double (p smooth over the 1e-10..1e-2 of m
+// leaked: its error far below 1e-19), L by Newton. p is the equation's in double (~1e-16 relative
+// noise, averaged by the quadrature). Nitrogen at 273 K, 2.02 kg in the default tank (160 bar,
+// d ln z / d ln m ~ 0.3), the default leak over a rest (u = 4e-5, one piece), a long rest (1e-2,
+// 100 pieces) and a short one (1e-7). Tolerance 4e-15 of the leak: the rounding of the rates
+// (~1e-16 each, the pressure's) and of the pieces' sum; Simpson's error ~3e-4 u^3 per piece of
+// decay u (3.3e-13 measured with pieces of 1e-3: why they are 1e-4). The gas left within 2 ulps of
+// m per piece (each an exp and a product). The midpoint rule of before, m - m exp(-h k z(m_mid)),
+// erred 2.4e-11 at u = 4e-5, 1.4e-8 at 1e-2 and 1e-9 at 1e-7 (its truncation and its difference
+// of masses): seen failing.
+TEST(Blocks, ARealGasRestsLeakIsTheExactSolution) {
+  const ReferenceGas gas{&FluidOf(Gas::kNitrogen)};
+  const double p0 = TankPressure(gas, kInitialMass_kg, kTemperature_K, kVolume_m3);
+  const double per_Pa = 1.25e-9 / p0;
+  const auto inverse_flow = [&](long double m) {
+    return 1.0L / (static_cast<long double>(per_Pa) * TankPressure(gas, static_cast<double>(m), kTemperature_K, kVolume_m3));
+  };
+  // 8-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz and Stegun Table 25.4).
+  const long double nodes[4] = {0.183434642495649804939L, 0.525532409916328985818L, 0.796666477413626739592L,
+                                0.960289856497536231684L};
+  const long double weights[4] = {0.362683783378361982965L, 0.313706645877887287338L, 0.222381034453374470544L,
+                                  0.101228536290376259153L};
+  const auto time_to_leak = [&](long double leaked) {  // int_0^L ds / (k p(m - s))
+    long double sum = 0.0L;
+    for (int i = 0; i < 4; ++i) {
+      for (const long double sign : {-1.0L, 1.0L}) {
+        sum += weights[i] * inverse_flow(kInitialMass_kg - 0.5L * leaked * (1.0L + sign * nodes[i]));
+      }
+    }
+    return 0.5L * leaked * sum;
+  };
+  const double first_rate = per_Pa * p0 / kInitialMass_kg;
+  for (const double u : {3.9e-5, 1e-2, 1e-7}) {
+    SCOPED_TRACE(u);
+    const double duration_s = u / first_rate;
+    const IsothermalLeak got = IsothermalLeakOver(gas, kVolume_m3, kTemperature_K, kInitialMass_kg, per_Pa, duration_s);
+    long double leaked = kInitialMass_kg * static_cast<long double>(u);
+    for (int i = 0; i < 6; ++i) {
+      leaked -= (time_to_leak(leaked) - duration_s) / inverse_flow(kInitialMass_kg - leaked);
+    }
+    EXPECT_LT(std::abs(static_cast<long double>(got.leaked_kg) / leaked - 1.0L), 4e-15L);
+    const long double pieces = std::max(1.0, std::ceil(u / kLeakPieceDecay));
+    EXPECT_LE(std::abs(static_cast<long double>(got.left_kg) - (kInitialMass_kg - leaked)), 2.0L * pieces * Ulp(kInitialMass_kg));
+  }
+}
+
 // The ramp's series (RampPowerMinusOne, RampLogOfRemainder) against long double's expm1l and
 // log1pl (64-bit mantissa, 2^-64 = 5e-20 relative: a reference for a double) either side of
 // kRampSeriesLimit, for the exponents the ramp takes, 1/s and (k-1)/s with s = (k+1)/2 (choked)
