@@ -165,6 +165,13 @@ nlohmann::json SimulateJson(const Scenario& scenario, const SizingResult& design
   };
   // With a leak (tank.leak_rate_scc_per_s > 0) only: the gas it took by the end of life.
   if (scenario.tank.leak_rate_scc_per_s > 0.0) json["leaked_gas_kg"] = result.leaked_gas_kg;
+  // Only where a correction was not supported: the first, and why (sim::MissionResult::Unsupported).
+  if (const auto& first = result.first_unsupported) {
+    json["first_unsupported"] = {{"correction", first->correction},
+                                 {"achieved_angle_deg", first->achieved_angle_deg},
+                                 {"angle_error_deg", first->angle_error_deg},
+                                 {"reason", first->reason}};
+  }
   // With a timeline ([[maneuver]]) only: each entry's replay beside its closed form (models/budget.hpp).
   if (!result.timeline.empty()) {
     nlohmann::json budget = nlohmann::json::array();
@@ -226,6 +233,9 @@ std::string SimulateReport(const Scenario& scenario, const SizingResult& design,
   line(fmt::format("  corrections supported          {} ({}; designed N_c = {})", result.corrections_supported,
                    closed_loop ? "closed loop: each turn stopped on its angle" : "regulator holding p_0b through both jets",
                    designed));
+  if (const auto& first = result.first_unsupported) {
+    line(fmt::format("  first not supported            {}", first->reason));
+  }
   line(result.regulator_dropout_time_s
            ? fmt::format("  regulator dropout              t = {:.9g} s (day {:.3f})", *result.regulator_dropout_time_s,
                          *result.regulator_dropout_time_s / 86400.0)

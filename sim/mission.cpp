@@ -323,6 +323,83 @@ Termination Terminate(int n, int scheduled, int cap, bool until_depleted, bool s
   return Termination::kCorrectionCap;
 }
 
+/// Why a correction was not supported, in one line: open loop, the regulator's dropout; closed loop,
+/// where its turn stopped against delta psi and what the braking start's search met
+/// (CorrectionOutcome::braking), with the physical reason where it can be stated: the disturbance
+/// torque tau_d about the slew's axis against the couples' C = (N_b/2) F_e R_a (thrusters.layout =
+/// "couples"). At constant thrust about one axis the first jet turns (C + tau_d) t_1^2 / (2 I) and
+/// braking at once adds (C + tau_d)^2 t_1^2 / (2 I (C - tau_d)): past delta psi = C t_1 (t_1 + t_d) / I
+/// (eq. 2.11) where tau_d / C > t_d / (2 t_1 + t_d); at tau_d >= C the braking cannot stop the turn,
+/// at tau_d <= -C the first jet cannot start it.
+std::string WhyNotSupported(const SystemParams& params, const SimulationParams& simulation, const SizingResult& design,
+                            bool closed_loop, const CorrectionRecord& row, const CorrectionOutcome& flown,
+                            double angle_rad, double firing_s, double coast_s, const Eigen::Vector3d& axis) {
+  const int n = row.index;
+  if (!closed_loop) {
+    return fmt::format("correction {} was not regulated through both jets: the tank fell below p_f = {:.6g} Pa "
+                       "(the regulator's dropout) before its second jet ended",
+                       n, design.final_pressure_Pa);
+  }
+  const double degrees = kCorrectionErrorDegreesPerRadian;
+  const double error_rad = row.achieved_angle_rad - angle_rad;
+  std::string out =
+      flown.stopped
+          ? fmt::format("correction {} stopped its turn at {:.9g} deg, {:.3g} deg {} delta psi = {:.9g} deg", n,
+                        row.achieved_angle_rad * degrees, std::abs(error_rad) * degrees,
+                        error_rad > 0.0 ? "past" : "short of", angle_rad * degrees)
+          : fmt::format("correction {} did not stop its turn by the second jet's cap ({} of the interval; {:.9g} deg "
+                        "turned, delta psi = {:.9g} deg)",
+                        n, kSecondJetCap, row.achieved_angle_rad * degrees, angle_rad * degrees);
+  switch (flown.braking) {
+    case BrakingStart::kPastAtOnce:
+      out += fmt::format(": braking as soon as its first jet ended already stops the turn {:.3g} deg past delta psi "
+                         "(no later braking start stops it on its angle)",
+                         flown.at_once_past_rad * degrees);
+      break;
+    case BrakingStart::kNotStoppedAtOnce:
+      out += ": braking as soon as its first jet ended does not stop the turn by the second jet's cap";
+      break;
+    case BrakingStart::kCoastCap:
+      out += fmt::format(": the coast reached its cap ({} of the interval) before braking could stop the turn on "
+                         "delta psi",
+                         kCoastCap);
+      break;
+    case BrakingStart::kSearchSpent:
+      out += fmt::format(": the braking start's search spent its {} trials", kBrakingSearchIterations);
+      break;
+    case BrakingStart::kFound:
+      break;
+  }
+  if (simulation.layout == ThrusterLayout::kCouples) {
+    const Eigen::Vector3d body = simulation.disturbance_torque_body_Nm
+                                     ? Eigen::Vector3d(simulation.disturbance_torque_body_Nm->data())
+                                     : Eigen::Vector3d(simulation.disturbance_torque_Nm * axis);
+    const double disturbance_Nm = body.dot(axis);
+    const double couple_Nm = 0.5 * params.thrusters.count * design.thrust_N * params.satellite.thruster_arm_m;
+    const double ratio = disturbance_Nm / couple_Nm;
+    const double overshoot_ratio = coast_s / (2.0 * firing_s + coast_s);
+    const bool past = flown.braking == BrakingStart::kPastAtOnce && ratio > overshoot_ratio;
+    const bool unstoppable = flown.braking == BrakingStart::kNotStoppedAtOnce && ratio >= 1.0;
+    const bool unstartable = ratio <= -1.0;
+    if (past || unstoppable || unstartable) {
+      out += fmt::format("; the disturbance torque {:.6g} N m about the slew's axis ({} the turn) is {:.4g} of the "
+                         "couples' (N_b/2) F_e R_a = {:.6g} N m",
+                         disturbance_Nm, disturbance_Nm > 0.0 ? "along" : "against", std::abs(ratio), couple_Nm);
+      if (past) {
+        out += fmt::format(", above t_d / (2 t_1 + t_d) = {:.4g}, where braking at once overshoots at full thrust",
+                           overshoot_ratio);
+      } else if (unstoppable) {
+        out += ": the braking jet cannot slow the turn";
+      } else {
+        out += ": the first jet cannot start the turn";
+      }
+      return out;
+    }
+  }
+  if (!flown.regulated) out += "; the regulator dropped out (the tank below p_f): the thrust fell with the tank pressure";
+  return out;
+}
+
 /// One correction (a slew): the attitude at its start, the wall's film, the profile flown from
 /// its start (local time 0, mission time start_s; end_s the next event's start), and its row.
 template <TankEquationOfState Gas>
@@ -648,6 +725,12 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
     recorder.OnCorrection(row);
     result.corrections_simulated = n;
     if (all_supported && !row.supported && result.first_failed_entry < 0) result.first_failed_entry = event.entry;
+    if (all_supported && !row.supported) {
+      result.first_unsupported = MissionResult::Unsupported{
+          n, row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian,
+          (row.achieved_angle_rad - m.angle_rad) * kCorrectionErrorDegreesPerRadian,
+          WhyNotSupported(params, simulation, design, slew.closed_loop, row, flown, m.angle_rad, f.firing_s, f.coast_s, f.axis)};
+    }
     all_supported = all_supported && row.supported;
     if (all_supported) result.corrections_supported = n;
     const double error_rad = std::abs(row.achieved_angle_rad - m.angle_rad);
@@ -832,6 +915,13 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
 
       result.corrections_simulated = n;
       if (all_supported && !row.supported && plant->leak) first_failure_leak = {n, leaked_kg()};
+      if (all_supported && !row.supported) {
+        result.first_unsupported = MissionResult::Unsupported{
+            n, row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian,
+            (row.achieved_angle_rad - params.mission.correction_angle_rad) * kCorrectionErrorDegreesPerRadian,
+            WhyNotSupported(params, simulation, design, closed_loop, row, flown, params.mission.correction_angle_rad,
+                            firing_s, coast_s, Eigen::Vector3d(simulation.correction_axis.data()))};
+      }
       all_supported = all_supported && row.supported;
       if (all_supported) result.corrections_supported = n;
       const double achieved_deg = row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian;

@@ -113,6 +113,16 @@ struct MissionResult {
   IntegratorCounters counters;
   WallLedger wall;                 // tank.heat_transfer = "wall" only (zeros otherwise)
   std::vector<EntryLedger> timeline;  // one per [[maneuver]] entry, in file order (empty without a timeline)
+  /// The first correction (slew) not supported, and why (sim/mission.cpp WhyNotSupported): its angle
+  /// against delta psi, what the closed loop's braking start met, and the physical reason where
+  /// it can be stated. None while every correction flown was supported.
+  struct Unsupported {
+    int correction = 0;               // n, from 1 (corrections_supported + 1)
+    double achieved_angle_deg = 0.0;  // its psi at the end of its second jet
+    double angle_error_deg = 0.0;     // achieved less delta psi (> 0: past it)
+    std::string reason;               // one line
+  };
+  std::optional<Unsupported> first_unsupported;
   /// A timeline: the entry of what first failed, in time order: the first slew not supported, or
   /// the hold or detumble the tank could not finish (where the timeline ends); -1: none.
   int first_failed_entry = -1;

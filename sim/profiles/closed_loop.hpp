@@ -145,7 +145,10 @@ class ClosedLoopCorrection final : public ProfileOf<ClosedLoopCorrection<Gas>, G
     search_.t_cap = t_cap;
     const BrakingPrediction at_once = PredictBraking(context, t_begin, context.x);
     search_.short_rad = at_once.end_angle_rad - target_rad_;  // < 0: braking now stops short
+    outcome_.at_once_past_rad = search_.short_rad;
     if (!at_once.stopped || search_.short_rad >= -search_.tolerance_rad) {
+      if (!at_once.stopped) outcome_.braking = BrakingStart::kNotStoppedAtOnce;
+      else if (search_.short_rad > search_.tolerance_rad) outcome_.braking = BrakingStart::kPastAtOnce;
       Brake(t_begin);
       return;
     }
@@ -188,6 +191,7 @@ class ClosedLoopCorrection final : public ProfileOf<ClosedLoopCorrection<Gas>, G
     const BrakingPrediction trial = PredictBraking(context, t_trial, context.x);
     const double trial_rad = trial.stopped ? trial.end_angle_rad - target_rad_ : std::numeric_limits<double>::infinity();
     if (std::abs(trial_rad) <= s.tolerance_rad || (t_trial >= s.t_cap && trial_rad < 0.0)) {
+      if (std::abs(trial_rad) > s.tolerance_rad) outcome_.braking = BrakingStart::kCoastCap;
       kept_.insert(kept_.end(), trial_samples_.begin(), trial_samples_.end());
       Flush();
       Brake(t_trial);
@@ -206,6 +210,7 @@ class ClosedLoopCorrection final : public ProfileOf<ClosedLoopCorrection<Gas>, G
     const bool resolved =
         s.bracketed && s.t_past - s.t_short <= kPhaseEndUlps * std::numeric_limits<double>::epsilon() * s.t_past;
     if (resolved || ++s.iteration >= kBrakingSearchIterations) {
+      if (!resolved) outcome_.braking = BrakingStart::kSearchSpent;
       // The start resolved to a few ulps of time (or the iterations spent): brake from the last point short of it.
       context.x = s.y_short;
       Flush();

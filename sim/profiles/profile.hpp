@@ -32,12 +32,26 @@
 
 namespace coldgas::sim {
 
+/// How the closed loop's braking start was found (sim/profiles/closed_loop.hpp StartCoast, EndTrial):
+/// a correction not supported says why from it (sim/mission.cpp WhyNotSupported).
+enum class BrakingStart {
+  kFound,             // where braking stops the turn on delta psi (open loop: always)
+  kPastAtOnce,        // braking at the first jet's end already stops the turn at or past delta psi
+  kNotStoppedAtOnce,  // braking at the first jet's end does not stop the turn by the second jet's cap
+  kCoastCap,          // the coast reached its cap with braking still stopping short of delta psi
+  kSearchSpent,       // the search's kBrakingSearchIterations spent
+};
+
 /// What one correction did, for its row.
 struct CorrectionOutcome {
   bool regulated = true;   // the regulator held p_0b through both jets
   bool stopped = true;     // closed loop: the turn stopped by the control (open loop: true)
   double end_s = 0.0;      // the local time the correction ended: its rest starts there
   double coast_time_s = 0.0;  // the coast flown
+  BrakingStart braking = BrakingStart::kFound;  // closed loop
+  /// Closed loop: the angle at which braking at the first jet's end stops the turn, less delta psi
+  /// (the prediction's; at the second jet's cap where it does not stop it).
+  double at_once_past_rad = 0.0;
 };
 
 /// The next phase a profile asks for (NextPhase), in the simulator's local time (from

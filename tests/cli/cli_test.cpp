@@ -246,4 +246,46 @@ TEST_F(CliTest, SweepOnOneAndTwoMpiProcessesWritesTheSameFile) {
 #endif
 }
 
+// A correction not supported says why in every output (sim::MissionResult::first_unsupported,
+// io/simulate_json.cpp): the text's "first not supported" line, --json's first_unsupported and the
+// result file's simulation_summary (the same JSON, io/result_file.cpp Commit). A closed loop whose
+// braking overshoots at once (a disturbance of 1/10 of the couples' torque along the turn,
+// tests/sim/mission_closed_loop_test.cpp for its closed form). The default design, all supported:
+// no such key or line (the outputs as they were). Before: none of them said why (seen failing
+// against the baseline binary: no key, no line).
+TEST_F(CliTest, ACorrectionNotSupportedSaysWhyInEveryOutput) {
+  const std::string overrides =
+      "--set simulation.control=\"closed_loop\" --set simulation.corrections=2 --set simulation.disturbance_torque_Nm=0.08";
+  const RunResult text = Coldgas(fmt::format("simulate '{}' {}", default_scenario_, overrides));
+  ASSERT_EQ(text.status, 0) << text.errors;
+  EXPECT_TRUE(Contains(text.output, "  first not supported            correction 1 stopped its turn at 1.15926515 deg"))
+      << text.output;
+  const std::string file = (folder_ / "run.h5").string();
+  const RunResult json_run = Coldgas(fmt::format("simulate '{}' {} --json -o '{}'", default_scenario_, overrides, file));
+  ASSERT_EQ(json_run.status, 0) << json_run.errors;
+  const nlohmann::json json = nlohmann::json::parse(json_run.output);
+  ASSERT_TRUE(json.contains("first_unsupported")) << json_run.output;
+  const nlohmann::json& first = json["first_unsupported"];
+  EXPECT_EQ(first["correction"], 1);
+  EXPECT_GT(first["angle_error_deg"].get<double>(), 0.15);
+  EXPECT_TRUE(Contains(first["reason"].get<std::string>(), "is 0.1 of the couples'")) << first["reason"];
+  EXPECT_TRUE(Contains(text.output, first["reason"].get<std::string>()));
+  std::string stored;
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  const hid_t attribute = H5Aopen(h5, "simulation_summary", H5P_DEFAULT);
+  const hid_t type = H5Aget_type(attribute);
+  stored.resize(H5Tget_size(type));
+  H5Aread(attribute, type, stored.data());
+  stored.erase(stored.find_last_not_of('\0') + 1);
+  H5Tclose(type);
+  H5Aclose(attribute);
+  H5Fclose(h5);
+  EXPECT_EQ(nlohmann::json::parse(stored)["first_unsupported"], first);
+
+  const RunResult fine = Coldgas(fmt::format("simulate '{}' --set simulation.corrections=2 --json", default_scenario_));
+  ASSERT_EQ(fine.status, 0) << fine.errors;
+  EXPECT_FALSE(nlohmann::json::parse(fine.output).contains("first_unsupported"));
+}
+
 }  // namespace cli_test

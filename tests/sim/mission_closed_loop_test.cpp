@@ -4,6 +4,7 @@
 // zero. Against open loop (t_1, t_d, t_1) on the default mission replayed past the regulator's
 // dropout (simulation.continue_until_depleted = true, 1200 corrections scheduled, N_c = 1000: the
 // regulator drops out in correction 1001; closed loop goes on while its corrections hold).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -108,6 +109,57 @@ TEST(MissionClosedLoop, AnEmptyTankIsAVerdictNotAFailure) {
   EXPECT_EQ(result.corrections_supported, 1221);
   EXPECT_FALSE(rows.rows.back().supported);
   EXPECT_TRUE(result.tank_exhausted_time_s.has_value());
+}
+
+// A disturbance along the turn (simulation.disturbance_torque_Nm = 0.08 N m, 1/10 of the couples'
+// C = (N_b/2) F_e R_a = 0.8 N m) that makes braking overshoot as soon as it may: the first jet turns
+// the satellite by (C + tau_d) t_1^2 / (2 I) and leaves the rate (C + tau_d) t_1 / I, which braking
+// at C - tau_d stops after (C + tau_d)^2 t_1^2 / (2 I (C - tau_d)) more: past delta psi = C t_1 (t_1 +
+// t_d) / I (eq. 2.11) where tau_d / C > t_d / (2 t_1 + t_d) (0.0264 for the default design). Every
+// correction then overshoots by that closed form and none is supported; the replay says so, the
+// first (correction 1), by how much, and why: the disturbance against the couples' torque. The
+// thrust is regulated (F_e) in both jets and the attitude a polynomial the explicit method
+// integrates exactly; the turn's stop is located to a few ulps of time where the angle is
+// stationary: 1e-12 relative is rounding. (Before: "corrections supported 0" and nothing else;
+// MissionResult::first_unsupported did not exist.) At 0.02 N m (0.025 of C, below the bound) every
+// correction is supported and nothing is said.
+TEST(MissionClosedLoop, ABrakingThatOvershootsAtOnceSaysWhy) {
+  const std::vector<std::string> overrides = {"simulation.control=closed_loop", "simulation.corrections=2",
+                                              "simulation.disturbance_torque_Nm=0.08"};
+  for (const char* attitude : {"simulation.attitude=single_axis", "simulation.attitude=three_axis"}) {
+    SCOPED_TRACE(attitude);
+    std::vector<std::string> all = overrides;
+    all.push_back(attitude);
+    const Scenario scenario = LoadScenario(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml", all);
+    const SizingResult design = SizeDesign(scenario);
+    MemoryRecorder rows;
+    const MissionResult result = ReplayMission(scenario, scenario.simulation, design, rows);
+    EXPECT_EQ(result.corrections_supported, 0);
+    ASSERT_TRUE(result.first_unsupported.has_value());
+    const MissionResult::Unsupported& first = *result.first_unsupported;
+    EXPECT_EQ(first.correction, 1);
+    const double couple_Nm = 0.5 * scenario.thrusters.count * design.thrust_N * scenario.satellite.thruster_arm_m;
+    const double tau_Nm = 0.08, t1 = design.firing_time_s, inertia = scenario.satellite.inertia_kgm2;
+    const double angle_rad = (couple_Nm + tau_Nm) * t1 * t1 / (2.0 * inertia) +
+                             std::pow((couple_Nm + tau_Nm) * t1, 2) / (2.0 * inertia * (couple_Nm - tau_Nm));
+    EXPECT_LT(std::abs(first.achieved_angle_deg / (angle_rad * kDegreesPerRadian) - 1.0), 1e-12);
+    EXPECT_LT(std::abs(first.angle_error_deg - (angle_rad * kDegreesPerRadian - 1.0)), 1e-12);
+    EXPECT_GT(first.angle_error_deg, 0.15);  // 0.159 deg past
+    const std::string& why = first.reason;
+    EXPECT_NE(why.find("correction 1 stopped its turn at"), std::string::npos) << why;
+    EXPECT_NE(why.find("braking as soon as its first jet ended already stops the turn"), std::string::npos) << why;
+    EXPECT_NE(why.find("the disturbance torque 0.08 N m about the slew's axis (along the turn) is 0.1 of the couples'"),
+              std::string::npos) << why;
+    EXPECT_NE(why.find(fmt::format("above t_d / (2 t_1 + t_d) = {:.4g}", design.coast_time_s / (2.0 * t1 + design.coast_time_s))),
+              std::string::npos) << why;
+  }
+  const Scenario below = LoadScenario(std::string(COLDGAS_SOURCE_DIR) + "/scenarios/default.toml",
+                                      {"simulation.control=closed_loop", "simulation.corrections=2",
+                                       "simulation.disturbance_torque_Nm=0.02"});
+  MemoryRecorder rows;
+  const MissionResult result = ReplayMission(below, below.simulation, SizeDesign(below), rows);
+  EXPECT_EQ(result.corrections_supported, 2);
+  EXPECT_FALSE(result.first_unsupported.has_value());
 }
 
 TEST(MissionClosedLoop, ThreeAxisAgainstOpenLoopPastTheDropout) {
