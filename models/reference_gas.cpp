@@ -139,6 +139,12 @@ std::optional<std::string> TankStateProblem(const ReferenceGas& gas, double mass
   return std::nullopt;
 }
 
+bool TankStateInDome(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3) {
+  const std::optional<ValidityViolation> violation =
+      CheckDensityTemperature(*gas.fluid, mass_kg / volume_m3, temperature_K);
+  return violation && violation->kind == Validity::kTwoPhase;
+}
+
 namespace {
 
 /// (rho, T) at (p, h) by 2-D Newton (the header's StateFromPressureEnthalpy), without the state's

@@ -18,7 +18,8 @@
 /// inside the two-phase dome, above the pressure or temperature limit) gives NaN from the rate and
 /// outlet functions (they run inside the integrator's right-hand side, which must not throw), and
 /// the *Problem functions say what is wrong with it, naming the state. The replay turns that into
-/// a NumericalError (exit status 4): never a silent number.
+/// a NumericalError (exit status 4): never a silent number; the tank gas reaching the dome
+/// (TankStateInDome), the model's limit, into a NoSolutionError (exit 3, sim/simulator.hpp InTheDome).
 
 #include <memory>
 #include <optional>
@@ -82,6 +83,9 @@ double TankMassAtPressure(const ReferenceGas& gas, double pressure_Pa, double te
 /// What is wrong with the tank state (m, T) in V, naming it, or nothing.
 std::optional<std::string> TankStateProblem(const ReferenceGas& gas, double mass_kg, double temperature_K,
                                             double volume_m3);
+/// Whether the tank state (m, T) in V is inside the equation's two-phase dome (Validity::kTwoPhase
+/// of CheckDensityTemperature): a gas expanded there would condense.
+bool TankStateInDome(const ReferenceGas& gas, double mass_kg, double temperature_K, double volume_m3);
 
 /// The state at (p, h): 2-D Newton on p(rho, T) = p, h(rho, T) = h from the guess (T, rho) (an
 /// ideal-gas density p/(R T) when rho_guess <= 0), each step one evaluation, until both steps
@@ -130,6 +134,7 @@ inline double TankTemperatureAfterHeat(const IdealGas& gas, double mass_kg, doub
 /// The perfect gas: Gamma = k.
 inline double TankIsentropicExponent(const IdealGas& gas, double, double, double) { return gas.heat_capacity_ratio; }
 inline std::optional<std::string> TankStateProblem(const IdealGas&, double, double, double) { return std::nullopt; }
+inline bool TankStateInDome(const IdealGas&, double, double, double) { return false; }
 inline double IsenthalpicOutletTemperature(const IdealGas&, double, double temperature_K, double, double,
                                            OutletGuess* = nullptr) {
   return temperature_K;

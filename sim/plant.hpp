@@ -388,7 +388,12 @@ class Plant final : public OdeSystem {
 
   /// Why the last right-hand side was refused (a state outside the equation of state's validity), or "".
   const std::string& invalid_state() const { return invalid_state_; }
-  void ClearInvalidState() { invalid_state_.clear(); }
+  /// Whether that state was the tank gas inside the two-phase dome (the model's limit: Simulator::RunPhase).
+  bool refused_in_dome() const { return refused_in_dome_; }
+  void ClearInvalidState() {
+    invalid_state_.clear();
+    refused_in_dome_ = false;
+  }
 
   int Derivatives(double t, const double* x, double* xdot) override {
     const ReplayContext& context = *context_;
@@ -644,6 +649,7 @@ class Plant final : public OdeSystem {
   int Refuse(const double* x) {
     try {
       std::optional<std::string> problem = tank.Problem(x);
+      refused_in_dome_ = problem && tank.InDome(x);
       const Mode& mode = context_->mode;
       const bool jet = mode.phase == Phase::kFirstJet || mode.phase == Phase::kSecondJet;
       if (!problem && jet && nozzle.isenthalpic && nozzle.law.choked_at_gas_temperature) {
@@ -654,6 +660,7 @@ class Plant final : public OdeSystem {
       invalid_state_ = problem.value_or("a state outside the equation of state's validity");
     } catch (...) {
       invalid_state_ = "a state outside the equation of state's validity";
+      refused_in_dome_ = false;
     }
     return 1;
   }
@@ -671,6 +678,7 @@ class Plant final : public OdeSystem {
   OutletGuess outlet_guess_;   // the last isenthalpic outlet state (a Newton start only)
   OutletGuess saved_outlet_guess_;  // SaveScratch's
   std::string invalid_state_;  // why the last right-hand side was refused
+  bool refused_in_dome_ = false;  // that state: the tank gas inside the two-phase dome
 };
 
 }  // namespace coldgas::sim

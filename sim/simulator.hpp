@@ -150,6 +150,7 @@ class Simulator {
     try {
       return IntegratePhase(context, phase, t_begin, t_end);
     } catch (const NumericalError& error) {
+      if (plant_.refused_in_dome()) throw InTheDome(context, phase);
       // The integrator's message has the local time and the state; add where in the mission, and
       // the state the equation of state refused, if that is why.
       const std::string refused =
@@ -158,6 +159,33 @@ class Simulator {
                                        context.correction, context.correction_start_s, PhaseName(phase), t_begin,
                                        t_end, error.what(), refused));
     }
+  }
+
+  /// The phase could not go on because its tank gas reached the two-phase dome of the reference
+  /// equation (every step past the last accepted state refused: Plant::refused_in_dome). That is
+  /// the model's limit, not a numerical failure nor the tank's end: expanded further, the gas would
+  /// condense, and the tank, a single-phase gas here, would hold a saturated mixture whose vapour
+  /// still flows, at the vapour pressure (above p_f where the dome is met regulated). So no
+  /// exhaustion is recorded (no verdict on the design past it), and the replay stops with the state
+  /// (the last accepted, on the dome's vapour side) and the limit: a NoSolutionError (exit 3).
+  NoSolutionError InTheDome(const ReplayContext& context, Phase phase) const {
+    std::string equation = "the equation of state";
+    if constexpr (std::is_same_v<Gas, ReferenceGas>) equation = plant_.tank.gas.fluid->equation;
+    const std::span<const double> x = integrator_.state();
+    const double local_s = integrator_.time();
+    const double mass_kg = x[static_cast<std::size_t>(plant_.tank.mass)];
+    const double temperature_K = x[static_cast<std::size_t>(plant_.tank.temperature)];
+    return NoSolutionError(
+        equation,
+        fmt::format("correction {}, phase {} at t = {:.9g} s (local {:.9g} s): the tank gas reached its saturated "
+                    "vapour line, the two-phase dome, at p = {:.6g} Pa, T = {:.6g} K ({:.6g} kg, {:.6g} kg/m3, "
+                    "{:.3g} % of the load); expanded further it would condense. The replay's tank holds a "
+                    "single-phase gas and cannot follow it (the vapour would flow on at the vapour pressure: not "
+                    "the tank's end); a tank re-warmed between corrections (simulation.rewarming, "
+                    "tank.heat_transfer = \"wall\") or loaded warmer stays clear of it",
+                    context.correction, PhaseName(phase), context.correction_start_s + local_s, local_s,
+                    plant_.Pressure(x.data()), temperature_K, mass_kg, mass_kg / plant_.tank.volume_m3,
+                    100.0 * mass_kg / plant_.tank.initial_gas_mass_kg));
   }
 
   /// The feed a jet starting from x would have (exhausted at the mass floor, or with the gas at

@@ -41,6 +41,8 @@ struct TankBlock {
   std::optional<std::string> Problem(const double* x) const {
     return TankStateProblem(gas, x[mass], x[temperature], volume_m3);
   }
+  /// Whether the state x is inside the equation's two-phase dome (the reference gas only).
+  bool InDome(const double* x) const { return TankStateInDome(gas, x[mass], x[temperature], volume_m3); }
 };
 
 }  // namespace coldgas::sim

@@ -243,6 +243,41 @@ TEST(ReferenceGasReplay, StatesOutsideValidityAreNamed) {
   }
 }
 
+// A tank never re-warmed (relaxation with tau = 1e9 s, no wall): the default design's nitrogen cools
+// along its isentrope correction by correction until, in correction 940's second jet, the gas meets
+// the equation's two-phase dome on its vapour side (90.35 K, 3.71 bar, 7.9 % of the load). The gas
+// would condense there: a limit of the single-phase tank, not its end (the vapour would flow on at
+// the vapour pressure, above p_f here: still regulated), so no exhaustion but a NoSolutionError
+// (exit 3) naming the correction, the phase, the time, p, T and the limit. Before: the integrator
+// crawled into the refused states until ARK_TOO_MUCH_WORK, a NumericalError (exit 4; seen failing:
+// the baseline binary's exit 4 on these keys). The state named lies on the dome: its p is the
+// saturation pressure at its T (models/real_gas.hpp SaturationFromTemperature, the phase
+// equilibrium of the equation itself) to 1e-4: the message's 6 digits of T (5e-5 K) move p_sat by
+// 4e-6 (d ln p_sat/dT = 0.08 /K at 90 K), its 6 of p by 5e-7, and the last accepted state is within
+// the integrator's smallest steps of the dome (its density is rho'' to the 6 digits printed).
+TEST(ReferenceGasReplay, ATankGasThatReachesTheDomeIsTheModelsLimitNamed) {
+  try {
+    Replay("default.toml", {"gas.model=reference", "simulation.rewarming=relaxation",
+                            "simulation.rewarming_time_constant_s=1e9"});
+    ADD_FAILURE() << "no NoSolutionError";
+  } catch (const NoSolutionError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(error.equation(), "Span et al. (2000) nitrogen EOS");
+    EXPECT_NE(message.find("correction 940, phase second_jet at t = "), std::string::npos) << message;
+    EXPECT_NE(message.find("the tank gas reached its saturated vapour line, the two-phase dome, at p = "),
+              std::string::npos) << message;
+    EXPECT_NE(message.find("expanded further it would condense"), std::string::npos) << message;
+    double pressure_Pa = 0.0, temperature_K = 0.0;
+    const std::size_t at = message.find("at p = ");
+    ASSERT_EQ(std::sscanf(message.c_str() + at, "at p = %lf Pa, T = %lf K", &pressure_Pa, &temperature_K), 2) << message;
+    const SaturationState saturation = SaturationFromTemperature(FluidOf(Gas::kNitrogen), temperature_K);
+    EXPECT_LT(std::abs(pressure_Pa / saturation.pressure_Pa - 1.0), 1e-4) << message;
+    EXPECT_GT(pressure_Pa, 3.0e5);  // above p_f = 3.13 bar: the regulator still held
+  } catch (const NumericalError& error) {
+    ADD_FAILURE() << "a NumericalError: " << error.what();
+  }
+}
+
 // Past N_c in closed loop the second jet, no longer regulated, fires on to stop the turn (its cap is
 // 0.9 of the interval) and the adiabatic tank's nitrogen expands until it is as cold as the
 // equation of state goes (the triple point, 63.151 K) long before the mass floor (1e-9 m_i): a few
