@@ -110,7 +110,10 @@ commanded torque (docs/scenario-format.md, "The thruster selection"). tank.wall_
 (with tank.heat_transfer = "wall") conducts through the wall's layers (the sized shell, a COPV's
 liner and overwrap, or [[tank.wall_layer]]): the layers' cells reduced once per design to their slow
 modes, the replay's states, the fast ones at their steady response (docs/scenario-format.md);
-/corrections/ and /timeseries/ add its inner and outer surfaces.)";
+/corrections/ and /timeseries/ add its inner and outer surfaces. A correction not supported says
+why: the report's "first not supported" line, --json first_unsupported (the closed loop's braking
+against delta psi, the disturbance against the couples' torque). A gas.model = "reference" tank
+gas that expands to its two-phase dome (never re-warmed) is no solution (exit 3), named.)";
 
 const char* const kSweepExamples = R"(
 Examples:
