@@ -6,6 +6,9 @@
 #                                          (below), so that a run gives the same inputs every time:
 #                                          a CI failure is caused by the commit and reproduces with
 #                                          the same command. Capped at 180 s each.
+#   fuzz/run.sh BUILD_DIR --grow          after an exploring run: the inputs of BUILD_DIR's corpora
+#                                          that reach coverage the committed seeds do not, added to
+#                                          fuzz/grown/ (libFuzzer's -merge=1), for the next commit.
 # BUILD_DIR is a COLDGAS_FUZZ=ON build (fuzz/README.md). The corpora grow in BUILD_DIR/fuzz/corpus/,
 # seeded from the scenarios and fuzz/corpus/; a failing input is saved in BUILD_DIR/fuzz/artifacts/
 # and its report printed. One line per harness: executions, coverage (edges, features), corpus.
@@ -15,12 +18,16 @@ cd "$(dirname "$0")/.."
 build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS | --reproducible]}
 mode=${2:-60}
 work="$build/fuzz"
-# executions of each harness in a reproducible run, about 70 s of CPU in all (measured, 2 cores): the
-# --vary harness reaches its last edge (377) at 15131 executions, so 16000 of it (25000 before the
-# blowdown and --free harnesses came) pay for the 8000 and 3000 of those two.
-declare -A reproducible_runs=([scenario_fuzzer]=25000 [set_fuzzer]=5000 [vary_fuzzer]=16000 [blowdown_fuzzer]=8000
-                              [free_fuzzer]=3000)
-if [[ "$mode" == --reproducible ]]; then
+# The new executions of each harness in a reproducible run, after it has run every seed once: the
+# committed seeds of fuzz/corpus/ and what earlier runs grew, fuzz/grown/ (fuzz/README.md), so a
+# run starts at the coverage those reached and spends its executions beyond it. About 35 s of
+# CPU in all (measured at load ~7, d6f6123's sanitizer tree; 93 s for the 25000, 5000, 16000,
+# 8000 and 3000 executions from the hand-written seeds alone, which ended below the coverage the
+# grown seeds give at once: scenario 4992 edges against 4990 after the seeds and 5028 at the end).
+declare -A new_executions=([scenario_fuzzer]=6000 [set_fuzzer]=1500 [vary_fuzzer]=1500 [blowdown_fuzzer]=2000
+                           [free_fuzzer]=800)
+declare -A reproducible_runs
+if [[ "$mode" == --reproducible || "$mode" == --grow ]]; then
   seconds=180
 else
   seconds=$mode
@@ -43,6 +50,31 @@ declare -A dictionary=(
   [free_fuzzer]=fuzz/keys.dict
 )
 harnesses=(scenario_fuzzer set_fuzzer vary_fuzzer blowdown_fuzzer free_fuzzer)
+# The inputs earlier runs found that reach coverage the hand-written seeds do not (fuzz/run.sh --grow),
+# seeds too, read-only like them.
+for name in "${harnesses[@]}"; do
+  seeds[$name]+=" fuzz/grown/$name"
+done
+
+if [[ "$mode" == --grow ]]; then
+  # libFuzzer's -merge=1 into a folder that holds copies of every seed: what it adds there is what
+  # reaches coverage the seeds do not; that goes into fuzz/grown/ under libFuzzer's own names (the
+  # input's SHA-1).
+  for name in "${harnesses[@]}"; do
+    [[ -d "$work/corpus/$name" ]] || { echo "fuzz: no corpus $work/corpus/$name: run fuzz/run.sh $build SECONDS first" >&2; exit 2; }
+    merged=$(mktemp -d)
+    # shellcheck disable=SC2086  # the seed list is words
+    find ${seeds[$name]} -type f 2>/dev/null | while read -r file; do cp "$file" "$merged/seed_${file//\//_}"; done
+    before=$(find "$merged" -type f | wc -l)
+    "$work/$name" -merge=1 -timeout=30 -rss_limit_mb=2048 "$merged" "$work/corpus/$name" >"$work/$name.merge.log" 2>&1 \
+      || { echo "fuzz: merging $name failed: $work/$name.merge.log" >&2; rm -rf "$merged"; exit 1; }
+    mkdir -p "fuzz/grown/$name"
+    find "$merged" -type f ! -name 'seed_*' -exec cp {} "fuzz/grown/$name/" \;
+    echo "fuzz $name: $(( $(find "$merged" -type f | wc -l) - before )) inputs added to fuzz/grown/$name"
+    rm -rf "$merged"
+  done
+  exit 0
+fi
 
 declare -A pid
 for name in "${harnesses[@]}"; do
@@ -55,6 +87,8 @@ for name in "${harnesses[@]}"; do
   launcher=()
   if [[ "$mode" == --reproducible ]]; then
     rm -rf "${work:?}/corpus/$name"
+    # shellcheck disable=SC2086  # the seed list is words
+    reproducible_runs[$name]=$(( $(find ${seeds[$name]} -type f | wc -l) + new_executions[$name] ))
     # -reload=0: no re-reading of the corpus on a timer. Address-space randomisation changes the
     # values the comparison tracing feeds back (pointers), so it is switched off where the machine
     # allows it (setarch -R); measured: with it two runs end on the same corpus, without it not.
