@@ -88,17 +88,58 @@ function(coldgas_test name library)
     # for leaks at its exit, and the two trees start ~1300. Every test still runs; a failing one
     # is named by the shard's output (--output-on-failure; GTEST_BRIEF: only failures printed),
     # and each shard writes its tests' results to tests/gtest/SHARD.xml, which test_all.sh counts.
-    math(EXPR last_shard "${COLDGAS_TEST_SHARDS} - 1")
+    # A suite of long tests has more shards, one of few long tests fewer (coldgas_test_shards_<name>,
+    # below), and its shards a ctest COST (coldgas_test_cost_<name>): ctest -j starts the costliest
+    # first, so that the run does not end on one long shard with the other core idle.
+    set(shards ${COLDGAS_TEST_SHARDS})
+    if(DEFINED coldgas_test_shards_${name})
+      math(EXPR shards "(${COLDGAS_TEST_SHARDS} * ${coldgas_test_shards_${name}} + 7) / 8")  # per 8 of the default
+    endif()
+    set(cost 1)
+    if(DEFINED coldgas_test_cost_${name})
+      set(cost ${coldgas_test_cost_${name}})
+    endif()
+    set(filter "")
+    if(COLDGAS_SANITIZE AND coldgas_release_only_tests)
+      list(JOIN coldgas_release_only_tests ":" excluded)
+      set(filter ";GTEST_FILTER=-${excluded}")
+    endif()
+    math(EXPR last_shard "${shards} - 1")
     foreach(shard RANGE ${last_shard})
       add_test(NAME ${name}.shard${shard} COMMAND ${name})
-      set_tests_properties(${name}.shard${shard} PROPERTIES TIMEOUT 1500 ENVIRONMENT
-        "GTEST_TOTAL_SHARDS=${COLDGAS_TEST_SHARDS};GTEST_SHARD_INDEX=${shard};GTEST_BRIEF=1;GTEST_OUTPUT=xml:${CMAKE_CURRENT_BINARY_DIR}/gtest/${name}.shard${shard}.xml")
+      set_tests_properties(${name}.shard${shard} PROPERTIES TIMEOUT 1500 COST ${cost} ENVIRONMENT
+        "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${shard};GTEST_BRIEF=1;GTEST_OUTPUT=xml:${CMAKE_CURRENT_BINARY_DIR}/gtest/${name}.shard${shard}.xml${filter}")
     endforeach()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endif()
 endfunction()
 include(GoogleTest)
+# Shards per 8 of COLDGAS_TEST_SHARDS, and the ctest COST of each shard, of the suites whose tests
+# are long (measured, tools/test_all.sh on 2 cores at d6f6123, the sanitizer tree: test_cli's 8
+# shards took 9-35 s, test_studies' 8-31 s, test_report's 6-14 s, every other suite's under 7 s).
+# test_report's few long tests share one report of the default scenario per process
+# (report_command_test.cpp, DefaultReport): 3 shards make it twice, 8 made it four times.
+set(coldgas_test_shards_test_cli 16)
+set(coldgas_test_shards_test_studies 16)
+set(coldgas_test_shards_test_report 3)
+set(coldgas_test_cost_test_cli 20)
+set(coldgas_test_cost_test_studies 20)
+set(coldgas_test_cost_test_report 40)
+# The tests whose subject is not coldgas's C++ but a script of tools/ (the plots, with matplotlib)
+# or Debian's chromium run in the Release tree only, as the Python module's pytest, the installed
+# package's consumer and compare_builds' self-test do: the sanitizers see nothing of a Python
+# process or a browser, and what coldgas writes for them (simulate -o, sweep -o, montecarlo -o,
+# report) the other tests write and check under the sanitizers too. In the sanitizer tree they
+# were ~60 s of a CI run's test time (GoogleTest filter patterns).
+set(coldgas_release_only_tests
+  PlotTest.*                  # tests/tools/plot_test.cpp: tools/plot_*.py
+  PlotAttitude.*              # tests/tools/plot_attitude_test.cpp: tools/plot_attitude.py
+  MonteCarloPlot.*            # tests/cli/montecarlo_cli_test.cpp: tools/plot_montecarlo.py
+  OutputTest.PlotImagesFollowTheSameRules  # tools/plot_common.py's file rules
+  OptimizeCommand.TheSweepPlotMarksTheOptimumOfTheSameKeysOnly  # tools/plot_sweep.py --optimum
+  ReportTest.ChromiumRendersItNotBlank     # chromium's render of the report
+)
 set(COLDGAS_TEST_UNITY_BATCH 8 CACHE STRING "Test files per unity batch (0: a suite in one)")
 set(COLDGAS_TEST_SHARDS 0 CACHE STRING
   "Processes per test suite, one ctest entry each (0: one ctest entry and process per test)")
@@ -217,6 +258,9 @@ coldgas_test(test_layering ""
 # tools/compare_builds.py, the comparison of two builds' outputs (issues 24, 25): its self-test,
 # synthetic files and this build's own simulate -o / size --json outputs run twice (the same) and
 # perturbed by one element and one number in a copy (reported). A few seconds.
-add_test(NAME compare_builds_self_test
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/compare_builds.py --self-test $<TARGET_FILE:coldgas>)
-set_tests_properties(compare_builds_self_test PROPERTIES TIMEOUT 120)
+# A Python script's test: in the Release tree only (coldgas_release_only_tests above).
+if(NOT COLDGAS_SANITIZE)
+  add_test(NAME compare_builds_self_test
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/compare_builds.py --self-test $<TARGET_FILE:coldgas>)
+  set_tests_properties(compare_builds_self_test PROPERTIES TIMEOUT 120)
+endif()
