@@ -12,6 +12,17 @@ add_library(coldgas_spdlog STATIC spdlog_library.cpp)
 add_library(coldgas::spdlog ALIAS coldgas_spdlog)
 target_compile_definitions(coldgas_spdlog PUBLIC SPDLOG_COMPILED_LIB SPDLOG_FMT_EXTERNAL)
 target_link_libraries(coldgas_spdlog PUBLIC coldgas::fmt Threads::Threads)
+if(COLDGAS_SANITIZE OR COLDGAS_FUZZ)
+  # fmt's and spdlog's compiled parts are outside the sanitizers and the fuzzer's coverage, as
+  # Debian's libfmt.so and libspdlog.so were when the sanitizer tree linked them (before issue 24):
+  # libraries of their own, well fuzzed upstream, that read no input of coldgas's; they format and
+  # log what coldgas hands them, and coldgas's calls, the templates it instantiates, are compiled
+  # in its own files, instrumented. toml++ (below) parses the text the fuzzers feed: instrumented.
+  # Measured (clang, -O1 -g1, CPU at load ~5): spdlog_library.cpp 13.4 s instrumented, 7.6 s not;
+  # fmt_library.cpp 5.4 s, 2.8 s.
+  target_compile_options(coldgas_fmt PRIVATE -fno-sanitize=all)
+  target_compile_options(coldgas_spdlog PRIVATE -fno-sanitize=all)
+endif()
 
 add_library(coldgas_toml STATIC toml_library.cpp)
 add_library(coldgas::toml ALIAS coldgas_toml)

@@ -5,8 +5,9 @@
 
 # The fuzzer's coverage (fuzz/instrument.cmake) in the libraries the harnesses link, and only
 # there: the command line's and the writers' libraries, the suites and the coldgas executable of
-# the same tree are compiled without it.
-foreach(library coldgas_fmt coldgas_spdlog coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies)
+# the same tree are compiled without it, and so are fmt's and spdlog's compiled parts
+# (deps/CMakeLists.txt: outside the sanitizers too).
+foreach(library coldgas_toml coldgas_models coldgas_sim coldgas_scenario coldgas_studies)
   target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
