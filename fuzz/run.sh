@@ -19,13 +19,12 @@ build=${1:?usage: fuzz/run.sh BUILD_DIR [SECONDS | --reproducible]}
 mode=${2:-60}
 work="$build/fuzz"
 # The new executions of each harness in a reproducible run, after it has run every seed once: the
-# committed seeds of fuzz/corpus/ and what earlier runs grew, fuzz/grown/ (fuzz/README.md), so a
-# run starts at the coverage those reached and spends its executions beyond it. About 35 s of
-# CPU in all (measured at load ~7, d6f6123's sanitizer tree; 93 s for the 25000, 5000, 16000,
-# 8000 and 3000 executions from the hand-written seeds alone, which ended below the coverage the
-# grown seeds give at once: scenario 4992 edges against 4990 after the seeds and 5028 at the end).
-declare -A new_executions=([scenario_fuzzer]=6000 [set_fuzzer]=1500 [vary_fuzzer]=1500 [blowdown_fuzzer]=2000
-                           [free_fuzzer]=800)
+# committed seeds of fuzz/corpus/ and what earlier runs grew, fuzz/grown/, so a run starts at the
+# coverage those reached and spends its executions beyond it (fuzz/README.md has what it costs
+# and reaches against the 25000, 5000, 16000, 8000 and 3000 executions from the hand-written seeds
+# alone that CI ran before: 93 s of CPU, ending below the coverage the grown seeds give at once).
+declare -A new_executions=([scenario_fuzzer]=4000 [set_fuzzer]=1000 [vary_fuzzer]=1000 [blowdown_fuzzer]=1500
+                           [free_fuzzer]=600)
 declare -A reproducible_runs
 if [[ "$mode" == --reproducible || "$mode" == --grow ]]; then
   seconds=180

@@ -251,10 +251,13 @@ coldgas_test(test_studies coldgas::studies
   sim/mission_explicit_test.cpp   # a hold and a detumble with explicit nozzles: the thruster selection (issue 21)
 )
 # The layers' arrows (docs/architecture.md, issue 25): every file's #include lines read as text,
-# a forbidden arrow named by file:line. It links no layer of coldgas.
-coldgas_test(test_layering ""
-  layering_test.cpp
-)
+# a forbidden arrow named by file:line. It links no layer of coldgas, and reads the same text in
+# either tree: in the Release tree only (coldgas_release_only_tests above).
+if(NOT COLDGAS_SANITIZE)
+  coldgas_test(test_layering ""
+    layering_test.cpp
+  )
+endif()
 # tools/compare_builds.py, the comparison of two builds' outputs (issues 24, 25): its self-test,
 # synthetic files and this build's own simulate -o / size --json outputs run twice (the same) and
 # perturbed by one element and one number in a copy (reported). A few seconds.
