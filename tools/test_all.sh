@@ -7,10 +7,12 @@
 #                    they are compiled once for both, fuzz/instrument.cmake). A Debug build
 #                    (assertions on) compiled -O1 -g1: the optimisation ASan is meant for, line
 #                    tables for its reports, and much quicker to compile than -O2 -g on CI's 2 cores.
-#                    The harnesses run side by side, reproducibly (seed 1, a fixed number of
-#                    executions each, about 60 s of CPU), so that a failure here is the commit's
-#                    and replays the same; COLDGAS_FUZZ_SECONDS=N explores with random seeds for
-#                    N s instead. Any finding fails.
+#                    The harnesses run side by side, reproducibly (seed 1: every committed seed,
+#                    fuzz/corpus/ and fuzz/grown/, then a fixed number of new executions each,
+#                    about 25 s of CPU), so that a failure here is the commit's and replays the
+#                    same; COLDGAS_FUZZ_SECONDS=N explores with random seeds for N s instead. Any
+#                    finding fails. The tests whose subject is a tools/ script or chromium, not
+#                    coldgas's C++, run in build/ only (tests/CMakeLists.txt).
 # Stops at the first failure. Each ctest prints its summary; the two are repeated at the end.
 # The Release tests run beside the sanitizer build's compile, the fuzz run beside the sanitizer
 # tests (below). Each stage prints the seconds since the start and the CPU seconds (user + sys)
