@@ -683,7 +683,7 @@ WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_c
 WallRelaxation RelaxGasAndReducedWallPiecewise(
     const ReducedWall& wall, double gas_heat_capacity_J_per_K, double wall_to_structure_W_per_K,
     double structure_temperature_K, double gas_temperature_K, std::span<double> modes, double t_begin_s,
-    double t_end_s, const std::function<double(double wall_K, double gas_K)>& conductance_W_per_K,
+    double t_end_s, const std::function<InnerExchange(double wall_K, double gas_K)>& exchange,
     std::vector<WallRelaxationPiece>& pieces, std::vector<double>& piece_modes) {
   const auto relax = [&](double conductance, double time_s, double gas_K, std::span<double> state) {
     return RelaxGasAndReducedWall(wall, gas_heat_capacity_J_per_K, conductance, wall_to_structure_W_per_K,
@@ -693,7 +693,7 @@ WallRelaxation RelaxGasAndReducedWallPiecewise(
   const auto conductance_at = [&](std::span<const double> state, double gas_K, double& inner_K) {
     const double modal_K = structure_temperature_K + ReducedWallSum(wall.inner_gain, state.data());
     double conductance = 0.0;
-    inner_K = ReducedInnerTemperature_K(modal_K, wall.inner_resistance_K_per_W, gas_K, conductance_W_per_K, conductance);
+    inner_K = ReducedInnerTemperature_K(modal_K, wall.inner_resistance_K_per_W, gas_K, exchange(modal_K, gas_K), conductance);
     return conductance;
   };
   return RelaxPiecewise(gas_heat_capacity_J_per_K, gas_temperature_K, modes, t_begin_s, t_end_s, relax,

@@ -193,24 +193,23 @@ inline double ReducedWallSum(std::span<const double> gain, const double* modes) 
 /// sum_dropped s_j^2, is put on the kept ones).
 void ReducedWallUniform(const ReducedWall& wall, double excess_K, std::span<double> modes);
 
-/// The inner surface T_0 = T_m + R_0 H(T_0, T) (T - T_0) (T_m the kept modes' surface) by
-/// fixed-point iteration: T_0 <- (T_m + R_0 H T) / (1 + R_0 H), H at the last T_0. For h ~
-/// |T_0 - T|^n the map's slope is n R_0 H / (1 + R_0 H) < n <= 1/3 (held on the conduction floor:
-/// 0), so it contracts; from T_m (R_0 H ~ 1e-5 on the default's COPV) two or three evaluations
-/// of H reach the rounding. The conductance at T_0 into `conductance_W_per_K`.
-template <class Conductance>
-double ReducedInnerTemperature_K(double modal_K, double inner_resistance_K_per_W, double gas_K,
-                                 const Conductance& conductance, double& conductance_W_per_K) {
-  double inner_K = modal_K;
-  for (int iteration = 0; iteration < 16; ++iteration) {
-    conductance_W_per_K = conductance(inner_K, gas_K);
-    const double rh = inner_resistance_K_per_W * conductance_W_per_K;
-    const double next_K = (modal_K + rh * gas_K) / (1.0 + rh);
-    const bool converged = std::abs(next_K - inner_K) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(next_K);
-    inner_K = next_K;
-    if (converged || !(rh > 0.0)) break;
-  }
-  return inner_K;
+/// The inner surface T_0 = T_m + R_0 H(T_0) (T - T_0) (T_m the kept modes' surface) from H and
+/// its exponent n at T_m alone (`at_modal`, InnerExchangeOf(T_m, T)). With the film held h is a
+/// power |T_w - T|^n on its branch, so H(T_0) = H_m r^n with r = (T - T_0)/(T - T_m) the root of
+/// r = 1/(1 + x r^n), x = R_0 H_m; its series r = 1 - x + (1 + n) x^2, r^n = 1 - n x +
+/// n (3n + 1)/2 x^2 + O(x^3) gives
+///   H(T_0) = H_m / (1 + n x (1 - (n + 1) x / 2)),   T_0 = (T_m + R_0 H T) / (1 + R_0 H)
+/// to O(x^3) relative: x ~ 1.5e-5 on the default's COPV, ~1e-4 on its steel shell, so q =
+/// H (T - T_0) is the root's to ~1e-12 or better (the fixed point it replaces took 2-3
+/// evaluations of H for the same). Without an exchange (H_m = 0) T_m. The conductance at T_0 into
+/// `conductance_W_per_K`.
+inline double ReducedInnerTemperature_K(double modal_K, double inner_resistance_K_per_W, double gas_K,
+                                        const InnerExchange& at_modal, double& conductance_W_per_K) {
+  const double x = inner_resistance_K_per_W * at_modal.conductance_W_per_K;
+  const double n = at_modal.exponent;
+  conductance_W_per_K = at_modal.conductance_W_per_K / (1.0 + n * x * (1.0 - 0.5 * (n + 1.0) * x));
+  const double rh = inner_resistance_K_per_W * conductance_W_per_K;
+  return (modal_K + rh * gas_K) / (1.0 + rh);
 }
 
 /// A rest of the gas (C_g) and the reduced wall, H held: with q = H (T - T_0) and T_0 = T_m + R_0 q,
@@ -227,13 +226,13 @@ WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_c
                                       double structure_temperature_K, double gas_temperature_K,
                                       std::span<double> modes, double time_s);
 
-/// RelaxGasAndReducedWall over the pieces of RelaxGasAndWallPiecewise (H at T_0 and the gas,
-/// `conductance(T_0, T)`, T_0 by ReducedInnerTemperature_K), as
+/// RelaxGasAndReducedWall over the pieces of RelaxGasAndWallPiecewise (H at T_0 and the gas by
+/// ReducedInnerTemperature_K from `exchange(T_m, T)`, InnerExchangeOf at the modes' surface), as
 /// RelaxGasAndConductingWallPiecewise; each piece's starting modes into `piece_modes`.
 WallRelaxation RelaxGasAndReducedWallPiecewise(
     const ReducedWall& wall, double gas_heat_capacity_J_per_K, double wall_to_structure_W_per_K,
     double structure_temperature_K, double gas_temperature_K, std::span<double> modes, double t_begin_s,
-    double t_end_s, const std::function<double(double wall_K, double gas_K)>& conductance_W_per_K,
+    double t_end_s, const std::function<InnerExchange(double wall_K, double gas_K)>& exchange,
     std::vector<WallRelaxationPiece>& pieces, std::vector<double>& piece_modes);
 
 }  // namespace coldgas

@@ -195,6 +195,15 @@ struct TankInnerWall {
 /// at |T_w - T| on `side`, never below the conduction floor kConductionNusselt.
 double InnerConductance_W_per_K(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
                                 double wall_temperature_K, double gas_temperature_K);
+/// InnerConductance_W_per_K with its exponent n = d ln H / d ln |T_w - T| at the same state: with
+/// the film held Ra is proportional to |T_w - T|, so h goes as Ra^n on the correlation's branch
+/// (1/3 on the turbulent side, 1/4 from Ra = 1e4, 1/5 below), n = 0 on the conduction floor.
+struct InnerExchange {
+  double conductance_W_per_K = 0.0;  // H
+  double exponent = 0.0;             // n
+};
+InnerExchange InnerExchangeOf(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
+                              double wall_temperature_K, double gas_temperature_K);
 
 /// A rest (valves shut) of gas and wall in closed form: RelaxGasAndWall over pieces within each of
 /// which the conductance H, which follows |T_w - T| through the correlation, is held at the mean

@@ -174,9 +174,12 @@ class Rests {
         // The gas and the reduced wall's modes a linear system over each piece (models/wall_conduction.hpp).
         const std::span<const double> modes = wall.Nodes(x.data());
         rest_nodes_K_.assign(modes.begin(), modes.end());
+        const auto exchange = [&](double modal_K, double gas_temperature_K) {
+          return wall.Exchange(context, modal_K, gas_temperature_K);
+        };
         const WallRelaxation end = RelaxGasAndReducedWallPiecewise(
             *wall.reduced, capacity_J_per_K, wall.wall_to_structure_W_per_K, wall.structure_temperature_K, gas_K,
-            rest_nodes_K_, t_begin, t_end, conductance, pieces, simulator_.wall_rest_nodes());
+            rest_nodes_K_, t_begin, t_end, exchange, pieces, simulator_.wall_rest_nodes());
         simulator_.ledger().rest_pieces += static_cast<long>(pieces.size());
         return end;
       }

@@ -25,7 +25,8 @@
 /// the firing time t_1 states z_j (in the lumped wall's place: T_w's index is the first mode's),
 /// the faster ones at their steady response to q = -Q_wall, so that the inner surface
 ///   T_0 = T_m + R_0 H (T - T_0),  T_m = T_s + sum_j w_j z_j,   dz_j/dt = -lambda_j z_j + w_j q
-/// is solved for T_0 at each right-hand side (ReducedInnerTemperature_K). The film and the side of
+/// is solved for T_0 at each right-hand side (ReducedInnerTemperature_K: from H and its exponent
+/// at T_m, a power of |T_0 - T| on its branch, to O((R_0 H)^3)). The film and the side of
 /// Ra = 1e9 are read at T_m (the modes' surface: the side is then a function of the state alone,
 /// not of the h it selects; T_0 - T_m = R_0 q is ~1e-5 of T_0 - T on the default's COPV).
 
@@ -118,9 +119,8 @@ struct WallBlock : LumpedWall {
   std::pair<double, double> ReducedInner(const ReplayContext& context, double modal_K, double gas_K) const {
     if (!(inner.coefficient_scale > 0.0) || modal_K == gas_K) return {modal_K, 0.0};
     double conductance_W_per_K = 0.0;
-    const double inner_K = ReducedInnerTemperature_K(
-        modal_K, reduced->inner_resistance_K_per_W, gas_K,
-        [&](double wall_K, double g_K) { return Conductance_W_per_K(context, wall_K, g_K); }, conductance_W_per_K);
+    const double inner_K = ReducedInnerTemperature_K(modal_K, reduced->inner_resistance_K_per_W, gas_K,
+                                                     Exchange(context, modal_K, gas_K), conductance_W_per_K);
     return {inner_K, conductance_W_per_K * (gas_K - inner_K)};
   }
   /// The conducting wall's inner and outer surfaces at x (the context's film and side; none bound, before
@@ -209,6 +209,10 @@ struct WallBlock : LumpedWall {
   /// H = s_h h A_in [W/K] at wall T_w and gas T with the context's film and side.
   double Conductance_W_per_K(const ReplayContext& context, double wall_K, double gas_K) const {
     return InnerConductance_W_per_K(inner, context.film, context.convection_side, wall_K, gas_K);
+  }
+  /// H and its exponent in |T_w - T| (models/wall_heat.hpp InnerExchangeOf), the context's film and side.
+  InnerExchange Exchange(const ReplayContext& context, double wall_K, double gas_K) const {
+    return InnerExchangeOf(inner, context.film, context.convection_side, wall_K, gas_K);
   }
   /// Ra of the gas at its wall, the context's film.
   double Rayleigh(const TankBlock<Gas>& tank, const ReplayContext& context, const double* x) const {
