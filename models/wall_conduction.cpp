@@ -481,25 +481,42 @@ namespace {
 /// Newton's steps held inside the bracket that every evaluation narrows (bisection where a step
 /// leaves it). A mode whose mu_i >= d_i has e^(-d_i t) < e^-50 is not computed.
 /// Its scratch: on the stack up to kInlineModes + 1 components (the replay's walls keep ~5 modes).
+///
+/// A rest's pieces (RelaxGasAndReducedWallPiecewise) solve the same D and b with rho = H' alone
+/// changing, by < 20 % from one solve to the next: each keeps its roots in `last`, and the next
+/// starts each root from that one moved along its slope, dmu/drho = 1 / (rho g'(mu)) (g = 0
+/// implicitly: dg/drho = -1/rho there), its origin the pole nearer the start (~3 evaluations of g
+/// a root instead of ~5 from the interval's middle). A step below kSecularAcceptedStep of tau ends
+/// the iteration with it taken: the iteration converges at least quadratically (Bunch, Nielsen
+/// and Sorensen), so the next one would be within ~(1e-8)^2 of it, under the rounding.
 constexpr std::size_t kInlineModes = 31;
+constexpr double kSecularAcceptedStep = 1e-8;
+struct SecularRoots {
+  double rho = 0.0;       // of the last solve (0: none)
+  std::size_t coupled = 0;  // its coupled components
+  std::size_t roots = 0;  // the roots it computed
+  std::array<double, kInlineModes + 1> mu, slope;  // each root and its dmu/drho
+};
 
 void RelaxDiagonalPlusRankOne(std::span<const double> d, std::span<double> b, double rho, double t,
-                              std::span<double> y) {
+                              std::span<double> y, SecularRoots* last = nullptr) {
   const std::size_t n = d.size();
   const double epsilon = std::numeric_limits<double>::epsilon();
-  std::array<double, 3 * (kInlineModes + 1)> stack{};
-  std::array<std::size_t, kInlineModes + 1> stack_active{};
+  std::array<double, 4 * (kInlineModes + 1)> stack;  // written before it is read
+  std::array<std::size_t, kInlineModes + 1> stack_active;
   std::vector<double> heap;
   std::vector<std::size_t> heap_active;
-  if (n > kInlineModes + 1) {
-    heap.resize(3 * n);
+  const bool inline_scratch = n <= kInlineModes + 1;
+  if (!inline_scratch) {
+    heap.resize(4 * n);
     heap_active.resize(n);
   }
-  double* const scratch = n > kInlineModes + 1 ? heap.data() : stack.data();
-  std::size_t* const active = n > kInlineModes + 1 ? heap_active.data() : stack_active.data();
+  double* const scratch = inline_scratch ? stack.data() : heap.data();
+  std::size_t* const active = inline_scratch ? stack_active.data() : heap_active.data();
   double* const out = scratch;
   double* const delta = scratch + n;
   double* const v = scratch + 2 * n;
+  double* const weight = scratch + 3 * n;  // rho b_k^2 of the coupled components
   std::size_t m = 0;  // active[0 .. m): the coupled components, ascending d, distinct
   // The deflation: equal d's rotated (Givens) so that the first of them carries their b.
   struct Rotation {
@@ -531,58 +548,81 @@ void RelaxDiagonalPlusRankOne(std::span<const double> d, std::span<double> b, do
     y[k] = d[k] * t > kRelaxedModeExponent ? 0.0 : std::exp(-d[k] * t) * y[k];
   }
   double norm_b = 0.0;
-  for (std::size_t k = 0; k < m; ++k) norm_b += b[active[k]] * b[active[k]];
-  for (std::size_t k = 0; k < m; ++k) out[k] = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double bk = b[active[k]];
+    norm_b += bk * bk;
+    weight[k] = rho * bk * bk;
+    out[k] = 0.0;
+  }
+  const bool warm = last != nullptr && last->rho > 0.0 && last->coupled == m && inline_scratch;
+  std::size_t roots = 0;
   for (std::size_t i = 0; i < m; ++i) {
     const double left = d[active[i]];
     if (left * t > kRelaxedModeExponent) break;  // mu_i >= d_i: dead, and every later one
-    const bool last = i + 1 == m;
-    const double gap = last ? rho * norm_b : d[active[i + 1]] - left;
+    const bool last_root = i + 1 == m;
+    const double gap = last_root ? rho * norm_b : d[active[i + 1]] - left;
     // About the origin (delta_k = d_k - origin) g = 1 + psi + phi, psi the terms of the poles at
     // or left of the interval (<= i), phi those right of it.
-    for (std::size_t k = 0; k < m; ++k) delta[k] = d[active[k]] - left;
     struct Split {
       double psi, psi_slope, phi, phi_slope;
     };
     const auto evaluate = [&](double tau) {
       Split split{0.0, 0.0, 0.0, 0.0};
-      for (std::size_t k = 0; k < m; ++k) {
-        const double q = b[active[k]] / (delta[k] - tau);
-        if (k <= i) {
-          split.psi += rho * b[active[k]] * q;
-          split.psi_slope += rho * q * q;
-        } else {
-          split.phi += rho * b[active[k]] * q;
-          split.phi_slope += rho * q * q;
-        }
+      for (std::size_t k = 0; k <= i; ++k) {
+        const double q = 1.0 / (delta[k] - tau);
+        const double term = weight[k] * q;
+        split.psi += term;
+        split.psi_slope += term * q;
+      }
+      for (std::size_t k = i + 1; k < m; ++k) {
+        const double q = 1.0 / (delta[k] - tau);
+        const double term = weight[k] * q;
+        split.phi += term;
+        split.phi_slope += term * q;
       }
       return split;
     };
-    double origin = left, lo = 0.0, hi = gap;
-    if (!last) {  // the origin at the nearer pole: g at the middle says which half holds the root
-      const Split middle = evaluate(0.5 * gap);
-      if (1.0 + middle.psi + middle.phi < 0.0) {
-        origin = d[active[i + 1]];
-        for (std::size_t k = 0; k < m; ++k) delta[k] = d[active[k]] - origin;
-        lo = -gap;
-        hi = 0.0;
+    // The origin at the nearer pole: the last solve's root moved along its slope says which, or
+    // g at the middle (the half that holds the root).
+    double origin = left, lo = 0.0, hi = gap, tau = 0.5 * gap;
+    bool right_origin = false;
+    bool started = false;
+    if (warm && i < last->roots) {
+      const double start = last->mu[i] + last->slope[i] * (rho - last->rho);
+      if (start > left && start < left + gap) {
+        started = true;
+        right_origin = !last_root && start - left > 0.5 * gap;
+        tau = right_origin ? start - d[active[i + 1]] : start - left;
       }
+    }
+    for (std::size_t k = 0; k < m; ++k) delta[k] = d[active[k]] - left;
+    if (!started && !last_root) {
+      const Split middle = evaluate(0.5 * gap);
+      right_origin = 1.0 + middle.psi + middle.phi < 0.0;
+      tau = right_origin ? -0.5 * gap : 0.5 * gap;
+    }
+    if (right_origin) {
+      origin = d[active[i + 1]];
+      for (std::size_t k = 0; k < m; ++k) delta[k] = d[active[k]] - origin;
+      lo = -gap;
+      hi = 0.0;
     }
     // The iteration of Bunch, Nielsen and Sorensen: psi and phi each replaced by the rational
     // a + c / (delta_pole - x) with their value and slope at tau, the two-pole equation solved
     // (a quadratic; one pole for the last root), held inside the bracket (bisection where it is not).
-    const double pole_left = delta[i], pole_right = last ? 0.0 : delta[i + 1];
-    double tau = 0.5 * (lo + hi);
+    const double pole_left = delta[i], pole_right = last_root ? 0.0 : delta[i + 1];
+    double g_slope = 0.0;
     for (int iteration = 0; iteration < 100; ++iteration) {
       const Split at = evaluate(tau);
+      g_slope = at.psi_slope + at.phi_slope;
       const double g = 1.0 + at.psi + at.phi;
       if (g == 0.0) break;
       if (g < 0.0) lo = tau; else hi = tau;
       const double c1 = at.psi_slope * (pole_left - tau) * (pole_left - tau);
       const double a = 1.0 + at.psi - c1 / (pole_left - tau) +
-                       (last ? 0.0 : at.phi - at.phi_slope * (pole_right - tau));
+                       (last_root ? 0.0 : at.phi - at.phi_slope * (pole_right - tau));
       double next = 0.0;
-      if (last) {
+      if (last_root) {
         next = pole_left + c1 / a;
       } else {
         const double c2 = at.phi_slope * (pole_right - tau) * (pole_right - tau);
@@ -595,12 +635,23 @@ void RelaxDiagonalPlusRankOne(std::span<const double> d, std::span<double> b, do
         next = x1 > pole_left && x1 < pole_right ? x1 : x2;
       }
       // Converged where the step is at the rounding of tau (g then at its own rounding, either sign).
-      if (std::abs(next - tau) <= 2.0 * epsilon * std::max(std::abs(next), std::abs(tau))) break;
-      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      const double step = std::abs(next - tau);
+      if (step <= 2.0 * epsilon * std::max(std::abs(next), std::abs(tau))) break;
+      if (!(next > lo && next < hi)) {
+        next = 0.5 * (lo + hi);
+      } else if (step <= kSecularAcceptedStep * std::abs(next)) {
+        tau = next;
+        break;
+      }
       tau = next;
       if (hi - lo <= 2.0 * epsilon * std::max(std::abs(lo), std::abs(hi))) break;
     }
     const double mu = origin + tau;
+    if (last != nullptr && inline_scratch) {
+      last->mu[i] = mu;
+      last->slope[i] = g_slope > 0.0 ? 1.0 / (rho * g_slope) : 0.0;
+    }
+    ++roots;
     double length = 0.0;
     for (std::size_t k = 0; k < m; ++k) {
       v[k] = b[active[k]] / (delta[k] - tau);
@@ -612,8 +663,13 @@ void RelaxDiagonalPlusRankOne(std::span<const double> d, std::span<double> b, do
       v[k] /= length;
       dot += v[k] * y[active[k]];
     }
-    const double weight = std::exp(-std::max(0.0, mu) * t) * dot;
-    for (std::size_t k = 0; k < m; ++k) out[k] += weight * v[k];
+    const double relaxed = std::exp(-std::max(0.0, mu) * t) * dot;
+    for (std::size_t k = 0; k < m; ++k) out[k] += relaxed * v[k];
+  }
+  if (last != nullptr) {
+    last->rho = inline_scratch ? rho : 0.0;
+    last->coupled = m;
+    last->roots = roots;
   }
   for (std::size_t k = 0; k < m; ++k) y[active[k]] = out[k];
   // The rotations undone, the last first.
@@ -624,23 +680,17 @@ void RelaxDiagonalPlusRankOne(std::span<const double> d, std::span<double> b, do
   }
 }
 
-}  // namespace
-
-void ReducedWallUniform(const ReducedWall& wall, double excess_K, std::span<double> modes) {
-  const double scale = excess_K * wall.capacity_J_per_K / wall.kept_capacity_J_per_K;
-  for (std::size_t j = 0; j < modes.size(); ++j) modes[j] = wall.heat_gain[j] * scale;
-}
-
-WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_capacity_J_per_K,
-                                      double gas_to_wall_W_per_K, double wall_to_structure_W_per_K,
-                                      double structure_temperature_K, double gas_temperature_K,
-                                      std::span<double> modes, double time_s) {
+/// RelaxGasAndReducedWall, its roots kept in `last` for the next solve of the same rest (or none).
+WallRelaxation RelaxReducedRemembering(const ReducedWall& wall, double gas_heat_capacity_J_per_K,
+                                       double gas_to_wall_W_per_K, double wall_to_structure_W_per_K,
+                                       double structure_temperature_K, double gas_temperature_K,
+                                       std::span<double> modes, double time_s, SecularRoots* last) {
   const int k = wall.modes();
   const bool gas = gas_to_wall_W_per_K > 0.0;
   const double effective_W_per_K = gas_to_wall_W_per_K / (1.0 + wall.inner_resistance_K_per_W * gas_to_wall_W_per_K);
   const double root_gas = std::sqrt(gas_heat_capacity_J_per_K);
   const std::size_t m = static_cast<std::size_t>(k) + 1;
-  std::array<double, 3 * (kInlineModes + 1)> stack{};
+  std::array<double, 3 * (kInlineModes + 1)> stack;  // written before it is read
   std::vector<double> heap;
   if (m > kInlineModes + 1) heap.resize(3 * m);
   double* const scratch = m > kInlineModes + 1 ? heap.data() : stack.data();
@@ -653,7 +703,7 @@ WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_c
     b[j + 1] = -wall.inner_gain[j];
     out[j + 1] = modes[j];
   }
-  RelaxDiagonalPlusRankOne(d, b, gas ? effective_W_per_K : 0.0, time_s, out);
+  RelaxDiagonalPlusRankOne(d, b, gas ? effective_W_per_K : 0.0, time_s, out, last);
   WallRelaxation result;
   result.gas_temperature_K = gas ? structure_temperature_K + out[0] / root_gas : gas_temperature_K;
   double wall_heat_J = 0.0;
@@ -680,14 +730,30 @@ WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_c
   return result;
 }
 
+}  // namespace
+
+void ReducedWallUniform(const ReducedWall& wall, double excess_K, std::span<double> modes) {
+  const double scale = excess_K * wall.capacity_J_per_K / wall.kept_capacity_J_per_K;
+  for (std::size_t j = 0; j < modes.size(); ++j) modes[j] = wall.heat_gain[j] * scale;
+}
+
+WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_capacity_J_per_K,
+                                      double gas_to_wall_W_per_K, double wall_to_structure_W_per_K,
+                                      double structure_temperature_K, double gas_temperature_K,
+                                      std::span<double> modes, double time_s) {
+  return RelaxReducedRemembering(wall, gas_heat_capacity_J_per_K, gas_to_wall_W_per_K, wall_to_structure_W_per_K,
+                                 structure_temperature_K, gas_temperature_K, modes, time_s, nullptr);
+}
+
 WallRelaxation RelaxGasAndReducedWallPiecewise(
     const ReducedWall& wall, double gas_heat_capacity_J_per_K, double wall_to_structure_W_per_K,
     double structure_temperature_K, double gas_temperature_K, std::span<double> modes, double t_begin_s,
     double t_end_s, const std::function<InnerExchange(double wall_K, double gas_K)>& exchange,
     std::vector<WallRelaxationPiece>& pieces, std::vector<double>& piece_modes) {
+  SecularRoots last;  // the pieces' D and b are the same: each solve starts from the last one's roots
   const auto relax = [&](double conductance, double time_s, double gas_K, std::span<double> state) {
-    return RelaxGasAndReducedWall(wall, gas_heat_capacity_J_per_K, conductance, wall_to_structure_W_per_K,
-                                  structure_temperature_K, gas_K, state, time_s);
+    return RelaxReducedRemembering(wall, gas_heat_capacity_J_per_K, conductance, wall_to_structure_W_per_K,
+                                   structure_temperature_K, gas_K, state, time_s, &last);
   };
   // H at the state (T_0 from the modes by ReducedInnerTemperature_K), and T_0.
   const auto conductance_at = [&](std::span<const double> state, double gas_K, double& inner_K) {
