@@ -199,10 +199,11 @@ void ReducedWallUniform(const ReducedWall& wall, double excess_K, std::span<doub
 /// r = 1/(1 + x r^n), x = R_0 H_m; its series r = 1 - x + (1 + n) x^2, r^n = 1 - n x +
 /// n (3n + 1)/2 x^2 + O(x^3) gives
 ///   H(T_0) = H_m / (1 + n x (1 - (n + 1) x / 2)),   T_0 = (T_m + R_0 H T) / (1 + R_0 H)
-/// to O(x^3) relative: x ~ 1.5e-5 on the default's COPV, ~1e-4 on its steel shell, so q =
-/// H (T - T_0) is the root's to ~1e-12 or better (the fixed point it replaces took 2-3
-/// evaluations of H for the same). Without an exchange (H_m = 0) T_m. The conductance at T_0 into
-/// `conductance_W_per_K`.
+/// to O(x^3) relative: x is at most 5.3e-5 on the default's COPV, 4.0e-4 on its steel shell
+/// (over the default mission), where H is the root's within 4e-14 and 1.6e-11 relative (against
+/// the root of r = 1/(1 + x r^n) to 40 digits, n = 1/3), and T_0 - T_m = R_0 q within the same
+/// fraction of itself (the fixed point it replaces took 2-3 evaluations of H for the rounding).
+/// Without an exchange (H_m = 0) T_m. The conductance at T_0 into `conductance_W_per_K`.
 inline double ReducedInnerTemperature_K(double modal_K, double inner_resistance_K_per_W, double gas_K,
                                         const InnerExchange& at_modal, double& conductance_W_per_K) {
   const double x = inner_resistance_K_per_W * at_modal.conductance_W_per_K;

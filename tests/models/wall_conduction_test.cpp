@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -413,6 +414,88 @@ TEST(WallConduction, ConductingRestInsulatedKeepsItsHeat) {
   EXPECT_EQ(r.gas_temperature_K, gas0);
   EXPECT_EQ(r.heat_to_gas_J, 0.0);
   for (const double node : relaxed) EXPECT_NEAR(node, wall_heat / wall_capacity, 1e-9);
+}
+
+// The reduced wall's inner surface (ReducedInnerTemperature_K: from H and its exponent at T_m
+// alone) against the root of T_0 = T_m + R_0 H(T_0) (T - T_0) for H = c |T_0 - T|^n, the root
+// r = (T - T_0)/(T - T_m) of r = 1/(1 + x r^n) found by iterating it in long double (the map's
+// slope n x r^n / (1 + x r^n) < 1e-3: 20 iterations are the root to its rounding). The series is
+// the root's to O(x^3): its error is at most 0.25 x^3 relative in H (measured 0.247 x^3 at n =
+// 1/3, 0.16 and 0.11 at 1/4 and 1/5; 0 for n = 0, H constant), bounded by 0.3 x^3 + 4 eps; T_0 -
+// T_m = R_0 q within the same fraction of itself. The shipped walls' x is at most 4e-4; a series
+// without its second-order term misses by n (n + 1)/2 x^2, 1e2-1e4 times the bound.
+TEST(WallConduction, ReducedInnerSurfaceIsTheRootOfItsImplicitEquation) {
+  const double epsilon = std::numeric_limits<double>::epsilon();
+  for (const double n : {0.0, 0.2, 0.25, 1.0 / 3.0}) {
+    for (const double x : {1e-5, 4e-4, 2e-3}) {
+      for (const double difference_K : {3.0, -0.5}) {  // T - T_m: the gas warmer or colder than the wall
+        const double modal_K = 272.0, gas_K = modal_K + difference_K, resistance_K_per_W = 1e-5;
+        const double h_modal = x / resistance_K_per_W;  // H at T_m
+        long double r = 1.0L;
+        for (int i = 0; i < 20; ++i) r = 1.0L / (1.0L + static_cast<long double>(x) * std::pow(r, static_cast<long double>(n)));
+        const long double h_root = static_cast<long double>(h_modal) * std::pow(r, static_cast<long double>(n));
+        const long double inner_root = static_cast<long double>(gas_K) - r * static_cast<long double>(difference_K);
+        double conductance = 0.0;
+        const double inner_K = ReducedInnerTemperature_K(modal_K, resistance_K_per_W, gas_K, InnerExchange{h_modal, n}, conductance);
+        const double bound = 0.3 * x * x * x + 4.0 * epsilon;
+        EXPECT_LE(static_cast<double>(std::abs(conductance - h_root) / h_root), bound) << n << " " << x;
+        const double shift = static_cast<double>(inner_root) - modal_K;  // R_0 q
+        EXPECT_NEAR(inner_K - modal_K, shift, bound * std::abs(shift) + 4.0 * epsilon * modal_K) << n << " " << x;
+      }
+    }
+  }
+}
+
+// A rest of the reduced wall (RelaxGasAndReducedWallPiecewise: each secular solve starting from
+// the last one's roots, moved along dmu/drho) is its pieces each solved from scratch
+// (RelaxGasAndReducedWall, the roots from their intervals' middles), piece by piece: the gas and
+// the modes at every piece's end within 1e-13 K (the roots to their rounding, ~eps relative,
+// through e^(-mu t) with mu t <= 50: ~1e-14 of the ~1 K the rest moves them; measured 1.2e-15
+// K, and 8.6e-12 K with a step of 1e-3 of tau taken as converged). The COPV's two
+// layers (5 kept modes), H ~ |T_0 - T|^(1/3) above a floor, so that H changes over the rest's
+// pieces and both the trials and the mean-H solves start from the last root; a wrong root or a
+// start in the wrong interval misses by the rest's whole change.
+TEST(WallConduction, ReducedRestFromTheLastRootsIsTheRestSolvedFromScratch) {
+  const std::vector<WallLayer> layers = {{"liner", 0.8e-3, 2700.0, 896.0, 167.0}, {"overwrap", 1.38e-3, 1560.0, 1020.0, 0.5}};
+  const ConductionWall conducting = DiscretiseWall(SphereWallShape(0.3), layers, 20);
+  const double structure_W_per_K = 0.1, structure_K = 273.0, gas_capacity = 1500.0;
+  const ReducedWall wall = ReduceWall(conducting, structure_W_per_K, 0.045);
+  ASSERT_GE(wall.modes(), 3);
+  std::vector<double> modes(static_cast<std::size_t>(wall.modes()));
+  ReducedWallUniform(wall, -0.2, modes);
+  const std::vector<double> start = modes;
+  const auto exchange = [](double wall_K, double gas_K) {
+    const double h = 2.0 * std::cbrt(std::abs(wall_K - gas_K));
+    return h > 0.5 ? InnerExchange{h, 1.0 / 3.0} : InnerExchange{0.5, 0.0};
+  };
+  std::vector<WallRelaxationPiece> pieces;
+  std::vector<double> piece_modes;
+  const WallRelaxation end = RelaxGasAndReducedWallPiecewise(wall, gas_capacity, structure_W_per_K, structure_K, 268.0,
+                                                             modes, 0.0, 6e4, exchange, pieces, piece_modes);
+  ASSERT_GE(pieces.size(), 5U);
+  const std::size_t k = start.size();
+  int changing = 0;
+  double largest_K = 0.0;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    if (p > 0 && pieces[p].conductance_W_per_K != pieces[p - 1].conductance_W_per_K) ++changing;
+    std::vector<double> relaxed(piece_modes.begin() + static_cast<std::ptrdiff_t>(p * k),
+                                piece_modes.begin() + static_cast<std::ptrdiff_t>((p + 1) * k));
+    const double until = p + 1 < pieces.size() ? pieces[p + 1].start_s : 6e4;
+    const WallRelaxation scratch = RelaxGasAndReducedWall(wall, gas_capacity, pieces[p].conductance_W_per_K, structure_W_per_K,
+                                                          structure_K, pieces[p].gas_K, relaxed, until - pieces[p].start_s);
+    const double gas_K = p + 1 < pieces.size() ? pieces[p + 1].gas_K : end.gas_temperature_K;
+    EXPECT_NEAR(scratch.gas_temperature_K, gas_K, 1e-13) << p;
+    largest_K = std::max(largest_K, std::abs(scratch.gas_temperature_K - gas_K));
+    for (std::size_t j = 0; j < k; ++j) {
+      const double mode = p + 1 < pieces.size() ? piece_modes[(p + 1) * k + j] : modes[j];
+      // a mode's temperature on the inner surface: w_j z_j
+      EXPECT_NEAR(wall.inner_gain[j] * relaxed[j], wall.inner_gain[j] * mode, 1e-13) << p << " " << j;
+      largest_K = std::max(largest_K, std::abs(wall.inner_gain[j] * (relaxed[j] - mode)));
+    }
+  }
+  std::printf("reduced rest of %zu pieces against each piece from scratch: within %.3e K\n", pieces.size(), largest_K);
+  EXPECT_GE(changing, 3);  // H changed over the rest: the solves started from the last roots
+  EXPECT_GT(end.gas_temperature_K - 268.0, 1.0);  // the rest moved the gas towards T_s
 }
 
 }  // namespace

@@ -69,6 +69,35 @@ TEST(WallHeat, TurbulentAndSubTurbulentSidesAreTheCorrelationOnTheirSides) {
   EXPECT_NEAR(SubTurbulentNusselt(2e9), 0.59 * std::pow(2e9, 0.25), 1e-12 * SubTurbulentNusselt(2e9));
 }
 
+// InnerExchangeOf's exponent n is d ln H / d ln |T_w - T| (the reduced wall's inner surface is
+// solved from it, models/wall_conduction.hpp ReducedInnerTemperature_K): on each branch of the
+// correlation (turbulent 1/3; laminar 1/4 and 1/5 below Ra = 1e4, the sub-turbulent side held
+// above 1e9; the turbulent side held below it) and on the conduction floor (0), against the
+// central difference of ln H in ln |T_w - T| over +-1e-4 (its truncation ~1e-8, its rounding
+// ~1e-12: within 1e-7; a wrong branch's exponent misses by >= 0.05). H itself is
+// InnerConductance_W_per_K's to the bit.
+TEST(WallHeat, InnerExchangeExponentIsTheLogSlopeOfTheConductance) {
+  struct Case {
+    double length_m, difference_K;
+    NusseltSide side;
+    double exponent;
+  };
+  // Ra (HandFilm): L = 1.5 m, 50 K: 1.2e14; L = 1 cm, 10 K: 7.2e6; L = 1 mm, 10 K: 7.2e3 (Nu =
+  // 1.36 Ra^(1/5) = 8.0, above the floor's 6.58); L = 1 mm, 1 K: 719 (Nu 5.07, on the floor).
+  for (const Case& c : {Case{1.5, 50.0, NusseltSide::kAsIs, 1.0 / 3.0}, Case{1.5, 50.0, NusseltSide::kSubTurbulent, 0.25},
+                        Case{0.01, 10.0, NusseltSide::kAsIs, 0.25}, Case{0.01, 10.0, NusseltSide::kTurbulent, 1.0 / 3.0},
+                        Case{0.001, 10.0, NusseltSide::kAsIs, 0.2}, Case{0.001, 1.0, NusseltSide::kAsIs, 0.0}}) {
+    const TankInnerWall wall{0.2, c.length_m, 0.8};
+    const double gas_K = 250.0, wall_K = gas_K + c.difference_K, step = 1e-4;
+    const InnerExchange exchange = InnerExchangeOf(wall, HandFilm(), c.side, wall_K, gas_K);
+    EXPECT_EQ(exchange.conductance_W_per_K, InnerConductance_W_per_K(wall, HandFilm(), c.side, wall_K, gas_K));
+    EXPECT_EQ(exchange.exponent, c.exponent) << c.length_m << " " << c.difference_K;
+    const double up = InnerConductance_W_per_K(wall, HandFilm(), c.side, gas_K + c.difference_K * std::exp(step), gas_K);
+    const double down = InnerConductance_W_per_K(wall, HandFilm(), c.side, gas_K + c.difference_K * std::exp(-step), gas_K);
+    EXPECT_NEAR(std::log(up / down) / (2.0 * step), exchange.exponent, 1e-7) << c.length_m << " " << c.difference_K;
+  }
+}
+
 TEST(WallHeat, RealGasFilmMatchesTheEquationOfState) {
   const Fluid& n2 = Nitrogen();
   const double p = 100e5;
