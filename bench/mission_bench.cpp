@@ -398,6 +398,16 @@ BENCHMARK(BM_ReplayValveRampsAndLeakClosedLoop)->Unit(benchmark::kMillisecond);
 // rests' secular solves (~40 a correction, ~3.7 k instructions each: fewer pieces, or the solve
 // of a piece reused for its trial) and the inner surface's fixed point (2-3 evaluations of h a
 // right-hand side: a Newton step would take 2).
+// After (copv35: the inner surface from h and its exponent at T_m alone, one evaluation of h a
+// right-hand side, models/wall_conduction.hpp ReducedInnerTemperature_K; each rest's secular
+// solves started from the last solve's roots moved along dmu/drho, ~2.2 evaluations of g a root
+// instead of 5.3), 2026-12-24, load ~3.5, medians of 5, CPU, main's (f1c1a07) binary the same
+// minute: COPV lumped 10.5 ms (main 10.6), conducting 25.0 ms (main 40.7): 2.38x (main 3.84x);
+// steel lumped 10.1 ms (main 10.2), conducting 22.1 ms (main 37.1): 2.19x (main 3.64x).
+// Callgrind of ReplayMission (--toggle-collect): COPV conducting 252.0 M (main 334.1 M), lumped
+// 102.9 M (main 103.2 M): 2.45x (main 3.24x); steel conducting 221.4 M (main 289.7 M), lumped
+// 100.1 M (main 100.4 M): 2.21x (main 2.89x). The COPV's rests 108 M (the secular solves 97 M,
+// ~2.2 k instructions each, ~38 a correction), its jets and coasts 143 M.
 const Mission& WallMission(const std::string& file, bool conducting) {
   static std::map<std::pair<std::string, bool>, Mission> cache;
   auto it = cache.find({file, conducting});

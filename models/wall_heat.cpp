@@ -197,8 +197,11 @@ WallRelaxation RelaxGasAndWall(double gas_heat_capacity_J_per_K, double wall_hea
   return result;
 }
 
-InnerExchange InnerExchangeOf(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
-                              double wall_temperature_K, double gas_temperature_K) {
+namespace {
+/// H of InnerConductance_W_per_K, with its exponent where asked (InnerExchangeOf): one body for both.
+template <bool kExponent>
+InnerExchange Exchange(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
+                       double wall_temperature_K, double gas_temperature_K) {
   // Never below the gas sphere's conduction limit (kConductionNusselt): h = max(correlation, 2 pi^2/3 k/D),
   // the correlation on the side of Ra = 1e9 held, if one is.
   const double rayleigh = InnerRayleigh(film, wall_temperature_K, gas_temperature_K, wall.length_m);
@@ -208,16 +211,24 @@ InnerExchange InnerExchangeOf(const TankInnerWall& wall, const FilmProperties& f
   const double coefficient_W_per_m2K = nusselt * film.thermal_conductivity_W_per_mK / wall.length_m;
   InnerExchange exchange;
   exchange.conductance_W_per_K = wall.coefficient_scale * coefficient_W_per_m2K * wall.area_m2;  // Q = H (T_w - T)
-  exchange.exponent = correlation < kConductionNusselt ? 0.0
-                      : turbulent                      ? 1.0 / 3.0
-                      : rayleigh >= kLaminarRayleigh   ? 0.25
-                                                       : 0.2;
+  if constexpr (kExponent) {
+    exchange.exponent = correlation < kConductionNusselt ? 0.0
+                        : turbulent                      ? 1.0 / 3.0
+                        : rayleigh >= kLaminarRayleigh   ? 0.25
+                                                         : 0.2;
+  }
   return exchange;
 }
+}  // namespace
 
 double InnerConductance_W_per_K(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
                                 double wall_temperature_K, double gas_temperature_K) {
-  return InnerExchangeOf(wall, film, side, wall_temperature_K, gas_temperature_K).conductance_W_per_K;
+  return Exchange<false>(wall, film, side, wall_temperature_K, gas_temperature_K).conductance_W_per_K;
+}
+
+InnerExchange InnerExchangeOf(const TankInnerWall& wall, const FilmProperties& film, NusseltSide side,
+                              double wall_temperature_K, double gas_temperature_K) {
+  return Exchange<true>(wall, film, side, wall_temperature_K, gas_temperature_K);
 }
 
 WallRelaxation RelaxGasAndWallPiecewise(double gas_heat_capacity_J_per_K, double wall_heat_capacity_J_per_K,
