@@ -229,7 +229,9 @@ WallRelaxation RelaxGasAndReducedWall(const ReducedWall& wall, double gas_heat_c
 
 /// RelaxGasAndReducedWall over the pieces of RelaxGasAndWallPiecewise (H at T_0 and the gas by
 /// ReducedInnerTemperature_K from `exchange(T_m, T)`, InnerExchangeOf at the modes' surface), as
-/// RelaxGasAndConductingWallPiecewise; each piece's starting modes into `piece_modes`.
+/// RelaxGasAndConductingWallPiecewise; each piece's starting modes into `piece_modes`. The pieces'
+/// diagonal and rank-one vector are the same, H alone changes: each secular solve starts its roots
+/// from the last solve's (moved along dmu/dH), as each piece solved from scratch to ~1e-15 K.
 WallRelaxation RelaxGasAndReducedWallPiecewise(
     const ReducedWall& wall, double gas_heat_capacity_J_per_K, double wall_to_structure_W_per_K,
     double structure_temperature_K, double gas_temperature_K, std::span<double> modes, double t_begin_s,
