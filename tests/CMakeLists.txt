@@ -49,7 +49,7 @@ endforeach()
 function(coldgas_test name library)
   coldgas_require_suite_layer(${name} "${library}")
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} coldgas_test_main)
   # The suites' own code is compiled without optimisation; what they test, the libraries, keeps
   # the build's (-O3 in Release, -O1 under the sanitizers). Measured: scenario_test.cpp compiles in
   # 5.0 s instead of 10.4 s (Release) and in 7.5 s instead of 15.6 s (ASan + UBSan); the suites
@@ -64,31 +64,30 @@ function(coldgas_test name library)
   # before this and the libraries' precompiled headers, 547 s after.
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${COLDGAS_TEST_UNITY_BATCH})
   # GoogleTest, fmt, nlohmann_json and Eigen parsed once for every suite, not once per file: a
-  # precompiled header, the first suite's, which the others reuse. They are compiled with the same
-  # options; the definitions they add (the layers' own) appear in none of these headers, and
-  # every suite that links a layer has toml++'s TOML_HEADER_ONLY, which the header was made with
-  # (GCC refuses it otherwise). Eigen too (the rigid body's headers, the wall's reference
-  # solutions): GCC 12 rejects Eigen's SSE intrinsics included after a precompiled header that
-  # does not hold them. test_layering, one file that links no layer, is compiled without one.
-  get_property(pch_suite GLOBAL PROPERTY coldgas_test_pch_suite)
-  if(NOT library)
-  elseif(pch_suite)
-    target_precompile_headers(${name} REUSE_FROM ${pch_suite})
-  else()
-    target_precompile_headers(${name} PRIVATE ${coldgas_test_headers} <Eigen/Dense>)
-    set_property(GLOBAL PROPERTY coldgas_test_pch_suite ${name})
+  # precompiled header, the suites' main's (coldgas_test_main below), which every suite reuses.
+  # They are compiled with the same options; the definitions they add (the layers' own) appear in
+  # none of these headers, and every suite that links a layer has toml++'s TOML_HEADER_ONLY, which
+  # the header was made with (GCC refuses it otherwise). Eigen too (the rigid body's headers, the
+  # wall's reference solutions): GCC 12 rejects Eigen's SSE intrinsics included after a
+  # precompiled header that does not hold them. test_layering, one file that links no layer, is
+  # compiled without one. (The first suite, test_models, made it before: every other suite's
+  # compile then waited for test_models to be compiled and linked, the end of CI's sanitizer build
+  # one compile at a time.)
+  if(library)
+    target_precompile_headers(${name} REUSE_FROM coldgas_test_main)
   endif()
   target_compile_definitions(${name} PRIVATE
     COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COLDGAS_BINARY="$<TARGET_FILE:coldgas>")
   if(COLDGAS_TEST_SHARDS GREATER 0)
-    # CI (tools/test_all.sh): the suite's tests in COLDGAS_TEST_SHARDS processes, GoogleTest's own
-    # sharding (test i in shard i mod N), one ctest entry each (test_sim.shard3), instead of one
-    # process per test: an AddressSanitizer process takes ~0.1 s of CPU to start and to check
-    # for leaks at its exit, and the two trees start ~1300. Every test still runs; a failing one
-    # is named by the shard's output (--output-on-failure; GTEST_BRIEF: only failures printed),
-    # and each shard writes its tests' results to tests/gtest/SHARD.xml, which test_all.sh counts.
-    # A suite of long tests has more shards, one of few long tests fewer (coldgas_test_shards_<name>,
+    # CI (tools/test_all.sh): the suite's tests in COLDGAS_TEST_SHARDS processes, one ctest entry
+    # each (test_sim.shard3), instead of one process per test: an AddressSanitizer process takes
+    # ~0.1 s of CPU to start and to check for leaks at its exit, and the two trees start ~1300.
+    # A shard runs whole test suites (tests/shard_main.cpp, COLDGAS_TEST_SHARD), so that the tests
+    # of a suite share what they make once. Every test still runs; a failing one is named by the
+    # shard's output (--output-on-failure; GTEST_BRIEF: only failures printed), and each shard
+    # writes its tests' results to tests/gtest/SHARD.xml, which test_all.sh counts. A suite of many
+    # test suites or long ones has more shards, one of few fewer (coldgas_test_shards_<name>,
     # below), and its shards a ctest COST (coldgas_test_cost_<name>): ctest -j starts the costliest
     # first, so that the run does not end on one long shard with the other core idle.
     set(shards ${COLDGAS_TEST_SHARDS})
@@ -99,16 +98,16 @@ function(coldgas_test name library)
     if(DEFINED coldgas_test_cost_${name})
       set(cost ${coldgas_test_cost_${name}})
     endif()
-    set(filter "")
+    set(excluded "")
     if(COLDGAS_SANITIZE AND coldgas_release_only_tests)
-      list(JOIN coldgas_release_only_tests ":" excluded)
-      set(filter ";GTEST_FILTER=-${excluded}")
+      list(JOIN coldgas_release_only_tests ":" patterns)
+      set(excluded ";COLDGAS_TEST_EXCLUDE=${patterns}")
     endif()
     math(EXPR last_shard "${shards} - 1")
     foreach(shard RANGE ${last_shard})
       add_test(NAME ${name}.shard${shard} COMMAND ${name})
       set_tests_properties(${name}.shard${shard} PROPERTIES TIMEOUT 1500 COST ${cost} ENVIRONMENT
-        "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${shard};GTEST_BRIEF=1;GTEST_OUTPUT=xml:${CMAKE_CURRENT_BINARY_DIR}/gtest/${name}.shard${shard}.xml${filter}")
+        "COLDGAS_TEST_SHARD=${shard}/${shards};GTEST_BRIEF=1;GTEST_OUTPUT=xml:${CMAKE_CURRENT_BINARY_DIR}/gtest/${name}.shard${shard}.xml${excluded}")
     endforeach()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -117,12 +116,14 @@ endfunction()
 include(GoogleTest)
 # Shards per 8 of COLDGAS_TEST_SHARDS, and the ctest COST of each shard, of the suites whose tests
 # are long (measured, tools/test_all.sh on 2 cores at d6f6123, the sanitizer tree: test_cli's 8
-# shards took 9-35 s, test_studies' 8-31 s, test_report's 6-14 s, every other suite's under 7 s).
-# test_report's few long tests share one report of the default scenario per process
-# (report_command_test.cpp, DefaultReport): 3 shards make it twice, 8 made it four times.
+# shards took 9-35 s, test_studies' 8-31 s, test_report's 6-14 s, every other suite's under 7 s),
+# and of the suites of few test suites: a shard runs whole test suites, so test_report (one test
+# suite, ReportTest, whose tests share one report of the default scenario) is one process and
+# test_sim (three) three.
 set(coldgas_test_shards_test_cli 16)
 set(coldgas_test_shards_test_studies 16)
-set(coldgas_test_shards_test_report 3)
+set(coldgas_test_shards_test_report 1)
+set(coldgas_test_shards_test_sim 3)
 set(coldgas_test_cost_test_cli 20)
 set(coldgas_test_cost_test_studies 20)
 set(coldgas_test_cost_test_report 40)
@@ -131,7 +132,7 @@ set(coldgas_test_cost_test_report 40)
 # package's consumer and compare_builds' self-test do: the sanitizers see nothing of a Python
 # process or a browser, and what coldgas writes for them (simulate -o, sweep -o, montecarlo -o,
 # report) the other tests write and check under the sanitizers too. In the sanitizer tree they
-# were ~60 s of a CI run's test time (GoogleTest filter patterns).
+# were ~60 s of a CI run's test time (GoogleTest filter patterns, tests/shard_main.cpp).
 set(coldgas_release_only_tests
   PlotTest.*                  # tests/tools/plot_test.cpp: tools/plot_*.py
   PlotAttitude.*              # tests/tools/plot_attitude_test.cpp: tools/plot_attitude.py
@@ -145,6 +146,13 @@ set(COLDGAS_TEST_SHARDS 0 CACHE STRING
   "Processes per test suite, one ctest entry each (0: one ctest entry and process per test)")
 set(coldgas_test_headers <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp>
   <algorithm> <cmath> <filesystem> <fstream> <sstream> <string> <vector>)
+# Every suite's main: GoogleTest's, with CI's shards of whole test suites (tests/shard_main.cpp),
+# and the suites' precompiled header (coldgas_test above), made with the suites' options.
+add_library(coldgas_test_main OBJECT shard_main.cpp)
+target_link_libraries(coldgas_test_main PUBLIC GTest::gtest PRIVATE Eigen3::Eigen)
+target_compile_definitions(coldgas_test_main PRIVATE TOML_HEADER_ONLY=0)
+target_compile_options(coldgas_test_main PRIVATE -O0)
+target_precompile_headers(coldgas_test_main PRIVATE ${coldgas_test_headers} <Eigen/Dense>)
 
 # models/ alone: pure functions on plain structs.
 coldgas_test(test_models coldgas::models
