@@ -65,9 +65,9 @@ function(coldgas_test name library)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${COLDGAS_TEST_UNITY_BATCH})
   # GoogleTest, fmt, nlohmann_json and Eigen parsed once for every suite, not once per file: a
   # precompiled header, the suites' main's (coldgas_test_main below), which every suite reuses.
-  # They are compiled with the same options; the definitions they add (the layers' own) appear in
-  # none of these headers, and every suite that links a layer has toml++'s TOML_HEADER_ONLY, which
-  # the header was made with (GCC refuses it otherwise). Eigen too (the rigid body's headers, the
+  # They are compiled with the same options; the definitions they add (the layers' own, toml++'s
+  # TOML_HEADER_ONLY) appear in none of these headers, and the header is made without them (GCC
+  # refuses a header made with a definition its user lacks, not one its user adds). Eigen too (the rigid body's headers, the
   # wall's reference solutions): GCC 12 rejects Eigen's SSE intrinsics included after a
   # precompiled header that does not hold them. test_layering, one file that links no layer, is
   # compiled without one. (The first suite, test_models, made it before: every other suite's
@@ -150,7 +150,6 @@ set(coldgas_test_headers <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp>
 # and the suites' precompiled header (coldgas_test above), made with the suites' options.
 add_library(coldgas_test_main OBJECT shard_main.cpp)
 target_link_libraries(coldgas_test_main PUBLIC GTest::gtest PRIVATE Eigen3::Eigen)
-target_compile_definitions(coldgas_test_main PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(coldgas_test_main PRIVATE -O0)
 target_precompile_headers(coldgas_test_main PRIVATE ${coldgas_test_headers} <Eigen/Dense>)
 
