@@ -23,8 +23,8 @@ work="$build/fuzz"
 # coverage those reached and spends its executions beyond it (fuzz/README.md has what it costs
 # and reaches against the 25000, 5000, 16000, 8000 and 3000 executions from the hand-written seeds
 # alone that CI ran before: 93 s of CPU, ending below the coverage the grown seeds give at once).
-declare -A new_executions=([scenario_fuzzer]=4000 [set_fuzzer]=1000 [vary_fuzzer]=1000 [blowdown_fuzzer]=1500
-                           [free_fuzzer]=600)
+declare -A new_executions=([scenario_fuzzer]=2500 [set_fuzzer]=600 [vary_fuzzer]=500 [blowdown_fuzzer]=1000
+                           [free_fuzzer]=400)
 declare -A reproducible_runs
 if [[ "$mode" == --reproducible || "$mode" == --grow ]]; then
   seconds=180

@@ -199,6 +199,34 @@ coldgas_test(test_scenario coldgas::scenario
   models/sizing_test.cpp
   models/table53_test.cpp
 )
+# studies/ (declared in the layers' order, before io/ and cli/: Ninja starts the compiles it can in
+# the order the build file declares them, and this suite's are the longest; last, they ended
+# CI's sanitizer build one at a time): the optimiser, the Monte Carlo engine, assess; and the replays of scenario files
+# (tests/sim/ files that size and fly a scenario file read through the loader: scenario and sim,
+# which studies joins), so a suite of the studies layer, not sim's.
+coldgas_test(test_studies coldgas::studies
+  studies/optimize_test.cpp        # the optimiser on a closed-form problem
+  studies/montecarlo_test.cpp      # the Monte Carlo engine and the as-built design
+  studies/assess_test.cpp          # coldgas assess: the report row, the load for exactly N_c, the JSON
+  sim/report_cases_golden_test.cpp  # the ten report cases to the bit as the one-file replay gave them
+  sim/timeline_replay_test.cpp    # [[maneuver]]: one slew entry is the report's mission to the bit; several slews
+  sim/mission_test.cpp
+  sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
+  sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
+  sim/blowdown_wall_test.cpp  # the conducting wall, its integrators and grid, the KIT Type IV blowdown (issue 23)
+  sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
+  sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
+  sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
+  sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
+  sim/wall_heat_mission_test.cpp  # tank.heat_transfer = "wall": energy, the limits (issue 9 sec. 3)
+  sim/wall_conduction_mission_test.cpp  # tank.wall_model = "conduction": the lumped limit, energy, grid order, COPV (issue 23 sec. 2)
+  sim/valve_leak_test.cpp         # valve ramps, the minimum impulse bit, the leak (issue 22)
+  sim/one_step_phase_test.cpp     # the integrator's one-step phase: ARKODE's own replay, to the bit
+  sim/mission_hold_test.cpp       # a timeline's hold in a deadband against its closed forms (issue 21)
+  sim/hold_budget_test.cpp        # the hold's closed form (HoldExcessGas) against the replay over the regimes (issue 21)
+  sim/mission_detumble_test.cpp   # a timeline's detumble, one axis and three, against its closed form (issue 21)
+  sim/mission_explicit_test.cpp   # a hold and a detumble with explicit nozzles: the thruster selection (issue 21)
+)
 # io/: the writers; every numeric key at both ends of its range through the size JSON and the replay.
 coldgas_test(test_io coldgas::io
   scenario/scenario_bounds_test.cpp  # every key at both ends: finite size JSON and replay, or no solution
@@ -231,32 +259,6 @@ coldgas_test(test_report coldgas::cli
   cli/report_command_test.cpp
 )
 add_dependencies(test_report coldgas)  # it runs the binary
-# studies/: the optimiser, the Monte Carlo engine, assess; and the replays of scenario files
-# (tests/sim/ files that size and fly a scenario file read through the loader: scenario and sim,
-# which studies joins), so a suite of the studies layer, not sim's.
-coldgas_test(test_studies coldgas::studies
-  studies/optimize_test.cpp        # the optimiser on a closed-form problem
-  studies/montecarlo_test.cpp      # the Monte Carlo engine and the as-built design
-  studies/assess_test.cpp          # coldgas assess: the report row, the load for exactly N_c, the JSON
-  sim/report_cases_golden_test.cpp  # the ten report cases to the bit as the one-file replay gave them
-  sim/timeline_replay_test.cpp    # [[maneuver]]: one slew entry is the report's mission to the bit; several slews
-  sim/mission_test.cpp
-  sim/real_gas_mission_test.cpp   # the replay with a Helmholtz fluid's energy balance
-  sim/blowdown_test.cpp  # balances, the isentrope, Haque et al. (1992) I1 (issue 9)
-  sim/blowdown_wall_test.cpp  # the conducting wall, its integrators and grid, the KIT Type IV blowdown (issue 23)
-  sim/mission_three_axis_test.cpp  # the replay in three axes against the single-axis one
-  sim/mission_nozzles_test.cpp     # thrusters.layout = "explicit": nozzles, a tilted one
-  sim/mission_closed_loop_test.cpp # simulation.control = "closed_loop" past the dropout
-  sim/mission_free_rest_test.cpp   # simulation.rest_attitude = "free"
-  sim/wall_heat_mission_test.cpp  # tank.heat_transfer = "wall": energy, the limits (issue 9 sec. 3)
-  sim/wall_conduction_mission_test.cpp  # tank.wall_model = "conduction": the lumped limit, energy, grid order, COPV (issue 23 sec. 2)
-  sim/valve_leak_test.cpp         # valve ramps, the minimum impulse bit, the leak (issue 22)
-  sim/one_step_phase_test.cpp     # the integrator's one-step phase: ARKODE's own replay, to the bit
-  sim/mission_hold_test.cpp       # a timeline's hold in a deadband against its closed forms (issue 21)
-  sim/hold_budget_test.cpp        # the hold's closed form (HoldExcessGas) against the replay over the regimes (issue 21)
-  sim/mission_detumble_test.cpp   # a timeline's detumble, one axis and three, against its closed form (issue 21)
-  sim/mission_explicit_test.cpp   # a hold and a detumble with explicit nozzles: the thruster selection (issue 21)
-)
 # The layers' arrows (docs/architecture.md, issue 25): every file's #include lines read as text,
 # a forbidden arrow named by file:line. It links no layer of coldgas, and reads the same text in
 # either tree: in the Release tree only (coldgas_release_only_tests above).

@@ -17,16 +17,15 @@
 # The Release tests run beside the sanitizer build's compile, the fuzz run beside the sanitizer
 # tests (below). Each stage prints the seconds since the start and the CPU seconds (user + sys)
 # of the processes it waited for. Each GoogleTest suite runs in $shards processes (below), one
-# ctest entry each; the closing line counts tests, from the shards' result files. From a fresh
-# clone (2026-12-24, f944210, one process per test): 1338 s of CPU, 11.5 minutes on a quiet 2-core
-# machine (17.6 minutes and 2047 s with a third tree for the fuzzer); README's command 2 has the
-# stages and what the shards, the suites' one precompiled header and the libraries' unity
-# batches bought.
+# ctest entry each; the closing line counts tests, from the shards' result files. README's
+# command 2 has the figures of a fresh clone on a quiet 2-core machine, stage by stage, and what
+# the shards, the precompiled headers and the unity batches bought.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${COLDGAS_JOBS:-2}
-# Each GoogleTest suite runs in this many processes (GoogleTest's sharding, tests/CMakeLists.txt),
-# not one process per test: COLDGAS_TEST_SHARDS=0 gives one ctest entry per test again.
+# Each GoogleTest suite runs in this many processes, whole test suites a process (per 8: a suite of
+# many long tests has more, tests/CMakeLists.txt; tests/shard_main.cpp), not one process per test:
+# COLDGAS_TEST_SHARDS=0 gives one ctest entry per test again.
 shards=${COLDGAS_TEST_SHARDS:-8}
 
 # configure DIR ARGS...: CMake with the Ninja generator (ninja-build): one graph over every
