@@ -6,6 +6,7 @@
 add_library(coldgas_app
   simulate_run.cpp      # load, size, check the interval, replay the as-built system (simulate, montecarlo --run, Python)
   size_run.cpp          # load, size, refuse what the sizing alone can tell (coldgas size, Python's size)
+  select_run.cpp        # load, size and rank several designs (coldgas select)
   assess_run.cpp        # load, size, assess (studies/assess.hpp)
   montecarlo_run.cpp    # load, size, the nominal run, every run into the summary (coldgas montecarlo, Python's montecarlo)
   sweep_run.cpp         # the axes, load, size every grid point (coldgas sweep, Python's sweep)

@@ -27,6 +27,8 @@ AssessOutcome AssessScenario(const ScenarioSource& source) {
   return outcome;
 }
 
+std::size_t AssessedRowCount() { return studies::AssessedDepartures().size(); }
+
 std::string AssessRowsText() {
   std::string rows;
   for (const studies::Departure& departure : studies::AssessedDepartures()) {

@@ -3,6 +3,7 @@
 /// size, check the interval, replay the sized design under each of the report's departures
 /// (studies/assess.hpp). Its JSON object and its table: io/assess_report.hpp.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,8 @@ AssessOutcome AssessScenario(const ScenarioSource& source);
 /// The rows of the table, for `assess --help`: "the report; gas.model = \"reference\"; ...", from
 /// studies::AssessedDepartures(), so the help names every row the command replays.
 std::string AssessRowsText();
+
+/// The number of rows the assessment replays (studies::AssessedDepartures()), for `coldgas assess`'s log line.
+std::size_t AssessedRowCount();
 
 }  // namespace coldgas

@@ -151,6 +151,18 @@ JetPerformance JetPerformanceAt(const Scenario& scenario, const SizingResult& de
   return {flow.thrust_N, flow.mass_flow_kg_per_s, flow.thrust_N / (flow.mass_flow_kg_per_s * kStandardGravity_m_per_s2)};
 }
 
+std::vector<JetPerformance> SizedJetFlow(const Scenario& scenario, std::span<const double> tank_pressure_Pa,
+                                         std::span<const double> tank_temperature_K) {
+  RequireNoTimeline(scenario, "jet_flow");
+  const SizingResult design = SizeDesign(scenario);
+  std::vector<JetPerformance> jets;
+  jets.reserve(tank_pressure_Pa.size());
+  for (std::size_t i = 0; i < tank_pressure_Pa.size(); ++i) {
+    jets.push_back(JetPerformanceAt(scenario, design, tank_pressure_Pa[i], tank_temperature_K[i]));
+  }
+  return jets;
+}
+
 namespace {
 
 /// The replay's jet samples after the regulator dropped out, while the thrust is above the

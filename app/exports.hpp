@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -109,5 +110,12 @@ struct JetPerformance {
 };
 JetPerformance JetPerformanceAt(const Scenario& scenario, const SizingResult& design, double tank_pressure_Pa,
                                 double temperature_K);
+
+/// Python's jet_flow(): refuse a timeline (RequireNoTimeline: ScenarioError), size the design
+/// (SizeDesign: NoSolutionError), then JetPerformanceAt each (tank_pressure_Pa[i],
+/// tank_temperature_K[i]) (the spans of one length). Not SizeScenario: that also refuses
+/// thrusters.min_on_time_s above t_1, which the jet's steady flow does not depend on.
+std::vector<JetPerformance> SizedJetFlow(const Scenario& scenario, std::span<const double> tank_pressure_Pa,
+                                         std::span<const double> tank_temperature_K);
 
 }  // namespace coldgas

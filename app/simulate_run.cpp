@@ -74,6 +74,8 @@ SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderF
   return outcome;
 }
 
+int ScheduledCorrectionsOf(const Scenario& scenario) { return sim::ScheduledCorrections(scenario, scenario.simulation); }
+
 ClosedFormStart ClosedFormStartOf(const Scenario& scenario, const SizingResult& design) {
   return {design.initial_gas_mass_kg, design.gas_per_correction_kg, design.initial_pressure_Pa,
           scenario.satellite.temperature_K, scenario.gas.heat_capacity_ratio};

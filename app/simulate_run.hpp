@@ -75,6 +75,10 @@ using RecorderFor = std::function<sim::MissionRecorder&(const Scenario& flown, c
 /// Throws what the loader and the models throw: ScenarioError, NoSolutionError, NumericalError.
 SimulateOutcome SimulateScenario(const SimulateRequest& request, const RecorderFor& recorder_for);
 
+/// The number of corrections the replay of `scenario` schedules (simulation.corrections or N_c,
+/// sim::ScheduledCorrections): the length of `coldgas simulate`'s progress bar and its log line.
+int ScheduledCorrectionsOf(const Scenario& scenario);
+
 /// What the closed forms beside a replay's corrections start from (eq. 2.35-2.39): the sizing's
 /// m_i, m_s and p_i, the scenario's T_i and k. The result file's /closed_form/ rows
 /// (io/result_file.cpp), Python's closed_form arrays and the report's pressure plots

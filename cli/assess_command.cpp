@@ -12,7 +12,7 @@
 namespace coldgas {
 
 int RunAssess(const ScenarioArgs& args) {
-  spdlog::info("assessing {}: {} physics", args.path, studies::AssessedDepartures().size());
+  spdlog::info("assessing {}: {} physics", args.path, AssessedRowCount());
   const AssessOutcome outcome = AssessScenario({args.path, std::nullopt, args.overrides});
   if (args.json) {
     std::cout << JsonText(AssessJson(outcome), 2) << "\n";

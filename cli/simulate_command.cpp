@@ -66,7 +66,7 @@ int RunSimulate(const ScenarioArgs& args, const std::string& output_path, const 
   std::optional<SimulateRecorder> recorder;
   const SimulateOutcome outcome = SimulateScenario(
       {{args.path, std::nullopt, args.overrides}, run}, [&](const Scenario& scenario, const SizingResult& design) -> sim::MissionRecorder& {
-        const int scheduled = sim::ScheduledCorrections(scenario, scenario.simulation);
+        const int scheduled = ScheduledCorrectionsOf(scenario);
         spdlog::info("sized {} (Table 4.2 case {}); replaying {} corrections ({} mass flow, {} re-warming){}", args.path,
                      design.solve_case, scheduled, MassFlowName(scenario.simulation.mass_flow),
                      RewarmingName(scenario.simulation.rewarming),

@@ -25,6 +25,7 @@ add_library(coldgas_io
   result_file.cpp    # HDF5 result file writer (docs/results-format.md)
   sizing_report.cpp  # the size JSON object and the readable sizing report
   sizing_fields.cpp  # the numeric fields of the sizing, by their names in the formats
+  select_report.cpp  # the select JSON and its table
   blowdown_file.cpp  # coldgas blowdown: the measured pressure CSV in, the HDF5 file out
   svg_plot.cpp       # inline SVG line plots (axes, ticks, legend) for the HTML report
   html_report.cpp    # coldgas report: the design report as one self-contained HTML page

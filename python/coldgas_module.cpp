@@ -453,13 +453,12 @@ py::dict JetFlow(const py::object& scenario_arg, const py::object& pressure_arg,
   for (std::size_t i = 0; i < n; ++i) CheckPositiveNumber("jet_flow", named("tank_pressure_Pa", i), p.data()[i]);
   for (std::size_t i = 0; i < n; ++i) CheckPositiveNumber("jet_flow", named("tank_temperature_K", i), t.data()[i]);
   const Scenario scenario = ReadScenario(scenario_arg, Overrides(set));
-  RequireNoTimeline(scenario, "jet_flow");
-  const SizingResult design = SizeDesign(scenario);
+  const std::vector<JetPerformance> jets = SizedJetFlow(scenario, {p.data(), n}, {t.data(), n});
   std::vector<py::ssize_t> shape;
   for (const auto& extent : shape_tuple) shape.push_back(extent.cast<py::ssize_t>());
   py::array_t<double> thrust(shape), mass_flow(shape), isp(shape);
   for (std::size_t i = 0; i < n; ++i) {
-    const JetPerformance jet = JetPerformanceAt(scenario, design, p.data()[i], t.data()[i]);
+    const JetPerformance& jet = jets[i];
     thrust.mutable_data()[i] = jet.thrust_N;
     mass_flow.mutable_data()[i] = jet.mass_flow_kg_per_s;
     isp.mutable_data()[i] = jet.isp_s;
