@@ -11,8 +11,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <string>
@@ -271,6 +273,64 @@ TEST_F(Layering, EveryKnownDeviationIsStillInTheCode) {
     EXPECT_TRUE(present) << deviation.file << " no longer includes " << deviation.header
                          << ": remove it from kKnownDeviations (tests/layering_test.cpp) and docs/architecture.md";
   }
+}
+
+// The front ends call app/ and io/ only (issue 25): a function of studies:: or sim:: called by its
+// qualified name in cli/ or python/ (`sim::ScheduledCorrections(`) must be one of the records'
+// field tables (declared in sim/records.hpp or sim/recorder.hpp, the two sim headers a front end
+// includes) or one of the few tables of a type's columns and names below; any other is a job's
+// computation and belongs in app/. The scan reads the text (comments cut off at `//`): it sees
+// qualified calls only, not an unqualified call of a models function (coldgas::SizeDesign), which
+// stays for review to catch (docs/architecture.md).
+const std::set<std::string_view> kFrontEndTableFunctions = {
+    "studies::TimelineOutputNames",    // RunOutcome's timeline columns (studies/montecarlo.hpp, via app/montecarlo_run.hpp)
+    "studies::TimelineOutcomeValues",  // their values, in that order
+    "sim::BlowdownEndName",            // BlowdownEnd's name (sim/blowdown.hpp, via app/blowdown_run.hpp)
+};
+
+TEST_F(Layering, TheFrontEndsCallNoStudiesOrSimFunctionButTheRecordsTables) {
+  std::string tables;  // the text of the sim headers the front ends may include
+  for (const char* header : {"sim/records.hpp", "sim/recorder.hpp"}) {
+    std::ifstream in(root_ / header);
+    ASSERT_TRUE(in) << header;
+    tables.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  int calls = 0;
+  for (const char* folder : {"cli", "python"}) {
+    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(root_ / folder)) {
+      const std::string extension = entry.path().extension().string();
+      if (!entry.is_regular_file() || (extension != ".cpp" && extension != ".hpp")) continue;
+      const std::string file = entry.path().lexically_relative(root_).generic_string();
+      std::ifstream in(entry.path());
+      std::string text;
+      for (int line = 1; std::getline(in, text); ++line) {
+        const std::string code = text.substr(0, text.find("//"));
+        for (const std::string_view prefix : {"studies::", "sim::"}) {
+          for (std::size_t at = code.find(prefix); at != std::string::npos; at = code.find(prefix, at + 1)) {
+            if (at > 0 && (std::isalnum(static_cast<unsigned char>(code[at - 1])) || code[at - 1] == '_' ||
+                           code[at - 1] == ':')) {
+              continue;  // part of a longer name
+            }
+            std::size_t end = at + prefix.size();
+            while (end < code.size() && (std::isalnum(static_cast<unsigned char>(code[end])) || code[end] == '_')) ++end;
+            std::size_t open = end;
+            while (open < code.size() && code[open] == ' ') ++open;
+            if (open >= code.size() || code[open] != '(' || end == at + prefix.size()) continue;  // not a call
+            const std::string qualified = code.substr(at, end - at);
+            const std::string name = qualified.substr(prefix.size());
+            ++calls;
+            const bool record_table = prefix == "sim::" && (tables.find(" " + name + "(") != std::string::npos);
+            if (record_table || kFrontEndTableFunctions.contains(qualified)) continue;
+            ADD_FAILURE() << file << ":" << line << ": " << qualified << "(...): the front ends call app/ and io/, "
+                          << "not a function of studies/ or sim/ (give the job's app header the function it needs; "
+                             "docs/architecture.md)";
+          }
+        }
+      }
+    }
+  }
+  // The scan sees the calls it lets through (the records' field tables Python's arrays read).
+  EXPECT_GT(calls, 5);
 }
 
 TEST_F(Layering, OnlyTheIntegratorIncludesSundialsAndTheLowerLayersNoInputOutput) {
