@@ -9,7 +9,7 @@
 #                    tables for its reports, and much quicker to compile than -O2 -g on CI's 2 cores.
 #                    The harnesses run side by side, reproducibly (seed 1: every committed seed,
 #                    fuzz/corpus/ and fuzz/grown/, then a fixed number of new executions each,
-#                    about 25 s of CPU), so that a failure here is the commit's and replays the
+#                    about 22 s of CPU), so that a failure here is the commit's and replays the
 #                    same; COLDGAS_FUZZ_SECONDS=N explores with random seeds for N s instead. Any
 #                    finding fails. The tests whose subject is a tools/ script or chromium, not
 #                    coldgas's C++, run in build/ only (tests/CMakeLists.txt).
