@@ -400,6 +400,17 @@ std::string WhyNotSupported(const SystemParams& params, const SimulationParams& 
   return out;
 }
 
+/// The first correction not supported, as MissionResult records it: its angle against delta psi
+/// (angle_rad) and WhyNotSupported's reason.
+MissionResult::Unsupported UnsupportedOf(const SystemParams& params, const SimulationParams& simulation,
+                                         const SizingResult& design, bool closed_loop, const CorrectionRecord& row,
+                                         const CorrectionOutcome& flown, double angle_rad, double firing_s,
+                                         double coast_s, const Eigen::Vector3d& axis) {
+  return {row.index, row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian,
+          (row.achieved_angle_rad - angle_rad) * kCorrectionErrorDegreesPerRadian,
+          WhyNotSupported(params, simulation, design, closed_loop, row, flown, angle_rad, firing_s, coast_s, axis)};
+}
+
 /// One correction (a slew): the attitude at its start, the wall's film, the profile flown from
 /// its start (local time 0, mission time start_s; end_s the next event's start), and its row.
 template <TankEquationOfState Gas>
@@ -726,10 +737,8 @@ std::vector<IntegratorCounters> FlyTimeline(const Gas& gas, const SystemParams& 
     result.corrections_simulated = n;
     if (all_supported && !row.supported && result.first_failed_entry < 0) result.first_failed_entry = event.entry;
     if (all_supported && !row.supported) {
-      result.first_unsupported = MissionResult::Unsupported{
-          n, row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian,
-          (row.achieved_angle_rad - m.angle_rad) * kCorrectionErrorDegreesPerRadian,
-          WhyNotSupported(params, simulation, design, slew.closed_loop, row, flown, m.angle_rad, f.firing_s, f.coast_s, f.axis)};
+      result.first_unsupported =
+          UnsupportedOf(params, simulation, design, slew.closed_loop, row, flown, m.angle_rad, f.firing_s, f.coast_s, f.axis);
     }
     all_supported = all_supported && row.supported;
     if (all_supported) result.corrections_supported = n;
@@ -916,11 +925,9 @@ MissionResult Fly(const Gas& gas, const SystemParams& params, const SimulationPa
       result.corrections_simulated = n;
       if (all_supported && !row.supported && plant->leak) first_failure_leak = {n, leaked_kg()};
       if (all_supported && !row.supported) {
-        result.first_unsupported = MissionResult::Unsupported{
-            n, row.achieved_angle_rad * kCorrectionErrorDegreesPerRadian,
-            (row.achieved_angle_rad - params.mission.correction_angle_rad) * kCorrectionErrorDegreesPerRadian,
-            WhyNotSupported(params, simulation, design, closed_loop, row, flown, params.mission.correction_angle_rad,
-                            firing_s, coast_s, Eigen::Vector3d(simulation.correction_axis.data()))};
+        result.first_unsupported = UnsupportedOf(params, simulation, design, closed_loop, row, flown,
+                                                 params.mission.correction_angle_rad, firing_s, coast_s,
+                                                 Eigen::Vector3d(simulation.correction_axis.data()));
       }
       all_supported = all_supported && row.supported;
       if (all_supported) result.corrections_supported = n;
