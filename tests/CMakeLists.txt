@@ -79,6 +79,12 @@ function(coldgas_test name library)
   target_compile_definitions(${name} PRIVATE
     COLDGAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COLDGAS_BINARY="$<TARGET_FILE:coldgas>")
+  # The Release-only tests (coldgas_release_only_tests below) as GoogleTest filter patterns, in a
+  # sanitizer tree; none elsewhere.
+  set(release_only "")
+  if(COLDGAS_SANITIZE AND coldgas_release_only_tests)
+    list(JOIN coldgas_release_only_tests ":" release_only)
+  endif()
   if(COLDGAS_TEST_SHARDS GREATER 0)
     # CI (tools/test_all.sh): the suite's tests in COLDGAS_TEST_SHARDS processes, one ctest entry
     # each (test_sim.shard3), instead of one process per test: an AddressSanitizer process takes
@@ -99,9 +105,8 @@ function(coldgas_test name library)
       set(cost ${coldgas_test_cost_${name}})
     endif()
     set(excluded "")
-    if(COLDGAS_SANITIZE AND coldgas_release_only_tests)
-      list(JOIN coldgas_release_only_tests ":" patterns)
-      set(excluded ";COLDGAS_TEST_EXCLUDE=${patterns}")
+    if(release_only)
+      set(excluded ";COLDGAS_TEST_EXCLUDE=${release_only}")
     endif()
     math(EXPR last_shard "${shards} - 1")
     foreach(shard RANGE ${last_shard})
@@ -110,7 +115,11 @@ function(coldgas_test name library)
         "COLDGAS_TEST_SHARD=${shard}/${shards};GTEST_BRIEF=1;GTEST_OUTPUT=xml:${CMAKE_CURRENT_BINARY_DIR}/gtest/${name}.shard${shard}.xml${excluded}")
     endforeach()
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    if(release_only)  # one ctest entry per test, those of the sanitizer tree only
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${release_only}" PROPERTIES TIMEOUT 300)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    endif()
   endif()
 endfunction()
 include(GoogleTest)
